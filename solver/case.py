@@ -32,6 +32,7 @@ MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
 STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
+FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 
 
 def _sig(x: float) -> float:
@@ -56,6 +57,14 @@ class Case:
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
         dt: time step; t_end: final time (the cap when ``stop="growth_measured"``).
         wake_length: length of wake kept behind the trailing edge, in half-chords (units of L).
+        wake_coarsening, wake_near: far-wake coarsening when the flow is evaluated: behind
+            wake_near half-chords, wake rings are merged into blocks at least wake_coarsening x
+            their distance from the trailing edge long (0 = every ring; see
+            solver.vortex_lattice.VortexLattice and benchmarks/RESULTS.md for its cost/accuracy).
+        fluid_update: what the quasi-Newton iterations of one step recompute: ``"per_step"``
+            (wake velocity and body influence at the step's predictor, the default),
+            ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
+            implicit scheme); see solver.vortex_lattice.VortexLattice(update=...).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
     Effects
@@ -86,6 +95,9 @@ class Case:
     dt: float = 0.05
     t_end: float = 100.0
     wake_length: float = 20.0
+    wake_coarsening: float = 0.1
+    wake_near: float = 2.0
+    fluid_update: str = "per_step"
     tol: float = 1e-6
     max_iter: int = 40
     max_halvings: int = 6
@@ -229,6 +241,7 @@ def _validate(c: Case) -> None:
     _choice(c, "strain", STRAINS)
     _choice(c, "stop", STOPS)
     _choice(c, "solver", SOLVERS)
+    _choice(c, "fluid_update", FLUID_UPDATES)
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":
@@ -247,6 +260,8 @@ def _validate(c: Case) -> None:
     _number(c, "dt", lo=0.0, lo_open=True)
     _number(c, "t_end", lo=0.0, lo_open=True)
     _number(c, "wake_length", lo=0.0, lo_open=True)
+    _number(c, "wake_coarsening", lo=0.0)
+    _number(c, "wake_near", lo=0.0)
     _number(c, "tol", lo=0.0, lo_open=True)
     _number(c, "alpha_deg", lo=-30.0, hi=30.0)
     _number(c, "stop_growth", lo=1.0, lo_open=True)

@@ -113,13 +113,9 @@ class _Run:
             from .vortex_lattice import VortexLattice
 
             # the skewed IC ramps U from 0; the others start impulsively (U0 = U at the 1st step)
-            # wake_velocity="per_step": the wake's velocity at the collocation points is computed
-            # once per step at the predictor (the wake is fixed within a step) instead of at every
-            # quasi-Newton iteration. Measured against "exact" (benchmarks/coupled_options.py):
-            # growth rate and z_center equal to 1e-12 and 1.4e-10 relative (8 x 8 and 10 x 10
-            # FFFF runs), 5 of ~6 wake evaluations per step saved (benchmarks/RESULTS.md).
-            fluid = VortexLattice.from_case(case, U0=0.0 if case.ic == "skewed" else None,
-                                            wake_velocity="per_step")
+            # case.fluid_update / wake_coarsening: what each quasi-Newton iteration recomputes
+            # and how finely the far wake is summed (costs and accuracy: benchmarks/RESULTS.md)
+            fluid = VortexLattice.from_case(case, U0=0.0 if case.ic == "skewed" else None)
         from .stepper import Integrator
 
         self.integ = Integrator(case, self.mem, fluid)

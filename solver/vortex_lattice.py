@@ -93,7 +93,8 @@ REFINE_TOL = 1e-13
 
 WAKE_MODES = ("lumped", "truncate")
 SHED_MODES = ("midpoint", "end")
-WAKE_VELOCITY = ("exact", "per_step")
+#: what ``update="..."`` recomputes at every evaluate of a step (see VortexLattice)
+UPDATES = ("iterate", "wake_per_step", "per_step")
 
 
 def coarsen_wake(offsets: np.ndarray, strengths: np.ndarray, ratio: float, near: float,
@@ -268,26 +269,38 @@ class VortexLattice:
         is conserved, like the lumped far ring; the shed vorticity inside a block moves to its
         ends). The lumped far ring is kept as it is. 0 (default) = off, exact. See
         benchmarks/RESULTS.md for the measured accuracy/cost trade-off.
-    wake_velocity: ``"exact"`` (default): the wake velocity at the collocation points is
-        recomputed at every evaluate. ``"per_step"``: it is computed at the first evaluate of a
-        step (the stepper's predictor positions) and reused by later evaluates at the same
-        (t, U) on the same committed state; the converged answer then differs by
-        O(|grad u_wake| |r - r_pred|) = O(dt^3) per step, and evaluate is no longer a pure
-        function of its arguments (it depends on the first call of the step).
+    update: what is recomputed at the later evaluates of one step (same (t, U) on the same
+        committed state; the stepper's first evaluate of a step is at its predictor positions):
+        ``"iterate"`` (default): everything, evaluate is a pure function of its arguments (the
+        exact implicit scheme). ``"wake_per_step"``: the wake velocity at the collocation points
+        is taken from the step's first evaluate. ``"per_step"``: the body influence tensor too
+        (ring and collocation geometry at the predictor; normals, tangents, areas, velocities
+        and the pressure stay those of the trial surface). The predictor is third order, so
+        the converged step differs from the exact implicit one by O(|grad u| |r - r_pred|) =
+        O(dt^4) per step, below the scheme's O(dt^3) local error; evaluate then depends on the
+        first call of the step. With either per-step option the LU of the step's first
+        influence matrix is reused with iterative refinement (``_strengths``).
+    wake_velocity: deprecated alias: ``"exact"`` -> update="iterate", ``"per_step"`` ->
+        update="wake_per_step".
     """
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, wake_velocity="exact"):
-        if wake_velocity not in WAKE_VELOCITY:
-            raise ValueError(f"wake_velocity {wake_velocity!r} is invalid: allowed {WAKE_VELOCITY}")
+                 wake_near=4.0, update="iterate", wake_velocity=None):
+        if wake_velocity is not None:
+            alias = {"exact": "iterate", "per_step": "wake_per_step"}
+            if wake_velocity not in alias:
+                raise ValueError(f"wake_velocity {wake_velocity!r} is invalid: allowed "
+                                 f"{tuple(alias)}")
+            update = alias[wake_velocity]
+        if update not in UPDATES:
+            raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
             raise ValueError("need wake_coarsening >= 0 and wake_near >= 0")
-        self.wake_velocity = wake_velocity
+        self.update = update
         self.wake_coarsening = float(wake_coarsening)
         self.wake_near = float(wake_near)
-        self._uw_cache = None
-        self._lu_cache = None
+        self._step_cache = None
         if shed not in SHED_MODES:
             raise ValueError(f"shed {shed!r} is invalid: allowed {SHED_MODES}")
         self.shed = shed
@@ -313,15 +326,17 @@ class VortexLattice:
     def from_case(cls, case, **kwargs) -> "VortexLattice":
         if case.fluid == "none":
             raise ValueError("case.fluid == 'none': no flow model is built for in-vacuo cases")
-        return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kwargs)
+        kw = {"wake_coarsening": case.wake_coarsening, "wake_near": case.wake_near,
+              "update": case.fluid_update}
+        kw.update(kwargs)
+        return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kw)
 
     # ----- state -----------------------------------------------------------------------------
 
     def reset(self, t0: float = 0.0, U0: float | None = None) -> None:
         """Fluid at rest at time t0: Gamma = 0, no wake (the starting line sits at the TE)."""
         nc, ns = self.nc, self.ns
-        self._uw_cache = None
-        self._lu_cache = None
+        self._step_cache = None
         self._t_last = float(t0)
         self._U_last = None if U0 is None else float(U0)
         self._D_last = 0.0
@@ -379,8 +394,7 @@ class VortexLattice:
     def set_state(self, state: dict) -> None:
         if int(state["n_chord"]) != self.nc or int(state["n_span"]) != self.ns:
             raise ValueError("state was saved for a different lattice")
-        self._uw_cache = None
-        self._lu_cache = None
+        self._step_cache = None
         self._t_last = float(state["t_last"])
         U = float(state["U_last"])
         self._U_last = None if math.isnan(U) else U
@@ -451,27 +465,37 @@ class VortexLattice:
         pts = geo.collocation.reshape(-1, 3)
         nrm = geo.normal.reshape(-1, 3)
         v_c = at_collocation(v).reshape(-1, 3)
+        # per-step cache (update != "iterate"): filled by the step's first evaluate
+        cache = None
+        if cache_key is not None:
+            if self._step_cache is None or self._step_cache["key"] != cache_key:
+                self._step_cache = {"key": cache_key}
+            cache = self._step_cache
         t1 = tm()
-        K = self._body_influence(geo, newest_len)  # (N, nc, ns, 3)
+        K = None if cache is None else cache.get("K")
+        if K is None:
+            K = self._body_influence(geo, newest_len)  # (N, nc, ns, 3)
+            if cache is not None and self.update == "per_step":
+                cache["K"] = K
         t2 = tm()
-        cached = self._uw_cache
-        if cache_key is not None and cached is not None and cached[0] == cache_key:
-            u_w = cached[1].copy()
+        u_w = None if cache is None else cache.get("u_w")
+        if u_w is not None:
+            u_w = u_w.copy()
         elif wake_gamma.shape[0] > 0:
             wnodes = self._wake_nodes(r, wake_offsets)
             u_w = bs.lattice_velocity(pts, wnodes, wake_gamma, self.core, parallel=self.parallel)
         else:
             u_w = np.zeros((N, 3))
-        if cache_key is not None:
-            self._uw_cache = (cache_key, u_w.copy())
+        if cache is not None and "u_w" not in cache:
+            cache["u_w"] = u_w.copy()
         t3 = tm()
         K2 = K.reshape(N, N, 3)
         A = np.einsum("pk,pqk->pq", nrm, K2, optimize=True)  # BLAS path: ~4x faster
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
-        gamma = self._strengths(A, rhs, cache_key)
-        u_b = np.einsum("pijk,ij->pk", K, gamma.reshape(nc, ns))
+        gamma = self._strengths(A, rhs, cache)
+        u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
         t4 = tm()
         gamma = gamma.reshape(nc, ns)
         Q = (u_b + u_ext).reshape(nc, ns, 3)
@@ -492,14 +516,13 @@ class VortexLattice:
         self.n_evaluations += 1
         return gamma, dp, force, lift, cl, gdot, geo, np.stack([q1, q2])
 
-    def _strengths(self, A, rhs, cache_key):
-        """Solve A gamma = rhs. Within a step (``cache_key``, with wake_velocity="per_step") the
-        surface moves little between nonlinear iterations, so the LU of the step's first influence
-        matrix is reused with iterative refinement to a relative residual of REFINE_TOL (the
-        direct solution to round-off; a fresh LU is taken if that fails in MAX_REFINE sweeps)."""
-        cached = self._lu_cache
-        if cache_key is not None and cached is not None and cached[0] == cache_key:
-            lu = cached[1]
+    def _strengths(self, A, rhs, cache):
+        """Solve A gamma = rhs. Within a step (``cache``, update != "iterate") the surface moves
+        little between nonlinear iterations, so the LU of the step's first influence matrix is
+        reused with iterative refinement to a relative residual of REFINE_TOL (the direct
+        solution to round-off; a fresh LU is taken if that fails in MAX_REFINE sweeps)."""
+        if cache is not None and "lu" in cache:
+            lu = cache["lu"]
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
             scale = np.linalg.norm(rhs)
             for _ in range(MAX_REFINE):
@@ -508,8 +531,8 @@ class VortexLattice:
                     return gamma
                 gamma += sla.lu_solve(lu, res, check_finite=False)
         lu = sla.lu_factor(A, check_finite=False)
-        if cache_key is not None:
-            self._lu_cache = (cache_key, lu)
+        if cache is not None:
+            cache["lu"] = lu
         return sla.lu_solve(lu, rhs, check_finite=False)
 
     def evaluate(self, r, v, t: float, U: float) -> Evaluation:
@@ -525,7 +548,7 @@ class VortexLattice:
             offsets, strengths = coarsen_wake(offsets, strengths, self.wake_coarsening,
                                               self.wake_near, keep_last=self._far_len > 0)
         key = None
-        if self.wake_velocity == "per_step":
+        if self.update != "iterate":
             key = (t, U, self._t_last, self._D_last, self._count, self._head)
         gamma, dp, force, lift, cl, gdot, geo, q = self._solve(
             r, v, U, newest, offsets, strengths, lambda g: self._gamma_dot(g, t), key)

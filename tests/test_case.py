@@ -35,6 +35,9 @@ GOOD = dict(R1=0.3, T0=0.3)
         (dict(R1=float("nan")), "R1", "finite"),
         (dict(mode=(0, 1), ic="flat"), "mode", "m >= 1"),
         (dict(T0=-0.1), "T0", "> 0"),
+        (dict(wake_coarsening=-0.1), "wake_coarsening", ">= 0"),
+        (dict(wake_near=-1.0), "wake_near", ">= 0"),
+        (dict(fluid_update="sometimes"), "fluid_update", "'per_step'"),
     ],
 )
 def test_bad_values_name_the_field_and_range(bad, field, allowed):

@@ -8,8 +8,10 @@ Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` 
     (rates -0.04 .. -0.8). With the former equal-quarter load transfer FFFF at R1 = 1 grew above
     T0* in a chordwise node-to-node sawtooth (a spurious grid-scale flutter); the test below
     guards against it;
-  * growth rate (FFFF, R1 = 0.1, T0 = 0.08) vs dt = 0.1/0.05/0.025: 0.114247, 0.113888,
-    0.113794 -> observed order 1.94 (1.7-2.3 asserted);
+  * growth rate (FFFF, R1 = 0.1, T0 = 0.08) vs dt = 0.1/0.05/0.025: 0.114217, 0.113861,
+    0.113769 -> observed order 1.96 (1.7-2.3 asserted; with the defaults fluid_update="per_step"
+    and wake_coarsening=0.1; exact implicit scheme and full wake: 0.114247, 0.113888,
+    0.113794, order 1.94);
   * iterations per step: R1 = 0.01: 5.1 (max 7); R1 = 100: 2.1 (max 3); |z| ~ 0.4: 6.3 (max 8).
 """
 
@@ -227,3 +229,26 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
     err = np.linalg.norm(sla.lu_solve(F.lu, Jfd) - np.eye(n), 2)
     print("||J^-1 J_fd - I|| =", err)
     assert err < 0.1
+
+
+def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error():
+    """fluid_update="per_step" (wake velocity and body influence at the predictor) and the
+    default far-wake coarsening change the answer far less than halving dt does.
+
+    Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.1, sigma = 1e-3, z_center at t = 30, relative to the
+    exact implicit run): per_step 4.1e-8, wake_per_step 1.2e-8, coarsening 0.1 / 2 7.6e-4,
+    dt -> dt/2 1.8e-2 (growth rate: 1.4e-13, 2.7e-5 and 1.1e-4 at R1 = 0.1, T0 = 0.08)."""
+    base = dict(R1=0.3, T0=0.1, sigma=1e-3, stop="t_end", t_end=30.0)
+    exact = dict(fluid_update="iterate", wake_coarsening=0.0)
+    zc = {}
+    for name, kw in [("exact", exact), ("per_step", dict(exact, fluid_update="per_step")),
+                     ("coarsened", dict(fluid_update="per_step")),
+                     ("half_dt", dict(exact, fluid_update="per_step", dt=0.025, output_every=8))]:
+        ds = simulate(small("FFFF", **base, **kw))
+        assert ds.attrs["status"] == "ok"
+        zc[name] = float(ds.z_center[-1])
+    rel = {k: abs(v / zc["exact"] - 1) for k, v in zc.items()}
+    print(rel)
+    assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 1.8e-2)
+    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 2e-6
+    assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.04

@@ -95,6 +95,9 @@ $defs:
       dt: {$ref: "#/$defs/positive"}
       t_end: {$ref: "#/$defs/positive"}
       wake_length: {$ref: "#/$defs/positive"}
+      wake_coarsening: {$ref: "#/$defs/nonnegative"}
+      wake_near: {$ref: "#/$defs/nonnegative"}
+      fluid_update: {enum: [per_step, wake_per_step, iterate]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
       max_halvings: {type: integer, minimum: 0}
@@ -145,5 +148,5 @@ $defs:
         type: object
   case_field:
     enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, n_chord,
-           n_span, dt, t_end, wake_length, tol, max_iter, max_halvings, solver, fluid, membrane, strain, inplane,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, tol, max_iter, max_halvings, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
