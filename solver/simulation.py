@@ -156,6 +156,8 @@ class _Run:
             os.fsync(fh.fileno())
         os.replace(tmp, self.ckpt_path)
         self.integ.force_refactor = True  # resumed and uninterrupted runs refactor here alike
+        if self.integ.fluid is not None:
+            self.integ.fluid.drop_factorization()
 
     def load_checkpoint(self) -> bool:
         p = self.ckpt_path

@@ -51,6 +51,11 @@ STAGNATION = 1e-13
 REFACTOR_ITERS = 6
 #: below this deflection the fluid Jacobian is the exact flat-state one
 JAC_FLAT_BELOW = 1e-3
+#: precision of the dense LU of the initial quasi-Newton Jacobian. That Jacobian is approximate
+#: anyway (flat-state or frozen-geometry fluid part), so single precision (relative error ~1e-7 x
+#: its condition number) costs no iterations (benchmarks/RESULTS.md) and halves the time of the
+#: two LU solves per iteration and of the factorization; the residual stays double precision.
+JACOBIAN_DTYPE = np.float32
 #: successful reduced steps before dt is grown back (by a factor 2, when aligned)
 GROW_AFTER = 8
 
@@ -113,7 +118,10 @@ class Factor:
     def solve(self, v: np.ndarray, trans: bool = False) -> np.ndarray:
         if self.sparse:
             return self.lu.solve(v, trans="T" if trans else "N")
-        return sla.lu_solve(self.lu, v, trans=1 if trans else 0, check_finite=False)
+        lu, piv = self.lu
+        out = sla.lu_solve((lu, piv), v.astype(lu.dtype), trans=1 if trans else 0,
+                           check_finite=False)
+        return out.astype(np.float64)
 
     def H(self, v: np.ndarray) -> np.ndarray:
         out = self.solve(v)
@@ -269,6 +277,7 @@ class Integrator:
             # positions of the free z DOFs within the free-DOF vector
             pos = np.searchsorted(f, self.z_dofs[self.free_z])
             J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
+        J = J.astype(JACOBIAN_DTYPE, copy=False)
         return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
 
     def step(self) -> StepStats:

@@ -90,6 +90,8 @@ from . import biot_savart as bs
 MAX_REFINE = 8
 #: relative residual at which the refined ring strengths count as the direct solution
 REFINE_TOL = 1e-13
+#: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
+STALE_SWEEPS = 4
 
 WAKE_MODES = ("lumped", "truncate")
 SHED_MODES = ("midpoint", "end")
@@ -301,6 +303,7 @@ class VortexLattice:
         self.wake_coarsening = float(wake_coarsening)
         self.wake_near = float(wake_near)
         self._step_cache = None
+        self._lu = None
         if shed not in SHED_MODES:
             raise ValueError(f"shed {shed!r} is invalid: allowed {SHED_MODES}")
         self.shed = shed
@@ -320,6 +323,7 @@ class VortexLattice:
         self.timings = dict.fromkeys(
             ("geometry", "body_influence", "wake_velocity", "solve", "pressure"), 0.0)
         self.n_evaluations = 0
+        self.n_factorizations = 0
         self.reset(t0, U0)
 
     @classmethod
@@ -337,6 +341,7 @@ class VortexLattice:
         """Fluid at rest at time t0: Gamma = 0, no wake (the starting line sits at the TE)."""
         nc, ns = self.nc, self.ns
         self._step_cache = None
+        self._lu = None
         self._t_last = float(t0)
         self._U_last = None if U0 is None else float(U0)
         self._D_last = 0.0
@@ -395,6 +400,7 @@ class VortexLattice:
         if int(state["n_chord"]) != self.nc or int(state["n_span"]) != self.ns:
             raise ValueError("state was saved for a different lattice")
         self._step_cache = None
+        self._lu = None
         self._t_last = float(state["t_last"])
         U = float(state["U_last"])
         self._U_last = None if math.isnan(U) else U
@@ -494,7 +500,7 @@ class VortexLattice:
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
-        gamma = self._strengths(A, rhs, cache)
+        gamma = self._strengths(A, rhs, cache is not None)
         u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
         t4 = tm()
         gamma = gamma.reshape(nc, ns)
@@ -516,24 +522,36 @@ class VortexLattice:
         self.n_evaluations += 1
         return gamma, dp, force, lift, cl, gdot, geo, np.stack([q1, q2])
 
-    def _strengths(self, A, rhs, cache):
-        """Solve A gamma = rhs. Within a step (``cache``, update != "iterate") the surface moves
-        little between nonlinear iterations, so the LU of the step's first influence matrix is
-        reused with iterative refinement to a relative residual of REFINE_TOL (the direct
-        solution to round-off; a fresh LU is taken if that fails in MAX_REFINE sweeps)."""
-        if cache is not None and "lu" in cache:
-            lu = cache["lu"]
+    def _strengths(self, A, rhs, reuse: bool):
+        """Solve A gamma = rhs. With ``reuse`` (update != "iterate") the LU of an earlier influence
+        matrix is kept across evaluates AND steps (the surface moves little per step) and the
+        solution is refined to a relative residual of REFINE_TOL, i.e. the direct solution to
+        round-off. A fresh LU is taken when refinement fails in MAX_REFINE sweeps, and the LU is
+        dropped (refactored at the next evaluate) once it needs more than STALE_SWEEPS sweeps.
+        Measured at 20 x 40 (early transient): 2 sweeps with the step's own LU and with the
+        previous step's alike. ``drop_factorization`` makes restarts reproducible."""
+        lu = self._lu if reuse else None
+        if lu is not None:
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
             scale = np.linalg.norm(rhs)
-            for _ in range(MAX_REFINE):
+            for sweep in range(MAX_REFINE):
                 res = rhs - A @ gamma
                 if np.linalg.norm(res) <= REFINE_TOL * scale:
+                    if sweep > STALE_SWEEPS:
+                        self._lu = None
                     return gamma
                 gamma += sla.lu_solve(lu, res, check_finite=False)
         lu = sla.lu_factor(A, check_finite=False)
-        if cache is not None:
-            cache["lu"] = lu
+        self.n_factorizations += 1
+        if reuse:
+            self._lu = lu
         return sla.lu_solve(lu, rhs, check_finite=False)
+
+    def drop_factorization(self) -> None:
+        """Forget the carried LU (the next evaluate factors afresh). Called where a run may be
+        restarted from a checkpoint, so that the restarted and the uninterrupted run take the
+        same LU from there on and agree bit for bit."""
+        self._lu = None
 
     def evaluate(self, r, v, t: float, U: float) -> Evaluation:
         """Flow for trial node positions r and velocities v (nc+1, ns+1, 3) at time t with
