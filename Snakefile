@@ -38,6 +38,7 @@ localrules:
     classify,
     tabulate,
     tabulate_scene,
+    accuracy_table,
     figure,
 
 
@@ -48,3 +49,4 @@ rule all:
         "results/tables/outcomes.csv",
         expand("results/tables/{scene}.csv", scene=SCENES),
         expand("results/figures/{scene}.png", scene=SCENES),
+        expand("results/tables/{scene}_errors.csv", scene=ACCURACY_SCENES),

@@ -76,3 +76,30 @@ scenes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1, 1]}
       T0: {log10: [-0.75, -0.25, 0.25]}
+
+  # what accuracy costs in time: numerics varied one at a time around the defaults above, errors
+  # against the finest run (variant 0) -> results/tables/accuracy_errors.csv and the figure
+  accuracy:
+    kind: accuracy
+    description: FFFF, chi = 1, nu = 0, symmetric IC; a steady hump and an up-down oscillation
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
+    points:
+      - {R1: {log10: -0.5}, T0: {log10: -0.6}}
+      - {R1: {log10: 0.5}, T0: {log10: -0.6}}
+    variants:
+      - {n_chord: 16, n_span: 16, dt: 0.025, wake_length: 16.0, wake_coarsening: 0.0, tol: 1.0e-8,
+         fluid_update: iterate}
+      - {}
+      - {n_chord: 8, n_span: 8}
+      - {n_chord: 14, n_span: 14}
+      - {dt: 0.1}
+      - {dt: 0.025}
+      - {wake_length: 4.0}
+      - {wake_length: 16.0}
+      - {wake_coarsening: 0.0}
+      - {wake_coarsening: 0.3}
+      - {tol: 1.0e-4}
+      - {tol: 1.0e-8}
+      - {strain: linearized}
+      - {fluid_update: iterate}
+    plot: {reference: 0}

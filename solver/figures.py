@@ -565,7 +565,53 @@ def draw_ic_comparison(runs: _Runs):
     return fig
 
 
+def draw_accuracy(runs: _Runs):
+    """Error against wall time per point (rows) and measure (columns), log-log; every variant
+    labelled, the Pareto front joined, the reference's wall time dashed (solver.accuracy)."""
+    import pandas as pd
+
+    from .accuracy import MEASURES, error_table
+
+    table = pd.DataFrame([{k: v for k, v in r.items() if k != "coords"} for r in runs.rows])
+    df = error_table(runs.spec, table, lambda rid: runs.store_of(rid))
+    points = list(dict.fromkeys(df["point"]))
+    measures = [m for m in MEASURES if np.isfinite(df[f"err_{m}"]).any()] or list(MEASURES[:1])
+    fig, axes = plt.subplots(len(points), len(measures), squeeze=False,
+                             figsize=(3.3 * len(measures), 3.0 * len(points) + 0.6))
+    for i, point in enumerate(points):
+        sub = df[df["point"] == point]
+        ref = sub[sub["reference"]]
+        for j, m in enumerate(measures):
+            ax = axes[i, j]
+            e, w = sub[f"err_{m}"].to_numpy(float), sub["wall_time"].to_numpy(float)
+            ok = np.isfinite(e) & np.isfinite(w)
+            if not ok.any():
+                _blank(ax, f"{m}: not applicable")
+                continue
+            e = np.maximum(e, 1e-16)
+            ax.loglog(w[ok], e[ok], "o", color="tab:blue", ms=4)
+            front = sub[f"pareto_{m}"].to_numpy(bool) & ok
+            order = np.argsort(w[front])
+            ax.loglog(w[front][order], e[front][order], "-", color="tab:red", lw=1,
+                      label="Pareto front")
+            for wk, ek, lab in zip(w[ok], e[ok], sub["variant"].to_numpy()[ok]):
+                ax.annotate(lab, (wk, ek), fontsize=5, xytext=(2, 2), textcoords="offset points")
+            if len(ref) and np.isfinite(ref["wall_time"].iloc[0]):
+                ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8,
+                           label="reference")
+            ax.set_xlabel("wall time [s]", fontsize=7)
+            ax.set_ylabel(f"relative error: {m}", fontsize=7)
+            ax.tick_params(labelsize=6)
+            ax.set_title(point, fontsize=7)
+            if i == 0 and j == 0:
+                ax.legend(fontsize=6)
+    _suptitle(fig, runs.spec)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    return fig
+
+
 DRAW = {
+    "accuracy": draw_accuracy,
     "phase_mosaic": draw_phase_mosaic,
     "zasymm_mosaic": draw_zasymm_mosaic,
     "stability_map": draw_stability_map,

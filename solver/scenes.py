@@ -10,15 +10,18 @@ A config (``config/*.yaml``) has a ``defaults:`` block of Case overrides shared 
         fixed: {bc: FFFF, nu: 0.0}     # Case overrides for this scene
         points:                        # optional list of explicit parameter points
           - {R1: {log10: -0.5}, T0: {log10: -0.5}}
+        variants:                      # optional list of overrides crossed with the points
+          - {}                         #   (e.g. numerics varied one at a time; coordinate
+          - {dt: 0.025}                #   "variant" = their text, "base" for {})
         axes:                          # optional sweep axes; the runs are the product
           R1: {log10_range: [-2, 2, 0.5]}   #   10**-2, 10**-1.5, ..., 10**2
           T0: {log10: [-0.3, -0.5]}         #   10**k for each k
           ic: [skewed, symmetric]           #   a plain list of values
         plot: {n_snapshots: 11}        # options of the figure kind (see KINDS)
 
-The runs of a scene are ``points x axes`` (``points`` defaults to one empty point). A case's fields are
-merged from Case's own defaults, then ``defaults:``, then the scene's ``fixed``, its point, and its axis
-values. Giving ``T0`` in a later layer drops ``T0c``/``T0s`` of earlier layers and vice versa, so a scene
+The runs of a scene are ``points x variants x axes`` (``points`` and ``variants`` default to one empty
+mapping). A case's fields are merged from Case's own defaults, then ``defaults:``, then the scene's
+``fixed``, its point, its variant (which may override ``fixed``), and its axis values. Giving ``T0`` in a later layer drops ``T0c``/``T0s`` of earlier layers and vice versa, so a scene
 can switch between isotropic and anisotropic pretension. A scalar anywhere may be written
 ``{log10: k}`` for ``10**k``.
 
@@ -97,9 +100,12 @@ KINDS: dict[str, dict] = {
     "detail": {**_COMMON_PLOT, "n_snapshots": 8, "n_overlay": 11, "window": "auto", "colour_windows": 4},
     # one row per case: 3-D snapshots at chosen times with t and dz = z_max - z_min in the titles
     "ic_comparison": {**_COMMON_PLOT, "times": 8},
+    # error against wall time of each variant relative to the reference variant (by index), per
+    # point; the Pareto front marked (solver.accuracy); needs ``variants``
+    "accuracy": {**_COMMON_PLOT, "reference": 0},
 }
 
-SCENE_KEYS = ("kind", "description", "fixed", "points", "axes", "plot")
+SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plot")
 TOP_KEYS = ("defaults", "scenes", "cost", "classify", "simulator", "on_error", "threads_per_run")
 RESERVED_SCENE_NAMES = ("outcomes", "runs")
 SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
@@ -316,6 +322,15 @@ def _fmt(d: dict) -> str:
     return ", ".join(f"{k}={v!r}" for k, v in d.items())
 
 
+def variant_label(d: dict) -> str:
+    """The ``variant`` coordinate of a variant's overrides, e.g. ``"n_chord=16, dt=0.025"``;
+    ``"base"`` for no overrides."""
+    def short(v):
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    return ", ".join(f"{k}={short(v)}" for k, v in d.items()) or "base"
+
+
 # ----- the expanded sweep ----------------------------------------------------------------------
 
 
@@ -338,6 +353,7 @@ class Scene:
     axes: dict  # name -> values
     point_keys: list
     runs: list = field(default_factory=list)
+    variants: list = field(default_factory=list)  # labels (the "variant" coordinate), if any
 
     @property
     def coord_names(self) -> list[str]:
@@ -351,6 +367,7 @@ class Scene:
             "description": self.description,
             "plot": self.plot,
             "coords": self.coord_names,
+            "variants": self.variants,
             "runs": [[r.run_id, r.coords] for r in self.runs],
         }
 
@@ -453,6 +470,26 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
     point_keys: list[str] = []
     for p in points:
         point_keys += [k for k in p if k not in point_keys]
+    variants_raw = sc.get("variants")
+    if variants_raw is None:
+        variants = [None]
+    else:
+        if not isinstance(variants_raw, list) or not variants_raw:
+            raise ConfigError(f"{where}: variants must be a non-empty list of mappings of Case fields")
+        variants = [_overrides(f"{where}: variants[{i}]", v) for i, v in enumerate(variants_raw)]
+        for i, v in enumerate(variants):
+            clash = [k for k in v if k in point_keys]
+            if clash:
+                raise ConfigError(f"{where}: variants[{i}] sets {clash[0]!r}, which the points "
+                                  "also set; give it in one of them")
+    if kind == "accuracy":
+        ref = (sc.get("plot") or {}).get("reference", 0)
+        if variants_raw is None or len(variants) < 2:
+            raise ConfigError(f"{where}: kind 'accuracy' needs 'variants' (at least two: the "
+                              "reference and one to compare)")
+        if isinstance(ref, bool) or not isinstance(ref, int) or not 0 <= ref < len(variants):
+            raise ConfigError(f"{where}: plot.reference = {ref!r} is invalid: allowed an index "
+                              f"into variants, 0 .. {len(variants) - 1}")
     axes_raw = sc.get("axes") or {}
     if not isinstance(axes_raw, dict):
         raise ConfigError(f"{where}: axes must be a mapping of Case fields to value lists")
@@ -466,6 +503,8 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
             raise ConfigError(f"{where}: {a!r} is given both in fixed and in axes; give it once")
         if a in point_keys:
             raise ConfigError(f"{where}: {a!r} is given both in points and in axes; give it once")
+        if any(v and a in v for v in variants):
+            raise ConfigError(f"{where}: {a!r} is given both in variants and in axes; give it once")
     for k in point_keys:
         if k in fixed:
             raise ConfigError(f"{where}: {k!r} is given both in fixed and in points; give it once")
@@ -483,16 +522,18 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
         plot=plot_opts,
         fixed=fixed,
         axes=axes,
-        point_keys=point_keys,
+        point_keys=point_keys + (["variant"] if variants_raw is not None else []),
+        variants=[] if variants_raw is None else [variant_label(v) for v in variants],
     )
     base = _merge(defaults, fixed)
     names = list(axes)
     seen = set()
-    for p in points:
+    for p, var in itertools.product(points, variants):
+        vcoord = {} if var is None else {"variant": variant_label(var)}
         for combo in itertools.product(*(axes[a] for a in names)):
             layer = dict(zip(names, combo))
-            d = _merge(_merge(base, p), layer)
-            coords = {**p, **layer}
+            d = _merge(_merge(_merge(base, p), var or {}), layer)
+            coords = {**p, **vcoord, **layer}
             try:
                 c = Case.from_dict(d)
             except (ValueError, TypeError) as err:

@@ -102,6 +102,16 @@ BAD = [
                  True, id="negative-cost"),
     pytest.param(cfg_with(fixed={"T0c": 0.3}, axes={"R1": [0.1]}), ["T0s", "must be given together"], False,
                  id="half-anisotropic-pretension"),
+    pytest.param(cfg_with(variants=[{}, {"R1": 2.0}]), ["'R1' is given both in variants and in axes"], False,
+                 id="variant-and-axis"),
+    pytest.param(cfg_with(variants=[{}, {"dt": 0.05}]), ["appears twice"], False, id="duplicated-variant"),
+    pytest.param(cfg_with(variants=[]), ["variants must be a non-empty list"], True, id="empty-variants"),
+    pytest.param(cfg_with(variants=[{"dtt": 0.1}]), ["variants[0]", "'dtt' is not a Case field",
+                 "did you mean 'dt'"], True, id="variant-typo"),
+    pytest.param(cfg_with(kind="accuracy"), ["kind 'accuracy' needs 'variants'"], False,
+                 id="accuracy-without-variants"),
+    pytest.param(cfg_with(kind="accuracy", variants=[{}, {"dt": 0.1}], plot={"reference": 2}),
+                 ["plot.reference = 2 is invalid", "0 .. 1"], False, id="accuracy-reference-out-of-range"),
 ]
 
 
@@ -160,6 +170,19 @@ def test_points_times_axes_and_scalar_log10():
     assert sc.coord_names == ["R1", "T0", "chi"]
     assert isinstance(sc.runs[2].case.R1, float)  # YAML int normalized: same id as 1.0
     assert sc.runs[2].run_id == Case(bc="FFFF", R1=1.0, T0=0.3, chi=1.0, n_chord=8, n_span=8, t_end=20.0).run_id
+
+
+def test_variants_cross_points_and_override_fixed():
+    cfg = cfg_with(axes={"T0": [0.3]}, fixed={"bc": "FFFF", "dt": 0.05},
+                   points=[{"R1": 0.1}, {"R1": 1.0}], variants=[{}, {"dt": 0.025, "n_chord": 12}])
+    sc = Sweep(cfg).scenes["mosaic"]
+    assert [(r.case.R1, r.case.dt, r.case.n_chord) for r in sc.runs] == [
+        (0.1, 0.05, 8), (0.1, 0.025, 12), (1.0, 0.05, 8), (1.0, 0.025, 12)]
+    assert [r.coords["variant"] for r in sc.runs[:2]] == ["base", "dt=0.025, n_chord=12"]
+    assert sc.coord_names == ["R1", "variant", "T0"]
+    assert sc.spec()["variants"] == ["base", "dt=0.025, n_chord=12"]
+    # a scene without variants has no variant coordinate
+    assert "variant" not in Sweep(BASE).scenes["mosaic"].coord_names
 
 
 def test_layers_defaults_fixed_point_axis():
@@ -234,9 +257,11 @@ def test_embedded_configs_expand():
     assert {s.kind for s in small.scenes.values()} == set(KINDS)
     assert small.total_cpu_hours() * 60 / 2 < 20  # ~15 min on 2 cores (cost model estimate)
     paper = Sweep(load_config(ROOT / "config" / "paper.yaml"))
-    figs = {int(n[3:5]) for n in paper.scenes}
+    figs = {int(n[3:5]) for n in paper.scenes if n.startswith("fig")}
     assert figs == set(range(2, 21))
     assert {s.kind for s in paper.scenes.values()} == set(KINDS)
+    acc = paper.scenes["accuracy"]
+    assert acc.runs[0].case.n_span == 64 and acc.runs[1].case.n_span == 40
     big = paper.scenes["fig19"]
     assert len(big.runs) == 2 * 2 * 3 * 9 * 13
     assert all(r.case.stop == "growth_measured" and r.case.sigma == 1e-5 for r in big.runs)

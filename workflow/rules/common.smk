@@ -3,6 +3,7 @@ import json
 
 RUN_IDS = sorted(SWEEP.runs)
 SCENES = list(SWEEP.scenes)
+ACCURACY_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "accuracy"]
 
 
 def _quarantine_corrupt_stores():
@@ -29,7 +30,8 @@ def _quarantine_corrupt_stores():
     derived.append(Path("results/tables/outcomes.csv"))
     for scene in SCENES:
         if bad & set(scene_run_ids(scene)):
-            derived += [Path(f"results/tables/{scene}.csv"), Path(f"results/figures/{scene}.png")]
+            derived += [Path(f"results/tables/{scene}.csv"), Path(f"results/figures/{scene}.png"),
+                        Path(f"results/tables/{scene}_errors.csv")]
     for f in derived:
         f.unlink(missing_ok=True)
 

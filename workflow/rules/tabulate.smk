@@ -45,3 +45,19 @@ rule tabulate_scene:
         "../../environment.yml"
     script:
         "../scripts/tabulate.py"
+
+
+rule accuracy_table:
+    input:
+        table="results/tables/{scene}.csv",
+        stores=scene_stores,
+    output:
+        "results/tables/{scene}_errors.csv",
+    params:
+        spec=scene_spec,
+    log:
+        "results/logs/accuracy/{scene}.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/accuracy_table.py"

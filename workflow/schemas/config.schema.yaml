@@ -132,10 +132,15 @@ $defs:
     required: [kind]
     properties:
       kind:
-        enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison]
+        enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison,
+               accuracy]
       description: {type: string}
       fixed: {$ref: "#/$defs/overrides"}
       points:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/overrides"}
+      variants:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/overrides"}
