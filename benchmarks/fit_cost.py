@@ -1,11 +1,16 @@
-"""Fit solver.scenes.COST (seconds_per_interaction at fixed iterations_per_step) to measured steps.
+"""Fit the per-step constants of solver.scenes.COST to measured steps (least squares).
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/fit_cost.py
 
-For each lattice size: median ms per step with a full wake (bench_step's synthetic wake), the
-cost model's interactions per step / iterations_per_step = points x (body + wake segments)
-(solver.scenes.work_estimate at t >> wake_length), and seconds_per_interaction = time /
-(iterations x interactions). Prints the per-size values, their median and scatter.
+For each lattice size: the median ms per step and the mean iterations per step with a full
+(synthetic, saturated) wake from bench_step, with the solver's defaults (fluid_update="per_step",
+wake_coarsening 0.1 / wake_near 2). The model (solver.scenes.estimate_runtime_minutes) per step:
+
+    t = points x (body + wake segments) x a + iterations x (points^2 x b + c)
+
+a = seconds_per_interaction, b = seconds_per_point2, c = seconds_per_iteration, fitted by
+non-negative least squares on the relative error (each size weighs alike). Prints the fit and
+each size's model error.
 """
 from __future__ import annotations
 
@@ -13,16 +18,18 @@ import os
 import sys
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 sys.path.insert(0, os.path.dirname(__file__))
 
 import numpy as np  # noqa: E402
+from scipy.optimize import nnls  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from bench_step import build, fill_wake, time_steps  # noqa: E402
 from solver import Case  # noqa: E402
-from solver.scenes import work_estimate  # noqa: E402
+from solver.scenes import wake_rows  # noqa: E402
 
-SIZES = [(8, 8), (10, 20), (16, 16), (20, 20), (20, 40)]
+SIZES = [(8, 8), (10, 10), (10, 20), (16, 16), (20, 20), (16, 32), (20, 40)]
 
 
 def main():
@@ -31,24 +38,30 @@ def main():
         for nc, ns in SIZES:
             case = Case(bc="FFFF", ic="symmetric", R1=0.3, T0=0.3, n_chord=nc, n_span=ns,
                         dt=0.05, wake_length=20.0, t_end=10000.0)
-            integ, fl, acc = build(case, wake_velocity="per_step")
+            integ, fl, acc = build(case)
             integ.start()
             integ.step()
             fill_wake(fl)
             integ.force_refactor = True
             integ.step()
-            r = time_steps(integ, fl, acc, 5)
-            w = work_estimate(case)
-            inter = w["points"] * (w["body_segments"] + w["wake_segments"])
+            r = time_steps(integ, fl, acc, 7)
+            points = (nc + 1) * (ns + 1)
+            body = nc * (ns + 1) + ns * (nc + 1)
+            wake = wake_rows(case.wake_length, case) * (2 * ns + 1)
             its = float(np.mean(r["iterations"]))
-            spi = r["ms_per_step_median"] * 1e-3 / (its * inter)
-            rows.append((nc, ns, r["ms_per_step_median"], its, inter, spi))
-            print(f"{nc:3d} x {ns:3d}: {r['ms_per_step_median']:8.1f} ms/step, {its:.1f} it/step, "
-                  f"{inter:.3g} interactions/iteration, {spi:.3g} s/interaction", flush=True)
-    spis = np.array([r[5] for r in rows])
-    its = np.array([r[3] for r in rows])
-    print(f"seconds_per_interaction median {np.median(spis):.3g} (range {spis.min():.3g} .. "
-          f"{spis.max():.3g}); iterations median {np.median(its):.2f}")
+            rows.append((nc, ns, r["ms_per_step_median"] * 1e-3, its, points * (body + wake),
+                         points**2))
+            print(f"{nc:3d} x {ns:3d}: {r['ms_per_step_median']:7.1f} ms/step, {its:.1f} it/step",
+                  flush=True)
+    t = np.array([r[2] for r in rows])
+    X = np.array([[r[4], r[3] * r[5], r[3]] for r in rows])
+    coef, _ = nnls(X / t[:, None], np.ones(len(t)))
+    model = X @ coef
+    print(f"seconds_per_interaction {coef[0]:.3g}, seconds_per_point2 {coef[1]:.3g}, "
+          f"seconds_per_iteration {coef[2]:.3g}")
+    for r, m in zip(rows, model):
+        print(f"{r[0]:3d} x {r[1]:3d}: measured {1e3 * r[2]:7.1f} ms, model {1e3 * m:7.1f} ms "
+              f"({100 * (m / r[2] - 1):+.0f} %)")
 
 
 if __name__ == "__main__":

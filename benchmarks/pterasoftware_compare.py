@@ -116,7 +116,7 @@ def _timed_solver_class(ps):
             super().__init__(problem)
             self.core_scale = core_scale
             self.step_starts = []
-            self.phase_s = dict.fromkeys(PTERA_PHASES, 0.0)
+            self.phase_s = {k: [] for k in PTERA_PHASES}  # one entry per step
             self.r_c0_used = None
 
         def _initialize_step_vortices(self, step):
@@ -137,7 +137,7 @@ def _timed_solver_class(ps):
                 self._currentStackBoundRc0s *= self.core_scale
                 self._currentStackWakeRc0s *= self.core_scale
                 self.r_c0_used = float(self._currentStackBoundRc0s[0])
-            self.phase_s[name] += time.perf_counter() - t0
+            self.phase_s[name].append(time.perf_counter() - t0)
             return out
         method.__name__ = name
         return method
@@ -176,7 +176,9 @@ def _ptera_unsteady(ps, steps, core_scale=1.0):
         "median_step_s": float(np.median(step_s[1:])),
         "median_full_wake_step_s": float(np.median(full)) if full.size else None,
         "n_full_wake_steps": int(full.size),
-        "phase_s_per_step": {k: v / steps for k, v in solver.phase_s.items()},
+        "phase_s_per_step": {k: sum(v) / steps for k, v in solver.phase_s.items()},
+        "phase_median_full_wake_s": {k: float(np.median(np.asarray(v)[rows == WAKE_ROWS]))
+                                     for k, v in solver.phase_s.items() if len(v) == steps},
         "t": ((np.arange(steps) + 1) * DT).tolist(),  # step k sees the wake shed by k steps
         "cl": cl,
     }
@@ -236,22 +238,24 @@ def run_ours(steps):
 
     def one_run():
         fluid = VortexLattice.from_case(case, U0=1.0, wake_mode="truncate")
-        stamps = []
+        stamps, phases = [], []
         commit = fluid.commit
 
         def timed_commit(*a, **k):
             commit(*a, **k)
             stamps.append(time.perf_counter())
+            phases.append(dict(fluid.timings))
         fluid.commit = timed_commit
         stamps.append(time.perf_counter())
         ds = run_prescribed(case, fluid=fluid)
-        return ds, np.diff(stamps), fluid
+        phase_steps = {k: np.diff([0.0] + [p[k] for p in phases]) for k in fluid.timings}
+        return ds, np.diff(stamps), fluid, phase_steps
 
     with threadpool_limits(1):
         t0 = time.perf_counter()
         one_run()  # JIT compile / numba cache load
         first_s = time.perf_counter() - t0
-        ds, step_s, fluid = one_run()
+        ds, step_s, fluid, phase_steps = one_run()
         r = flat_plate(case).r(0.0)
         t0 = time.perf_counter()
         steady = VortexLattice.from_case(case).solve_steady(r, U=1.0)
@@ -272,6 +276,8 @@ def run_ours(steps):
         "n_full_wake_steps": int(full.size),
         "final_wake_rows": fluid.n_wake_rows,
         "phase_s_per_step": {k: v / steps for k, v in timings.items()},
+        "phase_median_full_wake_s": {k: float(np.median(v[rows == WAKE_ROWS]))
+                                     for k, v in phase_steps.items()},
         "t": ds.t.values.tolist(),
         "cl": ds.cl.values.tolist(),
         "steady": {"cl": float(steady.cl), "run_s": steady_s},
@@ -323,10 +329,12 @@ def _report(ours, pt):
                 s += f"{pt['unsteady_small_core']['cl'][k]:10.5f}"
             lines.append(s)
     lines.append("")
-    lines.append("per-step phases [ms] ours: " + ", ".join(
-        f"{k} {1e3 * v:.1f}" for k, v in ours["phase_s_per_step"].items()))
-    lines.append("per-step phases [ms] ptera: " + ", ".join(
-        f"{k.strip('_')} {1e3 * v:.1f}" for k, v in pu["phase_s_per_step"].items()))
+    for key, label in (("phase_s_per_step", "mean over all steps"),
+                       ("phase_median_full_wake_s", "median, 200-row wake")):
+        lines.append(f"per-step phases [ms], {label}:")
+        lines.append("  ours:  " + ", ".join(f"{k} {1e3 * v:.1f}" for k, v in ours[key].items()))
+        lines.append("  ptera: " + ", ".join(f"{k.strip('_')} {1e3 * v:.1f}"
+                                              for k, v in pu[key].items()))
     return "\n".join(lines)
 
 

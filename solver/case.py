@@ -67,6 +67,10 @@ class Case:
             implicit scheme); see solver.vortex_lattice.VortexLattice(update=...).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
+        compression_limit: a run whose smallest principal membrane tension (recorded at every
+            snapshot) falls below -compression_limit x max(T0c, T0s) ends as "compressed" (the
+            bending-free membrane is ill-posed under compression). Give a large value (e.g. 1e9)
+            to compute through compression; ``min_tension`` in the store shows where it occurred.
     Effects
         fluid, membrane ("dynamic" | "prescribed"), strain, inplane (False freezes x, y).
     Output
@@ -101,6 +105,7 @@ class Case:
     tol: float = 1e-6
     max_iter: int = 40
     max_halvings: int = 6
+    compression_limit: float = 1.0
     solver: str = "broyden"
     # effects
     fluid: str = "vortex_lattice"
@@ -263,6 +268,7 @@ def _validate(c: Case) -> None:
     _number(c, "wake_coarsening", lo=0.0)
     _number(c, "wake_near", lo=0.0)
     _number(c, "tol", lo=0.0, lo_open=True)
+    _number(c, "compression_limit", lo=0.0)
     _number(c, "alpha_deg", lo=-30.0, hi=30.0)
     _number(c, "stop_growth", lo=1.0, lo_open=True)
     _integer(c, "n_chord", 2)

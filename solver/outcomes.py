@@ -98,7 +98,7 @@ COLUMNS = [
     "symmetry", "z_asymm_late", "asymm_growth_rate",
     "sidedness", "z_center_mean", "z_center_amp",
     "waves", "travelling_index", "wave_nodes", "wave_direction", "wave_speed", "wave_mode_energy",
-    "amplitude", "dz_mean",
+    "amplitude", "dz_mean", "min_tension",
     "wall_time", "n_steps", "n_iterations", "iterations_per_step", "iterations_max",
     "solver_version",
 ]
@@ -526,6 +526,8 @@ def classify(ds_or_path, params=None) -> dict:
         row["iterations_max"] = int(np.nanmax(ds["iterations"].values))
     if "t" not in ds.dims or ds.sizes["t"] == 0 or "r" not in ds:
         return row
+    if "min_tension" in ds and np.isfinite(ds["min_tension"].values).any():
+        row["min_tension"] = _f(np.nanmin(ds["min_tension"].values))
     t = ds["t"].values.astype(float)
     z = ds["r"].sel(xyz="z").values.astype(float)  # (t, i, j)
     zf = z.reshape(len(t), -1)

@@ -45,6 +45,8 @@ import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
+import numpy as np
+
 from . import case as _case
 from .case import Case, _sig
 
@@ -112,14 +114,18 @@ SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
-    # seconds per (body point x vortex segment) interaction and nonlinear iteration: fitted by
-    # benchmarks/fit_cost.py (full wake, dt = 0.05, wake_length = 20, one thread, 2-core dev
-    # machine, per-step wake velocity): 1.33e-9 .. 1.98e-9 over 8x8, 10x20, 16x16, 20x20, 20x40
-    # panels (median 1.71e-9; the model's form misses the N^3 LU, so it scatters +-20 %).
-    "seconds_per_interaction": 1.7e-9,
-    # nonlinear (quasi-Newton) iterations per time step: 4.0-4.2 up to 20 x 20, 5.8 at 20 x 40
-    # (FFFF, R1 = T0 = 0.3); 5 makes the 20 x 40 estimate ~15 % low and the small ones ~25 % high
-    "iterations_per_step": 5.0,
+    # per time step: seconds per (body point x vortex segment) interaction -- the body influence
+    # and the wake velocity are summed once per step (fluid_update="per_step") -- plus, per
+    # nonlinear iteration, seconds per point^2 (dense fluid solve and quasi-Newton LU solves) and
+    # a fixed seconds per iteration (Python overhead). Fitted by benchmarks/fit_cost.py (full
+    # wake, dt = 0.05, wake_length = 20, one thread, this project's 2-core machine): see
+    # benchmarks/RESULTS.md for the fit and its scatter.
+    "seconds_per_interaction": 4.4e-9,
+    "seconds_per_point2": 4.0e-9,
+    "seconds_per_iteration": 1.0e-3,
+    # nonlinear (quasi-Newton) iterations per time step (a run's mean: 1-2 at steady states,
+    # 4-6 in transients and oscillations)
+    "iterations_per_step": 3.0,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
     # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
@@ -697,6 +703,20 @@ def check_config(cfg) -> None:
 # ----- cost model ------------------------------------------------------------------------------
 
 
+def wake_rows(length: float, case: Case) -> float:
+    """Wake rings per strip summed at evaluation for a wake ``length`` half-chords long (U = 1):
+    every ring up to ``wake_near``, then blocks growing by (1 + wake_coarsening) (see
+    solver.vortex_lattice.coarsen_wake), plus the lumped far ring."""
+    dt, near, ratio = case.dt, case.wake_near, case.wake_coarsening
+    if ratio <= 0 or length <= near:
+        return length / dt + 1.0
+    start = max(near, dt / ratio)  # below dt / ratio a block is a single ring
+    rows = min(start, length) / dt
+    if length > start:
+        rows += math.log(length / start) / math.log1p(ratio)
+    return rows + 1.0
+
+
 def work_estimate(case: Case) -> dict:
     """Counts behind the cost model: steps, body points, body and (time-averaged) wake segments."""
     steps = case.n_steps
@@ -705,10 +725,11 @@ def work_estimate(case: Case) -> dict:
         return {"steps": steps, "points": points, "body_segments": 0, "wake_segments": 0}
     # vortex-ring lattice on the body: shared ring edges
     body_segments = case.n_chord * (case.n_span + 1) + case.n_span * (case.n_chord + 1)
-    # one wake row is shed per step and convected by U = 1, kept up to wake_length:
-    # rows(t) = min(t, wake_length) / dt, averaged over the run
-    L, T, dt = case.wake_length, case.t_end, case.dt
-    mean_rows = (L / dt) * (1.0 - L / (2.0 * T)) if T > L else T / (2.0 * dt)
+    # one wake row is shed per step and convected by U = 1, kept up to wake_length, far-wake rows
+    # merged by the coarsening: rows(min(t, wake_length)), averaged over the run (midpoint rule)
+    T = case.t_end
+    ts = (np.arange(32) + 0.5) * T / 32
+    mean_rows = float(np.mean([wake_rows(min(t, case.wake_length), case) for t in ts]))
     wake_segments = mean_rows * (2 * case.n_span + 1)
     return {"steps": steps, "points": points, "body_segments": body_segments, "wake_segments": wake_segments}
 
@@ -716,14 +737,14 @@ def work_estimate(case: Case) -> dict:
 def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     """Estimated wall time of one run in minutes (single thread).
 
-    minutes = overhead + steps x iterations_per_step x points x (body + wake segments)
-                         x seconds_per_interaction / 60
+    minutes = overhead + steps x [points x (body + wake segments) x seconds_per_interaction
+                                  + iterations_per_step x (points^2 x seconds_per_point2
+                                                           + seconds_per_iteration)] / 60
 
     with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
-    over the run (a row per step up to ``wake_length``). In vacuo (``fluid="none"``) the fluid term
-    vanishes and the elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"``
-    runs are costed at their cap ``t_end`` (an upper bound). Constants: :data:`COST`
-    (seconds_per_interaction = 1.7e-9 s, iterations_per_step = 5, overhead 0.1 min), fitted by
+    over the run (:func:`wake_rows`). In vacuo (``fluid="none"``) the fluid terms vanish and the
+    elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"`` runs are costed
+    at their cap ``t_end`` (an upper bound). Constants: :data:`COST`, fitted by
     benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels (override with the config key ``cost:``).
     """
     c = {**COST, **(cost or {})}
@@ -731,8 +752,10 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     segments = w["body_segments"] + w["wake_segments"]
     if segments == 0:
         segments = 30.0
-    seconds = w["steps"] * c["iterations_per_step"] * w["points"] * segments * c["seconds_per_interaction"]
-    return c["overhead_minutes"] + seconds / 60.0
+    per_step = (w["points"] * segments * c["seconds_per_interaction"]
+                + c["iterations_per_step"] * (w["points"] ** 2 * c["seconds_per_point2"]
+                                              + c["seconds_per_iteration"]))
+    return c["overhead_minutes"] + w["steps"] * per_step / 60.0
 
 
 def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:

@@ -23,8 +23,6 @@ from .membrane import min_principal_tension
 
 #: run statuses: ok = reached its stop rule; the others ended early (reason in attrs)
 STATUSES = ("ok", "not_converged", "blew_up", "compressed", "error")
-#: a principal stress below -COMPRESSION_LIMIT * max(T0c, T0s) ends the run as "compressed"
-COMPRESSION_LIMIT = 1.0
 #: time after which the stop rule measures growth or decay (the start transient is over)
 T_GROWTH_REF = 1.0
 
@@ -248,9 +246,9 @@ class _Run:
                 if (on_grid and k % c.output_every == 0) or stop or k >= n_total:
                     self.record()
                     T = self.out["min_tension"][-1]
-                    if T < -COMPRESSION_LIMIT * max(c.tensions):
+                    if T < -c.compression_limit * max(c.tensions):
                         self.status = "compressed"
-                        self.reason = (f"principal tension {T:.3g} < -{COMPRESSION_LIMIT:g} x "
+                        self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
                                        f"pretension at t = {I.t:.4g}: the bending-free membrane "
                                        "is ill-posed under compression")
                         break

@@ -38,6 +38,7 @@ GOOD = dict(R1=0.3, T0=0.3)
         (dict(wake_coarsening=-0.1), "wake_coarsening", ">= 0"),
         (dict(wake_near=-1.0), "wake_near", ">= 0"),
         (dict(fluid_update="sometimes"), "fluid_update", "'per_step'"),
+        (dict(compression_limit=-1.0), "compression_limit", ">= 0"),
     ],
 )
 def test_bad_values_name_the_field_and_range(bad, field, allowed):

@@ -276,14 +276,22 @@ def test_cost_model_formula_and_monotonicity():
     c = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, dt=0.05, t_end=40.0, wake_length=10.0)
     w = work_estimate(c)
     assert w["steps"] == 800 and w["points"] == 81 and w["body_segments"] == 144
-    assert w["wake_segments"] == pytest.approx(200 * (1 - 10 / 80) * 17)
-    expect = COST["overhead_minutes"] + 800 * COST["iterations_per_step"] * 81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"] / 60
+    # without coarsening: the mean of min(t, 10)/dt + 1 rows over t in [0, 40], times 2 ns + 1
+    full = work_estimate(c.replace(wake_coarsening=0.0))["wake_segments"]
+    assert full == pytest.approx((200 * (1 - 10 / 80) + 1) * 17, rel=1e-3)
+    assert w["wake_segments"] < 0.5 * full
+    per_step = (81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"]
+                + COST["iterations_per_step"] * (81**2 * COST["seconds_per_point2"] + COST["seconds_per_iteration"]))
+    expect = COST["overhead_minutes"] + 800 * per_step / 60
     assert estimate_runtime_minutes(c) == pytest.approx(expect)
     assert estimate_runtime_minutes(c.replace(n_span=16)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(t_end=80.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(wake_length=20.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(fluid="none")) < estimate_runtime_minutes(c)
-    assert estimate_runtime_minutes(c, {"seconds_per_interaction": 0.0}) == COST["overhead_minutes"]
+    zero = {"seconds_per_interaction": 0.0, "seconds_per_point2": 0.0, "seconds_per_iteration": 0.0}
+    assert estimate_runtime_minutes(c, zero) == COST["overhead_minutes"]
+    assert estimate_runtime_minutes(c.replace(wake_coarsening=0.0, wake_length=20.0)) > \
+        estimate_runtime_minutes(c.replace(wake_length=20.0))
     assert estimate_mem_mb(c) >= COST["mem_mb_base"]
 
 
@@ -295,3 +303,19 @@ def test_scheduler_runtime_safety_and_cap():
     est = estimate_runtime_minutes(sw.runs[rid], sw.cost)
     assert sw.runtime_minutes(rid) == max(COST["min_runtime_minutes"], math.ceil(2 * est))
     assert sw.runtime_minutes(rid, attempt=10_000) == 100
+
+
+@pytest.mark.parametrize("ratio,near,length", [(0.1, 2.0, 20.0), (0.3, 2.0, 20.0), (0.1, 2.0, 8.0),
+                                               (0.05, 2.0, 20.0), (0.0, 2.0, 20.0)])
+def test_cost_model_wake_rows_match_the_coarsened_wake(ratio, near, length):
+    import numpy as np
+
+    from solver.scenes import wake_rows
+    from solver.vortex_lattice import coarsen_wake
+
+    c = Case(R1=1.0, T0=0.3, wake_coarsening=ratio, wake_near=near, wake_length=length)
+    n = int(round(length / c.dt))
+    offsets = np.concatenate([[0.5 * c.dt], 0.5 * c.dt + c.dt * np.arange(1, n + 1), [1e5]])
+    lines, _ = coarsen_wake(offsets, np.zeros((n + 1, 2)), ratio, near, keep_last=True)
+    # measured: 64/65.2, 50/49.8, 55/55.5, 84/88.2, 401/401 rows (coarsened / model)
+    assert wake_rows(length, c) == pytest.approx(len(lines) - 1, rel=0.06)

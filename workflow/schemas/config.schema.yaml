@@ -25,6 +25,8 @@ properties:
     additionalProperties: false
     properties:
       seconds_per_interaction: {type: number, minimum: 0}
+      seconds_per_point2: {type: number, minimum: 0}
+      seconds_per_iteration: {type: number, minimum: 0}
       iterations_per_step: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
@@ -101,6 +103,7 @@ $defs:
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
       max_halvings: {type: integer, minimum: 0}
+      compression_limit: {$ref: "#/$defs/nonnegative"}
       solver: {enum: [broyden, newton]}
       fluid: {enum: [vortex_lattice, none]}
       membrane: {enum: [dynamic, prescribed]}
@@ -153,5 +156,5 @@ $defs:
         type: object
   case_field:
     enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, tol, max_iter, max_halvings, solver, fluid, membrane, strain, inplane,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, tol, max_iter, max_halvings, compression_limit, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
