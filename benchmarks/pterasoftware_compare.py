@@ -11,7 +11,10 @@ object) and runs our solver in this process. Both codes solve the same problem:
   * rigid flat plate, chord c = 2, span 2 (aspect ratio 1, a square), 5 deg incidence, 20 chordwise
     x 40 spanwise uniform panels, impulsive start U = 1, prescribed flat wake;
   * ours: lengths in half-chords, dt = 0.05 (U dt / c = 0.025), wake_length = 10 -> 200 rows,
-    ``wake_mode="truncate"`` (a plain 200-row wake, no lumped far ring);
+    ``wake_mode="truncate"`` (no lumped far ring), ``wake_coarsening=0`` (every row explicit)
+    and ``update="iterate"`` (a fresh LU every step), i.e. a plain 200-row lattice like
+    PteraSoftware's (``OURS_PLAIN``); a second timed run uses the Case defaults for
+    wake_coarsening / fluid_update instead (``OURS_DEFAULTS``, reported separately);
   * PteraSoftware: SI units with c = 2 m, span 2 m, |V| = 1 m/s, delta_time = 0.05 s, so its wake
     rows (convected by V delta_time) are also 0.025 c long; ``max_wake_rows=200``; the unsteady
     ring VLM with ``prescribed_wake=True``; plate = NACA 0012 (the VLM keeps only its mean camber
@@ -221,67 +224,92 @@ def run_ptera(steps, core_variant):
 # ours (runs under /work/main/.venv)
 # --------------------------------------------------------------------------------------------
 
+#: the plain lattice the comparison uses: every wake row explicit (no far-wake coarsening), a
+#: fresh LU of the influence matrix at every step (no LU carried across steps). Given
+#: explicitly because the Case defaults (wake_coarsening, fluid_update) may differ.
+OURS_PLAIN = {"wake_mode": "truncate", "wake_coarsening": 0.0, "update": "iterate"}
+#: the same run with the Case's own defaults for those options (wake_mode still "truncate")
+OURS_DEFAULTS = {"wake_mode": "truncate"}
+
+
+def _ours_case(steps):
+    from solver import Case
+
+    case = Case(membrane="prescribed", kinematics="flat_plate", alpha_deg=ALPHA_DEG,
+                chi=SPAN / CHORD, n_chord=N_CHORD, n_span=N_SPAN, dt=DT, t_end=steps * DT,
+                wake_length=WAKE_ROWS * DT)
+    assert case.n_steps == steps
+    return case
+
+
+def _ours_timed_run(case, fluid_kw):
+    """run_prescribed with a timestamp (and a snapshot of the fluid's phase timers) after
+    every commit."""
+    from solver.prescribed import run_prescribed
+    from solver.vortex_lattice import VortexLattice
+
+    fluid = VortexLattice.from_case(case, U0=1.0, **fluid_kw)
+    stamps, phases = [], []
+    commit = fluid.commit
+
+    def timed_commit(*a, **k):
+        commit(*a, **k)
+        stamps.append(time.perf_counter())
+        phases.append(dict(fluid.timings))
+    fluid.commit = timed_commit
+    stamps.append(time.perf_counter())
+    ds = run_prescribed(case, fluid=fluid)
+    step_s = np.diff(stamps)
+    phase_steps = {k: np.diff([0.0] + [p[k] for p in phases]) for k in fluid.timings}
+    # wake rows committed before step k (1-based) = min(k - 1, WAKE_ROWS)
+    full = np.minimum(np.arange(case.n_steps), WAKE_ROWS) == WAKE_ROWS
+    nan = float("nan")
+    return {
+        "fluid": {"wake_mode": fluid.wake_mode, "wake_coarsening": fluid.wake_coarsening,
+                  "wake_near": fluid.wake_near, "update": fluid.update, "core": fluid.core,
+                  "shed": fluid.shed},
+        "run_s": float(ds.attrs["wall_time_s"]),
+        "step_s": step_s.tolist(),
+        "median_step_s": float(np.median(step_s[1:])),
+        "median_full_wake_step_s": float(np.median(step_s[full])) if full.any() else None,
+        "n_full_wake_steps": int(full.sum()),
+        "final_wake_rows": fluid.n_wake_rows,
+        "n_factorizations": getattr(fluid, "n_factorizations", None),
+        "phase_s_per_step": {k: float(v.sum()) / case.n_steps for k, v in phase_steps.items()},
+        "phase_median_full_wake_s": {k: float(np.median(v[full])) if full.any() else nan
+                                     for k, v in phase_steps.items()},
+        "t": ds.t.values.tolist(),
+        "cl": ds.cl.values.tolist(),
+    }
+
+
 def run_ours(steps):
     from threadpoolctl import threadpool_limits
 
     import numba
     import scipy
 
-    from solver import Case
-    from solver.prescribed import flat_plate, run_prescribed
+    from solver.prescribed import flat_plate
     from solver.vortex_lattice import VortexLattice
 
-    case = Case(membrane="prescribed", kinematics="flat_plate", alpha_deg=ALPHA_DEG,
-                chi=SPAN / CHORD, n_chord=N_CHORD, n_span=N_SPAN, dt=DT, t_end=steps * DT,
-                wake_length=WAKE_ROWS * DT)
-    assert case.n_steps == steps
-
-    def one_run():
-        fluid = VortexLattice.from_case(case, U0=1.0, wake_mode="truncate")
-        stamps, phases = [], []
-        commit = fluid.commit
-
-        def timed_commit(*a, **k):
-            commit(*a, **k)
-            stamps.append(time.perf_counter())
-            phases.append(dict(fluid.timings))
-        fluid.commit = timed_commit
-        stamps.append(time.perf_counter())
-        ds = run_prescribed(case, fluid=fluid)
-        phase_steps = {k: np.diff([0.0] + [p[k] for p in phases]) for k in fluid.timings}
-        return ds, np.diff(stamps), fluid, phase_steps
-
+    case = _ours_case(steps)
     with threadpool_limits(1):
         t0 = time.perf_counter()
-        one_run()  # JIT compile / numba cache load
+        _ours_timed_run(case, OURS_PLAIN)  # JIT compile / numba cache load
         first_s = time.perf_counter() - t0
-        ds, step_s, fluid, phase_steps = one_run()
+        out = _ours_timed_run(case, OURS_PLAIN)
+        out["defaults"] = _ours_timed_run(case, OURS_DEFAULTS)
         r = flat_plate(case).r(0.0)
         t0 = time.perf_counter()
         steady = VortexLattice.from_case(case).solve_steady(r, U=1.0)
         steady_s = time.perf_counter() - t0
-    # wake rows committed before step k (1-based) = min(k - 1, WAKE_ROWS)
-    rows = np.minimum(np.arange(steps), WAKE_ROWS)
-    full = step_s[rows == WAKE_ROWS]
-    timings = json.loads(ds.attrs["fluid_timings_s"])
-    return {
+    out.update({
         "numpy": np.__version__, "numba": numba.__version__, "scipy": scipy.__version__,
         "python": platform.python_version(), "numba_threads": numba.get_num_threads(),
-        "steps": steps,
-        "first_run_s": first_s,
-        "run_s": float(ds.attrs["wall_time_s"]),
-        "step_s": step_s.tolist(),
-        "median_step_s": float(np.median(step_s[1:])),
-        "median_full_wake_step_s": float(np.median(full)) if full.size else None,
-        "n_full_wake_steps": int(full.size),
-        "final_wake_rows": fluid.n_wake_rows,
-        "phase_s_per_step": {k: v / steps for k, v in timings.items()},
-        "phase_median_full_wake_s": {k: float(np.median(v[rows == WAKE_ROWS]))
-                                     for k, v in phase_steps.items()},
-        "t": ds.t.values.tolist(),
-        "cl": ds.cl.values.tolist(),
+        "steps": steps, "first_run_s": first_s,
         "steady": {"cl": float(steady.cl), "run_s": steady_s},
-    }
+    })
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -305,12 +333,22 @@ def _report(ours, pt):
         lines.append(f"{label:34s}{1e3 * a:12.1f}{1e3 * b:12.1f}{b / a:9.1f}")
     lines.append(f"{'solver loop total [s]':34s}{ours['run_s']:12.2f}{pu['run_s']:12.2f}"
                  f"{pu['run_s'] / ours['run_s']:9.1f}")
+    od = ours["defaults"]
+    nan = float("nan")
+    od_full = od["median_full_wake_step_s"] or nan
+    pu_full = pu["median_full_wake_step_s"] or nan
+    lines.append(f"ours = plain lattice {ours['fluid']}")
+    lines.append(f"ours with the Case defaults {od['fluid']}:")
+    lines.append(f"  median step {1e3 * od['median_step_s']:.1f} ms, 200-row wake "
+                 f"{1e3 * od_full:.1f} ms (ratio {pu_full / od_full:.1f}), "
+                 f"{od['n_factorizations']} LU factorizations, last CL {od['cl'][-1]:.5f}")
     lines.append(f"ptera setup: problem {pu['problem_build_s']:.2f} s, solver init "
                  f"{pu['solver_init_s']:.2f} s, step 0 {pu['step0_s']:.2f} s; warm-up "
                  f"{pt['warmup_s']:.1f} s; ours first (JIT) run {ours['first_run_s']:.1f} s")
     lines.append("")
     lines.append(f"steady reference (ours, solve_steady): CL = {ref:.5f}")
     rows = [("ours, unsteady last step", ours["cl"][-1]),
+            ("ours with the Case defaults, last step", ours["defaults"]["cl"][-1]),
             ("ptera unsteady last step (r_c0 = 0.03 c)", pu["cl"][-1])]
     if "unsteady_small_core" in pt:
         rows.append((f"ptera unsteady last step (r_c0 = {OUR_CORE:g})",

@@ -78,20 +78,20 @@ scenes:
       T0: {log10: [-0.75, -0.25, 0.25]}
 
   # what accuracy costs in time: numerics varied one at a time around the defaults above, errors
-  # against the finest run (variant 0) -> results/tables/accuracy_errors.csv and the figure
+  # against the finest run (variant 0) -> results/tables/accuracy_errors.csv and the figure. The
+  # time-step, wake, tolerance, strain-law and coupling variants are compared at the default
+  # resolution (accuracy); the panel counts separately (accuracy_panels), because at these coarse
+  # lattices a refinement can change the type of the long-time state.
   accuracy:
     kind: accuracy
-    description: FFFF, chi = 1, nu = 0, symmetric IC; a steady hump and an up-down oscillation
+    description: FFFF, chi = 1, nu = 0, symmetric IC, 10 x 10 panels; a steady hump and an up-down oscillation
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     points:
-      - {R1: {log10: -0.5}, T0: {log10: -0.6}}
+      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}
     variants:
-      - {n_chord: 16, n_span: 16, dt: 0.025, wake_length: 16.0, wake_coarsening: 0.0, tol: 1.0e-8,
-         fluid_update: iterate}
+      - {dt: 0.0125, wake_length: 16.0, wake_coarsening: 0.0, tol: 1.0e-8}
       - {}
-      - {n_chord: 8, n_span: 8}
-      - {n_chord: 14, n_span: 14}
       - {dt: 0.1}
       - {dt: 0.025}
       - {wake_length: 4.0}
@@ -102,4 +102,20 @@ scenes:
       - {tol: 1.0e-8}
       - {strain: linearized}
       - {fluid_update: iterate}
+    plot: {reference: 0}
+
+  accuracy_panels:
+    kind: accuracy
+    description: FFFF, chi = 1, nu = 0, symmetric IC; panel counts against 16 x 16
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
+    points:
+      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
+      - {R1: {log10: 0.5}, T0: {log10: -0.6}}
+    variants:
+      - {n_chord: 16, n_span: 16}
+      - {}
+      - {n_chord: 8, n_span: 8}
+      - {n_chord: 12, n_span: 12}
+      - {n_chord: 14, n_span: 14}
+      - {n_chord: 10, n_span: 20}
     plot: {reference: 0}

@@ -281,26 +281,21 @@ scenes:
       R1: {log10_range: [-2, 2, 0.5]}
       T0: {log10: [-0.25, -0.3, -0.5, -0.75]}
 
-  # ---- what accuracy costs in time (not a paper figure) ------------------------------------------
+  # ---- what accuracy costs in time (not paper figures) -------------------------------------------
   # numerics varied one at a time around the defaults above; errors against the finest run
-  # (variant 0): results/tables/accuracy_errors.csv and results/figures/accuracy.png. The paper's
-  # up-down case (10^0.5, 10^-0.3) is linearly stable in our discretization at 20 x 40 (T0* =
-  # 10^-0.32 there, converged ~10^-0.28), so the oscillating point uses T0 = 10^-0.5.
+  # (variant 0): results/tables/accuracy*_errors.csv and results/figures/accuracy*.png. The
+  # paper's up-down case (10^0.5, 10^-0.3) is linearly stable in our discretization at 20 x 40
+  # (T0* = 10^-0.32 there, converged ~10^-0.28), so the oscillating point uses T0 = 10^-0.5.
   accuracy:
     kind: accuracy
-    description: FFFF, chi = 1, nu = 0, symmetric IC; a steady hump and an oscillating case
+    description: FFFF, chi = 1, nu = 0, symmetric IC, 20 x 40 panels; a steady hump and an oscillating case
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric, t_end: 200.0}
     points:
       - {R1: {log10: -0.5}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.5}}
     variants:
-      - {n_chord: 32, n_span: 64, dt: 0.025, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8,
-         fluid_update: iterate}
+      - {dt: 0.0125, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8, fluid_update: iterate}
       - {}
-      - {n_chord: 10, n_span: 20}
-      - {n_chord: 16, n_span: 32}
-      - {n_chord: 24, n_span: 48}
-      - {n_chord: 20, n_span: 20}
       - {dt: 0.1}
       - {dt: 0.025}
       - {wake_length: 10.0}
@@ -311,4 +306,19 @@ scenes:
       - {tol: 1.0e-8}
       - {strain: linearized}
       - {fluid_update: iterate}
+    plot: {reference: 0}
+  accuracy_panels:
+    kind: accuracy
+    description: FFFF, chi = 1, nu = 0, symmetric IC; panel counts against 32 x 64
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric, t_end: 200.0}
+    points:
+      - {R1: {log10: -0.5}, T0: {log10: -0.5}}
+      - {R1: {log10: 0.5}, T0: {log10: -0.5}}
+    variants:
+      - {n_chord: 32, n_span: 64}
+      - {}
+      - {n_chord: 10, n_span: 20}
+      - {n_chord: 16, n_span: 32}
+      - {n_chord: 24, n_span: 48}
+      - {n_chord: 20, n_span: 20}
     plot: {reference: 0}

@@ -260,8 +260,9 @@ def test_embedded_configs_expand():
     figs = {int(n[3:5]) for n in paper.scenes if n.startswith("fig")}
     assert figs == set(range(2, 21))
     assert {s.kind for s in paper.scenes.values()} == set(KINDS)
-    acc = paper.scenes["accuracy"]
+    acc = paper.scenes["accuracy_panels"]
     assert acc.runs[0].case.n_span == 64 and acc.runs[1].case.n_span == 40
+    assert paper.scenes["accuracy"].runs[0].case.dt == 0.0125
     big = paper.scenes["fig19"]
     assert len(big.runs) == 2 * 2 * 3 * 9 * 13
     assert all(r.case.stop == "growth_measured" and r.case.sigma == 1e-5 for r in big.runs)
