@@ -9,12 +9,18 @@
 # modes decay, so skewed runs stay flat until round-off seeds the symmetric mode (t ~ 200).
 # Paper-scale study: config/paper.yaml. Format: README.md, "The sweep pipeline".
 
+# Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
+# against dt = 0.0125, a 40 half-chord exact wake and tol = 1e-8 at the same 10 x 10 panels):
+# the wake of 20 half-chords with the default far-wake coarsening costs what 8 half-chords cost
+# exactly, and cuts the steady z_center error from 2.4 % (wake_length 8) to < 0.1 %; tol = 1e-4
+# changes max|z|(t) by <= 3e-5 relative (dt halving: 0.6-16 %) with 25-57 % fewer iterations.
+# The panel counts dominate every other error (accuracy_panels: z_center 80 % off 16 x 16).
 defaults:
   n_chord: 10
   n_span: 10
   dt: 0.05
   t_end: 80.0
-  wake_length: 8.0
+  tol: 1.0e-4
   output_every: 4
   R3: 1.0
 
@@ -90,15 +96,15 @@ scenes:
       - {R1: {log10: -0.5}, T0: {log10: -0.75}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}
     variants:
-      - {dt: 0.0125, wake_length: 16.0, wake_coarsening: 0.0, tol: 1.0e-8}
+      - {dt: 0.0125, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8}
       - {}
       - {dt: 0.1}
       - {dt: 0.025}
       - {wake_length: 4.0}
-      - {wake_length: 16.0}
+      - {wake_length: 8.0}
       - {wake_coarsening: 0.0}
       - {wake_coarsening: 0.3}
-      - {tol: 1.0e-4}
+      - {tol: 1.0e-6}
       - {tol: 1.0e-8}
       - {strain: linearized}
       - {fluid_update: iterate}
