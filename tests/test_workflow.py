@@ -75,6 +75,8 @@ SYNTHETIC = {
         "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed", "symmetric"]},
                "plot": {"times": 4}},
         "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]}},
+        "accuracy": {"kind": "accuracy", "points": [{"R1": 0.1, "T0": 0.2}],
+                     "variants": [{"n_chord": 6, "n_span": 6}, {}]},
     },
 }
 
@@ -94,16 +96,16 @@ def test_synthetic_end_to_end(tmp_path):
 
 def check_tables(wd):
     sweep = Sweep(copy.deepcopy(SYNTHETIC))
-    assert len(sweep.runs) == 6  # shared runs computed once
+    assert len(sweep.runs) == 7  # shared runs computed once
     runs = pd.read_csv(wd / "results/tables/runs.csv")
-    assert len(runs) == 6 and set(runs["run_id"]) == set(sweep.runs)
+    assert len(runs) == 7 and set(runs["run_id"]) == set(sweep.runs)
     out = pd.read_csv(wd / "results/tables/outcomes.csv")
-    assert len(out) == 6 and out["run_id"].is_unique
+    assert len(out) == 7 and out["run_id"].is_unique
     for col in ["run_id", "scenes", "bc", "ic", "R1", "T0", "fluid", "max_iter", *COLUMNS]:
         assert col in out.columns, col
     st = out["status"].value_counts().to_dict()
-    assert st == {"ok": 4, "not_converged": 1, "error": 1}
-    by = {(r.ic, r.T0, r.fluid, r.max_iter): r for r in out.itertuples()}
+    assert st == {"ok": 5, "not_converged": 1, "error": 1}
+    by = {(r.ic, r.T0, r.fluid, r.max_iter): r for r in out.itertuples() if r.n_chord == 4}
     grow = by[("skewed", 0.2, "vortex_lattice", 40)]
     assert grow.stability == "unstable" and grow.long_time == "periodic" and grow.waves == "travelling"
     assert grow.wall_time > 0 and grow.n_steps == 1200 and grow.iterations_per_step == 3.0
@@ -121,6 +123,11 @@ def check_tables(wd):
     assert list(stab["stability"]) == ["unstable", "stable"]
     for scene in SYNTHETIC["scenes"]:
         assert len(pd.read_csv(wd / f"results/tables/{scene}.csv")) == len(sweep.scenes[scene].runs)
+    acc = pd.read_csv(wd / "results/tables/accuracy_errors.csv")
+    assert list(acc["variant"]) == ["n_chord=6, n_span=6", "base"] and list(acc["reference"]) == [True, False]
+    # the synthetic motion does not depend on the panels: only the frequency estimate's own
+    # grid dependence remains (measured 2.3e-6), both runs ok
+    assert acc["err_frequency"].iloc[1] < 1e-4 and set(acc["status"]) == {"ok"}
     # logs and benchmarks of every run
     for rid in sweep.runs:
         assert (wd / f"results/benchmarks/simulate/{rid}.tsv").exists()
