@@ -6,12 +6,14 @@
 #   snakemake --executor slurm --profile workflow/profiles/slurm --configfile config/paper.yaml
 #
 # Expected cost (solver.scenes.estimate_runtime_minutes with the constants of solver.scenes.COST,
-# measured on the coarse default config -- recalibrate at this size; results/tables/runs.csv,
-# column est_runtime_min, has every run's estimate):
-#   1,747 distinct runs (1,958 scene runs, 211 shared between scenes);
-#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~26 CPU hours each, ~8.9e3 CPU hours;
-#   1,404 stability runs costed at their cap t_end = 300: <= 1.1e4 CPU hours (they stop once
-#   growth or decay by 100x is measured, typically far earlier).
+# fitted from 8 x 8 to 20 x 40 panels by benchmarks/fit_cost.py; results/tables/runs.csv, column
+# est_runtime_min, has every run's estimate):
+#   1,781 distinct runs;
+#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~15 CPU minutes each, ~83 CPU hours (a
+#   measured 20 x 40 run to t = 1000 took 13 min, benchmarks/RESULTS.md);
+#   1,404 stability runs costed at their cap t_end = 300: <= 104 CPU hours (they stop once
+#   growth or decay by 100x is measured, typically far earlier);
+#   the two accuracy scenes (t = 200): ~4 CPU hours.
 #   On SLURM each run asks for 2x its estimate, capped at cost.max_runtime_minutes (48 h); a run
 #   killed at the limit resumes from its checkpoint on the retry.
 #
@@ -286,6 +288,9 @@ scenes:
   # (variant 0): results/tables/accuracy*_errors.csv and results/figures/accuracy*.png. The
   # paper's up-down case (10^0.5, 10^-0.3) is linearly stable in our discretization at 20 x 40
   # (T0* = 10^-0.32 there, converged ~10^-0.28), so the oscillating point uses T0 = 10^-0.5.
+  # The reference keeps fluid_update = per_step (4e-8 from the exact scheme at 8 x 8; the exact
+  # scheme with an uncoarsened 40 half-chord wake would cost ~40x more per step); the
+  # fluid_update = iterate variant measures that difference at 20 x 40.
   accuracy:
     kind: accuracy
     description: FFFF, chi = 1, nu = 0, symmetric IC, 20 x 40 panels; a steady hump and an oscillating case
@@ -294,7 +299,7 @@ scenes:
       - {R1: {log10: -0.5}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.5}}
     variants:
-      - {dt: 0.0125, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8, fluid_update: iterate}
+      - {dt: 0.025, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8}
       - {}
       - {dt: 0.1}
       - {dt: 0.025}

@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.gridspec import GridSpecFromSubplotSpec  # noqa: E402
 
@@ -599,6 +600,7 @@ def draw_accuracy(runs: _Runs):
             if len(ref) and np.isfinite(ref["wall_time"].iloc[0]):
                 ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8,
                            label="reference")
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("wall time [s]", fontsize=7)
             ax.set_ylabel(f"relative error: {m}", fontsize=7)
             ax.tick_params(labelsize=6)

@@ -119,12 +119,13 @@ COST = {
     # nonlinear iteration, seconds per point^2 (dense fluid solve and quasi-Newton LU solves) and
     # a fixed seconds per iteration (Python overhead). Fitted by benchmarks/fit_cost.py (full
     # wake, dt = 0.05, wake_length = 20, one thread, this project's 2-core machine): see
-    # benchmarks/RESULTS.md for the fit and its scatter.
-    "seconds_per_interaction": 4.4e-9,
-    "seconds_per_point2": 4.0e-9,
+    # benchmarks/RESULTS.md for the fit (3.79e-9, 8.01e-9, 0.99e-3; every size from 8 x 8 to
+    # 20 x 40 within +-13 %).
+    "seconds_per_interaction": 3.8e-9,
+    "seconds_per_point2": 8.0e-9,
     "seconds_per_iteration": 1.0e-3,
-    # nonlinear (quasi-Newton) iterations per time step (a run's mean: 1-2 at steady states,
-    # 4-6 in transients and oscillations)
+    # nonlinear (quasi-Newton) iterations per time step, a run's mean: 0-1 at steady states,
+    # 3-5 in transients and oscillations (a 20 x 40 run to t = 1000: 1.1)
     "iterations_per_step": 3.0,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
@@ -742,7 +743,8 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
                                                            + seconds_per_iteration)] / 60
 
     with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
-    over the run (:func:`wake_rows`). In vacuo (``fluid="none"``) the fluid terms vanish and the
+    over the run (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with
+    "iterate" both sums count (iterations_per_step + 1) times. In vacuo (``fluid="none"``) the fluid terms vanish and the
     elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"`` runs are costed
     at their cap ``t_end`` (an upper bound). Constants: :data:`COST`, fitted by
     benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels (override with the config key ``cost:``).
@@ -752,9 +754,14 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     segments = w["body_segments"] + w["wake_segments"]
     if segments == 0:
         segments = 30.0
+    its = c["iterations_per_step"]
+    # the Biot-Savart sums are done once per step, or at every evaluate (iterations + 1) for the
+    # parts that fluid_update recomputes
+    body = w["body_segments"] * (1.0 if case.fluid_update == "per_step" else its + 1.0)
+    wake = w["wake_segments"] * (its + 1.0 if case.fluid_update == "iterate" else 1.0)
+    segments = body + wake if segments != 30.0 else segments
     per_step = (w["points"] * segments * c["seconds_per_interaction"]
-                + c["iterations_per_step"] * (w["points"] ** 2 * c["seconds_per_point2"]
-                                              + c["seconds_per_iteration"]))
+                + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
     return c["overhead_minutes"] + w["steps"] * per_step / 60.0
 
 

@@ -262,7 +262,7 @@ def test_embedded_configs_expand():
     assert {s.kind for s in paper.scenes.values()} == set(KINDS)
     acc = paper.scenes["accuracy_panels"]
     assert acc.runs[0].case.n_span == 64 and acc.runs[1].case.n_span == 40
-    assert paper.scenes["accuracy"].runs[0].case.dt == 0.0125
+    assert paper.scenes["accuracy"].runs[0].case.dt == 0.025
     big = paper.scenes["fig19"]
     assert len(big.runs) == 2 * 2 * 3 * 9 * 13
     assert all(r.case.stop == "growth_measured" and r.case.sigma == 1e-5 for r in big.runs)
@@ -291,6 +291,8 @@ def test_cost_model_formula_and_monotonicity():
     assert estimate_runtime_minutes(c.replace(fluid="none")) < estimate_runtime_minutes(c)
     zero = {"seconds_per_interaction": 0.0, "seconds_per_point2": 0.0, "seconds_per_iteration": 0.0}
     assert estimate_runtime_minutes(c, zero) == COST["overhead_minutes"]
+    assert estimate_runtime_minutes(c.replace(fluid_update="iterate")) > \
+        estimate_runtime_minutes(c.replace(fluid_update="wake_per_step")) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(wake_coarsening=0.0, wake_length=20.0)) > \
         estimate_runtime_minutes(c.replace(wake_length=20.0))
     assert estimate_mem_mb(c) >= COST["mem_mb_base"]
