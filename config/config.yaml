@@ -1,5 +1,5 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
-# meant to finish end to end in about 15 minutes on 2 cores (JIT included). All numerics sit in the
+# meant to finish end to end in about 8 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
 # At 10 x 10 panels the FFFF divergence threshold is T0* = 0.32 = 10^-0.49 (converged: ~10^-0.28),
 # so the mosaics use T0 = 10^-0.6 and 10^-0.9, which are unstable at this resolution, instead of the
@@ -12,8 +12,8 @@
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
 # against dt = 0.0125, a 40 half-chord exact wake and tol = 1e-8 at the same 10 x 10 panels):
 # the wake of 20 half-chords with the default far-wake coarsening costs what 8 half-chords cost
-# exactly, and cuts the steady z_center error from 2.4 % (wake_length 8) to < 0.1 %; tol = 1e-4
-# changes max|z|(t) by <= 3e-5 relative (dt halving: 0.6-16 %) with 25-57 % fewer iterations.
+# and cuts the steady z_center error from 3.1 % (wake_length 8) to 0.44 %; tol = 1e-4 changes
+# max|z|(t) by <= 3e-5 relative (dt halving: 0.6-16 %) with 25-57 % fewer iterations.
 # The panel counts dominate every other error (accuracy_panels: z_center 80 % off 16 x 16).
 defaults:
   n_chord: 10
