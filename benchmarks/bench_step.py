@@ -113,7 +113,7 @@ def main():
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--wake-length", type=float, default=20.0)
     ap.add_argument("--fluid-kw", type=json.loads, default={},
-                    help='JSON VortexLattice keywords, e.g. \'{"wake_velocity":"per_step"}\'')
+                    help='JSON VortexLattice keywords, e.g. \'{"update":"iterate"}\'')
     ap.add_argument("--skip-early", action="store_true")
     args = ap.parse_args()
     case = Case(bc="FFFF", ic="symmetric", R1=0.3, T0=0.3, n_chord=args.n_chord,

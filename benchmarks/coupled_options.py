@@ -1,11 +1,10 @@
-"""Effect of the VortexLattice speed options on coupled runs (measured comparison).
+"""Effect of the fluid speed options (Case.fluid_update, wake_coarsening) on coupled runs.
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/coupled_options.py
 
-Runs the same case with the fluid built with each option set (by wrapping
-VortexLattice.from_case for this process only) and reports the growth rate of max|z| (fit
-over t in [5, 30], as tests/test_coupled.py) and z_center at the end, against the exact
-default, plus the wall time (single thread, runs one after another on a shared machine).
+Runs the same case with each option set and reports the growth rate of max|z| (fit over t in
+[5, 30], as tests/test_coupled.py) and z_center at the end, against the exact implicit scheme
+with the full wake, plus the wall time (single thread, one run after another).
   A: FFFF, R1 = 0.1, T0 = 0.25, 8 x 8, dt = 0.05, t in [0, 30] (linear growth, as the dt-order test)
   B: FFFF, R1 = T0 = 10^-0.5, 10 x 10, dt = 0.05, t in [0, 70] (large-amplitude steady hump)
 """
@@ -19,29 +18,22 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-import solver.vortex_lattice as vl  # noqa: E402
 from solver import Case, simulate  # noqa: E402
 
+EXACT = {"fluid_update": "iterate", "wake_coarsening": 0.0}
 VARIANTS = {
-    "exact": {},
-    "per_step": {"wake_velocity": "per_step"},
-    "coarsen0.2/2": {"wake_coarsening": 0.2, "wake_near": 2.0},
-    "both": {"wake_velocity": "per_step", "wake_coarsening": 0.2, "wake_near": 2.0},
+    "exact": EXACT,
+    "wake_per_step": {**EXACT, "fluid_update": "wake_per_step"},
+    "per_step": {**EXACT, "fluid_update": "per_step"},
+    "coarsen0.1/2": {**EXACT, "wake_coarsening": 0.1, "wake_near": 2.0},
+    "defaults": {},
 }
-_orig = vl.VortexLattice.from_case.__func__
 
 
 def run(case, kw):
-    def from_case(cls, c, **k):
-        return _orig(cls, c, **{**kw, **k})
-
-    vl.VortexLattice.from_case = classmethod(from_case)
-    try:
-        t0 = time.perf_counter()
-        ds = simulate(case)
-        return ds, time.perf_counter() - t0
-    finally:
-        vl.VortexLattice.from_case = classmethod(_orig)
+    t0 = time.perf_counter()
+    ds = simulate(case.replace(**kw))
+    return ds, time.perf_counter() - t0
 
 
 def fit_rate(ds, t0=5.0, t1=30.0):

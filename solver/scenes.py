@@ -751,15 +751,15 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     """
     c = {**COST, **(cost or {})}
     w = work_estimate(case)
-    segments = w["body_segments"] + w["wake_segments"]
-    if segments == 0:
-        segments = 30.0
     its = c["iterations_per_step"]
-    # the Biot-Savart sums are done once per step, or at every evaluate (iterations + 1) for the
-    # parts that fluid_update recomputes
-    body = w["body_segments"] * (1.0 if case.fluid_update == "per_step" else its + 1.0)
-    wake = w["wake_segments"] * (its + 1.0 if case.fluid_update == "iterate" else 1.0)
-    segments = body + wake if segments != 30.0 else segments
+    if case.fluid == "none":
+        segments = 30.0  # elastic work only
+    else:
+        # the Biot-Savart sums are done once per step, or at every evaluate (iterations + 1)
+        # for the parts that fluid_update recomputes
+        body = w["body_segments"] * (1.0 if case.fluid_update == "per_step" else its + 1.0)
+        wake = w["wake_segments"] * (its + 1.0 if case.fluid_update == "iterate" else 1.0)
+        segments = body + wake
     per_step = (w["points"] * segments * c["seconds_per_interaction"]
                 + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
     return c["overhead_minutes"] + w["steps"] * per_step / 60.0

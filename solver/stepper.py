@@ -118,8 +118,7 @@ class Factor:
     def solve(self, v: np.ndarray, trans: bool = False) -> np.ndarray:
         if self.sparse:
             return self.lu.solve(v, trans="T" if trans else "N")
-        lu, piv = self.lu
-        out = sla.lu_solve((lu, piv), v.astype(lu.dtype), trans=1 if trans else 0,
+        out = sla.lu_solve(self.lu, v.astype(self.lu[0].dtype), trans=1 if trans else 0,
                            check_finite=False)
         return out.astype(np.float64)
 

@@ -68,10 +68,12 @@ Cost
 ----
 Per evaluate: the body influence tensor (N, N, 3) from one lattice kernel (each segment once;
 the normal matrix and the body's mean velocity both come from it), the wake velocity at the N
-collocation points from one lattice kernel over all wake segments, one dense LU solve
-(N = nc ns). ``timings`` accumulates the wall time of each phase. Measured at 20 x 40 panels
-with 400 wake rows (one core): ~110 ms, of which wake ~70, LU + contractions ~25, body
-influence ~12. Run with OPENBLAS_NUM_THREADS=1 when processes share the cores: OpenBLAS's
+collocation points from one lattice kernel over the (optionally coarsened) wake segments, one
+dense solve (N = nc ns); with ``update="per_step"`` the two kernels run once per step and the
+solve reuses a carried LU. ``timings`` accumulates the wall time of each phase. Measured at
+20 x 40 panels (one core, Case defaults, saturated wake, 5 evaluates per step): wake 12 ms and
+body influence 11 ms per step, solves and contractions 3.5 ms per evaluate
+(benchmarks/RESULTS.md). Run with OPENBLAS_NUM_THREADS=1 when processes share the cores: OpenBLAS's
 spinning threads made the 800 x 800 LU 10-20 times slower on a loaded machine.
 """
 
@@ -282,19 +284,11 @@ class VortexLattice:
         O(dt^4) per step, below the scheme's O(dt^3) local error; evaluate then depends on the
         first call of the step. With either per-step option the LU of the step's first
         influence matrix is reused with iterative refinement (``_strengths``).
-    wake_velocity: deprecated alias: ``"exact"`` -> update="iterate", ``"per_step"`` ->
-        update="wake_per_step".
     """
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate", wake_velocity=None):
-        if wake_velocity is not None:
-            alias = {"exact": "iterate", "per_step": "wake_per_step"}
-            if wake_velocity not in alias:
-                raise ValueError(f"wake_velocity {wake_velocity!r} is invalid: allowed "
-                                 f"{tuple(alias)}")
-            update = alias[wake_velocity]
+                 wake_near=4.0, update="iterate"):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
@@ -323,7 +317,6 @@ class VortexLattice:
         self.timings = dict.fromkeys(
             ("geometry", "body_influence", "wake_velocity", "solve", "pressure"), 0.0)
         self.n_evaluations = 0
-        self.n_factorizations = 0
         self.reset(t0, U0)
 
     @classmethod
@@ -484,16 +477,16 @@ class VortexLattice:
             if cache is not None and self.update == "per_step":
                 cache["K"] = K
         t2 = tm()
-        u_w = None if cache is None else cache.get("u_w")
-        if u_w is not None:
-            u_w = u_w.copy()
-        elif wake_gamma.shape[0] > 0:
-            wnodes = self._wake_nodes(r, wake_offsets)
-            u_w = bs.lattice_velocity(pts, wnodes, wake_gamma, self.core, parallel=self.parallel)
-        else:
-            u_w = np.zeros((N, 3))
-        if cache is not None and "u_w" not in cache:
-            cache["u_w"] = u_w.copy()
+        u_w = None if cache is None else cache.get("u_w")  # never modified below
+        if u_w is None:
+            if wake_gamma.shape[0] > 0:
+                wnodes = self._wake_nodes(r, wake_offsets)
+                u_w = bs.lattice_velocity(pts, wnodes, wake_gamma, self.core,
+                                          parallel=self.parallel)
+            else:
+                u_w = np.zeros((N, 3))
+            if cache is not None:
+                cache["u_w"] = u_w
         t3 = tm()
         K2 = K.reshape(N, N, 3)
         A = np.einsum("pk,pqk->pq", nrm, K2, optimize=True)  # BLAS path: ~4x faster
@@ -542,7 +535,6 @@ class VortexLattice:
                     return gamma
                 gamma += sla.lu_solve(lu, res, check_finite=False)
         lu = sla.lu_factor(A, check_finite=False)
-        self.n_factorizations += 1
         if reuse:
             self._lu = lu
         return sla.lu_solve(lu, rhs, check_finite=False)
