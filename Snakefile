@@ -19,7 +19,7 @@ if not workflow.overwrite_configfiles:
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-from solver.scenes import Sweep
+from solver.study.scenes import Sweep
 
 SWEEP = Sweep(config)  # checks first, with messages that name the bad key/scene and what is allowed
 validate(config, "workflow/schemas/config.schema.yaml")

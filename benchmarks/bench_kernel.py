@@ -8,8 +8,8 @@ rows*41). Compared, on the same points/segments and strengths:
   * ``scalar``: a plain scalar numba loop written here (per point, per segment: both end-point
     vectors, both norms, the Katz-Plotkin formula with the same Rankine core), i.e. what one
     writes first;
-  * ``segments_velocity``: solver.biot_savart's arbitrary-segment kernel (SoA segment layout);
-  * ``lattice_velocity``: solver.biot_savart's ring-lattice kernel (shared nodes: one unit vector
+  * ``segments_velocity``: solver.fluid.biot_savart's arbitrary-segment kernel (SoA segment layout);
+  * ``lattice_velocity``: solver.fluid.biot_savart's ring-lattice kernel (shared nodes: one unit vector
     per node, each shared segment once), the one the solver uses for the wake.
 Median of repeats; all variants run side by side in one process.
 """
@@ -23,7 +23,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
-from solver import biot_savart as bs  # noqa: E402
+from solver.fluid import biot_savart as bs  # noqa: E402
 
 
 @njit(cache=False)

@@ -31,7 +31,7 @@ from threadpoolctl import threadpool_limits  # noqa: E402
 from solver import Case  # noqa: E402
 from solver.membrane import Membrane  # noqa: E402
 from solver.stepper import Integrator  # noqa: E402
-from solver.vortex_lattice import VortexLattice  # noqa: E402
+from solver.fluid.lattice import VortexLattice  # noqa: E402
 
 
 def _wrap(obj, name, acc):

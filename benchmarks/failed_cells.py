@@ -35,7 +35,7 @@ CELLS = (
 
 def run(job):
     from solver import Case, simulate
-    from solver.outcomes import classify
+    from solver.study.outcomes import classify
 
     label, kw, common, limit = job
     case = Case(**kw, **common, compression_limit=limit)

@@ -1,10 +1,10 @@
-"""Fit the per-step constants of solver.scenes.COST to measured steps (least squares).
+"""Fit the per-step constants of solver.study.cost.COST to measured steps (least squares).
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/fit_cost.py
 
 For each lattice size: the median ms per step and the mean iterations per step with a full
 (synthetic, saturated) wake from bench_step, with the solver's defaults (fluid_update="per_step",
-wake_coarsening 0.1 / wake_near 2). The model (solver.scenes.estimate_runtime_minutes) per step:
+wake_coarsening 0.1 / wake_near 2). The model (solver.study.cost.estimate_runtime_minutes) per step:
 
     t = points x (body + wake segments) x a + iterations x (points^2 x b + c)
 
@@ -27,7 +27,7 @@ from threadpoolctl import threadpool_limits  # noqa: E402
 
 from bench_step import build, fill_wake, time_steps  # noqa: E402
 from solver import Case  # noqa: E402
-from solver.scenes import wake_rows  # noqa: E402
+from solver.study.cost import wake_rows  # noqa: E402
 
 SIZES = [(8, 8), (10, 10), (10, 20), (16, 16), (20, 20), (16, 32), (20, 40)]
 

@@ -7,7 +7,6 @@ Prints the median wall time per step over windows of simulated time and the stor
 """
 
 import argparse
-import os
 from pathlib import Path
 
 import numpy as np

@@ -245,8 +245,8 @@ def _ours_case(steps):
 def _ours_timed_run(case, fluid_kw):
     """run_prescribed with a timestamp (and a snapshot of the fluid's phase timers) after
     every commit."""
-    from solver.prescribed import run_prescribed
-    from solver.vortex_lattice import VortexLattice
+    from solver.fluid.prescribed import run_prescribed
+    from solver.fluid.lattice import VortexLattice
 
     fluid = VortexLattice.from_case(case, U0=1.0, **fluid_kw)
     stamps, phases = [], []
@@ -289,8 +289,8 @@ def run_ours(steps):
     import numba
     import scipy
 
-    from solver.prescribed import flat_plate
-    from solver.vortex_lattice import VortexLattice
+    from solver.fluid.prescribed import flat_plate
+    from solver.fluid.lattice import VortexLattice
 
     case = _ours_case(steps)
     with threadpool_limits(1):

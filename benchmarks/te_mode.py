@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from solver import Case, simulate
-from solver.outcomes import classify
+from solver.study.outcomes import classify
 
 for n, dt in ((12, 0.05), (16, 0.05), (20, 0.05), (24, 0.05), (16, 0.025), (16, 0.0125)):
     c = Case(bc="FFFF", R1=0.1, T0=0.2, n_chord=n, n_span=n, dt=dt, ic="symmetric", sigma=1e-5,

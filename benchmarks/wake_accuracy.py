@@ -19,8 +19,10 @@ import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from solver import Case  # noqa: E402
-from solver.prescribed import run_prescribed  # noqa: E402
-from solver.vortex_lattice import VortexLattice, coarsen_wake, flat_nodes  # noqa: E402
+from solver.fluid.prescribed import run_prescribed  # noqa: E402
+from solver.fluid.geometry import flat_nodes  # noqa: E402
+from solver.fluid.lattice import VortexLattice  # noqa: E402
+from solver.fluid.wake import coarsen_wake  # noqa: E402
 
 NC, NS, CHI, DT, L, T_END = 8, 16, 1.0, 0.05, 20.0, 40.0
 VARIANTS = [(0.0, 0.0), (0.1, 2.0), (0.2, 2.0), (0.2, 1.0), (0.3, 1.0), (0.5, 1.0)]

@@ -5,7 +5,7 @@
 #   snakemake --profile workflow/profiles/default --configfile config/paper.yaml          (local)
 #   snakemake --executor slurm --profile workflow/profiles/slurm --configfile config/paper.yaml
 #
-# Expected cost (solver.scenes.estimate_runtime_minutes with the constants of solver.scenes.COST,
+# Expected cost (solver.study.cost.estimate_runtime_minutes with the constants of solver.study.cost.COST,
 # fitted from 8 x 8 to 20 x 40 panels by benchmarks/fit_cost.py; results/tables/runs.csv, column
 # est_runtime_min, has every run's estimate):
 #   1,781 distinct runs;

@@ -23,7 +23,7 @@ import dataclasses
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 
 BCS = ("FFFF", "FRFR")
 ICS = ("skewed", "symmetric", "flat")
@@ -60,11 +60,11 @@ class Case:
         wake_coarsening, wake_near: far-wake coarsening when the flow is evaluated: behind
             wake_near half-chords, wake rings are merged into blocks at least wake_coarsening x
             their distance from the trailing edge long (0 = every ring; see
-            solver.vortex_lattice.VortexLattice and benchmarks/RESULTS.md for its cost/accuracy).
+            solver.fluid.lattice.VortexLattice and benchmarks/RESULTS.md for its cost/accuracy).
         fluid_update: what the quasi-Newton iterations of one step recompute: ``"per_step"``
             (wake velocity and body influence at the step's predictor, the default),
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
-            implicit scheme); see solver.vortex_lattice.VortexLattice(update=...).
+            implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
         compression_limit: a run whose smallest principal membrane tension (recorded at every

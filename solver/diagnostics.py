@@ -39,3 +39,24 @@ def z_asymm(z: np.ndarray, w1: np.ndarray, w2: np.ndarray) -> float:
 def zc_mean(z: np.ndarray, w1: np.ndarray) -> np.ndarray:
     """Chordwise mean <z>_c(alpha2) = 1/2 int_{-1}^{1} z d alpha1, one value per spanwise node."""
     return 0.5 * (w1 @ z)
+
+
+def node_weights(x: np.ndarray) -> np.ndarray:
+    """Trapezoidal weights of the (possibly nonuniform) nodes x."""
+    x = np.asarray(x, dtype=float)
+    w = np.zeros_like(x)
+    d = np.diff(x)
+    w[:-1] += d / 2
+    w[1:] += d / 2
+    return w
+
+
+def series(z: np.ndarray, alpha1: np.ndarray, alpha2: np.ndarray):
+    """(z_center(t), z_asymm(t), zc_mean(t, j)) of a trajectory z(t, i, j) on the nodes alpha1,
+    alpha2, with the definitions above and trapezoidal weights."""
+    z = np.asarray(z, float)
+    w1, w2 = node_weights(alpha1), node_weights(alpha2)
+    zcen = np.array([z_center(zk) for zk in z])
+    zasy = np.array([z_asymm(zk, w1, w2) for zk in z])
+    zc = 0.5 * np.einsum("tij,i->tj", z, w1)
+    return zcen, zasy, zc

@@ -29,7 +29,7 @@ from .case import Case
 def steady_aero_stiffness(case: Case, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
     """A_s restricted to the free z nodes of ``case.bc`` and those node indices (flattened)."""
     from .membrane import Membrane
-    from .vortex_lattice import VortexLattice
+    from .fluid.lattice import VortexLattice
 
     mem = Membrane.from_case(case)
     fluid = VortexLattice(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import os
 import pickle
-import shutil
 import time
 from pathlib import Path
 
@@ -20,6 +19,7 @@ import xarray as xr
 from . import __version__, diagnostics
 from .case import Case
 from .membrane import min_principal_tension
+from .store import write_store
 
 #: run statuses: ok = reached its stop rule; the others ended early (reason in attrs)
 STATUSES = ("ok", "not_converged", "blew_up", "compressed", "error")
@@ -53,7 +53,7 @@ def simulate(case: Case, store=None, progress: bool = False, kinematics=None) ->
 
 def _simulate(case, store, progress, kinematics):
     if case.membrane == "prescribed":
-        from .prescribed import run_prescribed
+        from .fluid.prescribed import run_prescribed
 
         ds = run_prescribed(case, kinematics=kinematics, progress=progress)
         ds.attrs.update(_base_attrs(case))
@@ -77,26 +77,6 @@ def _base_attrs(case: Case) -> dict:
     }
 
 
-def write_store(ds: xr.Dataset, store) -> Path:
-    """Write ``ds`` to ``store`` via ``<store>.partial-<pid>`` and an atomic rename."""
-    store = Path(store)
-    # a partial name of its own per process: two writers never share one
-    partial = store.with_name(f"{store.name}.partial-{os.getpid()}")
-    if partial.exists():
-        shutil.rmtree(partial)
-    enc = {v: {"chunks": _chunks(ds[v])} for v in ds.data_vars}
-    ds.to_zarr(partial, mode="w", encoding=enc, consolidated=True, zarr_format=2)
-    if store.exists():
-        shutil.rmtree(store)
-    os.replace(partial, store)
-    return store
-
-
-def _chunks(da: xr.DataArray) -> tuple:
-    # chunk along time so a store has few files: whole run in <= a few chunks per variable
-    return tuple(max(1, min(s, 4096) if d in ("t", "step") else s) for d, s in zip(da.dims, da.shape))
-
-
 class _Run:
     """Bookkeeping of one dynamic run: stepping, stop rule, output, checkpoints."""
 
@@ -108,7 +88,7 @@ class _Run:
         self.mem = Membrane.from_case(case)
         fluid = None
         if case.fluid == "vortex_lattice":
-            from .vortex_lattice import VortexLattice
+            from .fluid.lattice import VortexLattice
 
             # the skewed IC ramps U from 0; the others start impulsively (U0 = U at the 1st step)
             # case.fluid_update / wake_coarsening: what each quasi-Newton iteration recomputes
@@ -314,50 +294,3 @@ class _Run:
             rejection_reasons=json.dumps(sorted({r[2].split(" at t =")[0] for r in rej})),
         )
         return ds
-
-
-#: variables every finished run store has (the store contract)
-REQUIRED_VARS = ("r", "z_center", "z_asymm", "zc_mean", "iterations")
-REQUIRED_ATTRS = ("case", "run_id", "status", "t_reached")
-
-
-def verify_store(path, run_id: str | None = None, deep: bool = False) -> str | None:
-    """Why the run store at ``path`` cannot be trusted, or None if it looks complete.
-
-    Checks that it opens, carries the contract's attributes and variables, matches ``run_id``
-    and has consistent lengths; ``deep=True`` also reads every array (catches damaged chunks).
-    """
-    import warnings
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            ds = xr.open_zarr(str(path), consolidated=None)
-        missing = [a for a in REQUIRED_ATTRS if a not in ds.attrs]
-        if missing:
-            return f"missing attributes {missing}"
-        if run_id is not None and ds.attrs["run_id"] != run_id:
-            return f"run id {ds.attrs['run_id']!r} does not match {run_id!r}"
-        if ds.attrs["status"] != "error":  # an "error" run may legitimately hold no trajectory
-            missing = [v for v in REQUIRED_VARS if v not in ds.variables]
-            if missing:
-                return f"missing variables {missing}"
-            if ds.sizes.get("t", 0) < 1:
-                return "no output times"
-        if deep:
-            for v in ds.data_vars:
-                ds[v].values  # noqa: B018 - read every chunk
-    except Exception as err:  # unreadable in any way: corrupt
-        return f"unreadable: {type(err).__name__}: {err}"
-    return None
-
-
-def quarantine_store(path, reason: str) -> Path:
-    """Move a corrupt store aside (``<store>.corrupt-<n>``, nothing deleted) with a note."""
-    path = Path(path)
-    n = 0
-    while (dest := path.with_name(f"{path.name}.corrupt-{n}")).exists():
-        n += 1
-    os.replace(path, dest)
-    (dest.with_name(dest.name + ".txt")).write_text(reason + "\n")
-    return dest

@@ -41,6 +41,7 @@ import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
 from . import initial
+from .fluid import jacobians
 from .case import Case
 
 #: deflection beyond which a run is declared blown up (half-chords)
@@ -153,7 +154,7 @@ class Factor:
 
 class Integrator:
     """Advances one case step by step. ``membrane`` is a :class:`solver.membrane.Membrane`;
-    ``fluid`` a :class:`solver.vortex_lattice.VortexLattice` or None (in vacuo, no cost)."""
+    ``fluid`` a :class:`solver.fluid.lattice.VortexLattice` or None (in vacuo, no cost)."""
 
     def __init__(self, case: Case, membrane, fluid=None):
         self.case, self.mem, self.fluid = case, membrane, fluid
@@ -269,10 +270,10 @@ class Integrator:
         ev = self.last_ev
         if ev is not None and ev.geometry is not None and zmax > JAC_FLAT_BELOW:
             # large deflection: all force components about the last evaluated surface
-            Jfl = self.fluid.jacobian(self.r_of(self.u[0]), ev, h, U, c_vel=cv, c_gam=cv)
+            Jfl = jacobians.jacobian(self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv, c_gam=cv)
             J -= Jfl[np.ix_(f, f)]
         else:
-            Jfl = self.fluid.flat_z_jacobian(h, U, c_vel=cv, c_gam=cv)
+            Jfl = jacobians.flat_z_jacobian(self.fluid, h, U, c_vel=cv, c_gam=cv)
             # positions of the free z DOFs within the free-DOF vector
             pos = np.searchsorted(f, self.z_dofs[self.free_z])
             J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]

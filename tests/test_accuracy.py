@@ -1,4 +1,4 @@
-"""Error measures of the accuracy scene (solver.accuracy) on synthetic runs with known errors."""
+"""Error measures of the accuracy scene (solver.study.accuracy) on synthetic runs with known errors."""
 
 import math
 
@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from solver.accuracy import error_table, pareto, shape_error
+from solver.study.accuracy import error_table, pareto, shape_error
 from solver.case import Case
-from solver.outcomes import synthetic_dataset
+from synthetic import synthetic_dataset
 
 
 def hump(amp):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad_vec
 
-from solver import biot_savart as bs
+from solver.fluid import biot_savart as bs
 
 RNG = np.random.default_rng(12345)
 

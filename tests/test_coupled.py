@@ -20,7 +20,7 @@ import pytest
 
 from solver import Case, simulate
 from solver.linear import divergence_threshold
-from solver.outcomes import classify
+from solver.study.outcomes import classify
 
 
 def fit_rate(ds, t0=5.0, t1=None):
@@ -132,8 +132,8 @@ def test_prescribed_kinematics_through_simulate(tmp_path):
              alpha_deg=5.0)
     ds = simulate(c, store=tmp_path / "p.zarr")
     assert ds.attrs["status"] == "ok" and "cl" in ds
-    from solver.prescribed import flat_plate
-    from solver.vortex_lattice import VortexLattice
+    from solver.fluid.prescribed import flat_plate
+    from solver.fluid.lattice import VortexLattice
 
     steady = VortexLattice.from_case(c).solve_steady(flat_plate(c).r(0.0)).cl
     ratio = float(ds.cl.values[-1]) / steady

@@ -1,15 +1,12 @@
 """Faults: corrupt or partial run stores are detected, moved aside (nothing deleted) and rerun."""
 
-import shutil
 from pathlib import Path
 
-import numpy as np
 import pytest
-import xarray as xr
 
 from solver import Case
-from solver.outcomes import synthetic_simulate
-from solver.simulation import quarantine_store, verify_store
+from synthetic import synthetic_simulate
+from solver.store import quarantine_store, verify_store
 from test_workflow import snakemake
 
 CASE = Case(R1=0.1, T0=0.2, n_chord=4, n_span=4, t_end=10.0, output_every=2)
@@ -42,7 +39,6 @@ def test_damaged_chunk_is_detected_by_the_deep_check(store):
               and f.name != "zarr.json"]
     assert chunks
     chunks[0].write_bytes(b"garbage")
-    assert verify_store(store, CASE.run_id) is None or True  # metadata alone may look fine
     assert "unreadable" in verify_store(store, CASE.run_id, deep=True)
 
 
@@ -56,7 +52,7 @@ def test_quarantine_keeps_the_data(store):
 
 def test_workflow_reruns_a_corrupt_store(tmp_path):
     cfg = {
-        "simulator": "solver.outcomes:synthetic_simulate",
+        "simulator": "synthetic:synthetic_simulate",
         "defaults": {"n_chord": 4, "n_span": 4, "t_end": 20.0, "output_every": 2},
         "scenes": {"z": {"kind": "zcenter_mosaic", "axes": {"R1": [0.1], "T0": [0.2, 0.5]}}},
     }

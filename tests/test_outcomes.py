@@ -1,4 +1,4 @@
-"""Outcome classification on synthetic runs of each class (solver.outcomes)."""
+"""Outcome classification on synthetic runs of each class (solver.study.outcomes)."""
 
 import json
 import math
@@ -6,8 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from solver import outcomes as O
+from solver.study import outcomes as O
 from solver.case import Case
+from solver.diagnostics import series
+from solver.store import error_dataset
+from synthetic import synthetic_dataset, synthetic_simulate
 
 CASE = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, t_end=200.0, output_every=4)
 
@@ -38,7 +41,7 @@ def noisy(f, rel=0.0, absn=0.0, seed=0):
 
 
 def classify(zf, case=CASE, **kw):
-    return O.classify(O.synthetic_dataset(case, zf, **kw))
+    return O.classify(synthetic_dataset(case, zf, **kw))
 
 
 # ----- growth phase --------------------------------------------------------------------------
@@ -298,7 +301,7 @@ def test_failed_run_status_passthrough():
 
 
 def test_error_run_without_data():
-    row = O.classify(O.error_dataset(CASE, "RuntimeError: boom", 1.5))
+    row = O.classify(error_dataset(CASE, "RuntimeError: boom", 1.5))
     assert row["status"] == "error"
     assert row["reason"] == "RuntimeError: boom"
     assert row["stability"] is None
@@ -323,7 +326,7 @@ def test_row_is_json_serializable():
 
 def test_store_roundtrip_and_synthetic_simulate(tmp_path):
     c = Case(R1=0.1, T0=0.2, n_chord=4, n_span=4, t_end=60.0, output_every=2)
-    ds = O.synthetic_simulate(c, store=tmp_path / "run.zarr")
+    ds = synthetic_simulate(c, store=tmp_path / "run.zarr")
     assert (tmp_path / "run.zarr").is_dir() and not list(tmp_path.glob("run.zarr.partial*"))
     a = O.classify(ds)
     b = O.classify(tmp_path / "run.zarr")
@@ -336,18 +339,18 @@ def test_store_roundtrip_and_synthetic_simulate(tmp_path):
 
 def test_reads_consolidated_zarr_v2_store(tmp_path):
     # the solver writes zarr format 2 with consolidated metadata
-    ds = O.synthetic_dataset(CASE, lambda t, a1, a2: sat(t) * hump(a1, a2))
+    ds = synthetic_dataset(CASE, lambda t, a1, a2: sat(t) * hump(a1, a2))
     ds.to_zarr(tmp_path / "v2.zarr", mode="w", consolidated=True, zarr_format=2)
     assert O.classify(tmp_path / "v2.zarr")["long_time"] == "steady"
 
 
 def test_synthetic_simulate_failure_and_stop_rule():
     c = Case(R1=0.1, T0=0.2, n_chord=4, n_span=4, t_end=60.0, max_iter=1)
-    ds = O.synthetic_simulate(c)
+    ds = synthetic_simulate(c)
     assert ds.attrs["status"] == "not_converged" and ds.attrs["stop_reason"] == "failed"
-    g = O.synthetic_simulate(c.replace(max_iter=40, stop="growth_measured"))
+    g = synthetic_simulate(c.replace(max_iter=40, stop="growth_measured"))
     assert g.attrs["stop_reason"] == "grew" and g.attrs["t_reached"] < 60.0
-    d = O.synthetic_simulate(c.replace(max_iter=40, stop="growth_measured", T0=0.6, t_end=200.0))
+    d = synthetic_simulate(c.replace(max_iter=40, stop="growth_measured", T0=0.6, t_end=200.0))
     assert d.attrs["stop_reason"] == "decayed"
     assert O.classify(d)["stability"] == "stable"
 
@@ -356,7 +359,7 @@ def test_diagnostics_match_definitions():
     a1 = np.linspace(-1, 1, 9)
     a2 = np.linspace(-1, 1, 9)
     z = (np.cos(0.5 * np.pi * a1)[:, None] * (1 + 0.5 * a2)[None, :])[None]
-    zc, za, zm = O.diagnostics(z, a1, a2)
+    zc, za, zm = series(z, a1, a2)
     assert zc[0] == pytest.approx(1.0)
     # z - z_refl = a2 * cos, |.| integral / |z| integral = int|a2| / int(1 + 0.5 a2) = 1 / 2 (trapezoid exact here)
     assert za[0] == pytest.approx(0.5, rel=1e-12)
@@ -365,7 +368,7 @@ def test_diagnostics_match_definitions():
 
 def test_unknown_classify_parameter():
     with pytest.raises(ValueError, match="unknown classify parameter"):
-        O.classify(O.error_dataset(CASE, "x"), params={"late_fractoin": 0.2})
+        O.classify(error_dataset(CASE, "x"), params={"late_fractoin": 0.2})
 
 
 def test_short_late_window_is_undetermined():

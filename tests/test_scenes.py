@@ -1,4 +1,4 @@
-"""Config validation and scene expansion (solver.scenes) and the config schema."""
+"""Config validation and scene expansion (solver.study.scenes) and the config schema."""
 
 import copy
 import math
@@ -8,17 +8,8 @@ import pytest
 import yaml
 
 from solver.case import Case
-from solver.scenes import (
-    CASE_FIELDS,
-    COST,
-    KINDS,
-    ConfigError,
-    Sweep,
-    estimate_mem_mb,
-    estimate_runtime_minutes,
-    load_config,
-    work_estimate,
-)
+from solver.study.cost import COST, estimate_mem_mb, estimate_runtime_minutes, work_estimate
+from solver.study.scenes import CASE_FIELDS, KINDS, ConfigError, Sweep, load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -313,8 +304,8 @@ def test_scheduler_runtime_safety_and_cap():
 def test_cost_model_wake_rows_match_the_coarsened_wake(ratio, near, length):
     import numpy as np
 
-    from solver.scenes import wake_rows
-    from solver.vortex_lattice import coarsen_wake
+    from solver.study.cost import wake_rows
+    from solver.fluid.wake import coarsen_wake
 
     c = Case(R1=1.0, T0=0.3, wake_coarsening=ratio, wake_near=near, wake_length=length)
     n = int(round(length / c.dt))

@@ -11,8 +11,10 @@ import numpy as np
 import pytest
 
 from solver import Case
-from solver.prescribed import Kinematics, flat_plate, run_prescribed
-from solver.vortex_lattice import VortexLattice, flat_nodes, panel_geometry
+from solver.fluid.prescribed import Kinematics, flat_plate, run_prescribed
+from solver.fluid.geometry import flat_nodes, panel_geometry
+from solver.fluid.jacobians import flat_z_jacobian
+from solver.fluid.lattice import VortexLattice
 
 
 def inclined_plate(nc, ns, chi, alpha_deg):
@@ -117,8 +119,8 @@ def test_added_mass_tends_to_the_2d_flat_plate_value():
         f = VortexLattice(nc, ns, chi, dt, 20.0)
         z = np.ones((nc + 1) * (ns + 1))
         # F = a/dt^2 + b/dt; two time steps separate the added mass a from the rest
-        F1 = f.flat_z_jacobian(dt, 1.0, 1.0, 1.0) @ z
-        F2 = f.flat_z_jacobian(dt / 2, 1.0, 1.0, 1.0) @ z
+        F1 = flat_z_jacobian(f, dt, 1.0, 1.0, 1.0) @ z
+        F2 = flat_z_jacobian(f, dt / 2, 1.0, 1.0, 1.0) @ z
         a, _ = np.linalg.solve([[1 / dt**2, 1 / dt], [4 / dt**2, 2 / dt]], [F1.sum(), F2.sum()])
         m.append(-a / (2 * chi))
     order = math.log2((m[0] - m[1]) / (m[1] - m[2]))
@@ -269,7 +271,7 @@ def test_wake_bookkeeping_ramped_stream():
             f.commit(ev, t, U(t))
             shed.append((D, ev.gamma[-1].copy()))
             offsets, strengths = f.wake()
-            kept = f._count
+            kept = f.sheet.count
             # kept rings: newest first, their upstream lines at D - D(t_s) < L
             np.testing.assert_allclose(offsets[:kept], [D - d for d, _ in shed[::-1][:kept]],
                                        atol=1e-13)
@@ -299,7 +301,7 @@ def test_flat_z_jacobian_matches_finite_differences(committed):
         f.commit(f.evaluate(r0, np.zeros_like(r0), k * dt, U), k * dt, U)
     c = 1.5 if committed >= 2 else 1.0  # BDF2 once two levels are committed, else BDF1
     t = (committed + 1) * dt
-    J = f.flat_z_jacobian(dt, U, c_vel=c, c_gam=c)
+    J = flat_z_jacobian(f, dt, U, c_vel=c, c_gam=c)
     eps = 1e-6
     Jfd = np.empty_like(J)
     for k in range(J.shape[0]):

@@ -1,6 +1,6 @@
 """The Snakemake pipeline end to end, in temporary directories (Snakefile at the repository root).
 
-The fast variant uses the synthetic simulator (solver.outcomes.synthetic_simulate) through the
+The fast variant uses the synthetic simulator (solver.study.outcomes.synthetic_simulate) through the
 ``simulator:`` config key; the slow one runs the real solver on tiny cases.
 """
 
@@ -17,8 +17,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from solver.outcomes import COLUMNS
-from solver.scenes import Sweep
+from solver.study.outcomes import COLUMNS
+from solver.study.scenes import Sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "Snakefile"
@@ -61,7 +61,7 @@ def assert_not_blank(png):
 
 
 SYNTHETIC = {
-    "simulator": "solver.outcomes:synthetic_simulate",
+    "simulator": "synthetic:synthetic_simulate",
     "on_error": "record",
     "defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0, "output_every": 2},
     "scenes": {
@@ -154,7 +154,7 @@ def check_new_axis_keeps_cache(wd):
 
 def test_tooling_crash_fails_job_but_sweep_goes_on(tmp_path):
     cfg = {
-        "simulator": "solver.outcomes:synthetic_simulate",
+        "simulator": "synthetic:synthetic_simulate",
         "defaults": {"n_chord": 4, "n_span": 4, "t_end": 20.0},
         "scenes": {"d": {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.2}, {"R1": 0.1, "T0": 0.2, "max_iter": 2}]}},
     }

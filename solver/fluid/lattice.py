@@ -5,36 +5,15 @@ Conventions (owned by this module)
 * Nondimensional: lengths by the half-chord L, velocities by U (the long-time free-stream
   speed), time by L/U, pressure by rho_f U^2, forces by rho_f U^2 L^2. The free stream is
   U(t) e_x with U(t) -> 1.
-* Membrane nodes ``r[i, j, :]``, shape (nc+1, ns+1, 3): i chordwise (alpha1 = -1 + 2 i/nc,
-  leading edge i = 0, trailing edge i = nc at x = 1), j spanwise (alpha2 = -chi + 2 chi j/ns).
-  h1 = 2/nc and h2 = 2 chi/ns are the panel sizes in material coordinates. The surface between
-  nodes is the bilinear interpolant.
-* Panels / vortex rings are indexed (i, j), i < nc, j < ns, flattened p = i*ns + j (the order of
-  the unknowns Gamma and of the rows/columns of the influence matrix).
-* Ring (i, j): leading spanwise segment on the quarter line alpha1_i + h1/4, trailing segment on
-  alpha1_{i+1} + h1/4, both on the bilinear surface; the last row's trailing segment lies on the
-  flat wake plane at (x_TE + h1/4, y_TE, z_TE). Side segments lie on the node lines j, j+1.
-  Gamma > 0 means the leading segment points in +alpha2 (+y): positive Gamma lifts (+z) in a +x
-  stream.
-* Collocation point of panel (i, j): alpha1_i + 3 h1/4, mid-panel spanwise, on the bilinear
-  surface; unit normal n = d1 r x d2 r / |.| there (n = +e_z for the flat membrane). The '+'
-  side of the membrane is the side n points to.
-* Wake: a FLAT sheet of vortex rings in the plane of the trailing edge (each spanwise strip j
-  keeps the y_TE, z_TE of its trailing-edge nodes), convected with the free stream: the line
-  shed at time t_s lies at x = x_TE + h1/4 + D(t) - D(t_s), D(t) = int_0^t U (trapezoidal rule
-  over the steps), then moved to the midpoint of its neighbours' shed positions (``shed``,
-  second order in dt; the newest ring is U dt / 2 long). Implicit Kutta condition: the newest
-  wake ring (between the body's last
-  trailing segment and the line shed one step ago) carries the CURRENT trailing-edge strength
-  Gamma_{nc-1, j}, so its influence is added to the trailing-edge columns of the influence
-  matrix; older rings keep the strengths they were shed with.
-* Wake truncation (``wake_mode``): rings whose upstream line is ``wake_length`` or more behind
-  the trailing-edge line at commit are removed from the explicit wake. ``"truncate"`` drops them
-  (the oldest kept ring's trailing segment then acts as a starting vortex at ~wake_length).
-  ``"lumped"`` (default) merges them into ONE far ring per strip that spans exactly the region
-  they occupied (from the oldest kept line to the starting-vortex position) with the
-  length-weighted mean strength, so the trailing vorticity integrated over the far wake is
-  conserved and the steady far wake is represented exactly; its cost is one extra ring row.
+* The node layout, the rings, collocation points, normals and the load transfer are those of
+  :mod:`solver.fluid.geometry`; the committed wake, its shedding and truncation those of
+  :mod:`solver.fluid.wake`. Gamma > 0 means the ring's leading segment points in +alpha2 (+y):
+  positive Gamma lifts (+z) in a +x stream. Unknowns Gamma are ordered p = i*ns + j (the rows
+  and columns of the influence matrix).
+* Implicit Kutta condition: the newest wake ring (between the body's last trailing segment and
+  the line shed one step ago) carries the CURRENT trailing-edge strength Gamma_{nc-1, j}, so its
+  influence is added to the trailing-edge columns of the influence matrix; older rings keep the
+  strengths they were shed with.
 * No penetration at the collocation points:
       n . (U e_x + u_body + u_wake - v_body) = 0,
   v_body the node velocities interpolated bilinearly to the collocation point.
@@ -48,18 +27,17 @@ Conventions (owned by this module)
   (variable-step) second-order backward difference over the committed history,
   (3 Gamma_n - 4 Gamma_{n-1} + Gamma_{n-2}) / (2 dt) for equal steps, first order at the first
   step. The history starts from Gamma = 0 (fluid at rest) at ``t0``.
-* Loads: panel force F_ij = -[p]_ij n_ij A_ij, A_ij = |d1 r x d2 r| h1 h2 at the panel centre,
-  distributed to the corner nodes with the collocation weights transposed (1/8 leading,
-  3/8 trailing corners; energy consistent): ``force`` has shape (nc+1, ns+1, 3). ``lift`` is the
-  total z force and cl = lift / (U^2/2 * 4 chi) (planform area 2 x 2 chi).
+* Loads: panel force F_ij = -[p]_ij n_ij A_ij to the nodes (:func:`~.geometry.distribute_to_nodes`):
+  ``force`` has shape (nc+1, ns+1, 3). ``lift`` is the total z force and
+  cl = lift / (U^2/2 * 4 chi) (planform area 2 x 2 chi).
 
 Use in the implicit coupling
 ----------------------------
 ``ev = fluid.evaluate(r, v, t, U)`` is a pure function of the committed state and its arguments
 (it never mutates the state), so the stepper may call it any number of times per step;
 ``fluid.commit(ev, t, U)`` then appends Gamma to the history and sheds/convects the wake.
-``get_state``/``set_state`` give an exact restart. ``flat_z_jacobian`` is the exact
-linearization of the nodal z force about the flat rest state (see its docstring).
+``get_state``/``set_state`` give an exact restart. The Jacobians of the loads (the exact one at
+the flat rest state, the approximate one at large deflection) are in :mod:`solver.fluid.jacobians`.
 
 ``solve_steady`` solves the steady problem (dGamma/dt = 0, one long wake ring per strip) with
 the same kernels, for validation.
@@ -87,6 +65,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import biot_savart as bs
+from .geometry import PanelGeometry, at_collocation, distribute_to_nodes, panel_geometry
+from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
 
 #: iterative-refinement sweeps allowed before a fresh LU of the influence matrix is taken
 MAX_REFINE = 8
@@ -95,54 +75,8 @@ REFINE_TOL = 1e-13
 #: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
 STALE_SWEEPS = 4
 
-WAKE_MODES = ("lumped", "truncate")
-SHED_MODES = ("midpoint", "end")
 #: what ``update="..."`` recomputes at every evaluate of a step (see VortexLattice)
 UPDATES = ("iterate", "wake_per_step", "per_step")
-
-
-def coarsen_wake(offsets: np.ndarray, strengths: np.ndarray, ratio: float, near: float,
-                 keep_last: bool):
-    """Merge wake rings behind ``near`` into blocks of length >= ratio x (distance of the block
-    start from the trailing-edge line), each block one ring of the length-weighted mean
-    strength. offsets (rows+1,) increasing, newest first; strengths (rows, ns). With
-    ``keep_last`` the last ring (the lumped far ring) is never merged."""
-    rows = strengths.shape[0]
-    if ratio <= 0 or rows < 3:
-        return offsets, strengths
-    last = rows - 1 if keep_last else rows
-    keep = [0]
-    k = 0
-    while k < last:
-        start = offsets[k]
-        if start < near:
-            k += 1
-        else:
-            target = start + ratio * max(start, 1e-300)
-            k += 1
-            while k < last and offsets[k] < target:
-                k += 1
-        keep.append(k)
-    if keep_last:
-        keep.append(rows)
-    keep = np.asarray(keep)
-    if keep.size == rows + 1:
-        return offsets, strengths
-    lengths = np.diff(offsets)
-    w = np.add.reduceat(lengths[:, None] * strengths, keep[:-1], axis=0)
-    blk = offsets[keep[1:]] - offsets[keep[:-1]]
-    return offsets[keep], w / blk[:, None]
-
-
-def _midpoint_lines(offsets: np.ndarray, D: float) -> np.ndarray:
-    """Wake line offsets moved to the midpoints of successive shed positions.
-
-    The line between the rings shed at t_k and t_{k+1} carries the vorticity shed during
-    (t_k, t_{k+1}); placing it at the mean of the two shed positions (instead of at the older
-    one) puts that vorticity at its centroid and makes the wake second order in dt."""
-    lines = D - offsets  # D(t_s) of each line, newest first
-    prev = np.concatenate([[D], lines[:-1]])
-    return D - 0.5 * (lines + prev)
 
 
 @dataclass(frozen=True)
@@ -166,87 +100,6 @@ class Evaluation:
     q: "np.ndarray | None" = None  # (2, nc, ns): Q.t1, Q.t2 used in dp
 
 
-@dataclass(frozen=True)
-class PanelGeometry:
-    rings: np.ndarray  # (nc+1, ns+1, 3) ring corner nodes (row nc: on the wake plane)
-    collocation: np.ndarray  # (nc, ns, 3)
-    normal: np.ndarray  # (nc, ns, 3)
-    tau1: np.ndarray  # (nc, ns, 3)
-    tau2: np.ndarray  # (nc, ns, 3)
-    dc: np.ndarray  # (nc, ns) chordwise panel length |d1 r| h1
-    db: np.ndarray  # (nc, ns) spanwise panel length |d2 r| h2
-    area: np.ndarray  # (nc, ns)
-
-
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-def at_collocation(f):
-    """Bilinear interpolation of node data f (nc+1, ns+1, ...) to the collocation points
-    (alpha1_i + 3 h1/4, mid-panel spanwise)."""
-    return 0.125 * (f[:-1, :-1] + f[:-1, 1:]) + 0.375 * (f[1:, :-1] + f[1:, 1:])
-
-
-def panel_geometry(r, h1: float, h2: float) -> PanelGeometry:
-    """Vortex-ring nodes, collocation points, normals, tangents, lengths and areas of r."""
-    r00, r01, r10, r11 = r[:-1, :-1], r[:-1, 1:], r[1:, :-1], r[1:, 1:]
-    rings = np.empty_like(r)
-    rings[:-1] = 0.75 * r[:-1] + 0.25 * r[1:]
-    rings[-1] = r[-1]
-    rings[-1, :, 0] += 0.25 * h1
-    colloc = at_collocation(r)
-    e1 = 0.5 * (r10 + r11 - r00 - r01)  # = d1 r * h1 (independent of alpha1 on a bilinear patch)
-    e2c = 0.25 * (r01 - r00) + 0.75 * (r11 - r10)  # d2 r * h2 at the collocation point
-    e2m = 0.5 * (r01 - r00 + r11 - r10)  # d2 r * h2 at the panel centre
-    cross = np.cross(e1, e2c)
-    dc = np.linalg.norm(e1, axis=-1)
-    db = np.linalg.norm(e2c, axis=-1)
-    return PanelGeometry(
-        rings=rings,
-        collocation=colloc,
-        normal=_unit(cross),
-        tau1=e1 / dc[..., None],
-        tau2=e2c / db[..., None],
-        dc=dc,
-        db=db,
-        area=np.linalg.norm(np.cross(e1, e2m), axis=-1),
-    )
-
-
-def flat_nodes(n_chord: int, n_span: int, chi: float) -> np.ndarray:
-    """The flat reference lattice r = (alpha1, alpha2, 0), shape (nc+1, ns+1, 3)."""
-    r = np.zeros((n_chord + 1, n_span + 1, 3))
-    r[..., 0] = np.linspace(-1.0, 1.0, n_chord + 1)[:, None]
-    r[..., 1] = np.linspace(-chi, chi, n_span + 1)[None, :]
-    return r
-
-
-#: weights of a panel's corners (leading, trailing) in the collocation-point interpolation and,
-#: transposed, in the load transfer (per spanwise side; the two sides share equally)
-W_LEAD, W_TRAIL = 0.125, 0.375
-
-
-def distribute_to_nodes(f_panel):
-    """Panel loads (nc, ns, ...) -> node loads (nc+1, ns+1, ...): the transpose of
-    :func:`at_collocation` (1/8 to each leading corner, 3/8 to each trailing corner).
-
-    The fluid sees the membrane through the collocation points, so the load goes back through the
-    same weights: the power F . v of the discrete load equals that of the panel loads at the
-    collocation-point velocities (an energy-consistent transfer). An equal 1/4 split instead let
-    a chordwise node-to-node sawtooth draw energy from the flow: a spurious grid-scale flutter of
-    FFFF membranes above the divergence threshold (8 x 8 panels, R1 = 1, T0 = 1.25 T0*).
-    """
-    nc, ns = f_panel.shape[:2]
-    out = np.zeros((nc + 1, ns + 1) + f_panel.shape[2:])
-    lead, trail = W_LEAD * f_panel, W_TRAIL * f_panel
-    out[:-1, :-1] += lead
-    out[:-1, 1:] += lead
-    out[1:, :-1] += trail
-    out[1:, 1:] += trail
-    return out
-
-
 class VortexLattice:
     """Unsteady vortex lattice on an (n_chord x n_span)-panel membrane with a flat wake.
 
@@ -256,7 +109,7 @@ class VortexLattice:
     dt: the nominal time step (sizes the wake buffer; the backward differences use the actual
         committed times, so variable steps are handled).
     wake_length: explicit wake length behind the trailing edge, in half-chords.
-    core: Rankine core radius of every vortex segment (see :mod:`solver.biot_savart`).
+    core: Rankine core radius of every vortex segment (see :mod:`solver.fluid.biot_savart`).
     wake_mode: ``"lumped"`` (default) or ``"truncate"``, see the module docstring.
     shed: ``"midpoint"`` (default): each shed vortex line sits at the midpoint of the positions
         shed at its two ends, so the newest ring is U dt / 2 long (second order in dt);
@@ -301,8 +154,6 @@ class VortexLattice:
         if shed not in SHED_MODES:
             raise ValueError(f"shed {shed!r} is invalid: allowed {SHED_MODES}")
         self.shed = shed
-        if wake_mode not in WAKE_MODES:
-            raise ValueError(f"wake_mode {wake_mode!r} is invalid: allowed {WAKE_MODES}")
         if n_chord < 1 or n_span < 1 or not chi > 0 or not dt > 0 or not wake_length > 0:
             raise ValueError("need n_chord, n_span >= 1 and chi, dt, wake_length > 0")
         self.nc, self.ns = int(n_chord), int(n_span)
@@ -310,6 +161,7 @@ class VortexLattice:
         self.wake_length = float(wake_length)
         self.core = float(core)
         self.wake_mode = wake_mode
+        self.sheet = WakeSheet(self.ns, self.dt, self.wake_length, wake_mode)
         self.parallel = bool(parallel)
         self.h1 = 2.0 / self.nc
         self.h2 = 2.0 * self.chi / self.ns
@@ -340,40 +192,20 @@ class VortexLattice:
         self._D_last = 0.0
         self._hist_t = [float(t0)]
         self._hist_g = [np.zeros((nc, ns))]
-        cap = int(math.ceil(self.wake_length / self.dt)) + 8
-        self._wg = np.zeros((cap, ns))  # ring buffer of wake strengths
-        self._wd = np.zeros(cap)  # D(t_s) of each ring's upstream line
-        self._head = 0  # oldest ring
-        self._count = 0
-        self._d_tail = 0.0  # D of the downstream line of the oldest kept ring
-        self._far_g = np.zeros(ns)
-        self._far_len = 0.0
+        self.sheet.reset()
 
     @property
     def n_wake_rows(self) -> int:
         """Committed wake rings per strip (the lumped far ring included)."""
-        return self._count + (1 if self._far_len > 0 else 0)
-
-    def _order(self):
-        """Ring-buffer indices of the kept rings, newest first."""
-        cap = self._wg.shape[0]
-        return (self._head + self._count - 1 - np.arange(self._count)) % cap
+        return self.sheet.n_rows
 
     def wake(self, D: float | None = None):
         """Committed wake: (x offsets of its lines behind x_TE + h1/4, newest first, shape
         (rows+1,); strengths (rows, ns)), at distance D (default: the last commit)."""
-        D = self._D_last if D is None else D
-        idx = self._order()
-        lines = np.concatenate([self._wd[idx], [self._d_tail]])
-        strengths = self._wg[idx]
-        if self._far_len > 0:
-            lines = np.concatenate([lines, [self._d_tail - self._far_len]])
-            strengths = np.concatenate([strengths, self._far_g[None]])
-        return D - lines, strengths
+        return self.sheet.offsets(self._D_last if D is None else D)
 
     def get_state(self) -> dict:
         """Committed state as a dict of numpy arrays (exact restart with ``set_state``)."""
-        idx = self._order()
         return {
             "n_chord": np.array(self.nc),
             "n_span": np.array(self.ns),
@@ -382,11 +214,7 @@ class VortexLattice:
             "D_last": np.array(self._D_last),
             "hist_t": np.array(self._hist_t),
             "hist_gamma": np.array(self._hist_g),
-            "wake_gamma": self._wg[idx].copy(),
-            "wake_d": self._wd[idx].copy(),
-            "wake_d_tail": np.array(self._d_tail),
-            "far_gamma": self._far_g.copy(),
-            "far_len": np.array(self._far_len),
+            **self.sheet.get_state(),
         }
 
     def set_state(self, state: dict) -> None:
@@ -400,18 +228,7 @@ class VortexLattice:
         self._D_last = float(state["D_last"])
         self._hist_t = [float(x) for x in np.atleast_1d(state["hist_t"])]
         self._hist_g = [np.array(g, dtype=float) for g in state["hist_gamma"]]
-        wg = np.asarray(state["wake_gamma"], dtype=float).reshape(-1, self.ns)
-        wd = np.asarray(state["wake_d"], dtype=float).reshape(-1)
-        count = wg.shape[0]
-        cap = max(self._wg.shape[0], count + 8)
-        self._wg = np.zeros((cap, self.ns))
-        self._wd = np.zeros(cap)
-        self._wg[:count] = wg[::-1]  # stored newest first; buffer is oldest first from head 0
-        self._wd[:count] = wd[::-1]
-        self._head, self._count = 0, count
-        self._d_tail = float(state["wake_d_tail"])
-        self._far_g = np.array(state["far_gamma"], dtype=float)
-        self._far_len = float(state["far_len"])
+        self.sheet.set_state(state)
 
     # ----- evaluation ------------------------------------------------------------------------
 
@@ -439,7 +256,7 @@ class VortexLattice:
         nodes[..., 0] += offsets[:, None]
         return nodes
 
-    def _body_influence(self, geo, newest_len):
+    def body_influence(self, geo: PanelGeometry, newest_len: float):
         """Velocity per unit strength (N, nc, ns, 3) of the body rings at the collocation
         points, the newest wake ring (length newest_len) folded into the trailing-edge column."""
         nc = self.nc
@@ -473,7 +290,7 @@ class VortexLattice:
         t1 = tm()
         K = None if cache is None else cache.get("K")
         if K is None:
-            K = self._body_influence(geo, newest_len)  # (N, nc, ns, 3)
+            K = self.body_influence(geo, newest_len)  # (N, nc, ns, 3)
             if cache is not None and self.update == "per_step":
                 cache["K"] = K
         t2 = tm()
@@ -553,13 +370,13 @@ class VortexLattice:
         offsets, strengths = self.wake(D)
         newest = D - self._D_last
         if self.shed == "midpoint":
-            offsets, newest = _midpoint_lines(offsets, D), 0.5 * newest
+            offsets, newest = midpoint_lines(offsets, D), 0.5 * newest
         if self.wake_coarsening > 0:
             offsets, strengths = coarsen_wake(offsets, strengths, self.wake_coarsening,
-                                              self.wake_near, keep_last=self._far_len > 0)
+                                              self.wake_near, keep_last=self.sheet.has_far_ring)
         key = None
         if self.update != "iterate":
-            key = (t, U, self._t_last, self._D_last, self._count, self._head)
+            key = (t, U, self._t_last, self._D_last, self.sheet.count, self.sheet.head)
         gamma, dp, force, lift, cl, gdot, geo, q = self._solve(
             r, v, U, newest, offsets, strengths, lambda g: self._gamma_dot(g, t), key)
         return self._evaluation(gamma, dp, force, lift, cl, t, U, D, gdot, geo, q)
@@ -595,149 +412,6 @@ class VortexLattice:
             raise ValueError("evaluation is not newer than the committed state")
         self._hist_t = [ev.t] + self._hist_t[:1]
         self._hist_g = [np.array(ev.gamma, dtype=float)] + self._hist_g[:1]
-        # shed: the ring between the line shed now (D) and the previous one gets Gamma_TE
-        cap = self._wg.shape[0]
-        if self._count == cap:
-            idx = (self._head + np.arange(self._count)) % cap
-            self._wg = np.concatenate([self._wg[idx], np.zeros((cap, self.ns))])
-            self._wd = np.concatenate([self._wd[idx], np.zeros(cap)])
-            self._head, cap = 0, 2 * cap
-        k = (self._head + self._count) % cap
-        self._wg[k] = ev.gamma[-1]
-        self._wd[k] = ev.distance
-        self._count += 1
         self._t_last, self._U_last, self._D_last = ev.t, ev.U, ev.distance
-        # truncate / lump
-        limit = self.wake_length * (1.0 - 1e-10)
-        while self._count > 0 and self._D_last - self._wd[self._head] >= limit:
-            lead = self._wd[self._head]
-            length = lead - self._d_tail
-            if self.wake_mode == "lumped" and length > 0:
-                total = self._far_len + length
-                self._far_g = (self._far_len * self._far_g + length * self._wg[self._head]) / total
-                self._far_len = total
-            self._d_tail = lead
-            self._head = (self._head + 1) % cap
-            self._count -= 1
-
-    # ----- linearization ---------------------------------------------------------------------
-
-    def flat_z_jacobian(self, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 1.5):
-        """Exact dF_z/dz ((nc+1)(ns+1) square, nodes flattened i*(ns+1)+j) at the flat rest state.
-
-        Linearization of ``evaluate`` about r = flat, Gamma = 0, no committed wake, the newest
-        wake ring U*dt long, when the node velocity is v = (c_vel/dt) z + (history) and
-        dGamma/dt = (c_gam/dt) Gamma + (history) (BDF2: c = 3/2). At that state [p] = 0, so
-        only the change of Gamma contributes:
-            dGamma = A0^-1 (U d1z_c + (c_vel/dt) z_c),
-            dF_z,panel = A_ij ((c_gam/dt) dGamma_ij + U (dGamma_ij - dGamma_{i-1,j}) / dc_ij),
-        distributed to the corners like the load.
-        """
-        nc, ns = self.nc, self.ns
-        N, Nn = nc * ns, (nc + 1) * (ns + 1)
-        geo = panel_geometry(flat_nodes(nc, ns, self.chi), self.h1, self.h2)
-        K = self._body_influence(geo, U * dt * (0.5 if self.shed == "midpoint" else 1.0))
-        A0 = K[..., 2].reshape(N, N)  # n = e_z
-        eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
-        S = at_collocation(eye).reshape(N, Nn)  # z at the collocation points
-        G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / self.h1
-              ).reshape(N, Nn)  # d1 z there (n_x = -d1 z)
-        dG = np.linalg.solve(A0, U * G1 + (c_vel / dt) * S).reshape(nc, ns, Nn)
-        d1 = dG.copy()
-        d1[1:] -= dG[:-1]
-        dFp = geo.area[..., None] * ((c_gam / dt) * dG + U * d1 / geo.dc[..., None])
-        return distribute_to_nodes(dFp).reshape(Nn, Nn)
-
-    def load_stiffness(self, r, dp):
-        """dF/dr at fixed pressure jump dp: the follower-load part of the Jacobian (sparse).
-
-        With F_panel = -[p] e1 x e2 (e1 = d1r h1, e2 = d2r h2 at the panel centre, so that
-        |e1 x e2| is the panel area), d F_panel = -[p] (de1 x e2 + e1 x de2), distributed
-        to the corners like the load. Returns a (3 Nn x 3 Nn) CSR matrix in the node-major DOF
-        order (i*(ns+1) + j)*3 + k. It matters at large deflection, where [p] = O(1) turns
-        with the surface; the flat-state Jacobians do not contain it.
-        """
-        import scipy.sparse as sp
-
-        nc, ns = self.nc, self.ns
-        r = np.asarray(r, dtype=float)
-        r00, r01, r10, r11 = r[:-1, :-1], r[:-1, 1:], r[1:, :-1], r[1:, 1:]
-        e1 = 0.5 * (r10 + r11 - r00 - r01)
-        e2 = 0.5 * (r01 - r00 + r11 - r10)
-        # corners (di, dj) in the order 00, 01, 10, 11 and their weights in e1, e2
-        corners = ((0, 0), (0, 1), (1, 0), (1, 1))
-        c1 = (-0.5, -0.5, 0.5, 0.5)
-        c2 = (-0.5, 0.5, -0.5, 0.5)
-
-        def skew(v):  # (..., 3) -> (..., 3, 3), skew(v) @ w = v x w
-            z = np.zeros(v.shape[:-1])
-            return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1),
-                             np.stack([v[..., 2], z, -v[..., 0]], -1),
-                             np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
-
-        S1, S2 = skew(e1), skew(e2)
-        ii, jj = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
-        rows, cols, vals = [], [], []
-        k3 = np.arange(3)
-        for a, (ai, aj) in enumerate(corners):
-            # d F_panel / d r_a = -dp (-c1_a skew(e2) + c2_a skew(e1))
-            blk = -np.asarray(dp)[..., None, None] * (-c1[a] * S2 + c2[a] * S1)  # (nc, ns, 3, 3)
-            na = (ii + ai) * (ns + 1) + (jj + aj)
-            for bi, bj in corners:
-                wb = W_TRAIL if bi else W_LEAD
-                nb = (ii + bi) * (ns + 1) + (jj + bj)
-                R = (3 * nb)[..., None, None] + k3[:, None]
-                C = (3 * na)[..., None, None] + k3[None, :]
-                rows.append(np.broadcast_to(R, blk.shape).ravel())
-                cols.append(np.broadcast_to(C, blk.shape).ravel())
-                vals.append(wb * blk.ravel())
-        n = 3 * (nc + 1) * (ns + 1)
-        return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                             shape=(n, n))
-
-    def jacobian(self, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
-                 c_gam: float = 1.5) -> np.ndarray:
-        """Approximate dF/dr, dense (3Nn x 3Nn), node-major DOFs (i*(ns+1)+j)*3+k, about the
-        surface r evaluated as ``ev`` (the initial quasi-Newton Jacobian at large deflection).
-
-        Frozen influence matrix and wake; the node velocity enters as v = (c_vel/dt) r + history
-        and dGamma/dt = (c_gam/dt) Gamma + history. Kept: the response of Gamma to the normal
-        velocity (all three components through n) and to the slope in the U e_x . n term, the
-        response of [p] to dGamma (unsteady and convective terms) and to the membrane's
-        tangential velocity in Q . t1, Q . t2, and the follower load (:meth:`load_stiffness`).
-        At the flat state it reduces to :meth:`flat_z_jacobian` in the z-z block.
-        """
-        nc, ns = self.nc, self.ns
-        N, Nn = nc * ns, (nc + 1) * (ns + 1)
-        geo = ev.geometry
-        q1, q2 = ev.q
-        cv, cg = c_vel / dt, c_gam / dt
-        K = self._body_influence(geo, U * dt * (0.5 if self.shed == "midpoint" else 1.0))
-        nrm = geo.normal.reshape(N, 3)
-        A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
-        eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
-        S = at_collocation(eye).reshape(N, Nn)
-        G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / self.h1
-              ).reshape(N, Nn)
-        # d rhs / d r_(node, k): rhs = -n . (U e_x + u_w - v)
-        drhs = cv * nrm[:, None, :] * S[:, :, None]  # (N, Nn, 3)
-        drhs[:, :, 2] += (nrm[:, 2] * U)[:, None] * G1
-        dG = np.linalg.solve(A, drhs.reshape(N, 3 * Nn)).reshape(nc, ns, 3 * Nn)
-        d1 = dG.copy()
-        d1[1:] -= dG[:-1]
-        dGp = np.pad(dG, ((0, 0), (1, 1), (0, 0)))
-        d2 = 0.5 * (dGp[:, 2:] - dGp[:, :-2])
-        g = ev.gamma
-        g1 = g.copy()
-        g1[1:] -= g[:-1]
-        gp = np.pad(g, ((0, 0), (1, 1)))
-        g2 = 0.5 * (gp[:, 2:] - gp[:, :-2])
-        dc, db = geo.dc[..., None], geo.db[..., None]
-        # tangential membrane velocity in Q . t: dq = -(c_vel/dt) t . (S dr)
-        dq1 = (-cv * geo.tau1.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
-        dq2 = (-cv * geo.tau2.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
-        ddp = -(cg * dG + q1[..., None] * d1 / dc + q2[..., None] * d2 / db
-                + dq1 * (g1 / geo.dc)[..., None] + dq2 * (g2 / geo.db)[..., None])
-        dFp = -(geo.area[..., None] * geo.normal)[..., :, None] * ddp[..., None, :]
-        J = distribute_to_nodes(dFp).reshape(3 * Nn, 3 * Nn)
-        return J + self.load_stiffness(r, ev.dp).toarray()
+        # shed: the ring between the line shed now (D) and the previous one gets Gamma_TE
+        self.sheet.shed(ev.gamma[-1], ev.distance)

@@ -1,7 +1,7 @@
 """Prescribed kinematics (``membrane="prescribed"``): fluid loads on a surface whose motion is given.
 
 The surface motion is a callable ``kin(t) -> r`` returning the node positions (nc+1, ns+1, 3) in
-the conventions of :mod:`solver.vortex_lattice` (lengths in half-chords, free stream U(t) e_x).
+the conventions of :mod:`solver.fluid.lattice` (lengths in half-chords, free stream U(t) e_x).
 Node velocities come from an optional second callable, or else from a centred difference of
 ``kin`` with step 1e-3 dt (the callables are smooth functions of t, so this is accurate to
 ~1e-12). The free-stream speed is a third callable ``U(t)``.
@@ -25,7 +25,8 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from .vortex_lattice import VortexLattice, flat_nodes
+from .geometry import flat_nodes
+from .lattice import VortexLattice
 
 
 @dataclass(frozen=True)
@@ -85,7 +86,7 @@ def run_prescribed(case, kinematics=None, progress=False, fluid: VortexLattice |
     """Fluid loads on the prescribed motion for steps t = dt, 2 dt, ..., t_end.
 
     Returns a Dataset with per-step ``t``, ``cl``, ``lift``, ``gamma_total`` (span-integrated
-    trailing-edge circulation, see :class:`~solver.vortex_lattice.Evaluation`) and the final
+    trailing-edge circulation, see :class:`~solver.fluid.lattice.Evaluation`) and the final
     ``dp(i_panel, j_panel)`` and ``gamma(i_panel, j_panel)``; attrs hold the case (JSON), its
     run id, the wall time and the fluid's timing breakdown.
     """

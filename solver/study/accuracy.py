@@ -1,6 +1,6 @@
 """Accuracy against cost: errors of numerical variants relative to a reference run.
 
-Scene kind ``accuracy`` (:data:`solver.scenes.KINDS`): the scene's ``points`` are physical cases,
+Scene kind ``accuracy`` (:data:`solver.study.scenes.KINDS`): the scene's ``points`` are physical cases,
 its ``variants`` numerical settings (resolution, dt, wake, tolerance, strain law, ...), and
 ``plot.reference`` the index of the variant taken as the exact answer (the finest run). For every
 point, each variant's run is compared with the reference run of the same point:
@@ -10,10 +10,10 @@ point, each variant's run is compared with the reference run of the same point:
 ``shape``       max |z - z_ref| / max |z_ref| over the final surface, the reference surface
                 interpolated bilinearly in (alpha1, alpha2) onto the run's nodes (steady only);
 ``frequency``   |f - f_ref| / f_ref, f the dominant frequency of the late window
-                (:func:`solver.outcomes.long_time`; only where the reference oscillates);
+                (:func:`solver.study.outcomes.long_time`; only where the reference oscillates);
 ``amplitude``   |A - A_ref| / A_ref, A = late-time max |z| (only where the reference oscillates);
 ``growth_rate`` |s - s_ref| / |s_ref|, s the growth rate of the linear phase
-                (:func:`solver.outcomes.growth_phase`).
+                (:func:`solver.study.outcomes.growth_phase`).
 
 A measure is NaN where it does not apply or where either run did not end ``ok``. ``wall_time`` is
 the run's stepping time in seconds (store attribute). A run is on the Pareto front of a measure
@@ -84,7 +84,7 @@ def error_table(spec: dict, table: pd.DataFrame, store_of) -> pd.DataFrame:
     """One row per run of an accuracy scene: point, variant, status, cost and the error of each
     measure against the point's reference run, with ``pareto_<measure>`` flags.
 
-    spec: :meth:`solver.scenes.Scene.spec`; table: the scene's outcome rows; store_of: run id ->
+    spec: :meth:`solver.study.scenes.Scene.spec`; table: the scene's outcome rows; store_of: run id ->
     store path (or an opened Dataset, or None)."""
     ref_label = spec["variants"][spec["plot"].get("reference", 0)]
     rows_by_id = {r["run_id"]: r for r in table.to_dict("records")} if len(table) else {}

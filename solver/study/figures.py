@@ -1,6 +1,6 @@
 """Figures of a scene, drawn from run stores and outcome rows (matplotlib, Agg backend).
 
-One function per figure kind (see :data:`solver.scenes.KINDS`), all called through
+One function per figure kind (see :data:`solver.study.scenes.KINDS`), all called through
 :func:`draw_scene`. Runs whose status is not ``ok`` are left blank and marked with their status.
 
 Conventions shared with the paper: midspan snapshots (z against x along alpha2 = 0) in shades of gray
@@ -568,7 +568,7 @@ def draw_ic_comparison(runs: _Runs):
 
 def draw_accuracy(runs: _Runs):
     """Error against wall time per point (rows) and measure (columns), log-log; every variant
-    labelled, the Pareto front joined, the reference's wall time dashed (solver.accuracy)."""
+    labelled, the Pareto front joined, the reference's wall time dashed (solver.study.accuracy)."""
     import pandas as pd
 
     from .accuracy import MEASURES, error_table
@@ -627,7 +627,7 @@ assert set(DRAW) == set(KINDS)
 def draw_scene(spec: dict, table, store_of, out=None):
     """Draw the figure of a scene.
 
-    spec: :meth:`solver.scenes.Scene.spec` (name, kind, description, plot, coords, runs);
+    spec: :meth:`solver.study.scenes.Scene.spec` (name, kind, description, plot, coords, runs);
     table: pandas DataFrame of outcome rows (``run_id`` + outcome columns), e.g. the scene table;
     store_of: run_id -> path of its store; out: PNG path (written) -- the figure is returned.
     """

@@ -41,12 +41,9 @@ Frequencies are in cycles per unit time (time unit L/U); growth rates in 1/time.
 
 from __future__ import annotations
 
-import json
 import math
 import os
-import shutil
 import warnings
-from pathlib import Path
 
 import numpy as np
 
@@ -60,12 +57,6 @@ __all__ = [
     "sidedness",
     "spanwise_waves",
     "open_run",
-    "write_store",
-    "diagnostics",
-    "synthetic_dataset",
-    "synthetic_simulate",
-    "error_dataset",
-    "outcome_table",
 ]
 
 #: classifier thresholds (documented in README.md ("The sweep pipeline"))
@@ -561,179 +552,3 @@ def classify(ds_or_path, params=None) -> dict:
         a2 = ds["alpha2"].values if "alpha2" in ds.coords else np.linspace(-1, 1, ds.sizes["j"])
         row.update(spanwise_waves(tl, ds["zc_mean"].values[late], a2, p))
     return row
-
-
-# ----- stores --------------------------------------------------------------------------------------
-
-
-# the store writer of the solver (atomic: <store>.partial-<pid>, then rename)
-from .simulation import write_store  # noqa: E402
-
-
-def _trapz_weights(x):
-    w = np.zeros_like(x, dtype=float)
-    d = np.diff(x)
-    w[:-1] += d / 2
-    w[1:] += d / 2
-    return w
-
-
-def diagnostics(z, alpha1, alpha2):
-    """z_center(t), z_asymm(t) (paper eq. zasymmetry) and zc_mean(t, j) from z(t, i, j), with the
-    solver's own definitions (:mod:`solver.diagnostics`) and trapezoidal weights on the nodes."""
-    from . import diagnostics as D
-
-    z = np.asarray(z, float)
-    w1, w2 = _trapz_weights(alpha1), _trapz_weights(alpha2)
-    z_center = np.array([D.z_center(zk) for zk in z])
-    z_asymm = np.array([D.z_asymm(zk, w1, w2) for zk in z])
-    zc = 0.5 * np.einsum("tij,i->tj", z, w1)
-    return z_center, z_asymm, zc
-
-
-def synthetic_dataset(case, zfunc, *, t=None, status="ok", reason="", stop_reason="t_end",
-                      wall_time=1.0, iterations=3, solver_version="synthetic"):
-    """A dataset with the exact store layout of ``solver.simulate`` from an analytic z field.
-
-    ``zfunc(t, alpha1, alpha2)`` is evaluated on broadcast arrays of shape (t,1,1), (1,i,1), (1,1,j).
-    """
-    import xarray as xr
-
-    if t is None:
-        t = np.arange(0.0, case.t_end + 1e-9, case.dt * case.output_every)
-    t = np.asarray(t, float)
-    a1 = np.linspace(-1.0, 1.0, case.n_chord + 1)
-    a2 = np.linspace(-case.chi, case.chi, case.n_span + 1)
-    z = np.broadcast_to(zfunc(t[:, None, None], a1[None, :, None], a2[None, None, :]),
-                        (len(t), len(a1), len(a2))).astype(float)
-    r = np.empty(z.shape + (3,))
-    r[..., 0] = a1[None, :, None]
-    r[..., 1] = a2[None, None, :]
-    r[..., 2] = z
-    zc, za, zm = diagnostics(z, a1, a2)
-    n_steps = int(round((t[-1] if len(t) else 0.0) / case.dt))
-    zt = np.gradient(z, t, axis=0) if len(t) > 1 else np.zeros_like(z)
-    ek = 0.5 * (case.R1 or 1.0) * (zt**2).sum(axis=(1, 2)) * (2.0 / case.n_chord) * (2 * case.chi / case.n_span)
-    ds = xr.Dataset(
-        {
-            "r": (("t", "i", "j", "xyz"), r),
-            "z_center": (("t",), zc),
-            "z_asymm": (("t",), za),
-            "zc_mean": (("t", "j"), zm),
-            "energy_kinetic": (("t",), ek),
-            "energy_elastic": (("t",), np.zeros(len(t))),
-            "iterations": (("step",), np.full(n_steps, iterations, dtype=np.int32)),
-            "residual": (("step",), np.full(n_steps, 1e-10)),
-            "t_step": (("step",), case.dt * np.arange(1, n_steps + 1)),
-        },
-        coords={"t": t, "alpha1": ("i", a1), "alpha2": ("j", a2), "xyz": ["x", "y", "z"]},
-    )
-    ds.attrs.update(
-        case=json.dumps(case.to_dict()),
-        run_id=case.run_id,
-        status=status,
-        reason=reason,
-        t_reached=float(t[-1]) if len(t) else 0.0,
-        wall_time=float(wall_time),
-        n_steps=n_steps,
-        n_iterations=int(n_steps * iterations),
-        solver_version=solver_version,
-        stop_reason=stop_reason,
-    )
-    return ds
-
-
-def error_dataset(case, reason: str, wall_time: float = 0.0):
-    """An empty run (no output times) with status ``error`` (a simulator exception, recorded)."""
-    return synthetic_dataset(case, lambda t, a1, a2: 0.0 * t, t=[], status="error", reason=reason,
-                             stop_reason="failed", wall_time=wall_time, iterations=0,
-                             solver_version="error")
-
-
-def synthetic_simulate(case, store=None, progress=False):
-    """A stand-in for ``solver.simulate`` (pipeline tests): a deterministic analytic motion.
-
-    In vacuo (``fluid="none"``): a neutral standing oscillation. Otherwise exponential growth at
-    rate 2 (0.35 - T0) from 1e-3 saturating at 0.3 (logistic), with a spanwise wave travelling at a
-    frequency 0.2 / (1 + R1) on top; ``stop="growth_measured"`` stops once the amplitude has grown or
-    decayed by ``stop_growth``. ``max_iter == 1`` gives a ``not_converged`` run that stops halfway;
-    ``max_iter == 2`` raises RuntimeError (a crash of the tooling, for pipeline tests).
-    """
-    if case.max_iter == 2:
-        raise RuntimeError("synthetic crash (max_iter == 2)")
-    T0 = case.tensions[0] if case.membrane == "dynamic" else 0.3
-    R1 = case.R1 or 1.0
-    dt_out = case.dt * case.output_every
-    t = np.arange(0.0, case.t_end + 1e-9, dt_out)
-    status, reason, stop_reason = "ok", "", "t_end"
-    A0, Asat = 1e-3, 0.3
-    lam = 2.0 * (0.35 - T0)
-    chi = case.chi
-
-    def amp(tt):
-        g = np.exp(lam * tt)
-        return A0 * g / (1.0 + A0 * (g - 1.0) / Asat)
-
-    if case.fluid == "none":
-        def zf(tt, a1, a2):
-            return A0 * np.cos(0.5 * np.pi * a1) * np.cos(0.5 * np.pi * a2 / chi) * np.cos(2 * np.pi * 0.3 * tt)
-    else:
-        f = 0.2 / (1.0 + R1)
-
-        def zf(tt, a1, a2):
-            A = amp(tt)
-            hump = np.cos(0.5 * np.pi * a1) * np.cos(0.5 * np.pi * a2 / chi)
-            wave = 0.3 * np.sin(np.pi * a2 / chi - 2 * np.pi * f * tt) * np.cos(0.5 * np.pi * a1)
-            return A * (hump + (A / Asat) * wave)
-
-        if case.stop == "growth_measured":
-            ratio = amp(t) / A0
-            hit = np.nonzero((ratio >= case.stop_growth) | (ratio <= 1.0 / case.stop_growth))[0]
-            if hit.size:
-                k = int(hit[0])
-                stop_reason = "grew" if ratio[k] > 1 else "decayed"
-                t = t[: k + 1]
-    if case.max_iter == 1:
-        t = t[: max(2, len(t) // 2)]
-        status, reason = "not_converged", f"quasi-Newton did not converge at t = {t[-1]:.3g}"
-        stop_reason = "failed"
-    ds = synthetic_dataset(case, zf, t=t, status=status, reason=reason, stop_reason=stop_reason,
-                           wall_time=0.01, solver_version="synthetic")
-    if store is not None:
-        write_store(ds, store)
-    return ds
-
-
-# ----- tables ----------------------------------------------------------------------------------
-
-
-def outcome_table(outcome_files, runs_csv, columns, spec=None):
-    """Outcome rows (JSON files) joined with run parameters from ``runs.csv``.
-
-    Without ``spec`` (outcomes.csv): run_id, scenes, the parameter ``columns``, :data:`COLUMNS`,
-    one row per run in runs.csv order. With a scene ``spec`` (results/tables/<scene>.csv): one row
-    per scene run in scene order, its coordinates (axes and point fields) first.
-    """
-    import pandas as pd
-
-    rows = {}
-    for path in outcome_files:
-        with open(path) as fh:
-            row = json.load(fh)
-        rows[row["run_id"]] = row
-    runs = pd.read_csv(runs_csv, dtype={"run_id": str})
-    cols = [c for c in columns if c in runs.columns]
-    params = runs.set_index("run_id")
-    if spec is None:
-        ids = [r for r in runs["run_id"] if r in rows]
-        head = pd.DataFrame({"run_id": ids, "scenes": [params.at[r, "scenes"] for r in ids]})
-        lead_cols = []
-    else:
-        ids = [rid for rid, _ in spec["runs"]]
-        lead_cols = [c for c in spec["coords"] if c in params.columns]
-        # coordinates as the cases have them (a point that leaves a field out has its default)
-        head = pd.concat([pd.DataFrame({"run_id": ids}), params.loc[ids, lead_cols].reset_index(drop=True)], axis=1)
-    rest = [c for c in cols if c not in lead_cols]
-    body = params.loc[ids, rest].reset_index(drop=True) if ids else pd.DataFrame(columns=rest)
-    outc = pd.DataFrame([{c: rows.get(r, {}).get(c) for c in COLUMNS} for r in ids], columns=COLUMNS)
-    return pd.concat([head.reset_index(drop=True), body, outc], axis=1)

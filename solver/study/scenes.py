@@ -28,8 +28,8 @@ can switch between isotropic and anisotropic pretension. A scalar anywhere may b
 Runs are identified by :attr:`Case.run_id` (a content hash that leaves out default values), so a run
 needed by several scenes is computed once, and adding an axis at its default value keeps every id.
 
-Other top-level keys: ``cost`` (constants of :func:`estimate_runtime_minutes`), ``classify``
-(thresholds of :mod:`solver.outcomes`), ``simulator`` (``"module:function"`` that runs one case;
+Other top-level keys: ``cost`` (constants of :func:`solver.study.cost.estimate_runtime_minutes`), ``classify``
+(thresholds of :mod:`solver.study.outcomes`), ``simulator`` (``"module:function"`` that runs one case;
 default ``solver.simulate:simulate``), ``on_error`` (``fail``: a Python exception inside the simulator
 fails the job; ``record``: it is recorded as a store with status ``error``), ``threads_per_run``.
 """
@@ -45,24 +45,20 @@ import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
-import numpy as np
 
-from . import case as _case
-from .case import Case, _sig
+from .. import case as _case
+from ..case import Case, _sig
+from .cost import COST, estimate_mem_mb, estimate_runtime_minutes
 
 __all__ = [
     "ConfigError",
     "KINDS",
     "CASE_FIELDS",
-    "COST",
     "load_config",
     "check_config",
     "Sweep",
     "SceneRun",
     "Scene",
-    "estimate_runtime_minutes",
-    "estimate_mem_mb",
-    "work_estimate",
 ]
 
 
@@ -88,7 +84,7 @@ CHOICES = {
 _COMMON_PLOT = {"title": None, "select": None}
 _GRID_PLOT = {"x": "R1", "y": "T0"}
 
-#: figure kinds and their ``plot:`` options with defaults (see solver.figures for what they draw)
+#: figure kinds and their ``plot:`` options with defaults (see solver.study.figures for what they draw)
 KINDS: dict[str, dict] = {
     # R1-T0 grid; per cell midspan and midchord snapshot sequences over a late window + a 3-D surface
     "phase_mosaic": {**_COMMON_PLOT, **_GRID_PLOT, "n_snapshots": 11, "window": "auto", "surface": True},
@@ -103,7 +99,7 @@ KINDS: dict[str, dict] = {
     # one row per case: 3-D snapshots at chosen times with t and dz = z_max - z_min in the titles
     "ic_comparison": {**_COMMON_PLOT, "times": 8},
     # error against wall time of each variant relative to the reference variant (by index), per
-    # point; the Pareto front marked (solver.accuracy); needs ``variants``
+    # point; the Pareto front marked (solver.study.accuracy); needs ``variants``
     "accuracy": {**_COMMON_PLOT, "reference": 0},
 }
 
@@ -111,34 +107,6 @@ SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plo
 TOP_KEYS = ("defaults", "scenes", "cost", "classify", "simulator", "on_error", "threads_per_run")
 RESERVED_SCENE_NAMES = ("outcomes", "runs")
 SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
-
-#: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
-COST = {
-    # per time step: seconds per (body point x vortex segment) interaction -- the body influence
-    # and the wake velocity are summed once per step (fluid_update="per_step") -- plus, per
-    # nonlinear iteration, seconds per point^2 (dense fluid solve and quasi-Newton LU solves) and
-    # a fixed seconds per iteration (Python overhead). Fitted by benchmarks/fit_cost.py (full
-    # wake, dt = 0.05, wake_length = 20, one thread, this project's 2-core machine): see
-    # benchmarks/RESULTS.md for the fit (3.79e-9, 8.01e-9, 0.99e-3; every size from 8 x 8 to
-    # 20 x 40 within +-13 %).
-    "seconds_per_interaction": 3.8e-9,
-    "seconds_per_point2": 8.0e-9,
-    "seconds_per_iteration": 1.0e-3,
-    # nonlinear (quasi-Newton) iterations per time step, a run's mean: 0-1 at steady states,
-    # 3-5 in transients and oscillations (a 20 x 40 run to t = 1000: 1.1)
-    "iterations_per_step": 3.0,
-    # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
-    "overhead_minutes": 0.1,
-    # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
-    "safety_factor": 2.0,
-    "min_runtime_minutes": 5,
-    # cap of a job's time limit (a partition's maximum); a longer run is killed there and its
-    # retry resumes from the run's checkpoint
-    "max_runtime_minutes": 2880,
-    # memory request: base + per-run arrays (see estimate_mem_mb)
-    "mem_mb_base": 1000,
-}
-
 
 def _allowed_fields() -> str:
     return ", ".join(sorted(CASE_FIELDS))
@@ -699,81 +667,3 @@ def check_config(cfg) -> None:
     th = cfg.get("threads_per_run")
     if th is not None and (not isinstance(th, int) or isinstance(th, bool) or th < 1):
         raise ConfigError(f"threads_per_run = {th!r} is invalid: allowed an integer >= 1")
-
-
-# ----- cost model ------------------------------------------------------------------------------
-
-
-def wake_rows(length: float, case: Case) -> float:
-    """Wake rings per strip summed at evaluation for a wake ``length`` half-chords long (U = 1):
-    every ring up to ``wake_near``, then blocks growing by (1 + wake_coarsening) (see
-    solver.vortex_lattice.coarsen_wake), plus the lumped far ring."""
-    dt, near, ratio = case.dt, case.wake_near, case.wake_coarsening
-    if ratio <= 0 or length <= near:
-        return length / dt + 1.0
-    start = max(near, dt / ratio)  # below dt / ratio a block is a single ring
-    rows = min(start, length) / dt
-    if length > start:
-        rows += math.log(length / start) / math.log1p(ratio)
-    return rows + 1.0
-
-
-def work_estimate(case: Case) -> dict:
-    """Counts behind the cost model: steps, body points, body and (time-averaged) wake segments."""
-    steps = case.n_steps
-    points = (case.n_chord + 1) * (case.n_span + 1)
-    if case.fluid == "none":
-        return {"steps": steps, "points": points, "body_segments": 0, "wake_segments": 0}
-    # vortex-ring lattice on the body: shared ring edges
-    body_segments = case.n_chord * (case.n_span + 1) + case.n_span * (case.n_chord + 1)
-    # one wake row is shed per step and convected by U = 1, kept up to wake_length, far-wake rows
-    # merged by the coarsening: rows(min(t, wake_length)), averaged over the run (midpoint rule)
-    T = case.t_end
-    ts = (np.arange(32) + 0.5) * T / 32
-    mean_rows = float(np.mean([wake_rows(min(t, case.wake_length), case) for t in ts]))
-    wake_segments = mean_rows * (2 * case.n_span + 1)
-    return {"steps": steps, "points": points, "body_segments": body_segments, "wake_segments": wake_segments}
-
-
-def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
-    """Estimated wall time of one run in minutes (single thread).
-
-    minutes = overhead + steps x [points x (body + wake segments) x seconds_per_interaction
-                                  + iterations_per_step x (points^2 x seconds_per_point2
-                                                           + seconds_per_iteration)] / 60
-
-    with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
-    over the run (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with
-    "iterate" both sums count (iterations_per_step + 1) times. In vacuo (``fluid="none"``) the fluid terms vanish and the
-    elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"`` runs are costed
-    at their cap ``t_end`` (an upper bound). Constants: :data:`COST`, fitted by
-    benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels (override with the config key ``cost:``).
-    """
-    c = {**COST, **(cost or {})}
-    w = work_estimate(case)
-    its = c["iterations_per_step"]
-    if case.fluid == "none":
-        segments = 30.0  # elastic work only
-    else:
-        # the Biot-Savart sums are done once per step, or at every evaluate (iterations + 1)
-        # for the parts that fluid_update recomputes
-        body = w["body_segments"] * (1.0 if case.fluid_update == "per_step" else its + 1.0)
-        wake = w["wake_segments"] * (its + 1.0 if case.fluid_update == "iterate" else 1.0)
-        segments = body + wake
-    per_step = (w["points"] * segments * c["seconds_per_interaction"]
-                + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
-    return c["overhead_minutes"] + w["steps"] * per_step / 60.0
-
-
-def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:
-    """Memory request: base + stored trajectory + body influence matrices + wake, times 2."""
-    c = {**COST, **(cost or {})}
-    w = work_estimate(case)
-    n_out = w["steps"] // case.output_every + 2
-    traj = n_out * w["points"] * 3 * 8
-    panels = case.n_chord * case.n_span
-    matrices = 4 * panels * panels * 8 if case.fluid != "none" else 0
-    wake = (case.wake_length / case.dt + 1) * (case.n_span + 1) * 3 * 8 * 4
-    return int(c["mem_mb_base"] + math.ceil(2 * (traj + matrices + wake) / 1e6))
-
-

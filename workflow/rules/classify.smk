@@ -1,4 +1,4 @@
-# One outcome row per run, from its store (solver.outcomes.classify).
+# One outcome row per run, from its store (solver.study.outcomes.classify).
 
 
 rule classify:

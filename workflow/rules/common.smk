@@ -1,4 +1,4 @@
-# Helpers shared by the rules: everything comes from SWEEP (solver.scenes.Sweep of the config).
+# Helpers shared by the rules: everything comes from SWEEP (solver.study.scenes.Sweep of the config).
 import json
 
 RUN_IDS = sorted(SWEEP.runs)
@@ -11,7 +11,7 @@ def _quarantine_corrupt_stores():
     (<id>.zarr.corrupt-<n>) and their outcome rows dropped, so Snakemake recomputes them."""
     from pathlib import Path
 
-    from solver.simulation import quarantine_store, verify_store
+    from solver.store import quarantine_store, verify_store
 
     bad = set()
     for rid in RUN_IDS:

@@ -1,4 +1,4 @@
-# One figure per scene, drawn from its table and its runs' stores (solver.figures).
+# One figure per scene, drawn from its table and its runs' stores (solver.study.figures).
 
 
 rule figure:

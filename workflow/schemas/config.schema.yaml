@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Sweep configuration of the membrane-flutter study (config/*.yaml). Checked first by
-  solver.scenes.check_config / Sweep (messages naming the bad key or scene), then by this schema
+  solver.study.scenes.check_config / Sweep (messages naming the bad key or scene), then by this schema
   through snakemake.utils.validate. The Case fields listed under $defs/overrides must match
   solver.case.Case (tests/test_scenes.py checks it); ranges of single values are checked by Case.
 type: object
@@ -20,7 +20,7 @@ properties:
       not: {enum: [outcomes, runs]}
     additionalProperties: {$ref: "#/$defs/scene"}
   cost:
-    description: Constants of solver.scenes.estimate_runtime_minutes / estimate_mem_mb.
+    description: Constants of solver.study.cost.estimate_runtime_minutes / estimate_mem_mb.
     type: object
     additionalProperties: false
     properties:
@@ -34,7 +34,7 @@ properties:
       max_runtime_minutes: {type: number, minimum: 0}
       mem_mb_base: {type: number, minimum: 0}
   classify:
-    description: Thresholds of solver.outcomes (DEFAULTS).
+    description: Thresholds of solver.study.outcomes (DEFAULTS).
     type: object
     additionalProperties: {type: number, minimum: 0}
   simulator:
@@ -152,7 +152,7 @@ $defs:
         propertyNames: {$ref: "#/$defs/case_field"}
         additionalProperties: {$ref: "#/$defs/axis"}
       plot:
-        description: options of the kind (solver.scenes.KINDS)
+        description: options of the kind (solver.study.scenes.KINDS)
         type: object
   case_field:
     enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, n_chord,

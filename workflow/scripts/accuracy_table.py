@@ -1,11 +1,11 @@
-"""Rule accuracy_table: errors against the reference variant of an accuracy scene (solver.accuracy)."""
+"""Rule accuracy_table: errors against the reference variant of an accuracy scene (solver.study.accuracy)."""
 
 import contextlib
 import json
 
 import pandas as pd
 
-from solver.accuracy import error_table
+from solver.study.accuracy import error_table
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):

@@ -1,10 +1,10 @@
-"""Rule classify: one outcome row (JSON) from a run store (solver.outcomes.classify)."""
+"""Rule classify: one outcome row (JSON) from a run store (solver.study.outcomes.classify)."""
 
 import contextlib
 import json
 
-from solver.outcomes import classify
-from solver.simulation import quarantine_store, verify_store
+from solver.study.outcomes import classify
+from solver.store import quarantine_store, verify_store
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):

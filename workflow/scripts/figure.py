@@ -1,11 +1,11 @@
-"""Rule figure: the figure of one scene (solver.figures.draw_scene)."""
+"""Rule figure: the figure of one scene (solver.study.figures.draw_scene)."""
 
 import contextlib
 import json
 
 import pandas as pd
 
-from solver.figures import draw_scene
+from solver.study.figures import draw_scene
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):

@@ -2,7 +2,7 @@
 
 import contextlib
 
-from solver.scenes import Sweep
+from solver.study.scenes import Sweep
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):

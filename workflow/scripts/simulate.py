@@ -9,7 +9,7 @@ import traceback
 os.environ.setdefault("NUMBA_NUM_THREADS", str(snakemake.threads))  # noqa: F821 (before numba)
 
 from solver.case import Case  # noqa: E402
-from solver.outcomes import error_dataset, write_store  # noqa: E402
+from solver.store import error_dataset, write_store  # noqa: E402
 
 sm = snakemake  # noqa: F821
 out = sm.output[0]

@@ -3,7 +3,7 @@
 import contextlib
 import json
 
-from solver.outcomes import outcome_table
+from solver.study.tables import outcome_table
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):

@@ -1,6 +1,6 @@
 # Cluster runs: snakemake --executor slurm --profile workflow/profiles/slurm
 # One SLURM job per run (rule simulate); its runtime (minutes) and mem_mb come from the cost model
-# solver.scenes.estimate_runtime_minutes (x safety_factor, x attempt on a retry); classify, tables
+# solver.study.cost.estimate_runtime_minutes (x safety_factor, x attempt on a retry); classify, tables
 # and figures run on the submitting node (localrules).
 executor: slurm
 jobs: 200                 # jobs queued at once

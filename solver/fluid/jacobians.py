@@ -1,0 +1,135 @@
+"""Linearizations of the vortex-lattice loads: the Jacobians the quasi-Newton stepper starts from.
+
+Each function takes the :class:`~solver.fluid.lattice.VortexLattice` ``fl`` whose loads it
+linearizes; DOFs are node-major, (i*(ns+1) + j)*3 + k (k = x, y, z), nodes flattened
+i*(ns+1) + j as in :mod:`solver.fluid.geometry`. ``c_vel/dt`` and ``c_gam/dt`` are the leading
+coefficients of the backward differences for the node velocity and dGamma/dt (BDF2: 3/2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .geometry import W_LEAD, W_TRAIL, at_collocation, distribute_to_nodes, flat_nodes, panel_geometry
+from .lattice import Evaluation
+
+
+def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 1.5):
+    """Exact dF_z/dz ((nc+1)(ns+1) square, nodes flattened i*(ns+1)+j) at the flat rest state.
+
+    Linearization of ``evaluate`` about r = flat, Gamma = 0, no committed wake, the newest
+    wake ring U*dt long, when the node velocity is v = (c_vel/dt) z + (history) and
+    dGamma/dt = (c_gam/dt) Gamma + (history) (BDF2: c = 3/2). At that state [p] = 0, so
+    only the change of Gamma contributes:
+        dGamma = A0^-1 (U d1z_c + (c_vel/dt) z_c),
+        dF_z,panel = A_ij ((c_gam/dt) dGamma_ij + U (dGamma_ij - dGamma_{i-1,j}) / dc_ij),
+    distributed to the corners like the load.
+    """
+    nc, ns = fl.nc, fl.ns
+    N, Nn = nc * ns, (nc + 1) * (ns + 1)
+    geo = panel_geometry(flat_nodes(nc, ns, fl.chi), fl.h1, fl.h2)
+    K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
+    A0 = K[..., 2].reshape(N, N)  # n = e_z
+    eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
+    S = at_collocation(eye).reshape(N, Nn)  # z at the collocation points
+    G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / fl.h1
+          ).reshape(N, Nn)  # d1 z there (n_x = -d1 z)
+    dG = np.linalg.solve(A0, U * G1 + (c_vel / dt) * S).reshape(nc, ns, Nn)
+    d1 = dG.copy()
+    d1[1:] -= dG[:-1]
+    dFp = geo.area[..., None] * ((c_gam / dt) * dG + U * d1 / geo.dc[..., None])
+    return distribute_to_nodes(dFp).reshape(Nn, Nn)
+
+def load_stiffness(fl, r, dp):
+    """dF/dr at fixed pressure jump dp: the follower-load part of the Jacobian (sparse).
+
+    With F_panel = -[p] e1 x e2 (e1 = d1r h1, e2 = d2r h2 at the panel centre, so that
+    |e1 x e2| is the panel area), d F_panel = -[p] (de1 x e2 + e1 x de2), distributed
+    to the corners like the load. Returns a (3 Nn x 3 Nn) CSR matrix in the node-major DOF
+    order (i*(ns+1) + j)*3 + k. It matters at large deflection, where [p] = O(1) turns
+    with the surface; the flat-state Jacobians do not contain it.
+    """
+
+    nc, ns = fl.nc, fl.ns
+    r = np.asarray(r, dtype=float)
+    r00, r01, r10, r11 = r[:-1, :-1], r[:-1, 1:], r[1:, :-1], r[1:, 1:]
+    e1 = 0.5 * (r10 + r11 - r00 - r01)
+    e2 = 0.5 * (r01 - r00 + r11 - r10)
+    # corners (di, dj) in the order 00, 01, 10, 11 and their weights in e1, e2
+    corners = ((0, 0), (0, 1), (1, 0), (1, 1))
+    c1 = (-0.5, -0.5, 0.5, 0.5)
+    c2 = (-0.5, 0.5, -0.5, 0.5)
+
+    def skew(v):  # (..., 3) -> (..., 3, 3), skew(v) @ w = v x w
+        z = np.zeros(v.shape[:-1])
+        return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1),
+                         np.stack([v[..., 2], z, -v[..., 0]], -1),
+                         np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+
+    S1, S2 = skew(e1), skew(e2)
+    ii, jj = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
+    rows, cols, vals = [], [], []
+    k3 = np.arange(3)
+    for a, (ai, aj) in enumerate(corners):
+        # d F_panel / d r_a = -dp (-c1_a skew(e2) + c2_a skew(e1))
+        blk = -np.asarray(dp)[..., None, None] * (-c1[a] * S2 + c2[a] * S1)  # (nc, ns, 3, 3)
+        na = (ii + ai) * (ns + 1) + (jj + aj)
+        for bi, bj in corners:
+            wb = W_TRAIL if bi else W_LEAD
+            nb = (ii + bi) * (ns + 1) + (jj + bj)
+            R = (3 * nb)[..., None, None] + k3[:, None]
+            C = (3 * na)[..., None, None] + k3[None, :]
+            rows.append(np.broadcast_to(R, blk.shape).ravel())
+            cols.append(np.broadcast_to(C, blk.shape).ravel())
+            vals.append(wb * blk.ravel())
+    n = 3 * (nc + 1) * (ns + 1)
+    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(n, n))
+
+def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
+             c_gam: float = 1.5) -> np.ndarray:
+    """Approximate dF/dr, dense (3Nn x 3Nn), node-major DOFs (i*(ns+1)+j)*3+k, about the
+    surface r evaluated as ``ev`` (the initial quasi-Newton Jacobian at large deflection).
+
+    Frozen influence matrix and wake; the node velocity enters as v = (c_vel/dt) r + history
+    and dGamma/dt = (c_gam/dt) Gamma + history. Kept: the response of Gamma to the normal
+    velocity (all three components through n) and to the slope in the U e_x . n term, the
+    response of [p] to dGamma (unsteady and convective terms) and to the membrane's
+    tangential velocity in Q . t1, Q . t2, and the follower load (:func:`load_stiffness`).
+    At the flat state it reduces to :func:`flat_z_jacobian` in the z-z block.
+    """
+    nc, ns = fl.nc, fl.ns
+    N, Nn = nc * ns, (nc + 1) * (ns + 1)
+    geo = ev.geometry
+    q1, q2 = ev.q
+    cv, cg = c_vel / dt, c_gam / dt
+    K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
+    nrm = geo.normal.reshape(N, 3)
+    A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
+    eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
+    S = at_collocation(eye).reshape(N, Nn)
+    G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / fl.h1
+          ).reshape(N, Nn)
+    # d rhs / d r_(node, k): rhs = -n . (U e_x + u_w - v)
+    drhs = cv * nrm[:, None, :] * S[:, :, None]  # (N, Nn, 3)
+    drhs[:, :, 2] += (nrm[:, 2] * U)[:, None] * G1
+    dG = np.linalg.solve(A, drhs.reshape(N, 3 * Nn)).reshape(nc, ns, 3 * Nn)
+    d1 = dG.copy()
+    d1[1:] -= dG[:-1]
+    dGp = np.pad(dG, ((0, 0), (1, 1), (0, 0)))
+    d2 = 0.5 * (dGp[:, 2:] - dGp[:, :-2])
+    g = ev.gamma
+    g1 = g.copy()
+    g1[1:] -= g[:-1]
+    gp = np.pad(g, ((0, 0), (1, 1)))
+    g2 = 0.5 * (gp[:, 2:] - gp[:, :-2])
+    dc, db = geo.dc[..., None], geo.db[..., None]
+    # tangential membrane velocity in Q . t: dq = -(c_vel/dt) t . (S dr)
+    dq1 = (-cv * geo.tau1.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
+    dq2 = (-cv * geo.tau2.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
+    ddp = -(cg * dG + q1[..., None] * d1 / dc + q2[..., None] * d2 / db
+            + dq1 * (g1 / geo.dc)[..., None] + dq2 * (g2 / geo.db)[..., None])
+    dFp = -(geo.area[..., None] * geo.normal)[..., :, None] * ddp[..., None, :]
+    J = distribute_to_nodes(dFp).reshape(3 * Nn, 3 * Nn)
+    return J + load_stiffness(fl, r, ev.dp).toarray()

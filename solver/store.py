@@ -1,0 +1,116 @@
+"""Run stores on disk: the atomic writer, the integrity check, quarantine of a damaged store,
+and the empty store of a run whose simulator raised.
+
+A store is written to ``<store>.partial-<pid>`` and renamed into place only when complete, so a
+half-written store is never taken for a finished one. The layout (the store contract of
+DESIGN.md) is documented at :func:`solver.simulation.simulate`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import warnings
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["write_store", "verify_store", "quarantine_store", "error_dataset",
+           "REQUIRED_VARS", "REQUIRED_ATTRS"]
+
+
+def write_store(ds: xr.Dataset, store) -> Path:
+    """Write ``ds`` to ``store`` via ``<store>.partial-<pid>`` and an atomic rename."""
+    store = Path(store)
+    # a partial name of its own per process: two writers never share one
+    partial = store.with_name(f"{store.name}.partial-{os.getpid()}")
+    if partial.exists():
+        shutil.rmtree(partial)
+    enc = {v: {"chunks": _chunks(ds[v])} for v in ds.data_vars}
+    ds.to_zarr(partial, mode="w", encoding=enc, consolidated=True, zarr_format=2)
+    if store.exists():
+        shutil.rmtree(store)
+    os.replace(partial, store)
+    return store
+
+
+def _chunks(da: xr.DataArray) -> tuple:
+    # chunk along time so a store has few files: whole run in <= a few chunks per variable
+    return tuple(max(1, min(s, 4096) if d in ("t", "step") else s) for d, s in zip(da.dims, da.shape))
+
+
+#: variables every finished run store has (the store contract)
+REQUIRED_VARS = ("r", "z_center", "z_asymm", "zc_mean", "iterations")
+REQUIRED_ATTRS = ("case", "run_id", "status", "t_reached")
+
+
+def verify_store(path, run_id: str | None = None, deep: bool = False) -> str | None:
+    """Why the run store at ``path`` cannot be trusted, or None if it looks complete.
+
+    Checks that it opens, carries the contract's attributes and variables, matches ``run_id``
+    and has consistent lengths; ``deep=True`` also reads every array (catches damaged chunks).
+    """
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ds = xr.open_zarr(str(path), consolidated=None)
+        missing = [a for a in REQUIRED_ATTRS if a not in ds.attrs]
+        if missing:
+            return f"missing attributes {missing}"
+        if run_id is not None and ds.attrs["run_id"] != run_id:
+            return f"run id {ds.attrs['run_id']!r} does not match {run_id!r}"
+        if ds.attrs["status"] != "error":  # an "error" run may legitimately hold no trajectory
+            missing = [v for v in REQUIRED_VARS if v not in ds.variables]
+            if missing:
+                return f"missing variables {missing}"
+            if ds.sizes.get("t", 0) < 1:
+                return "no output times"
+        if deep:
+            for v in ds.data_vars:
+                ds[v].values  # noqa: B018 - read every chunk
+    except Exception as err:  # unreadable in any way: corrupt
+        return f"unreadable: {type(err).__name__}: {err}"
+    return None
+
+
+def quarantine_store(path, reason: str) -> Path:
+    """Move a corrupt store aside (``<store>.corrupt-<n>``, nothing deleted) with a note."""
+    path = Path(path)
+    n = 0
+    while (dest := path.with_name(f"{path.name}.corrupt-{n}")).exists():
+        n += 1
+    os.replace(path, dest)
+    (dest.with_name(dest.name + ".txt")).write_text(reason + "\n")
+    return dest
+
+
+def error_dataset(case, reason: str, wall_time: float = 0.0) -> xr.Dataset:
+    """An empty run (no output times, no steps) with status ``error``: a simulator exception,
+    recorded as data (``on_error: record``) so that a sweep completes."""
+    from . import __version__
+
+    a1 = np.linspace(-1.0, 1.0, case.n_chord + 1)
+    a2 = np.linspace(-case.chi, case.chi, case.n_span + 1)
+    ni, nj = len(a1), len(a2)
+    ds = xr.Dataset(
+        {
+            "r": (("t", "i", "j", "xyz"), np.empty((0, ni, nj, 3))),
+            "z_center": (("t",), np.empty(0)),
+            "z_asymm": (("t",), np.empty(0)),
+            "zc_mean": (("t", "j"), np.empty((0, nj))),
+            "energy_kinetic": (("t",), np.empty(0)),
+            "energy_elastic": (("t",), np.empty(0)),
+            "iterations": (("step",), np.empty(0, dtype=np.int32)),
+            "residual": (("step",), np.empty(0)),
+            "t_step": (("step",), np.empty(0)),
+        },
+        coords={"t": np.empty(0), "alpha1": ("i", a1), "alpha2": ("j", a2), "xyz": ["x", "y", "z"]},
+    )
+    ds.attrs.update(
+        case=json.dumps(case.to_dict()), run_id=case.run_id, status="error", reason=reason,
+        t_reached=0.0, wall_time=float(wall_time), n_steps=0, n_iterations=0,
+        solver_version=__version__, stop_reason="failed",
+    )
+    return ds
