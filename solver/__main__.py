@@ -1,3 +1,5 @@
+"""``python -m solver``: the command line (:mod:`solver.cli`)."""
+
 import sys
 
 from .cli import main
