@@ -1,8 +1,11 @@
 """Command line: ``python -m solver run bc=FFFF R1=0.3 T0=0.3 t_end=50 --out run.zarr``.
 
 ``key=value`` pairs set :class:`~solver.case.Case` fields (values parsed by the field's type;
-``10^-0.5`` style powers are accepted for numbers, ``mode=1,1`` for pairs). ``show`` prints a
-stored run's attributes.
+``10^-0.5`` style powers are accepted for numbers, ``mode=1,1`` for pairs).
+
+Subcommands: ``run`` (one case), ``show RUN.zarr`` (a readable summary of a stored run; ``--json``
+for the attributes as JSON), ``scene NAME`` (a summary of a scene's runs as one dataset, from the
+study layer: :func:`solver.study.sweep.open_scene`).
 """
 
 from __future__ import annotations
@@ -65,14 +68,24 @@ def main(argv=None) -> int:
     run.add_argument("params", nargs="*", help="Case fields as key=value")
     run.add_argument("--out", help="Zarr store to write (atomic; resumes from its checkpoint)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
-    show = sub.add_parser("show", help="print the attributes of a stored run")
+    show = sub.add_parser("show", help="summarize a stored run")
     show.add_argument("store")
+    show.add_argument("--json", action="store_true", help="the store's attributes as JSON")
+    scene = sub.add_parser("scene", help="summarize the runs of a scene (study layer)")
+    scene.add_argument("name")
+    scene.add_argument("--results", default="results", help="results folder (default: results)")
+    scene.add_argument("--config", default=None, help="config file (default: config/config.yaml)")
     args = ap.parse_args(argv)
     if args.cmd == "show":
-        import xarray as xr
+        return show_run(args.store, as_json=args.json)
+    if args.cmd == "scene":
+        from .study.sweep import open_scene, summary
 
-        ds = xr.open_zarr(args.store)
-        print(json.dumps(dict(ds.attrs), indent=2, default=str))
+        try:
+            print(summary(open_scene(args.name, results=args.results, config=args.config)))
+        except (KeyError, FileNotFoundError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
         return 0
     try:
         case = case_from_args(args.params)
@@ -87,6 +100,56 @@ def main(argv=None) -> int:
           f"steps={a.get('n_steps')} iterations={a.get('n_iterations')} wall={a.get('wall_time', 0):.1f}s"
           + (f" reason: {a['reason']}" if a.get("reason") else ""))
     return 0 if a["status"] == "ok" else 1
+
+
+def _fmt(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def show_run(store, as_json: bool = False) -> int:
+    """Print a stored run: the case's fields that differ from the defaults, status, reason, time
+    reached, cost, and its outcome class when ``results/outcomes/<id>.json`` exists beside it."""
+    import warnings
+    from pathlib import Path
+
+    import xarray as xr
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ds = xr.open_zarr(str(store), consolidated=None)
+    except Exception as err:  # noqa: BLE001 - any unreadable store
+        print(f"error: cannot open {store}: {type(err).__name__}: {err}", file=sys.stderr)
+        return 2
+    a = dict(ds.attrs)
+    if as_json:
+        print(json.dumps(a, indent=2, default=str))
+        return 0
+    case = json.loads(a.get("case", "{}"))
+    diff = Case.from_dict(case).to_dict(drop_defaults=True) if case else {}
+    n_steps, n_it = a.get("n_steps", 0), a.get("n_iterations", 0)
+    per = f" ({n_it / n_steps:.2f} per step)" if n_steps else ""
+    lines = [
+        f"run {a.get('run_id')}  ({store})",
+        "  case: " + (" ".join(f"{k}={_fmt(v)}" for k, v in diff.items()) or "the defaults"),
+        f"  status: {a.get('status')}" + (f" ({a['stop_reason']})" if a.get("stop_reason") else "")
+        + (f"; reason: {a['reason']}" if a.get("reason") else ""),
+        f"  t_reached {_fmt(float(a.get('t_reached', 0.0)))}, steps {n_steps}, iterations {n_it}{per}, "
+        f"rejected steps {a.get('n_rejected', 0)}, wall {float(a.get('wall_time', 0.0)):.1f} s, "
+        f"solver {a.get('solver_version')}",
+    ]
+    outcome = Path(store).resolve().parent.parent / "outcomes" / f"{a.get('run_id')}.json"
+    if outcome.exists():
+        row = json.loads(outcome.read_text())
+        keys = ("stability", "growth_rate", "instability", "long_time", "frequency", "symmetry",
+                "sidedness", "waves", "amplitude")
+        lines.append("  outcome: " + ", ".join(f"{k} {_fmt(row[k])}" for k in keys
+                                               if row.get(k) is not None))
+    else:
+        lines.append("  outcome: not classified (python -c 'from solver.study.outcomes import "
+                     "classify; print(classify(PATH))')")
+    print("\n".join(lines))
+    return 0
 
 
 if __name__ == "__main__":

@@ -91,6 +91,8 @@ def test_synthetic_end_to_end(tmp_path):
     for scene in SYNTHETIC["scenes"]:
         assert_not_blank(tmp_path / f"results/figures/{scene}.png")
     check_report(tmp_path)
+    check_open_scene(tmp_path)
+    check_readme_sweep_examples(tmp_path)
     check_new_axis_keeps_cache(tmp_path)
 
 
@@ -140,6 +142,55 @@ def check_report(wd):
     assert len(html) > 10000 and "detail" in html
 
 
+def check_open_scene(wd):
+    """A scene as one dataset: axes as dimensions, failed runs as NaN with their status, the
+    solver CLI's summaries."""
+    from solver.study.sweep import open_scene, open_sweep
+
+    cfg = copy.deepcopy(SYNTHETIC)
+    ds = open_scene("zasymm", results=wd / "results", config=cfg)
+    assert ds["z_center"].dims[:3] == ("R1", "T0", "ic") and list(ds["ic"].values) == ["skewed", "symmetric"]
+    assert ds["z_center"].chunks is not None  # lazy (dask)
+    assert set(ds["r"].dims) == {"R1", "T0", "ic", "t", "i", "j", "xyz"}
+    det = open_scene("detail", results=wd / "results", config=cfg)
+    assert list(det["status"].values) == ["ok", "ok", "not_converged", "error"]
+    assert list(det["max_iter"].values) == [40, 40, 1, 2] and det["fluid"].values[1] == "none"
+    zc_end = det["z_center"].sel(t=60.0).values
+    assert np.isfinite(zc_end[:2]).all() and np.isnan(zc_end[2:]).all()  # stopped early / no data
+    assert 0 < det["n_steps"].values[2] < det["n_steps"].values[0]  # the not_converged run stopped early
+    acc = open_scene("accuracy", results=wd / "results", config=cfg)
+    assert acc.sizes["variant"] == 2 and "r" not in acc and "z_center" in acc  # node counts differ
+    sw = open_sweep(wd / "results")
+    assert sw.sizes["run"] == 7 and set(sw["status"].values) == {"ok", "not_converged", "error"}
+    assert int((sw.T0 == 0.5).sum()) == 1
+    show = subprocess.run([sys.executable, "-m", "solver", "show", str(wd / "results/runs" / f"{det.run_id.values[0]}.zarr")],
+                          capture_output=True, text=True, check=True).stdout
+    assert "status: ok (t_end)" in show and "outcome: stability unstable" in show and "R1=0.1" in show
+    (wd / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    out = subprocess.run([sys.executable, "-m", "solver", "scene", "detail", "--results", str(wd / "results"),
+                          "--config", str(wd / "cfg.yaml")], capture_output=True, text=True, check=True).stdout
+    assert "status: ok 2, not_converged 1, error 1" in out
+
+
+def check_readme_sweep_examples(wd):
+    """The "Reading a sweep" examples of README.md, run as written on the synthetic results."""
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"## Reading a sweep.*?```python\n(.*?)```", text, re.S).group(1)
+    cfg = copy.deepcopy(SYNTHETIC)
+    block = block.replace('config="config/config.yaml"', "config=CFG").replace('"phase_mosaic"', '"mosaic"')
+    ns = {"CFG": cfg, "__name__": "readme"}
+    cwd = Path.cwd()
+    try:
+        import os
+
+        os.chdir(wd)
+        exec(compile(block, "README.md", "exec"), ns)
+    finally:
+        os.chdir(cwd)
+    assert ns["late"].dims == ("R1", "T0") and np.isfinite(ns["late"].values).all()
+    assert len(ns["joined"]) == 2
+
+
 def check_new_axis_keeps_cache(wd):
     cfg = copy.deepcopy(SYNTHETIC)
     cfg["scenes"]["mosaic"]["axes"]["chi"] = [1.0]  # new axis at its default value
@@ -147,6 +198,10 @@ def check_new_axis_keeps_cache(wd):
     counts = job_counts(res.stdout + res.stderr)
     assert "simulate" not in counts and "classify" not in counts, counts
     assert counts.get("tabulate_scene", 0) >= 1  # the scene's table gains the chi column
+    from solver.study.sweep import open_scene
+
+    ds = open_scene("mosaic", results=wd / "results", config=cfg)  # the new axis: a new dimension
+    assert ds["z_center"].dims[:3] == ("R1", "T0", "chi") and list(ds["status"].values.ravel()) == ["ok", "ok"]
     cfg["scenes"]["mosaic"]["axes"]["chi"] = [1.0, 2.0]
     counts = job_counts(snakemake(wd, "-n", "--profile", str(PROFILE), config=cfg).stdout)
     assert counts.get("simulate") == 2
