@@ -40,6 +40,7 @@ localrules:
     tabulate_scene,
     accuracy_table,
     figure,
+    movie,
 
 
 rule all:
@@ -50,3 +51,4 @@ rule all:
         expand("results/tables/{scene}.csv", scene=SCENES),
         expand("results/figures/{scene}.png", scene=SCENES),
         expand("results/tables/{scene}_errors.csv", scene=ACCURACY_SCENES),
+        movie_files(),

@@ -16,6 +16,8 @@ dependencies:
   - tqdm>=4.66
   - threadpoolctl>=3
   - pyyaml>=6
+  - imageio-ffmpeg>=0.5
+  - pillow>=10
   - pytest>=7
   - pytest-xdist>=3
   - pip

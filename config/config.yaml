@@ -34,6 +34,15 @@ scenes:
       ic: [skewed, symmetric]
     plot: {times: 6}
 
+  # the same two runs as movies (results/movies/ic_movies/<run_id>.mp4; paper's Fig2a/b movies)
+  ic_movies:
+    kind: movie
+    description: FFFF, chi = 1, nu = 0, (R1, T0) = (10^-0.5, 10^-0.5); skewed vs symmetric IC
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, R1: {log10: -0.5}, T0: {log10: -0.5}}
+    axes:
+      ic: [skewed, symmetric]
+    plot: {fps: 20, max_frames: 200}
+
   # figure 5/7/9/11 type: midspan/midchord snapshots + 3-D surface over an R1-T0 grid
   phase_mosaic:
     kind: phase_mosaic

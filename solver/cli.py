@@ -4,8 +4,9 @@
 ``10^-0.5`` style powers are accepted for numbers, ``mode=1,1`` for pairs).
 
 Subcommands: ``run`` (one case), ``show RUN.zarr`` (a readable summary of a stored run; ``--json``
-for the attributes as JSON), ``scene NAME`` (a summary of a scene's runs as one dataset, from the
-study layer: :func:`solver.study.sweep.open_scene`).
+for the attributes as JSON); from the study layer, imported only for them: ``scene NAME`` (a
+summary of a scene's runs as one dataset, :func:`solver.study.sweep.open_scene`) and
+``movie RUN.zarr --out FILE.mp4`` (:func:`solver.study.movies.render_movie`).
 """
 
 from __future__ import annotations
@@ -71,6 +72,11 @@ def main(argv=None) -> int:
     show = sub.add_parser("show", help="summarize a stored run")
     show.add_argument("store")
     show.add_argument("--json", action="store_true", help="the store's attributes as JSON")
+    movie = sub.add_parser("movie", help="render the movie of a stored run (study layer)")
+    movie.add_argument("store")
+    movie.add_argument("--out", required=True, help="movie file: .mp4 (ffmpeg) or .gif (pillow)")
+    movie.add_argument("--fps", type=int, default=20)
+    movie.add_argument("--frames", type=int, default=300, help="at most this many frames")
     scene = sub.add_parser("scene", help="summarize the runs of a scene (study layer)")
     scene.add_argument("name")
     scene.add_argument("--results", default="results", help="results folder (default: results)")
@@ -78,6 +84,12 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.cmd == "show":
         return show_run(args.store, as_json=args.json)
+    if args.cmd == "movie":
+        from .study.movies import render_movie
+
+        res = render_movie(args.store, args.out, fps=args.fps, max_frames=args.frames)
+        print(f"wrote {res['path']}: {res['frames']} frames ({res['writer']})")
+        return 0
     if args.cmd == "scene":
         from .study.sweep import open_scene, summary
 

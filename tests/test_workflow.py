@@ -75,6 +75,8 @@ SYNTHETIC = {
         "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed", "symmetric"]},
                "plot": {"times": 4}},
         "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]}},
+        "movie": {"kind": "movie", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed"]},
+                  "plot": {"max_frames": 12, "fps": 10}},
         "accuracy": {"kind": "accuracy", "points": [{"R1": 0.1, "T0": 0.2}],
                      "variants": [{"n_chord": 6, "n_span": 6}, {}]},
     },
@@ -91,6 +93,7 @@ def test_synthetic_end_to_end(tmp_path):
     for scene in SYNTHETIC["scenes"]:
         assert_not_blank(tmp_path / f"results/figures/{scene}.png")
     check_report(tmp_path)
+    check_movie(tmp_path)
     check_open_scene(tmp_path)
     check_readme_sweep_examples(tmp_path)
     check_new_axis_keeps_cache(tmp_path)
@@ -140,6 +143,32 @@ def check_report(wd):
     snakemake(wd, "--report", "report.html", config=SYNTHETIC)
     html = (wd / "report.html").read_text(errors="ignore")
     assert len(html) > 10000 and "detail" in html
+
+
+def movie_frames(path) -> int:
+    """Frame count of an MP4 (decoded by imageio-ffmpeg's ffmpeg) or a GIF (pillow)."""
+    if str(path).endswith(".gif"):
+        from PIL import Image
+
+        return Image.open(path).n_frames
+    import imageio_ffmpeg
+
+    res = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-i", str(path), "-map", "0:v:0", "-f", "null", "-"],
+                         capture_output=True, text=True)
+    return int(re.findall(r"frame=\s*(\d+)", res.stderr)[-1])
+
+
+def check_movie(wd):
+    """The movie scene: one movie per run with the requested number of frames (the run has 601
+    stored times, thinned to max_frames = 12), and the CLI's movie of the same store."""
+    sweep = Sweep(copy.deepcopy(SYNTHETIC))
+    (rid,) = [r.run_id for r in sweep.scenes["movie"].runs]
+    (movie,) = list((wd / "results/movies/movie").glob(f"{rid}.*"))
+    assert movie.stat().st_size > 1000 and movie_frames(movie) == 12
+    out = wd / "cli_movie.gif"
+    subprocess.run([sys.executable, "-m", "solver", "movie", str(wd / f"results/runs/{rid}.zarr"),
+                    "--out", str(out), "--frames", "5"], check=True, capture_output=True)
+    assert movie_frames(out) == 5
 
 
 def check_open_scene(wd):

@@ -620,6 +620,7 @@ DRAW = {
     "zcenter_mosaic": draw_zcenter_mosaic,
     "detail": draw_detail,
     "ic_comparison": draw_ic_comparison,
+    "movie": draw_ic_comparison,  # the poster of a movie scene
 }
 assert set(DRAW) == set(KINDS)
 

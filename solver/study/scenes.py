@@ -101,6 +101,9 @@ KINDS: dict[str, dict] = {
     # error against wall time of each variant relative to the reference variant (by index), per
     # point; the Pareto front marked (solver.study.accuracy); needs ``variants``
     "accuracy": {**_COMMON_PLOT, "reference": 0},
+    # one movie per run (results/movies/<scene>/<run_id>.mp4: surface, sections, z_center trace);
+    # the scene's figure is a poster of ``times`` snapshots per run, as ic_comparison
+    "movie": {**_COMMON_PLOT, "times": 4, "fps": 20, "max_frames": 300, "t_range": None},
 }
 
 SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plot")
@@ -564,6 +567,16 @@ def _check_plot(scene: Scene) -> None:
                 f"{where}.times = {tv!r} is invalid: allowed an integer (that many times spread "
                 "over the run) or a list of times >= 0"
             )
+    if scene.kind == "movie":
+        for key, lo in (("fps", 1), ("max_frames", 2)):
+            v = p[key]
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise ConfigError(f"{where}.{key} = {v!r} is invalid: allowed an integer >= {lo}")
+        tr = p["t_range"]
+        if tr is not None and not (isinstance(tr, list) and len(tr) == 2
+                                   and all(_is_number(x) for x in tr) and tr[0] < tr[1]):
+            raise ConfigError(f"{where}.t_range = {tr!r} is invalid: allowed null (the whole run) "
+                              "or [t0, t1] with t0 < t1")
 
 
 def _check_window(where: str, w, auto: bool = True) -> None:

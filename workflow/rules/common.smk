@@ -1,9 +1,23 @@
 # Helpers shared by the rules: everything comes from SWEEP (solver.study.scenes.Sweep of the config).
+import importlib.util
 import json
 
 RUN_IDS = sorted(SWEEP.runs)
 SCENES = list(SWEEP.scenes)
 ACCURACY_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "accuracy"]
+MOVIE_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "movie"]
+# MP4 through the ffmpeg of imageio-ffmpeg; GIF (pillow) where that package is not installed
+MOVIE_EXT = "mp4" if importlib.util.find_spec("imageio_ffmpeg") else "gif"
+
+
+def movie_files():
+    """results/movies/<scene>/<run_id>.mp4 of every movie scene."""
+    return [f"results/movies/{s}/{rid}.{MOVIE_EXT}" for s in MOVIE_SCENES for rid in scene_run_ids(s)]
+
+
+def movie_options(wildcards):
+    p = SWEEP.scenes[wildcards.scene].plot
+    return {k: p[k] for k in ("fps", "max_frames", "t_range", "title")}
 
 
 def _quarantine_corrupt_stores():

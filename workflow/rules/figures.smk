@@ -20,3 +20,18 @@ rule figure:
         "../../environment.yml"
     script:
         "../scripts/figure.py"
+
+
+rule movie:
+    input:
+        "results/runs/{run_id}.zarr",
+    output:
+        f"results/movies/{{scene}}/{{run_id}}.{MOVIE_EXT}",
+    params:
+        options=movie_options,
+    log:
+        "results/logs/movie/{scene}/{run_id}.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/movie.py"

@@ -135,7 +135,7 @@ $defs:
     required: [kind]
     properties:
       kind:
-        enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison,
+        enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison, movie,
                accuracy]
       description: {type: string}
       fixed: {$ref: "#/$defs/overrides"}
