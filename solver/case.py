@@ -53,6 +53,12 @@ class Case:
         R3: stretching rigidity E h / (rho_f U^2 L), > 0.
         T0 or (T0c, T0s): pretension(s), > 0.
         nu: Poisson ratio in [0, 0.5].  chi: aspect ratio W/(2L), > 0.
+        asymmetry_seed: amplitude (half-chords) of a fixed smooth perturbation added to the
+            initial shape that breaks both the spanwise mirror symmetry of the symmetric start
+            and the (y, z) -> (-y, -z) rotation symmetry of the skewed one (see
+            :func:`solver.initial.asymmetry_seed`); 0 (default) keeps them exact, so a
+            symmetry is then broken by round-off only. A modelling choice for the paper's
+            symmetry-breaking transitions, not a numerical parameter.
     Numerics
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
         dt: time step; t_end: final time (the cap when ``stop="growth_measured"``).
@@ -93,6 +99,7 @@ class Case:
     skew: float = 0.1
     mode: tuple[int, int] | None = None
     mode_amplitude: float = 1e-4
+    asymmetry_seed: float = 0.0
     # numerics
     n_chord: int = 20
     n_span: int = 40
@@ -262,6 +269,7 @@ def _validate(c: Case) -> None:
     _number(c, "eta", lo=0.0, lo_open=True)
     _number(c, "skew", lo=0.0)
     _number(c, "mode_amplitude", lo=0.0)
+    _number(c, "asymmetry_seed", lo=0.0)
     _number(c, "dt", lo=0.0, lo_open=True)
     _number(c, "t_end", lo=0.0, lo_open=True)
     _number(c, "wake_length", lo=0.0, lo_open=True)

@@ -13,6 +13,8 @@ alpha2 = -chi + 2 chi j/n_span; z is the out-of-plane deflection (half-chords).
 * ``symmetric``: z = sigma * alpha1 at every node that is not on a fixed edge, at rest, U = 1.
 * ``flat``: no perturbation, or an in-vacuo mode shape ``mode_amplitude * phi_mn`` when
   ``case.mode = (m, n)`` (sine modes chordwise; sine (FFFF) or cosine (FRFR) spanwise), at rest.
+* ``asymmetry_seed`` (any ic): :func:`asymmetry_seed` is added to the prescribed shapes, the same
+  at every start step (so it adds no velocity).
 """
 
 from __future__ import annotations
@@ -55,8 +57,28 @@ def mode_shape(case: Case, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray
     return np.outer(a1, a2)
 
 
+def asymmetry_seed(case: Case, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray:
+    """The symmetry-breaking seed: asymmetry_seed * cos(pi alpha1/2) cos(pi s/2) (1 + s)/2,
+    s = alpha2/chi, zero on every edge. Its mirror image in alpha2 differs from it (the (1 + s)
+    factor), and so does its rotation (y, z) -> (-y, -z) (it has no sign change), so it breaks
+    both symmetries at first order; it is smooth, so it seeds the lowest modes, not the grid."""
+    s = alpha2 / case.chi
+    z = case.asymmetry_seed * np.outer(np.cos(0.5 * np.pi * alpha1),
+                                       np.cos(0.5 * np.pi * s) * 0.5 * (1.0 + s))
+    z[0, :] = z[-1, :] = 0.0
+    z[:, 0] = z[:, -1] = 0.0
+    return z
+
+
 def prescribed_z(case: Case, t: float, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray:
     """z on the whole lattice during the prescribed start (t = 0, dt, 2 dt, 3 dt)."""
+    z = _start_z(case, t, alpha1, alpha2)
+    if case.asymmetry_seed > 0:
+        z = z + asymmetry_seed(case, alpha1, alpha2)
+    return z
+
+
+def _start_z(case: Case, t: float, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray:
     A1, A2 = np.meshgrid(alpha1, alpha2, indexing="ij")
     if case.ic == "skewed":
         return case.skew * A1 * A2 * edge_factor(t, case.eta)

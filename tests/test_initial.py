@@ -1,0 +1,43 @@
+"""Initial shapes: the symmetry-breaking seed (Case.asymmetry_seed)."""
+
+import numpy as np
+import pytest
+
+from solver import Case, simulate
+from solver.initial import prescribed_z
+
+BASE = dict(R1=1.0, T0=0.3, n_chord=8, n_span=8)
+
+
+def lattice(c):
+    return np.linspace(-1, 1, c.n_chord + 1), np.linspace(-c.chi, c.chi, c.n_span + 1)
+
+
+@pytest.mark.parametrize("ic", ["skewed", "symmetric"])
+def test_seed_breaks_mirror_and_rotation_symmetry(ic):
+    c0 = Case(ic=ic, **BASE)
+    c1 = c0.replace(asymmetry_seed=1e-6)
+    a1, a2 = lattice(c0)
+    s = a2 / c0.chi
+    seed = 1e-6 * np.outer(np.cos(np.pi * a1 / 2), np.cos(np.pi * s / 2) * (1 + s) / 2)
+    for t in (0.0, 0.05, 0.1, 0.15):  # the same seed at every start step: no added velocity
+        d = prescribed_z(c1, t, a1, a2) - prescribed_z(c0, t, a1, a2)
+        assert np.allclose(d, seed, rtol=1e-9, atol=1e-18)
+        # mirror alpha2 -> -alpha2 and rotation (y, z) -> (-y, -z) both change the seed
+        assert np.abs(d - d[:, ::-1]).max() > 0.3e-6 and np.abs(d + d[:, ::-1]).max() > 0.3e-6
+        assert (d[0] == 0).all() and (d[-1] == 0).all() and (d[:, 0] == 0).all() and (d[:, -1] == 0).all()
+
+def test_seed_zero_is_the_default_and_keeps_the_run_id():
+    assert Case(**BASE).replace(asymmetry_seed=0.0).run_id == Case(**BASE).run_id
+    with pytest.raises(ValueError, match="asymmetry_seed"):
+        Case(asymmetry_seed=-1.0, **BASE)
+
+
+def test_seeded_symmetric_run_is_asymmetric_at_the_seed_level():
+    """Unseeded, the symmetric start stays symmetric to round-off; seeded at 1e-7, z_asymm is of
+    the order of the seed relative to the deflection (sigma = 1e-3) from the first step on."""
+    c = Case(ic="symmetric", t_end=1.0, n_chord=6, n_span=6, R1=1.0, T0=0.3)
+    za0 = simulate(c).z_asymm.values
+    za1 = simulate(c.replace(asymmetry_seed=1e-7)).z_asymm.values
+    assert za0.max() < 1e-12
+    assert 1e-5 < za1[-1] < 1e-3
