@@ -38,6 +38,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=1750)
     ap.add_argument("--scene-runs", type=int, default=96)
+    ap.add_argument("--dir", default=None, help="keep the stores here (reused when present)")
     args = ap.parse_args()
     n_r1 = 12
     n_t0 = max(1, args.scene_runs // n_r1)
@@ -54,12 +55,13 @@ def main() -> None:
     }
     sweep = Sweep(cfg)
     with tempfile.TemporaryDirectory() as tmp:
-        res = Path(tmp) / "results"
-        (res / "runs").mkdir(parents=True)
-        (res / "tables").mkdir()
+        res = Path(args.dir or tmp) / "results"
+        (res / "runs").mkdir(parents=True, exist_ok=True)
+        (res / "tables").mkdir(exist_ok=True)
         t0 = time.perf_counter()
         for rid, case in sweep.runs.items():
-            synthetic_simulate(case, store=res / "runs" / f"{rid}.zarr")
+            if not (res / "runs" / f"{rid}.zarr").exists():
+                synthetic_simulate(case, store=res / "runs" / f"{rid}.zarr")
         sweep.runs_table().to_csv(res / "tables" / "runs.csv", index=False)
         print(f"wrote {len(sweep.runs)} stores in {time.perf_counter() - t0:.0f} s")
         rss0 = rss_mb()
