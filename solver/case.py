@@ -33,6 +33,7 @@ STRAINS = ("green_lagrange", "linearized")
 STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
+PANEL_SCHEMES = ("cubic", "bound_cubic", "bilinear")
 
 
 def _sig(x: float) -> float:
@@ -71,6 +72,14 @@ class Case:
             (wake velocity and body influence at the step's predictor, the default),
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
+        panel_scheme: how the vortex lattice sees the membrane nodes
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic"`` (default:
+            cubic chordwise interpolation of the nodes to the collocation points for positions,
+            slopes and velocities, the panel load back through its transpose, the two tip lines
+            of the lattice inset by 1/4 panel), ``"bilinear"`` (the scheme before: bilinear
+            panel-average slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"``
+            (loads at the bound vortex: the most accurate static threshold, but a spurious
+            short-wave flutter in the time domain: for linear thresholds only).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
         compression_limit: a run whose smallest principal membrane tension (recorded at every
@@ -109,6 +118,7 @@ class Case:
     wake_coarsening: float = 0.1
     wake_near: float = 2.0
     fluid_update: str = "per_step"
+    panel_scheme: str = "cubic"
     tol: float = 1e-6
     max_iter: int = 40
     max_halvings: int = 6
@@ -254,6 +264,7 @@ def _validate(c: Case) -> None:
     _choice(c, "stop", STOPS)
     _choice(c, "solver", SOLVERS)
     _choice(c, "fluid_update", FLUID_UPDATES)
+    _choice(c, "panel_scheme", PANEL_SCHEMES)
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":

@@ -49,8 +49,14 @@ def at_collocation(f):
     return 0.125 * (f[:-1, :-1] + f[:-1, 1:]) + 0.375 * (f[1:, :-1] + f[1:, 1:])
 
 
-def panel_geometry(r, h1: float, h2: float) -> PanelGeometry:
-    """Vortex-ring nodes, collocation points, normals, tangents, lengths and areas of r."""
+def panel_geometry(r, h1: float, h2: float, stencil: "Stencil | None" = None) -> PanelGeometry:
+    """Vortex-ring nodes, collocation points, normals, tangents, lengths and areas of r.
+
+    ``stencil`` None or of scheme "bilinear": the bilinear surface (below); otherwise the
+    scheme of :class:`Stencil` (cubic chordwise interpolation at the collocation points, tip
+    lines inset)."""
+    if stencil is not None and stencil.scheme != "bilinear":
+        return stencil.geometry(r, h1)
     r00, r01, r10, r11 = r[:-1, :-1], r[:-1, 1:], r[1:, :-1], r[1:, 1:]
     rings = np.empty_like(r)
     rings[:-1] = 0.75 * r[:-1] + 0.25 * r[1:]
@@ -107,3 +113,194 @@ def distribute_to_nodes(f_panel):
     out[1:, 1:] += trail
     return out
 
+
+#: panel schemes (``VortexLattice(scheme=...)``, ``Case.panel_scheme``)
+SCHEMES = ("cubic", "bound_cubic", "bilinear")
+#: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
+TIP_INSET = 0.25
+#: (kinematics, load point, tip inset) of each scheme; _EXPERIMENTAL ones are for
+#: benchmarks/fidelity.py only
+_PARTS = {"cubic": ("cubic", "colloc", TIP_INSET), "bound_cubic": ("cubic", "bound", TIP_INSET),
+          "bilinear": ("bilinear", "colloc", 0.0),
+          "x_bound_bilinear": ("bilinear", "bound", TIP_INSET),
+          "x_cubic_colloclin": ("cubic", "colloc_linear", TIP_INSET),
+          "x_bilinear_inset": ("bilinear", "colloc", TIP_INSET),
+          "x_bound_cubic_vload": ("cubic", "bound", TIP_INSET),
+          "x_cubic_avg": ("cubic", "avg", TIP_INSET)}
+#: schemes whose no-penetration condition takes the membrane velocity at the load point
+_VEL_AT_LOAD = ("x_bound_cubic_vload",)
+_EXPERIMENTAL = tuple(k for k in _PARTS if k.startswith("x_"))
+
+
+def _lagrange(x, xp, lo, p):
+    """Values and derivatives at xp of the Lagrange basis on the nodes x[lo : lo + p + 1]."""
+    xs = x[lo:lo + p + 1]
+    val, der = np.empty(p + 1), np.empty(p + 1)
+    for a in range(p + 1):
+        others = [b for b in range(p + 1) if b != a]
+        den = np.prod([xs[a] - xs[b] for b in others])
+        val[a] = np.prod([xp - xs[b] for b in others]) / den
+        der[a] = sum(np.prod([xp - xs[b] for b in others if b != c]) for c in others) / den
+    return val, der
+
+
+class Stencil:
+    """Node -> lattice interpolation of one panel scheme (nodes uniform in alpha1, alpha2).
+
+    ``"bilinear"`` (the scheme before issue 10): collocation point at 3/4 panel on the bilinear
+    surface (slope = the panel average d1 r), load transferred with the transpose of that
+    interpolation (1/8 leading, 3/8 trailing corners), ring side lines on the node lines.
+
+    ``"cubic"`` (default): (1) the collocation point, its velocity and its tangents come from
+    the cubic Lagrange interpolant in alpha1 through the 4 nearest node rows (stencil
+    i-1 .. i+2, shifted inside at the edges), so that the no-penetration condition sees the
+    local slope at the 3/4 point, not the panel average (an O(h) error); (2) the panel load goes
+    back through the transpose of the same interpolation (energy consistent: the power of the
+    nodal loads equals that of the panel loads at the collocation-point velocities; no
+    grid-scale flutter); (3) the two tip lines of the lattice (ring side segments and the wake's
+    side lines) are inset by TIP_INSET = 1/4 of the outermost panel width (spanwise linear
+    interpolation between the edge node and its neighbour; the classic quarter-panel tip
+    inset), which removes the first-order spanwise error of a lattice whose tip vortex sits on
+    the edge (FRFR T0*: +2.5 % at 12 x 24 without, -0.5 % with). Collocation points lie mid-way
+    between the (inset) lattice lines.
+
+    ``"bound_cubic"``: as "cubic", but each panel's force acts on its bound vortex (1/4 line)
+    and goes to the nodes through the transpose of the linear interpolation that places that
+    segment (3/4 leading, 1/4 trailing row). Its divergence threshold is the most accurate
+    (within 0.4 % at 20 x 40 for every bc and chi), but in the time domain it has a spurious
+    short-wave flutter above T0* (FFFF, R1 = 1, 1.25 T0* grows at 8 x 8 and 16 x 16): for the
+    linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
+    """
+
+    def __init__(self, nc: int, ns: int, scheme: str = "bilinear"):
+        if scheme not in SCHEMES and scheme not in _EXPERIMENTAL:
+            raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
+        self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
+        kin, load, self.inset = _PARTS[scheme]
+        x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
+        if kin == "bilinear":
+            idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
+            self.c_idx, self.c_val = idx, np.tile([0.25, 0.75], (nc, 1))
+            self.c_der = np.tile([-1.0, 1.0], (nc, 1))
+        else:
+            p = min(3, nc)
+            lo = np.clip(np.arange(nc) - 1, 0, nc - p)
+            self.c_idx = lo[:, None] + np.arange(p + 1)
+            vd = [_lagrange(x, i + 0.75, lo[i], p) for i in range(nc)]
+            self.c_val = np.array([v for v, _ in vd])
+            self.c_der = np.array([d for _, d in vd])  # per unit alpha1 / h1, i.e. h1 d/dalpha1
+        # load point: the bound vortex (1/4 line, linear) or the collocation point
+        if load == "colloc":
+            self.l_idx, self.l_val = self.c_idx, self.c_val
+        elif load == "avg":
+            # the bound vortex of panel p lies mid-way between the collocation points p-1 and
+            # p: its load goes to both, half each (p = 0: the cubic extrapolated to 1/4 panel
+            # ahead of the leading edge)
+            M = np.zeros((nc, nc + 1))
+            for i in range(nc):
+                M[i, self.c_idx[i]] += 0.5 * self.c_val[i]
+                if i > 0:
+                    M[i, self.c_idx[i - 1]] += 0.5 * self.c_val[i - 1]
+                else:
+                    p = min(3, nc)
+                    v, _ = _lagrange(x, -0.25, 0, p)
+                    M[i, :p + 1] += 0.5 * v
+            self.l_idx = np.tile(np.arange(nc + 1), (nc, 1))
+            self.l_val = M
+        elif load == "colloc_linear":
+            self.l_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
+            self.l_val = np.tile([0.25, 0.75], (nc, 1))
+        else:
+            self.l_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
+            self.l_val = np.tile([0.75, 0.25], (nc, 1))
+
+    # chordwise (axis 0) stencils and their transposes
+    @staticmethod
+    def _chord(f, idx, w):
+        shape = (-1,) + (1,) * (f.ndim - 1)
+        out = w[:, 0].reshape(shape) * f[idx[:, 0]]
+        for k in range(1, idx.shape[1]):
+            out = out + w[:, k].reshape(shape) * f[idx[:, k]]
+        return out
+
+    def _chord_t(self, g, idx, w):
+        out = np.zeros((self.nc + 1,) + g.shape[1:])
+        shape = (-1,) + (1,) * (g.ndim - 1)
+        for k in range(idx.shape[1]):
+            np.add.at(out, idx[:, k], w[:, k].reshape(shape) * g)
+        return out
+
+    # spanwise (axis 1): the inset lattice lines and their transposes
+    def lines(self, f):
+        """Node data (.., ns+1, ..) on the node lines -> on the lattice lines (tip lines inset)."""
+        if self.inset == 0.0:
+            return f
+        d = self.inset
+        out = np.array(f, dtype=float, copy=True)
+        out[:, 0] = (1.0 - d) * f[:, 0] + d * f[:, 1]
+        out[:, -1] = (1.0 - d) * f[:, -1] + d * f[:, -2]
+        return out
+
+    def lines_t(self, g):
+        if self.inset == 0.0:
+            return g
+        d = self.inset
+        out = np.array(g, dtype=float, copy=True)
+        out[:, 0] = (1.0 - d) * g[:, 0]
+        out[:, -1] = (1.0 - d) * g[:, -1]
+        out[:, 1] = out[:, 1] + d * g[:, 0]
+        out[:, -2] = out[:, -2] + d * g[:, -1]
+        return out
+
+    def colloc(self, f):
+        """Node data f (nc+1, ns+1, ...) at the collocation points (nc, ns, ...)."""
+        if self.scheme == "bilinear":
+            return at_collocation(f)
+        c = self._chord(self.lines(f), self.c_idx, self.c_val)
+        return 0.5 * (c[:, :-1] + c[:, 1:])
+
+    def velocity(self, v):
+        """The membrane velocity that enters the no-penetration condition (nc, ns, 3): at the
+        collocation points, or (_VEL_AT_LOAD schemes) at the load points."""
+        if self.scheme not in _VEL_AT_LOAD:
+            return self.colloc(v)
+        c = self._chord(self.lines(v), self.l_idx, self.l_val)
+        return 0.5 * (c[:, :-1] + c[:, 1:])
+
+    def colloc_d1(self, f):
+        """h1 d f / d alpha1 at the collocation points."""
+        c = self._chord(self.lines(f), self.c_idx, self.c_der)
+        return 0.5 * (c[:, :-1] + c[:, 1:])
+
+    def colloc_d2(self, f):
+        """(difference across the lattice panel) = db d f / d(arc) at the collocation points."""
+        c = self._chord(self.lines(f), self.c_idx, self.c_val)
+        return c[:, 1:] - c[:, :-1]
+
+    def distribute(self, g):
+        """Panel loads (nc, ns, ...) -> node loads (nc+1, ns+1, ...): the transpose of the
+        interpolation to the load point (bilinear: the collocation point; bound_cubic: the
+        middle of the bound-vortex segment)."""
+        if self.scheme == "bilinear":
+            return distribute_to_nodes(g)
+        h = 0.5 * g
+        s = np.zeros((g.shape[0], g.shape[1] + 1) + g.shape[2:])
+        s[:, :-1] += h
+        s[:, 1:] += h
+        return self.lines_t(self._chord_t(s, self.l_idx, self.l_val))
+
+    def geometry(self, r, h1: float) -> "PanelGeometry":
+        rl = self.lines(r)
+        rings = np.empty_like(rl)
+        rings[:-1] = 0.75 * rl[:-1] + 0.25 * rl[1:]
+        rings[-1] = rl[-1]
+        rings[-1, :, 0] += 0.25 * h1
+        colloc = self.colloc(r)
+        e1 = self.colloc_d1(r)
+        e2 = self.colloc_d2(r)
+        cross = np.cross(e1, e2)
+        dc = np.linalg.norm(e1, axis=-1)
+        db = np.linalg.norm(e2, axis=-1)
+        return PanelGeometry(rings=rings, collocation=colloc, normal=_unit(cross),
+                             tau1=e1 / dc[..., None], tau2=e2 / db[..., None], dc=dc, db=db,
+                             area=np.linalg.norm(cross, axis=-1))

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .geometry import W_LEAD, W_TRAIL, at_collocation, distribute_to_nodes, flat_nodes, panel_geometry
+from .geometry import flat_nodes, panel_geometry
 from .lattice import Evaluation
 
 
@@ -28,18 +28,16 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     """
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
-    geo = panel_geometry(flat_nodes(nc, ns, fl.chi), fl.h1, fl.h2)
+    geo = panel_geometry(flat_nodes(nc, ns, fl.chi), fl.h1, fl.h2, fl.stencil)
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
     A0 = K[..., 2].reshape(N, N)  # n = e_z
     eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
-    S = at_collocation(eye).reshape(N, Nn)  # z at the collocation points
-    G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / fl.h1
-          ).reshape(N, Nn)  # d1 z there (n_x = -d1 z)
+    S, G1 = fl.colloc_operators(eye)  # z and d1 z at the collocation points (n_x = -d1 z)
     dG = np.linalg.solve(A0, U * G1 + (c_vel / dt) * S).reshape(nc, ns, Nn)
     d1 = dG.copy()
     d1[1:] -= dG[:-1]
     dFp = geo.area[..., None] * ((c_gam / dt) * dG + U * d1 / geo.dc[..., None])
-    return distribute_to_nodes(dFp).reshape(Nn, Nn)
+    return fl.stencil.distribute(dFp).reshape(Nn, Nn)
 
 def load_stiffness(fl, r, dp):
     """dF/dr at fixed pressure jump dp: the follower-load part of the Jacobian (sparse).
@@ -76,7 +74,7 @@ def load_stiffness(fl, r, dp):
         blk = -np.asarray(dp)[..., None, None] * (-c1[a] * S2 + c2[a] * S1)  # (nc, ns, 3, 3)
         na = (ii + ai) * (ns + 1) + (jj + aj)
         for bi, bj in corners:
-            wb = W_TRAIL if bi else W_LEAD
+            wb = fl.w_trail if bi else fl.w_lead
             nb = (ii + bi) * (ns + 1) + (jj + bj)
             R = (3 * nb)[..., None, None] + k3[:, None]
             C = (3 * na)[..., None, None] + k3[None, :]
@@ -108,9 +106,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     nrm = geo.normal.reshape(N, 3)
     A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
     eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
-    S = at_collocation(eye).reshape(N, Nn)
-    G1 = (0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:]) / fl.h1
-          ).reshape(N, Nn)
+    S, G1 = fl.colloc_operators(eye)
     # d rhs / d r_(node, k): rhs = -n . (U e_x + u_w - v)
     drhs = cv * nrm[:, None, :] * S[:, :, None]  # (N, Nn, 3)
     drhs[:, :, 2] += (nrm[:, 2] * U)[:, None] * G1
@@ -131,5 +127,5 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     ddp = -(cg * dG + q1[..., None] * d1 / dc + q2[..., None] * d2 / db
             + dq1 * (g1 / geo.dc)[..., None] + dq2 * (g2 / geo.db)[..., None])
     dFp = -(geo.area[..., None] * geo.normal)[..., :, None] * ddp[..., None, :]
-    J = distribute_to_nodes(dFp).reshape(3 * Nn, 3 * Nn)
+    J = fl.stencil.distribute(dFp).reshape(3 * Nn, 3 * Nn)
     return J + load_stiffness(fl, r, ev.dp).toarray()

@@ -65,7 +65,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import biot_savart as bs
-from .geometry import PanelGeometry, at_collocation, distribute_to_nodes, panel_geometry
+from .geometry import _PARTS, W_LEAD, W_TRAIL, PanelGeometry, Stencil, panel_geometry
 from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
 
 #: iterative-refinement sweeps allowed before a fresh LU of the influence matrix is taken
@@ -141,7 +141,7 @@ class VortexLattice:
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate"):
+                 wake_near=4.0, update="iterate", scheme="cubic"):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
@@ -165,7 +165,15 @@ class VortexLattice:
         self.parallel = bool(parallel)
         self.h1 = 2.0 / self.nc
         self.h2 = 2.0 * self.chi / self.ns
-        self.y_nodes = np.linspace(-self.chi, self.chi, self.ns + 1)
+        self.stencil = Stencil(self.nc, self.ns, scheme)
+        self.scheme = scheme
+        # corner weights of the load transfer (leading, trailing; per spanwise side) used in
+        # the approximate follower-load Jacobian (solver.fluid.jacobians.load_stiffness)
+        self.w_lead, self.w_trail = ((0.375, 0.125) if _PARTS[scheme][1] == "bound"
+                                     else (W_LEAD, W_TRAIL))
+        # spanwise positions of the lattice lines (the tip lines inset, see Stencil)
+        self.y_nodes = self.stencil.lines(
+            np.linspace(-self.chi, self.chi, self.ns + 1)[None, :])[0]
         self.timings = dict.fromkeys(
             ("geometry", "body_influence", "wake_velocity", "solve", "pressure"), 0.0)
         self.n_evaluations = 0
@@ -176,7 +184,7 @@ class VortexLattice:
         if case.fluid == "none":
             raise ValueError("case.fluid == 'none': no flow model is built for in-vacuo cases")
         kw = {"wake_coarsening": case.wake_coarsening, "wake_near": case.wake_near,
-              "update": case.fluid_update}
+              "update": case.fluid_update, "scheme": case.panel_scheme}
         kw.update(kwargs)
         return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kw)
 
@@ -250,7 +258,7 @@ class VortexLattice:
         return ((1 + 2 * w) / (1 + w) * gamma - (1 + w) * g1 + w * w / (1 + w) * g2) / h
 
     def _wake_nodes(self, r, offsets):
-        line = r[-1].copy()
+        line = self.stencil.lines(r[-1:])[0].copy()
         line[:, 0] += 0.25 * self.h1
         nodes = np.repeat(line[None], len(offsets), axis=0)
         nodes[..., 0] += offsets[:, None]
@@ -277,10 +285,10 @@ class VortexLattice:
         shape = (nc + 1, ns + 1, 3)
         if r.shape != shape or v.shape != shape:
             raise ValueError(f"r and v must have shape {shape}, got {r.shape} and {v.shape}")
-        geo = panel_geometry(r, self.h1, self.h2)
+        geo = panel_geometry(r, self.h1, self.h2, self.stencil)
         pts = geo.collocation.reshape(-1, 3)
         nrm = geo.normal.reshape(-1, 3)
-        v_c = at_collocation(v).reshape(-1, 3)
+        v_c = self.stencil.velocity(v).reshape(-1, 3)
         # per-step cache (update != "iterate"): filled by the step's first evaluate
         cache = None
         if cache_key is not None:
@@ -323,7 +331,7 @@ class VortexLattice:
         q1 = np.einsum("ijk,ijk->ij", Q, geo.tau1)
         q2 = np.einsum("ijk,ijk->ij", Q, geo.tau2)
         dp = -(gdot + q1 * d1 / geo.dc + q2 * d2 / geo.db)
-        force = distribute_to_nodes(-(dp * geo.area)[..., None] * geo.normal)
+        force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
         lift = float(force[..., 2].sum())
         cl = lift / (0.5 * U * U * 4.0 * self.chi) if U != 0 else math.nan
         t5 = tm()
@@ -355,6 +363,17 @@ class VortexLattice:
         if reuse:
             self._lu = lu
         return sla.lu_solve(lu, rhs, check_finite=False)
+
+    def colloc_operators(self, eye):
+        """(S, G1): the node -> collocation-point value and d/dalpha1 matrices (N x Nn) of the
+        scheme, from the node identity ``eye`` (nc+1, ns+1, Nn)."""
+        N, Nn = self.nc * self.ns, eye.shape[-1]
+        S = self.stencil.velocity(eye).reshape(N, Nn)
+        if self.scheme == "bilinear":
+            G1 = 0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:])
+        else:
+            G1 = self.stencil.colloc_d1(eye)
+        return S, G1.reshape(N, Nn) / self.h1
 
     def drop_factorization(self) -> None:
         """Forget the carried LU (the next evaluate factors afresh). Called where a run may be

@@ -92,6 +92,7 @@ $defs:
           - {type: "null"}
           - {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 0}}
       mode_amplitude: {$ref: "#/$defs/nonnegative"}
+      asymmetry_seed: {$ref: "#/$defs/nonnegative"}
       n_chord: {type: integer, minimum: 2}
       n_span: {type: integer, minimum: 2}
       dt: {$ref: "#/$defs/positive"}
@@ -100,6 +101,7 @@ $defs:
       wake_coarsening: {$ref: "#/$defs/nonnegative"}
       wake_near: {$ref: "#/$defs/nonnegative"}
       fluid_update: {enum: [per_step, wake_per_step, iterate]}
+      panel_scheme: {enum: [cubic, bound_cubic, bilinear]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
       max_halvings: {type: integer, minimum: 0}
@@ -155,6 +157,6 @@ $defs:
         description: options of the kind (solver.study.scenes.KINDS)
         type: object
   case_field:
-    enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, tol, max_iter, max_halvings, compression_limit, solver, fluid, membrane, strain, inplane,
+    enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, tol, max_iter, max_halvings, compression_limit, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
