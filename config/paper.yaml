@@ -38,6 +38,11 @@ scenes:
     fixed: {bc: FFFF, chi: 1.0, nu: 0.0, R1: {log10: -0.5}, T0: {log10: -0.5}}
     axes: {ic: [skewed, symmetric]}
     plot: {times: [0.05, 5, 11, 17, 23, 29, 35, 41]}
+  movies_fig02_ab:
+    kind: movie
+    description: "Supplementary movies Fig2a/Fig2b: the runs of fig. 2(a,b)"
+    fixed: {bc: FFFF, chi: 1.0, nu: 0.0, R1: {log10: -0.5}, T0: {log10: -0.5}}
+    axes: {ic: [skewed, symmetric]}
   fig02_cd:
     kind: ic_comparison
     description: "Fig. 2(c,d): FFFF, chi = 4, nu = 0.5, (R1, T0) = (10^-0.5, 10^-0.3)"

@@ -1,18 +1,20 @@
 """The coupled fluid-membrane solver: linear stability, nonlinear states, robustness of the solve.
 
 Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` prints them):
-  * divergence threshold T0* from linear theory (solver.linear): FFFF 0.1981, FRFR 0.6172 at 8 x 8;
-    under refinement FFFF 0.3226/0.4480/0.4757 and FRFR 0.6997/0.7863/0.8062 at n = 10/16/20
-    (observed order ~2.1; extrapolated FFFF ~0.52 = 10^-0.28, FRFR ~0.84 = 10^-0.08);
+  * divergence threshold T0* from linear theory (solver.linear), default panel scheme "cubic":
+    FFFF 0.49927, FRFR 0.76150 at 8 x 8 (the former "bilinear" scheme: 0.1981, 0.6172);
+    refinement in benchmarks/FIDELITY.md (FFFF -0.66 %, FRFR -2.5 % at 20 x 40 against the
+    converged 0.5256 and 0.8417);
   * time domain at 0.8 T0*: growth for R1 = 0.1 and 1 (rates 0.04-0.08); at 1.25 T0*: decay
     (rates -0.04 .. -0.8). With the former equal-quarter load transfer FFFF at R1 = 1 grew above
     T0* in a chordwise node-to-node sawtooth (a spurious grid-scale flutter); the test below
     guards against it;
-  * growth rate (FFFF, R1 = 0.1, T0 = 0.08) vs dt = 0.1/0.05/0.025: 0.114217, 0.113861,
-    0.113769 -> observed order 1.96 (1.7-2.3 asserted; with the defaults fluid_update="per_step"
-    and wake_coarsening=0.1; exact implicit scheme and full wake: 0.114247, 0.113888,
-    0.113794, order 1.94);
-  * iterations per step: R1 = 0.01: 5.1 (max 7); R1 = 100: 2.1 (max 3); |z| ~ 0.4: 6.3 (max 8).
+  * growth rate (FFFF, R1 = 0.1, T0 = 0.45 = 0.9 T0*, sigma = 1e-8, fit on t in [10, 25]) vs
+    dt = 0.1/0.05/0.025: 0.378332, 0.375452, 0.374685 -> observed order 1.91 (1.7-2.3 asserted;
+    with the defaults fluid_update="per_step" and wake_coarsening=0.1); the same with nu = 0.5
+    or R3 = 4 to 1e-8;
+  * iterations per step (T0 ~ T0*): R1 = 0.01: 1.85 (max 3); R1 = 100: 2.0 (max 2); |z| ~ 0.2
+    (T0 = 0.45, sigma = 0.05): 5.5 (max 6).
 """
 
 import numpy as np
@@ -36,6 +38,13 @@ def small(bc, **kw):
     return Case(**base)
 
 
+def linear_phase(**kw):
+    """FFFF, R1 = 0.1, T0 = 0.45 = 0.9 T0* (8 x 8) from sigma = 1e-8: a long linear phase (the
+    run stops once max|z| has grown by 1e5, at t ~ 30, max|z| ~ 1e-3); rates fitted on [10, 25]
+    where the leading mode dominates."""
+    return small("FFFF", **{"R1": 0.1, "T0": 0.45, "sigma": 1e-8, "stop_growth": 1e5, **kw})
+
+
 @pytest.fixture(scope="module")
 def thresholds():
     return {bc: divergence_threshold(small(bc))[0] for bc in ("FFFF", "FRFR")}
@@ -43,8 +52,8 @@ def thresholds():
 
 def test_divergence_threshold_values(thresholds):
     print("T0* at 8 x 8:", thresholds)
-    assert thresholds["FFFF"] == pytest.approx(0.1981, rel=2e-3)
-    assert thresholds["FRFR"] == pytest.approx(0.6172, rel=2e-3)
+    assert thresholds["FFFF"] == pytest.approx(0.49927, rel=2e-4)
+    assert thresholds["FRFR"] == pytest.approx(0.76150, rel=2e-4)
     assert thresholds["FRFR"] > thresholds["FFFF"]  # free side edges destabilize
 
 
@@ -70,20 +79,18 @@ def test_decay_above_threshold(thresholds, bc, R1):
 
 def test_growth_rate_independent_of_nu_and_R3():
     # linear theory: the flat-state z problem involves only T0 (not nu, not R3)
-    rates = [fit_rate(simulate(small("FFFF", R1=0.1, T0=0.08, nu=nu, R3=R3, stop="t_end",
-                                     t_end=20.0)))
+    rates = [fit_rate(simulate(linear_phase(nu=nu, R3=R3)), 10.0, 25.0)
              for nu, R3 in ((0.0, 1.0), (0.5, 1.0), (0.0, 4.0))]
     print("rates", rates)
-    # measured agreement 1.1e-6: the in-plane coupling enters at second order in the amplitude
-    np.testing.assert_allclose(rates[1:], rates[0], rtol=1e-5)
+    # measured agreement 1e-8: the in-plane coupling enters at second order in the amplitude
+    np.testing.assert_allclose(rates[1:], rates[0], rtol=1e-6)
 
 
 def test_growth_rate_dt_order_two():
     rates = []
     for dt in (0.1, 0.05, 0.025):
-        c = small("FFFF", R1=0.1, T0=0.08, dt=dt, stop="t_end", t_end=30.0,
-                  output_every=int(round(0.2 / dt)))
-        rates.append(fit_rate(simulate(c), 5.0, 30.0))
+        c = linear_phase(dt=dt, output_every=int(round(0.2 / dt)))
+        rates.append(fit_rate(simulate(c), 10.0, 25.0))
     e = np.abs(np.diff(rates))
     order = np.log2(e[0] / e[1])
     print("rates", rates, "order", order)
@@ -116,8 +123,8 @@ def test_steady_symmetric_single_hump_ffff():
     assert classify(ds)["long_time"] == "steady"
 
 
-@pytest.mark.parametrize("kw,bound", [(dict(R1=0.01, T0=0.2), 6.0), (dict(R1=100.0, T0=0.2), 3.0),
-                                      (dict(R1=1.0, T0=10**-0.75, sigma=0.05), 7.5)])
+@pytest.mark.parametrize("kw,bound", [(dict(R1=0.01, T0=0.5), 6.0), (dict(R1=100.0, T0=0.5), 3.0),
+                                      (dict(R1=1.0, T0=0.45, sigma=0.05), 7.5)])
 def test_nonlinear_solve_does_not_stall_at_extremes(kw, bound):
     c = Case(bc="FFFF", ic="symmetric", n_chord=8, n_span=8, t_end=20.0, output_every=10, **kw)
     ds = simulate(c)
@@ -199,15 +206,16 @@ def test_growth_rate_converges_under_panel_refinement():
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load) against a finite-difference Jacobian of the full coupled residual at a
-    # large-deflection state (max|z| ~ 0.16). Measured ||J^-1 J_fd - I||_2 = 0.029 here, 0.054 at
-    # max|z| ~ 0.4; with the flat-state fluid Jacobian it is 0.52 here (1.44 at 0.4, where Broyden
-    # then needed 14 iterations per step instead of 5).
+    # large-deflection state (max|z| > 0.1 at t = 15; T0 = 0.45 = 0.9 T0* at 8 x 8). Measured
+    # ||J^-1 J_fd - I||_2 = 0.083 with the default panel scheme (the bilinear one, at the
+    # former T0 = 0.1: 0.029 at max|z| ~ 0.16, 0.054 at 0.4; with the flat-state fluid
+    # Jacobian 0.52, where Broyden then needed 14 iterations per step instead of 5).
     import scipy.linalg as sla
 
     from solver.simulation import _Run
     from solver.stepper import fd_weights
 
-    c = Case(R1=10**-0.5, T0=0.1, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
+    c = Case(R1=10**-0.5, T0=0.45, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
              t_end=40.0)
     I = _Run(c, None).integ
     I.start()
@@ -235,10 +243,11 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     """fluid_update="per_step" (wake velocity and body influence at the predictor) and the
     default far-wake coarsening change the answer far less than halving dt does.
 
-    Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.1, sigma = 1e-3, z_center at t = 30, relative to the
-    exact implicit run): per_step 4.1e-8, wake_per_step 1.2e-8, coarsening 0.1 / 2 7.6e-4,
-    dt -> dt/2 1.8e-2 (growth rate: 1.4e-13, 2.7e-5 and 1.1e-4 at R1 = 0.1, T0 = 0.08)."""
-    base = dict(R1=0.3, T0=0.1, sigma=1e-3, stop="t_end", t_end=30.0)
+    Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.45 = 0.9 T0*, sigma = 1e-3, z_center at t = 12 in
+    the growth to large amplitude, relative to the exact implicit run): per_step 4.9e-7,
+    coarsening 0.1 / 2 3.9e-4, dt -> dt/2 5.2e-2 (bilinear scheme, T0 = 0.1, t = 30: 4.1e-8,
+    7.6e-4, 1.8e-2)."""
+    base = dict(R1=0.3, T0=0.45, sigma=1e-3, stop="t_end", t_end=12.0)
     exact = dict(fluid_update="iterate", wake_coarsening=0.0)
     zc = {}
     for name, kw in [("exact", exact), ("per_step", dict(exact, fluid_update="per_step")),
@@ -249,6 +258,6 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
         zc[name] = float(ds.z_center[-1])
     rel = {k: abs(v / zc["exact"] - 1) for k, v in zc.items()}
     print(rel)
-    assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 1.8e-2)
-    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 2e-6
-    assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.04
+    assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 5.2e-2)
+    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 9e-6
+    assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0075

@@ -74,9 +74,10 @@ def test_positive_gamma_lifts_and_steady_kutta_joukowski():
 
 # CL_alpha per radian of flat rectangular plates (linear lifting-surface problem).
 # AR 1 and 2: 1.46 and 2.47, the lifting-surface values quoted in the project brief (original
-# source not verified here); our converged VLM (Richardson extrapolation from 8 x 64chi and
-# 8 x 128chi, observed order 0.995) gives 1.4596 and 2.4736, i.e. agrees to 0.1%.
-# AR 4: no checkable source; the brief's "about 3.5" disagrees with our converged 3.6113 by 3%
+# source not verified here); our converged VLM (Richardson extrapolation from 8 x 32chi and
+# 8 x 64chi) gives 1.4597 and 2.4736 with the default panel scheme (and 1.4596, 2.4736 with
+# the bilinear one at first order), i.e. agrees to 0.1%.
+# AR 4: no checkable source; the brief's "about 3.5" disagrees with our converged 3.6114 by 3%
 # (and with Jones' edge-corrected lifting line, 2 pi A/(A E + 2) = 3.59); we use 3.611.
 CLA_REFERENCE = {1.0: 1.46, 2.0: 2.47, 4.0: 3.611}
 
@@ -84,17 +85,19 @@ CLA_REFERENCE = {1.0: 1.46, 2.0: 2.47, 4.0: 3.611}
 @pytest.mark.parametrize("chi", [1.0, 2.0, 4.0])
 def test_steady_lift_slope_and_convergence(chi):
     # nc = 8 is converged chordwise (nc 8 -> 32 changes CL_alpha by 0.04%); the error is the
-    # spanwise tip discretization, first order: measured CL_alpha at ns = 16chi, 32chi, 64chi
-    #   AR 1: 1.54371 1.50183 1.48078   AR 2: 2.53711 2.50549 2.48958
-    #   AR 4: 3.65153 3.63154 3.62147   (observed orders 0.99-0.998)
+    # spanwise tip discretization. With the default panel scheme (tip lines inset 1/4 panel) it
+    # is second order from below: measured CL_alpha at ns = 8chi, 16chi, 32chi, 64chi
+    #   AR 1: 1.44510 1.45599 1.45875 1.45944   AR 2: 2.46614 2.47170 2.47312 2.47348
+    #   AR 4: 3.60734 3.61033 3.61110 3.61129   (observed orders 1.96-1.99; the bilinear scheme,
+    #   tip vortex on the edge: 1.54371 1.50183 1.48078 at 16chi..64chi for AR 1, order 0.99)
     ref = CLA_REFERENCE[chi]
     v = [planar_cl_slope(8, int(m * chi), chi) for m in (16, 32, 64)]
-    assert v[0] > v[1] > v[2]  # monotone from above
-    order = math.log2((v[0] - v[1]) / (v[1] - v[2]))
-    assert 0.9 < order < 1.1
-    assert abs(v[2] / ref - 1) < 0.02  # test resolution 8 x 64chi: 1.4%, 0.8%, 0.3%
+    assert v[0] < v[1] < v[2]  # monotone from below
+    order = math.log2((v[1] - v[0]) / (v[2] - v[1]))
+    assert 1.8 < order < 2.2
+    assert abs(v[2] / ref - 1) < 0.003  # test resolution 8 x 64chi: 0.03%, 0.1%, 0.005%
     richardson = v[2] + (v[2] - v[1]) / (2**order - 1)
-    assert abs(richardson / ref - 1) < 0.003  # measured 0.02%, 0.2%, 0.07%
+    assert abs(richardson / ref - 1) < 0.003  # measured 0.02%, 0.15%, 0.01%
 
 
 @pytest.mark.parametrize("chi", [1.0, 2.0])
@@ -111,8 +114,9 @@ def test_inclined_plate_matches_planar_problem(chi):
 
 def test_added_mass_tends_to_the_2d_flat_plate_value():
     # The 1/dt^2 part of flat_z_jacobian is the added mass. For a long plate (chi = 50) in
-    # uniform heave it tends to pi rho b^2 per unit span (b = 1), first order in h1:
-    # measured 3.92, 3.53, 3.33, 3.24 for nc = 4..32, Richardson 3.139 (-0.09%).
+    # uniform heave it tends to pi rho b^2 per unit span (b = 1) of the lattice (whose tip
+    # lines are inset by 1/4 of the 25-wide outer panels here), first order in h1: measured
+    # 3.9235, 3.5315, 3.3354, 3.2374 for nc = 4..32, Richardson 3.1393 (-0.07%).
     chi, ns, dt = 50.0, 4, 1e-3
     m = []
     for nc in (8, 16, 32):
@@ -122,7 +126,7 @@ def test_added_mass_tends_to_the_2d_flat_plate_value():
         F1 = flat_z_jacobian(f, dt, 1.0, 1.0, 1.0) @ z
         F2 = flat_z_jacobian(f, dt / 2, 1.0, 1.0, 1.0) @ z
         a, _ = np.linalg.solve([[1 / dt**2, 1 / dt], [4 / dt**2, 2 / dt]], [F1.sum(), F2.sum()])
-        m.append(-a / (2 * chi))
+        m.append(-a / (f.y_nodes[-1] - f.y_nodes[0]))
     order = math.log2((m[0] - m[1]) / (m[1] - m[2]))
     assert 0.9 < order < 1.1
     assert abs((m[2] + (m[2] - m[1]) / (2**order - 1)) / math.pi - 1) < 0.005
