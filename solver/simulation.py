@@ -225,13 +225,16 @@ class _Run:
                 stop = self.check_stop()
                 if (on_grid and k % c.output_every == 0) or stop or k >= n_total:
                     self.record()
-                    T = self.out["min_tension"][-1]
-                    if T < -c.compression_limit * max(c.tensions):
-                        self.status = "compressed"
-                        self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
-                                       f"pretension at t = {I.t:.4g}: the bending-free membrane "
-                                       "is ill-posed under compression")
-                        break
+                # compression is checked at every step (~0.1 ms), not only at the stored ones:
+                # between two outputs a compressed membrane can wrinkle and blow up, and the
+                # run would then be reported as blew_up instead of compressed
+                T = min_principal_tension(self.mem, I.r_of(I.u[0]))
+                if T < -c.compression_limit * max(c.tensions):
+                    self.status = "compressed"
+                    self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
+                                   f"pretension at t = {I.t:.4g}: the bending-free membrane "
+                                   "is ill-posed under compression")
+                    break
                 if bar is not None and on_grid:
                     bar.update(k - bar.n)
                     if k % 50 == 0:

@@ -1,16 +1,23 @@
 """Hard cases of the paper (short horizons): each computes with finite, bounded energy and no NaN,
 or ends with the status that names its failure; none raises or hangs.
 
-Measured (8 x 8 panels, symmetric IC sigma = 0.05, t = 10, dt = 0.05 / 0.025): all 'ok' except
-the near-slack membrane (T0 = 1e-3), which ends 'compressed' at t = 0.5-0.75; max|z| 0.05-0.67,
-peak total energy 0.005-2.5.
+Measured (8 x 8 panels, default panel scheme "cubic", symmetric IC sigma = 0.05, t = 10,
+dt = 0.05): all 'ok' except two that stop as 'compressed' -- the paper's fig. 5 lower-right
+family (FFFF, R1 = 10, T0 = 10^-0.75: principal tension -1.02 T0 at t = 8.4, max|z| 0.40) and
+aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: -1.04 T0 at t = 4.55, max|z| 0.75) -- which are
+where the paper's own runs failed (fig. 5 and the chi = 4 cells at R1 >= 1). (The former
+bilinear lattice, 2.5x stiffer than the continuum at 8 x 8, kept both 'ok'.) With
+``compression_limit: 1e9`` the fig. 5 case computes through it to t = 10 (tensions down to
+-1.25 T0, max|z| 0.69); the chi = 4 case then blows up at t = 4.67 (max|z| 0.79): the
+bending-free model has no answer there. The near-slack membrane (T0 = 1e-3) stops as
+'compressed' at t = 0.55.
 
 Under dt halving (dt = 0.05, 0.025, 0.0125, max over t <= 10 of the differences of max|z| and
-z_center between successive dt) every family converges at first order -- the paper's start holds
-the initial shape for three steps, an O(dt) perturbation of the early transient -- with observed
-orders 0.68-1.37 (max|z|) and 0.66-1.14 (z_center); the ratio of successive differences is
-0.39-0.62 (max|z|) and 0.46-0.63 (z_center), asserted < 0.8; the dt/2-dt/4 difference of max|z|
-is 0.6-6.5 % of max|z|. (`python -m pytest -m slow tests/test_hard_cases.py -s` prints them.)
+z_center between successive dt) the families converge at first order -- the paper's start holds
+the initial shape for three steps, an O(dt) perturbation of the early transient: fig. 9 lower
+right (FRFR, R1 = 10^0.5, T0 = 10^-0.5) ratios 0.51 (max|z|) and 0.52 (z_center), order
+0.96 / 0.94, the dt/2-dt/4 difference 2.2 % of max|z| (bilinear scheme: ratios 0.39-0.63 over
+all families). (`python -m pytest -m slow tests/test_hard_cases.py -s` prints them.)
 """
 
 import numpy as np
@@ -31,11 +38,19 @@ FAMILIES = {
 }
 
 
+#: families that end as 'compressed' at 8 x 8 (measured; see the module docstring)
+COMPRESSED = {"fig5_lower_right": 8.4, "aspect_ratio_4": 4.55}
+
+
 @pytest.mark.parametrize("name", sorted(FAMILIES))
 def test_hard_case_computes_with_bounded_energy(name):
     ds = simulate(Case(**{**BASE, **FAMILIES[name]}))
-    assert ds.attrs["status"] == "ok", ds.attrs["reason"]
-    assert ds.attrs["t_reached"] == pytest.approx(10.0)
+    if name in COMPRESSED:
+        assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
+        assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
+    else:
+        assert ds.attrs["status"] == "ok", ds.attrs["reason"]
+        assert ds.attrs["t_reached"] == pytest.approx(10.0)
     z = ds.r.sel(xyz="z").values
     E = (ds.energy_kinetic + ds.energy_elastic).values
     assert np.all(np.isfinite(z)) and np.all(np.isfinite(E))
@@ -43,7 +58,8 @@ def test_hard_case_computes_with_bounded_energy(name):
 
 
 @pytest.mark.parametrize("name", [
-    pytest.param(n, marks=() if n == "fig5_lower_right" else pytest.mark.slow) for n in sorted(FAMILIES)])
+    pytest.param(n, marks=() if n == "fig9_lower_right" else pytest.mark.slow)
+    for n in sorted(FAMILIES) if n not in COMPRESSED])
 def test_hard_case_converges_under_dt_halving(name):
     runs = []
     for k, dt in enumerate((0.05, 0.025, 0.0125)):
@@ -66,10 +82,10 @@ def test_near_slack_membrane_stops_as_compressed(tmp_path):
 
 
 def test_compression_limit_lets_a_run_compute_through_compression():
-    # measured (8 x 8, R1 = 1, T0 = 1e-3): the default limit stops the run at t = 0.75 with a
-    # principal tension of -0.0028 = -2.8 T0; with the limit raised it reaches t = 3 with
-    # max|z| = 0.17 and tensions down to -0.106 = -106 T0
-    kw = {**BASE, "bc": "FFFF", "R1": 1.0, "T0": 1e-3, "t_end": 3.0}
+    # measured (8 x 8, the fig. 5 lower-right family): the default limit stops the run at
+    # t = 8.4 with a principal tension of -1.02 T0; with the limit raised it reaches t = 10 with
+    # max|z| = 0.69 and tensions down to -0.222 = -1.25 T0
+    kw = {**BASE, **FAMILIES["fig5_lower_right"]}
     ds = simulate(Case(**kw, compression_limit=1e9))
-    assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(3.0)
-    assert np.nanmin(ds.min_tension.values) < -1e-2  # it was compressed, and says so
+    assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(10.0)
+    assert np.nanmin(ds.min_tension.values) < -1.1 * kw["T0"]  # it was compressed, and says so
