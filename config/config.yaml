@@ -1,13 +1,14 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
-# meant to finish end to end in about 8 minutes on 2 cores (JIT included). All numerics sit in the
+# meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
-# At 10 x 10 panels the FFFF divergence threshold is T0* = 0.32 = 10^-0.49 (converged: ~10^-0.28),
-# so the mosaics use T0 = 10^-0.6 and 10^-0.9, which are unstable at this resolution, instead of the
-# paper's 10^-0.3 .. 10^-0.75 (config/paper.yaml has those, at 20 x 40 panels). The snapshot
-# mosaics use the symmetric IC: the skewed perturbation is exactly antisymmetric, the solver keeps
-# the spanwise reflection symmetry to round-off, and at this resolution and t_end the antisymmetric
-# modes decay, so skewed runs stay flat until round-off seeds the symmetric mode (t ~ 200).
-# Paper-scale study: config/paper.yaml. Format: README.md, "The sweep pipeline".
+# With the default panel scheme ("cubic", docs/fidelity.md) the FFFF divergence threshold at
+# 10 x 10 panels is within 4 % of its converged value 0.526 = 10^-0.28 (the former bilinear
+# lattice: 38 % low), so the mosaics use the paper's T0 = 10^-0.5 and 10^-0.75 (config/paper.yaml
+# has the full grids, at 20 x 40 panels). The snapshot mosaics use the symmetric IC: the skewed
+# perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry to
+# round-off, and at this resolution and t_end the antisymmetric modes decay, so skewed runs stay
+# flat until round-off seeds the symmetric mode (Case.asymmetry_seed breaks the symmetry on
+# purpose). Paper-scale study: config/paper.yaml. Format: docs/pipeline.md.
 
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
 # against dt = 0.0125, a 40 half-chord exact wake and tol = 1e-8 at the same 10 x 10 panels):
@@ -50,7 +51,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.6, -0.9]}
+      T0: {log10: [-0.5, -0.75]}
 
   # bottom of figure 5 type: log10|z_asymm(t)|, both ICs (the symmetric runs are shared with phase_mosaic)
   zasymm_mosaic:
@@ -59,7 +60,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.6, -0.9]}
+      T0: {log10: [-0.5, -0.75]}
       ic: [skewed, symmetric]
 
   # figure 20 type: log10|z_center(t)| over R1-T0 (all runs shared with phase_mosaic)
@@ -69,7 +70,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.6, -0.9]}
+      T0: {log10: [-0.5, -0.75]}
 
   # figure 6 type: one column per case (runs shared with phase_mosaic)
   detail:
@@ -77,8 +78,8 @@ scenes:
     description: FFFF, chi = 1, nu = 0, symmetric IC
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     points:
-      - {R1: {log10: 1}, T0: {log10: -0.6}}
-      - {R1: {log10: -1}, T0: {log10: -0.9}}
+      - {R1: {log10: 1}, T0: {log10: -0.5}}
+      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
     plot: {n_snapshots: 6, colour_windows: 2}
 
   # figure 19 type: stability and instability type, symmetric IC with sigma = 1e-5, stop on growth
