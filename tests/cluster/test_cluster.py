@@ -150,6 +150,8 @@ def _config(scratch: Path) -> dict:
 def study(tmp_path_factory):
     if sys.platform != "linux":
         pytest.skip("cluster test: needs Linux (Debian's slurm-wlm)")
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        pytest.skip("cluster test: run it without -n (it brings up one SLURM on this machine)")
     from slurm_cluster import SlurmUnavailable, single_node_slurm
 
     base = tmp_path_factory.mktemp("cluster")
