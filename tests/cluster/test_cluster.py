@@ -58,7 +58,7 @@ CONFIG = {
 WALL_VARS = {"wall_step"}  # wall-clock data: the only variables allowed to differ between runs
 WALL_ATTRS = {"wall_time"}
 SACCT_FIELDS = ["JobID", "JobName", "State", "Timelimit", "ReqMem", "ReqCPUS", "Comment", "Start",
-                "End", "ElapsedRaw", "Account", "Partition", "NodeList", "MaxRSS"]
+                "End", "ElapsedRaw", "Account", "Partition", "NodeList"]
 
 
 # ----- helpers -------------------------------------------------------------------------------------
@@ -81,7 +81,17 @@ def sacct(env):
                           "-o", ",".join(f + ("%200" if f == "Comment" else "") for f in SACCT_FIELDS)],
                          env=env, capture_output=True, text=True, check=True).stdout
     rows = [dict(zip(SACCT_FIELDS, line.split("|"))) for line in out.splitlines() if line.strip()]
+    # peak memory: per step (.batch, .0), so from the query without -X
+    steps = subprocess.run(["sacct", "-n", "-P", "-a", "--starttime", "2000-01-01", "-o", "JobID,MaxRSS"],
+                           env=env, capture_output=True, text=True, check=True).stdout
+    peak = {}
+    for line in steps.splitlines():
+        jid, _, rss = line.partition("|")
+        if rss.strip():
+            base = jid.split(".")[0]
+            peak[base] = max(peak.get(base, 0), mem_mb(rss))
     for r in rows:
+        r["peak_mb"] = peak.get(r["JobID"])
         m = re.match(r"rule_([A-Za-z0-9_]+?)(?:_wildcards_(.*))?$", r["Comment"])
         r["rule"], r["wildcards"] = (m.group(1), m.group(2)) if m else (None, None)
     return rows
@@ -216,7 +226,10 @@ def study(tmp_path_factory):
             "second": second, "cache": cache, "cache_files": cache_files, "cluster": cluster,
             "versions": versions,
         }
-        print(f"\ncluster test: local --cores 2 run {t_local:.0f} s, SLURM run {t_cluster:.0f} s, "
+        print("\nSLURM jobs (sacct): " + "; ".join(
+            f"{j['JobID']} {j['rule']} {(j['wildcards'] or '')[:8]} {j['State']} limit {j['Timelimit']} "
+            f"mem {j['ReqMem']} peak {j['peak_mb']} MB elapsed {j['ElapsedRaw']} s" for j in jobs2))
+        print(f"cluster test: local --cores 2 run {t_local:.0f} s, SLURM run {t_cluster:.0f} s, "
               f"second invocation {second.wall:.0f} s, whole module {time.time() - t_start:.0f} s; "
               f"{versions}")
     finally:
@@ -266,9 +279,9 @@ def test_every_simulate_job_went_through_sbatch_with_cost_model_resources(study)
             assert j["ReqCPUS"] == "1", f"run {rid}: {j['ReqCPUS']} CPUs requested, threads_per_run is 1"
         assert js[-1]["State"] == "COMPLETED", f"run {rid}: last job {js[-1]['State']}"
         for j in js:
-            if j["MaxRSS"]:
-                rss = mem_mb(j["MaxRSS"])
-                assert rss < mem_mb(j["ReqMem"]), f"run {rid}: MaxRSS {rss} MB above the request {j['ReqMem']}"
+            assert j["peak_mb"], f"run {rid}: sacct has no MaxRSS for job {j['JobID']}"
+            assert j["peak_mb"] < mem_mb(j["ReqMem"]), (
+                f"run {rid}: peak RSS {j['peak_mb']} MB above the request {j['ReqMem']}")
 
 
 def test_local_rules_ran_locally(study):
