@@ -129,13 +129,19 @@ def open_store(path):
 def assert_same_store(a, b, what):
     da, db = open_store(a), open_store(b)
     assert set(da.data_vars) == set(db.data_vars), f"{what}: variables differ"
+    bad = []
     for v in sorted(set(da.data_vars) - WALL_VARS):
         x, y = da[v].values, db[v].values
-        same = x.shape == y.shape and x.dtype == y.dtype and (
-            np.array_equal(x, y, equal_nan=True) if x.dtype.kind in "fc" else np.array_equal(x, y))
-        # bit for bit: also the raw bytes (distinguishes -0.0 and NaN payloads)
-        same = same and x.tobytes() == y.tobytes()
-        assert same, f"{what}: variable {v!r} differs between the cluster and the local run"
+        # bit for bit: the raw bytes (also distinguishes -0.0 and NaN payloads)
+        if x.shape != y.shape or x.dtype != y.dtype:
+            bad.append(f"{v} (shape {x.shape} vs {y.shape})")
+        elif x.tobytes() != y.tobytes():
+            diff = ~((x == y) | (np.isnan(x) & np.isnan(y))) if x.dtype.kind == "f" else x != y
+            first = int(np.argwhere(diff)[0][0]) if diff.any() else -1
+            rel = (float(np.nanmax(np.abs(x - y)) / max(np.nanmax(np.abs(y)), 1e-300))
+                   if x.dtype.kind == "f" else float("nan"))
+            bad.append(f"{v} (from index {first} of dim {da[v].dims[0]!r}, max rel. diff {rel:.2g})")
+    assert not bad, f"{what}: cluster and local run differ in " + "; ".join(bad)
     for k in sorted((set(da.attrs) | set(db.attrs)) - WALL_ATTRS):
         assert da.attrs.get(k) == db.attrs.get(k), (
             f"{what}: attr {k!r}: cluster {da.attrs.get(k)!r} != local {db.attrs.get(k)!r}")
