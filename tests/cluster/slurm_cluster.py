@@ -122,6 +122,24 @@ class _Daemons:
         self.procs.clear()
 
 
+def _kill_job_leftovers(root):
+    """Processes of jobs of this cluster still alive (their environment has its SLURM_CONF):
+    proctrack/linuxproc does not catch every descendant of a job killed at its time limit (seen:
+    the in-job snakemake of a TIMEOUT job outliving it)."""
+    tag = f"SLURM_CONF={root / 'slurm.conf'}".encode()
+    me = os.getpid()
+    for pid in (int(p) for p in os.listdir("/proc") if p.isdigit()):
+        if pid == me:
+            continue
+        try:
+            env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if tag in env and b"SLURM_JOB_ID" in b"\0".join(e.split(b"=")[0] for e in env):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+
+
 def _write(path, text, mode=0o644):
     path = Path(path)
     path.write_text(text)
@@ -282,6 +300,7 @@ PartitionName={PARTITION} Nodes={node} Default=YES MaxTime=INFINITE State=UP
                "versions": {"slurm": ver}}
     finally:
         d.stop()
+        _kill_job_leftovers(root)
         if etc_written and ETC_CONF.exists() and MARK in ETC_CONF.read_text(errors="replace"):
             ETC_CONF.unlink()
         if not keep:
