@@ -303,12 +303,14 @@ def test_local_rules_ran_locally(study):
 def test_outputs_equal_the_local_run(study):
     wd, local = study["wd"], study["local"]
     for rid in study["runs"]["run_id"]:
-        assert_same_store(wd / f"results/runs/{rid}.zarr", local / f"results/runs/{rid}.zarr", f"store {rid}")
+        if rid != study["long_id"]:  # the killed and resumed one: test_time_limit_kill_retry_and_resume
+            assert_same_store(wd / f"results/runs/{rid}.zarr", local / f"results/runs/{rid}.zarr", f"store {rid}")
         a = json.loads((wd / f"results/outcomes/{rid}.json").read_text())
         b = json.loads((local / f"results/outcomes/{rid}.json").read_text())
         for k in WALL_ATTRS:
             a.pop(k, None), b.pop(k, None)
-        assert a == b, f"outcome {rid}: {set(k for k in a if a.get(k) != b.get(k))} differ"
+        note = " (the run killed at its limit and resumed)" if rid == study["long_id"] else ""
+        assert a == b, f"outcome {rid}{note}: {sorted(k for k in a if a.get(k) != b.get(k))} differ"
     tables = sorted(p.name for p in (local / "results/tables").glob("*.csv"))
     assert tables == sorted(p.name for p in (wd / "results/tables").glob("*.csv"))
     for name in tables:
@@ -341,7 +343,9 @@ def test_time_limit_kill_retry_and_resume(study):
         "instead of resuming from its checkpoint")
     assert not (study["wd"] / f"results/runs/{rid}.zarr.ckpt").exists(), "checkpoint left behind"
     assert not list((study["wd"] / "results/runs").glob("*.partial-*")), "partial stores left behind"
-    # (same result as the uninterrupted local run: test_outputs_equal_the_local_run)
+    # the same result as the uninterrupted local run, bit for bit
+    assert_same_store(study["wd"] / f"results/runs/{rid}.zarr", study["local"] / f"results/runs/{rid}.zarr",
+                      f"the run resumed after {len(js) - 1} kill(s) (store {rid}) vs the uninterrupted one")
 
 
 def test_jit_warmup_once_and_no_cache_race(study):
