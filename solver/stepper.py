@@ -407,6 +407,9 @@ class Integrator:
               "rejections": list(self.rejections)}
         if self.fluid is not None:
             st["fluid"] = self.fluid.get_state()
+            # the refactored Jacobian at large deflection is built about the last evaluation:
+            # without it a resumed run would refactor with the flat-state fluid Jacobian
+            st["last_ev"] = self.last_ev
         return st
 
     def set_state(self, st: dict) -> None:
@@ -417,4 +420,5 @@ class Integrator:
         self.rejections = list(st["rejections"])
         if self.fluid is not None:
             self.fluid.set_state(st["fluid"])
+            self.last_ev = st.get("last_ev")
         self.factor = None

@@ -137,3 +137,34 @@ def test_rejected_steps_are_retried_with_smaller_dt_and_output_stays_on_cadence(
     assert ds.dt_step.min() < 0.05 and ds.dt_step.max() == pytest.approx(0.05)  # grown back
     np.testing.assert_allclose(np.diff(ds.t.values), 0.2, atol=1e-9)
     assert ds.t.values[-1] == pytest.approx(10.0)
+
+
+def test_coupled_resume_at_large_deflection_is_bit_for_bit(tmp_path, monkeypatch):
+    """A coupled run interrupted right after a checkpoint taken at large deflection (max|z| >
+    JAC_FLAT_BELOW, where the refactored quasi-Newton Jacobian is built about the last fluid
+    evaluation) resumes to the uninterrupted result bit for bit. (The last evaluation was not in
+    the checkpoint: a resumed run refactored with the flat-state fluid Jacobian and differed by
+    ~1e-7 from there on; found by the SLURM test, tests/cluster/repro_resume.py.)"""
+    from solver.simulation import _Run
+    from solver.stepper import JAC_FLAT_BELOW
+
+    c = Case(bc="FFFF", ic="symmetric", sigma=0.05, R1=1.0, T0=0.3, n_chord=6, n_span=6,
+             t_end=3.0, output_every=5, checkpoint_every=30)
+    clean = simulate(c, store=tmp_path / "clean.zarr")
+    assert float(clean.zmax.sel(t=1.5, method="nearest")) > 10 * JAC_FLAT_BELOW
+
+    save = _Run.save_checkpoint
+
+    def save_then_die(self, wall):
+        save(self, wall)
+        raise KeyboardInterrupt("killed after the checkpoint")
+
+    monkeypatch.setattr(_Run, "save_checkpoint", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        simulate(c, store=tmp_path / "killed.zarr")
+    monkeypatch.setattr(_Run, "save_checkpoint", save)
+    assert (tmp_path / "killed.zarr.ckpt").exists() and not (tmp_path / "killed.zarr").exists()
+    resumed = simulate(c, store=tmp_path / "killed.zarr")
+    np.testing.assert_array_equal(resumed.r.values, clean.r.values)
+    np.testing.assert_array_equal(resumed.iterations.values, clean.iterations.values)
+    np.testing.assert_array_equal(resumed.residual.values, clean.residual.values)

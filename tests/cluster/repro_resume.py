@@ -7,7 +7,9 @@ variable (wall_step excepted).
 
     python tests/cluster/repro_resume.py [T_KILL=1075] [workdir=/tmp/mf-resume]
 
-Seen on 2026-12-15 (commit 1b0699d's solver): T_KILL 1075 or 1100 -> r, z_center, energies, lift,
+Seen on 2026-12-15 (commit 1b0699d's solver; fixed since: the last fluid evaluation, about which the
+refactored large-deflection Jacobian is built, is now in the checkpoint; tests/test_stepper.py::
+test_coupled_resume_at_large_deflection_is_bit_for_bit): T_KILL 1075 or 1100 -> r, z_center, energies, lift,
 iterations, residual differ from there on (rel. 1e-7; n_iterations 43451 vs 43449); the
 uninterrupted CLI run equals the workflow's store bit for bit.
 """
