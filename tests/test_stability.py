@@ -11,10 +11,8 @@ T0 = 0.9 T0* (8 x 8, k = 1 or 3), and the method costs 2-30x a time-domain probe
     round-off (1e-9 relative).
 """
 
-import dataclasses
 
 import numpy as np
-import pytest
 
 from solver import Case
 from solver.stability import StepMap, mode_shapes, modes
