@@ -2,13 +2,16 @@
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
 # With the default panel scheme ("cubic", docs/fidelity.md) the FFFF divergence threshold at
-# 10 x 10 panels is within 4 % of its converged value 0.526 = 10^-0.28 (the former bilinear
-# lattice: 38 % low), so the mosaics use the paper's T0 = 10^-0.5 and 10^-0.75 (config/paper.yaml
-# has the full grids, at 20 x 40 panels). The snapshot mosaics use the symmetric IC: the skewed
-# perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry to
-# round-off, and at this resolution and t_end the antisymmetric modes decay, so skewed runs stay
-# flat until round-off seeds the symmetric mode (Case.asymmetry_seed breaks the symmetry on
-# purpose). Paper-scale study: config/paper.yaml. Format: docs/pipeline.md.
+# 10 x 10 panels is 0.509 = 10^-0.293, within 3 % of its converged value 0.526 = 10^-0.279 (the
+# former bilinear lattice: 0.32, 38 % low), so the mosaics use the paper's T0 = 10^-0.3 and
+# 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels). The paper's third value,
+# 10^-0.75, is left out: there every FFFF run of this config (R1 = 0.1, 1, 10; 8 to 16 panels,
+# and R1 = 1 at 20 x 40) stops as `compressed` within t < 15 (principal tension below -T0), and
+# computing through it (compression_limit: 1.0e9) fails a few time units later (wrinkling of the
+# bending-free membrane); see docs/fidelity.md. The snapshot mosaics use the symmetric IC: the
+# skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
+# to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
+# (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
 
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
 # against dt = 0.0125, a 40 half-chord exact wake and tol = 1e-8 at the same 10 x 10 panels):
@@ -51,7 +54,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.5, -0.75]}
+      T0: {log10: [-0.3, -0.5]}
 
   # bottom of figure 5 type: log10|z_asymm(t)|, both ICs (the symmetric runs are shared with phase_mosaic)
   zasymm_mosaic:
@@ -60,7 +63,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.5, -0.75]}
+      T0: {log10: [-0.3, -0.5]}
       ic: [skewed, symmetric]
 
   # figure 20 type: log10|z_center(t)| over R1-T0 (all runs shared with phase_mosaic)
@@ -70,7 +73,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     axes:
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.5, -0.75]}
+      T0: {log10: [-0.3, -0.5]}
 
   # figure 6 type: one column per case (runs shared with phase_mosaic)
   detail:
@@ -79,7 +82,7 @@ scenes:
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     points:
       - {R1: {log10: 1}, T0: {log10: -0.5}}
-      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
+      - {R1: {log10: 0.5}, T0: {log10: -0.3}}
     plot: {n_snapshots: 6, colour_windows: 2}
 
   # figure 19 type: stability and instability type, symmetric IC with sigma = 1e-5, stop on growth
@@ -100,10 +103,10 @@ scenes:
   # lattices a refinement can change the type of the long-time state.
   accuracy:
     kind: accuracy
-    description: FFFF, chi = 1, nu = 0, symmetric IC, 10 x 10 panels; a steady hump and an up-down oscillation
+    description: FFFF, chi = 1, nu = 0, symmetric IC, 10 x 10 panels; numerics one at a time at two cells of the mosaics
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     points:
-      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
+      - {R1: {log10: 1}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}
     variants:
       - {dt: 0.0125, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8}
@@ -125,7 +128,7 @@ scenes:
     description: FFFF, chi = 1, nu = 0, symmetric IC; panel counts against 16 x 16
     fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
     points:
-      - {R1: {log10: -0.5}, T0: {log10: -0.75}}
+      - {R1: {log10: 1}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}
     variants:
       - {n_chord: 16, n_span: 16}
