@@ -11,6 +11,9 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     # item 1: growth-rate refinement, n x n, dt 0.05
     python benchmarks/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
     python benchmarks/td_checks.py refine --bc FFFF --n 12 16 20 24 --scheme cubic bilinear
+    python benchmarks/td_checks.py refine --bc FRFR --n 32 40 48          # cubic, finer
+    python benchmarks/td_checks.py refine --bc FFFF --n 32 40 48
+    python benchmarks/td_checks.py refine --bc FFFF --n 16 24 --dt 0.025 0.0125   # dt check
     # item 2: the sawtooth check (T0 = 1.25 T0* at the same resolution and scheme)
     python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic
     # the tables (orders, Richardson) from the records
@@ -71,6 +74,10 @@ def record(item, case, ds, extra=None):
         sign_changes_peak=sign_changes(zf[:, k_peak], t),
         sign_changes_center=sign_changes(ds.z_center.values, t) if "z_center" in ds else None,
         zmax_end=float(ds.zmax.values[-1]),
+        # shape at the last snapshot along the midspan chord: sign changes of z and of its chordwise
+        # difference (extrema); a node-to-node sawtooth has ~n of each, a smooth mode 0-2
+        chord_sign_changes=sign_changes(z[-1][:, mid], np.zeros(z.shape[1]), t0=0.0),
+        chord_extrema=sign_changes(np.diff(z[-1][:, mid]), np.zeros(z.shape[1] - 1), t0=0.0),
         date=datetime.datetime.now().isoformat(timespec="seconds"),
     )
     if extra:
@@ -126,8 +133,9 @@ def cmd_refine(a):
     for n in a.n:
         nc, ns = parse_n(n)
         for scheme in a.scheme:
-            run("refine", panel_scheme=scheme, n_chord=nc, n_span=ns, dt=0.05, stop_growth=1000.0,
-                output_every=4, **REFINE[a.bc])
+            for dt in a.dt:
+                run("refine", panel_scheme=scheme, n_chord=nc, n_span=ns, dt=dt, stop_growth=1000.0,
+                    output_every=max(1, int(round(0.2 / dt))), **REFINE[a.bc])
 
 
 def cmd_sawtooth(a):
@@ -149,7 +157,7 @@ def load():
     for line in OUT.read_text().splitlines():
         r = json.loads(line)
         key = (r["item"], r["bc"], r.get("R1"), round(r.get("T0") or 0, 6), r["n_chord"],
-               r["n_span"], r["scheme"])
+               r["n_span"], r["scheme"], r.get("dt"))
         recs[key] = r
     return list(recs.values())
 
@@ -187,7 +195,8 @@ def cmd_table(a):
     for bc in ("FRFR", "FFFF"):
         for scheme in ("cubic", "bilinear"):
             rs = sorted([r for r in recs if r["item"] == "refine" and r["bc"] == bc
-                         and r["scheme"] == scheme and r["n_chord"] == r["n_span"]],
+                         and r["scheme"] == scheme and r["n_chord"] == r["n_span"]
+                         and r["dt"] == 0.05],
                         key=lambda r: r["n_chord"])
             if not rs:
                 continue
@@ -204,17 +213,27 @@ def cmd_table(a):
                 print(f"| {r['n_chord']} | {fmt(r['growth_rate'])} | {fmt(d, '{:+.4f}')} | "
                       f"{fmt(p, '{:.2f}')} | {fmt(R)} | {r['peak_node_midspan']} of {r['n_chord']} | "
                       f"{r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
+    rs = sorted([r for r in recs if r["item"] == "refine" and r["dt"] != 0.05],
+                key=lambda r: (r["bc"], r["scheme"], r["n_chord"], -r["dt"]))
+    if rs:
+        print("\nrefine, dt study")
+        print("| bc | scheme | n | dt | growth rate | peak node | stop |")
+        print("|---|---|---|---|---|---|---|")
+        for r in rs:
+            print(f"| {r['bc']} | {r['scheme']} | {r['n_chord']} | {r['dt']:g} | {fmt(r['growth_rate'])} | "
+                  f"{r['peak_node_midspan']} of {r['n_chord']} | {r['stop_reason']} t={r['t_reached']:.1f} |")
     rs = sorted([r for r in recs if r["item"] == "sawtooth"],
                 key=lambda r: (r["scheme"], r["n_chord"], -r["R1"]))
     if rs:
         print("\nsawtooth: FFFF chi=1, T0 = 1.25 T0*")
-        print("| scheme | n | R1 | T0* | T0 | growth rate | stability | sign changes (peak / center) "
-              "| peak node | stop |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
+        print("| scheme | n | R1 | T0* | T0 | growth rate | stability | sign changes in t (peak / center) "
+              "| peak node | midspan chord line at the end: sign changes / extrema | stop |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rs:
             print(f"| {r['scheme']} | {r['n_chord']}x{r['n_span']} | {r['R1']:g} | {r['T0_star']:.4f} | "
                   f"{r['T0']:.4f} | {fmt(r['growth_rate'])} | {r['stability']} | "
                   f"{r['sign_changes_peak']} / {r['sign_changes_center']} | {r['peak_node_midspan']} | "
+                  f"{r.get('chord_sign_changes', '—')} / {r.get('chord_extrema', '—')} | "
                   f"{r['stop_reason']} t={r['t_reached']:.1f} |")
     rs = sorted([r for r in recs if r["item"] == "appendix"], key=lambda r: (r["R1"], -r["T0"]))
     if rs:
@@ -251,6 +270,7 @@ def main():
     s.add_argument("--bc", default="FRFR", choices=list(REFINE))
     s.add_argument("--n", nargs="+", default=["12", "16", "20", "24"])
     s.add_argument("--scheme", nargs="+", default=["cubic"])
+    s.add_argument("--dt", nargs="+", type=float, default=[0.05])
     s = sub.add_parser("sawtooth")
     s.add_argument("--R1", nargs="+", type=float, default=[1.0, 0.1])
     s.add_argument("--n", nargs="+", default=["12", "20"])
