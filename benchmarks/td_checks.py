@@ -14,6 +14,7 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     python benchmarks/td_checks.py refine --bc FRFR --n 32 40 48          # cubic, finer
     python benchmarks/td_checks.py refine --bc FFFF --n 32 40 48
     python benchmarks/td_checks.py refine --bc FFFF --n 16 24 --dt 0.025 0.0125   # dt check
+    python benchmarks/td_checks.py local --bc FFFF --n 16 24 32      # TE rate: local slopes, sigma 1e-8
     # item 2: the sawtooth check (T0 = 1.25 T0* at the same resolution and scheme)
     python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic
     # the tables (orders, Richardson) from the records
@@ -136,6 +137,31 @@ def cmd_refine(a):
             for dt in a.dt:
                 run("refine", panel_scheme=scheme, n_chord=nc, n_span=ns, dt=dt, stop_growth=1000.0,
                     output_every=max(1, int(round(0.2 / dt))), **REFINE[a.bc])
+
+
+def cmd_local(a):
+    """The TE mode's rate without the classifier: sigma = 1e-8 so that the linear phase lasts
+    longer, local slopes of ln max|z| over windows of 0.5 (is there a plateau?)."""
+    for n in a.n:
+        nc, ns = parse_n(n)
+        c = Case(panel_scheme=a.scheme[0], n_chord=nc, n_span=ns, dt=0.05, ic="symmetric",
+                 sigma=1e-8, stop="t_end", output_every=2,
+                 **dict(REFINE[a.bc], t_end=a.t_end))
+        t0 = time.time()
+        ds = simulate(c)
+        t, A = ds.t.values.astype(float), ds.zmax.values.astype(float)
+        lr = {}
+        for tc in np.arange(1.0, a.t_end - 0.2, 0.5):
+            sel = (t >= tc - 0.25) & (t <= tc + 0.25) & (A < 0.05) & (A > 0)
+            if sel.sum() >= 3:
+                lr[f"{tc:.2f}"] = float(np.polyfit(t[sel], np.log(A[sel]), 1)[0])
+        rec = dict(item="local", bc=c.bc, R1=c.R1, T0=c.T0, n_chord=nc, n_span=ns, dt=c.dt,
+                   scheme=c.panel_scheme, sigma=c.sigma, local_rates=lr,
+                   zmax_end=float(A[-1]), wall_time=time.time() - t0,
+                   date=datetime.datetime.now().isoformat(timespec="seconds"))
+        with OUT.open("a") as f:
+            f.write(json.dumps(rec) + "\n")
+        print(json.dumps(rec), flush=True)
 
 
 def cmd_sawtooth(a):
@@ -276,6 +302,11 @@ def main():
     s.add_argument("--n", nargs="+", default=["12", "20"])
     s.add_argument("--scheme", nargs="+", default=["cubic"])
     s.add_argument("--t-end", type=float, default=60.0)
+    s = sub.add_parser("local")
+    s.add_argument("--bc", default="FFFF", choices=list(REFINE))
+    s.add_argument("--n", nargs="+", default=["16", "24"])
+    s.add_argument("--scheme", nargs=1, default=["cubic"])
+    s.add_argument("--t-end", type=float, default=7.0)
     sub.add_parser("table")
     a = p.parse_args()
     globals()["cmd_" + a.cmd](a)
