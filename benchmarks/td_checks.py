@@ -36,6 +36,7 @@ from solver.linear import divergence_threshold
 from solver.study.outcomes import classify
 
 OUT = Path(__file__).with_name("td_results.jsonl")
+SERIES = Path(__file__).with_name("td_series")  # t, max|z|, z_center, z at the peak node, last shape
 
 # item 1: the cases of tests/test_coupled.py (FRFR) and benchmarks/te_mode.py (FFFF)
 REFINE = {
@@ -81,8 +82,19 @@ def record(item, case, ds, extra=None):
         chord_extrema=sign_changes(np.diff(z[-1][:, mid]), np.zeros(z.shape[1] - 1), t0=0.0),
         date=datetime.datetime.now().isoformat(timespec="seconds"),
     )
+    if row["growth_t0"] is not None:
+        # sign changes inside the classifier's fit window only (the linear phase it measured)
+        w = (t >= row["growth_t0"]) & (t <= row["growth_t1"])
+        rec["sign_changes_peak_window"] = sign_changes(zf[w, k_peak], t[w], t0=-1.0)
+        if "z_center" in ds:
+            rec["sign_changes_center_window"] = sign_changes(ds.z_center.values[w], t[w], t0=-1.0)
     if extra:
         rec.update(extra)
+    SERIES.mkdir(exist_ok=True)
+    tag = f"{item}_{case.bc}_{case.panel_scheme}_{case.n_chord}x{case.n_span}_R{case.R1:.4g}_T{case.T0:.4f}"
+    np.savez_compressed(SERIES / f"{tag}_dt{case.dt:g}.npz", t=t, zmax=ds.zmax.values,
+                        z_center=ds.z_center.values if "z_center" in ds else np.zeros(0),
+                        probe=zf[:, k_peak], z_end=z[-1])
     with OUT.open("a") as f:
         f.write(json.dumps(rec) + "\n")
     print(json.dumps(rec), flush=True)
