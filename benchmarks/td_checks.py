@@ -224,6 +224,22 @@ def order_richardson(ns, v):
     return out
 
 
+def late(r):
+    """From the saved series: rate of ln max|z| over the second half of the record (max|z| < 0.05)
+    and the sign changes of z_center and of z at the peak node there (None without a series)."""
+    f = SERIES / (f"{r['item']}_{r['bc']}_{r['scheme']}_{r['n_chord']}x{r['n_span']}_R{r['R1']:.4g}"
+                  f"_T{r['T0']:.4f}_dt{r['dt']:g}.npz")
+    if not f.exists():
+        return None, None, None
+    d = np.load(f)
+    t, A = d["t"], d["zmax"]
+    w = (t >= 0.5 * t[-1]) & (A < 0.05) & (A > 0)
+    if w.sum() < 5:
+        return None, None, None
+    rate = float(np.polyfit(t[w], np.log(A[w]), 1)[0])
+    return rate, sign_changes(d["z_center"][w], t[w], t0=-1), sign_changes(d["probe"][w], t[w], t0=-1)
+
+
 def fmt(x, f="{:.4f}"):
     return "—" if x is None else f.format(x)
 
@@ -276,14 +292,19 @@ def cmd_table(a):
     rs = sorted([r for r in recs if r["item"] == "appendix"], key=lambda r: (r["R1"], -r["T0"]))
     if rs:
         print("\nappendix: FFFF chi=1 nu=0, 20x40, dt 0.05, symmetric sigma=1e-5")
-        print("| R1 | T0 | growth rate | stability | instability | growth frequency | sign changes "
-              "(peak / center) | stop | wall s |")
-        print("|---|---|---|---|---|---|---|---|---|")
+        print("| R1 | T0 | growth rate | fit window | stability | instability | growth frequency "
+              "| sign changes t>1 (peak / center) | in fit window | late half: rate, sign changes "
+              "(center / peak) | stop | wall s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rs:
+            lr, lc, lp = late(r)
+            lt = "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
             print(f"| {r['R1']:.4g} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
+                  f"{r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
                   f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
                   f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
-                  f"{r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
+                  f"{r.get('sign_changes_peak_window', '—')} / {r.get('sign_changes_center_window', '—')} | "
+                  f"{lt} | {r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
     rs = [r for r in recs if r["item"] == "threshold"]
     if rs:
         print("\nthreshold")
