@@ -7,7 +7,9 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     # item 3: the paper's appendix statements at 20 x 40 (Case defaults), FFFF chi=1 nu=0
     python benchmarks/td_checks.py appendix --R1 1                   # T0 = 10^-0.25, -0.3, -0.5
     python benchmarks/td_checks.py appendix --R1 0.0316227766 10
-    python benchmarks/td_checks.py threshold --bc FFFF --n 20x40     # T0* (linear)
+    python benchmarks/td_checks.py appendix --R1 1 --log-T0 -0.27 -0.26   # between T0* and 10^-0.25
+    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long
+    python benchmarks/td_checks.py threshold --bc FFFF --n 20x40 --scheme cubic bilinear  # T0*
     # item 1: growth-rate refinement, n x n, dt 0.05
     python benchmarks/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
     python benchmarks/td_checks.py refine --bc FFFF --n 12 16 20 24 --scheme cubic bilinear
@@ -16,7 +18,8 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     python benchmarks/td_checks.py refine --bc FFFF --n 16 24 --dt 0.025 0.0125   # dt check
     python benchmarks/td_checks.py local --bc FFFF --n 16 24 32      # TE rate: local slopes, sigma 1e-8
     # item 2: the sawtooth check (T0 = 1.25 T0* at the same resolution and scheme)
-    python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic
+    python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic bilinear
+    python benchmarks/td_checks.py sawtooth --R1 10 --n 12 20 --scheme cubic bilinear --t-end 80
     # the tables (orders, Richardson) from the records
     python benchmarks/td_checks.py table
 """
@@ -137,7 +140,7 @@ def cmd_threshold(a):
 def cmd_appendix(a):
     for R1 in a.R1:
         for e in a.log_T0:
-            run("appendix", extra=dict(log10_T0=e), bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**e,
+            run(a.item, extra=dict(log10_T0=e), bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**e,
                 t_end=a.t_end, stop_growth=100.0, panel_scheme=a.scheme[0],
                 n_chord=20, n_span=40, output_every=5)
 
@@ -289,22 +292,23 @@ def cmd_table(a):
                   f"{r['sign_changes_peak']} / {r['sign_changes_center']} | {r['peak_node_midspan']} | "
                   f"{r.get('chord_sign_changes', '—')} / {r.get('chord_extrema', '—')} | "
                   f"{r['stop_reason']} t={r['t_reached']:.1f} |")
-    rs = sorted([r for r in recs if r["item"] == "appendix"], key=lambda r: (r["R1"], -r["T0"]))
-    if rs:
-        print("\nappendix: FFFF chi=1 nu=0, 20x40, dt 0.05, symmetric sigma=1e-5")
-        print("| R1 | T0 | growth rate | fit window | stability | instability | growth frequency "
-              "| sign changes t>1 (peak / center) | in fit window | late half: rate, sign changes "
-              "(center / peak) | stop | wall s |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-        for r in rs:
-            lr, lc, lp = late(r)
-            lt = "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
-            print(f"| {r['R1']:.4g} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
-                  f"{r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
-                  f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
-                  f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
-                  f"{r.get('sign_changes_peak_window', '—')} / {r.get('sign_changes_center_window', '—')} | "
-                  f"{lt} | {r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
+    for item in ("appendix", "appendix_long"):
+        rs = sorted([r for r in recs if r["item"] == item], key=lambda r: (r["R1"], -r["T0"]))
+        if rs:
+            print(f"\n{item}: FFFF chi=1 nu=0, 20x40, dt 0.05, symmetric sigma=1e-5")
+            print("| R1 | T0 | growth rate | fit window | stability | instability | growth frequency "
+                  "| sign changes t>1 (peak / center) | in fit window | late half: rate, sign changes "
+                  "(center / peak) | stop | wall s |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+            for r in rs:
+                lr, lc, lp = late(r)
+                lt = "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
+                print(f"| {r['R1']:.4g} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
+                      f"{r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
+                      f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
+                      f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
+                      f"{r.get('sign_changes_peak_window', '—')} / {r.get('sign_changes_center_window', '—')} | "
+                      f"{lt} | {r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
     rs = [r for r in recs if r["item"] == "threshold"]
     if rs:
         print("\nthreshold")
@@ -325,6 +329,7 @@ def main():
     s.add_argument("--log-T0", nargs="+", type=float, default=[-0.25, -0.3, -0.5])
     s.add_argument("--t-end", type=float, default=80.0)
     s.add_argument("--scheme", nargs=1, default=["cubic"])
+    s.add_argument("--item", default="appendix", help="record name (appendix_long: a longer record)")
     s = sub.add_parser("refine")
     s.add_argument("--bc", default="FRFR", choices=list(REFINE))
     s.add_argument("--n", nargs="+", default=["12", "16", "20", "24"])
