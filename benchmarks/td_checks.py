@@ -20,6 +20,7 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     # item 2: the sawtooth check (T0 = 1.25 T0* at the same resolution and scheme)
     python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic bilinear
     python benchmarks/td_checks.py sawtooth --R1 10 --n 12 20 --scheme cubic bilinear --t-end 80
+    python benchmarks/td_checks.py sawtooth --R1 10 --n 12 --scheme cubic bilinear --t-end 300 --item sawtooth_long
     # the tables (orders, Richardson) from the records
     python benchmarks/td_checks.py table
 """
@@ -186,7 +187,7 @@ def cmd_sawtooth(a):
             base = dict(bc="FFFF", chi=1.0, nu=0.0, n_chord=nc, n_span=ns, panel_scheme=scheme)
             T = divergence_threshold(Case(R1=1.0, T0=0.5, **base))[0]
             for R1 in a.R1:
-                run("sawtooth", extra=dict(T0_star=T), R1=R1, T0=1.25 * T, t_end=a.t_end,
+                run(a.item, extra=dict(T0_star=T), R1=R1, T0=1.25 * T, t_end=a.t_end,
                     output_every=4, **base)
 
 
@@ -243,6 +244,11 @@ def late(r):
     return rate, sign_changes(d["z_center"][w], t[w], t0=-1), sign_changes(d["probe"][w], t[w], t0=-1)
 
 
+def late_txt(r):
+    lr, lc, lp = late(r)
+    return "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
+
+
 def fmt(x, f="{:.4f}"):
     return "—" if x is None else f.format(x)
 
@@ -279,19 +285,22 @@ def cmd_table(a):
         for r in rs:
             print(f"| {r['bc']} | {r['scheme']} | {r['n_chord']} | {r['dt']:g} | {fmt(r['growth_rate'])} | "
                   f"{r['peak_node_midspan']} of {r['n_chord']} | {r['stop_reason']} t={r['t_reached']:.1f} |")
-    rs = sorted([r for r in recs if r["item"] == "sawtooth"],
-                key=lambda r: (r["scheme"], r["n_chord"], -r["R1"]))
-    if rs:
-        print("\nsawtooth: FFFF chi=1, T0 = 1.25 T0*")
+    for item in ("sawtooth", "sawtooth_long"):
+        rs = sorted([r for r in recs if r["item"] == item],
+                    key=lambda r: (r["scheme"], r["n_chord"], -r["R1"]))
+        if not rs:
+            continue
+        print(f"\n{item}: FFFF chi=1, T0 = 1.25 T0*")
         print("| scheme | n | R1 | T0* | T0 | growth rate | stability | sign changes in t (peak / center) "
-              "| peak node | midspan chord line at the end: sign changes / extrema | stop |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|")
+              "| peak node | midspan chord line at the end: sign changes / extrema "
+              "| late half: rate, sign changes (center / peak) | stop |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rs:
             print(f"| {r['scheme']} | {r['n_chord']}x{r['n_span']} | {r['R1']:g} | {r['T0_star']:.4f} | "
                   f"{r['T0']:.4f} | {fmt(r['growth_rate'])} | {r['stability']} | "
                   f"{r['sign_changes_peak']} / {r['sign_changes_center']} | {r['peak_node_midspan']} | "
                   f"{r.get('chord_sign_changes', '—')} / {r.get('chord_extrema', '—')} | "
-                  f"{r['stop_reason']} t={r['t_reached']:.1f} |")
+                  f"{late_txt(r)} | {r['stop_reason']} t={r['t_reached']:.1f} |")
     for item in ("appendix", "appendix_long"):
         rs = sorted([r for r in recs if r["item"] == item], key=lambda r: (r["R1"], -r["T0"]))
         if rs:
@@ -340,6 +349,7 @@ def main():
     s.add_argument("--n", nargs="+", default=["12", "20"])
     s.add_argument("--scheme", nargs="+", default=["cubic"])
     s.add_argument("--t-end", type=float, default=60.0)
+    s.add_argument("--item", default="sawtooth", help="record name (sawtooth_long: a longer record)")
     s = sub.add_parser("local")
     s.add_argument("--bc", default="FFFF", choices=list(REFINE))
     s.add_argument("--n", nargs="+", default=["16", "24"])
