@@ -9,6 +9,8 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     python benchmarks/td_checks.py appendix --R1 0.0316227766 10
     python benchmarks/td_checks.py appendix --R1 1 --log-T0 -0.27 -0.26   # between T0* and 10^-0.25
     python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long
+    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24
+    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 16x32
     python benchmarks/td_checks.py threshold --bc FFFF --n 20x40 --scheme cubic bilinear  # T0*
     # item 1: growth-rate refinement, n x n, dt 0.05
     python benchmarks/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
@@ -143,7 +145,7 @@ def cmd_appendix(a):
         for e in a.log_T0:
             run(a.item, extra=dict(log10_T0=e), bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**e,
                 t_end=a.t_end, stop_growth=100.0, panel_scheme=a.scheme[0],
-                n_chord=20, n_span=40, output_every=5)
+                n_chord=parse_n(a.n)[0], n_span=parse_n(a.n)[1], output_every=5)
 
 
 def cmd_refine(a):
@@ -312,7 +314,8 @@ def cmd_table(a):
             for r in rs:
                 lr, lc, lp = late(r)
                 lt = "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
-                print(f"| {r['R1']:.4g} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
+                print(f"| {r['R1']:.4g}{'' if r['n_chord'] == 20 and r['n_span'] == 40 else ' (' + str(r['n_chord']) + 'x' + str(r['n_span']) + ')'} | "
+                  f"10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
                       f"{r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
                       f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
                       f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
@@ -320,7 +323,9 @@ def cmd_table(a):
                       f"{lt} | {r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
     rs = [r for r in recs if r["item"] == "threshold"]
     if rs:
-        print("\nthreshold")
+        print("\nthreshold: linear divergence threshold T0* (solver.linear.divergence_threshold)")
+        print("| bc | panels | scheme | T0* |")
+        print("|---|---|---|---|")
         for r in rs:
             print(f"| {r['bc']} | {r['n_chord']}x{r['n_span']} | {r['scheme']} | {r['T0_star']:.4f} "
                   f"= 10^{r['log10']:.3f} |")
@@ -339,6 +344,7 @@ def main():
     s.add_argument("--t-end", type=float, default=80.0)
     s.add_argument("--scheme", nargs=1, default=["cubic"])
     s.add_argument("--item", default="appendix", help="record name (appendix_long: a longer record)")
+    s.add_argument("--n", default="20x40", help="panels n_chord x n_span (default: the paper's 20x40)")
     s = sub.add_parser("refine")
     s.add_argument("--bc", default="FRFR", choices=list(REFINE))
     s.add_argument("--n", nargs="+", default=["12", "16", "20", "24"])
