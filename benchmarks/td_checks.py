@@ -304,23 +304,25 @@ def cmd_table(a):
                   f"{r.get('chord_sign_changes', '—')} / {r.get('chord_extrema', '—')} | "
                   f"{late_txt(r)} | {r['stop_reason']} t={r['t_reached']:.1f} |")
     for item in ("appendix", "appendix_long"):
-        rs = sorted([r for r in recs if r["item"] == item], key=lambda r: (r["R1"], -r["T0"]))
-        if rs:
-            print(f"\n{item}: FFFF chi=1 nu=0, 20x40, dt 0.05, symmetric sigma=1e-5")
-            print("| R1 | T0 | growth rate | fit window | stability | instability | growth frequency "
-                  "| sign changes t>1 (peak / center) | in fit window | late half: rate, sign changes "
-                  "(center / peak) | stop | wall s |")
-            print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-            for r in rs:
-                lr, lc, lp = late(r)
-                lt = "—" if lr is None else f"{lr:+.4f}, {lc} / {lp}"
-                print(f"| {r['R1']:.4g}{'' if r['n_chord'] == 20 and r['n_span'] == 40 else ' (' + str(r['n_chord']) + 'x' + str(r['n_span']) + ')'} | "
-                  f"10^{r['log10_T0']:g} = {r['T0']:.4f} | {fmt(r['growth_rate'])} | "
-                      f"{r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
-                      f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
-                      f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
-                      f"{r.get('sign_changes_peak_window', '—')} / {r.get('sign_changes_center_window', '—')} | "
-                      f"{lt} | {r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
+        rs = sorted([r for r in recs if r["item"] == item],
+                    key=lambda r: (r["R1"], -r["T0"], r["scheme"], r["n_chord"]))
+        if not rs:
+            continue
+        print(f"\n{item}: FFFF chi=1 nu=0, 20x40 unless stated, dt 0.05, symmetric sigma=1e-5")
+        print("| R1 | T0 | growth rate | fit window | stability | instability | growth frequency "
+              "| sign changes t>1 (peak / center) | in fit window | late half: rate, sign changes "
+              "(center / peak) | chord line at the end: sign changes / extrema | stop | wall s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in rs:
+            tag = "" if r["n_chord"] == 20 and r["n_span"] == 40 else f" {r['n_chord']}x{r['n_span']}"
+            tag += "" if r["scheme"] == "cubic" else f" {r['scheme']}"
+            print(f"| {r['R1']:.4g}{tag} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | "
+                  f"{fmt(r['growth_rate'])} | {r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
+                  f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
+                  f"{r['sign_changes_peak']} / {r['sign_changes_center']} | "
+                  f"{r.get('sign_changes_peak_window', '—')} / {r.get('sign_changes_center_window', '—')} | "
+                  f"{late_txt(r)} | {r.get('chord_sign_changes', '—')} / {r.get('chord_extrema', '—')} | "
+                  f"{r['stop_reason']} t={r['t_reached']:.1f} | {r['wall_time']:.0f} |")
     rs = [r for r in recs if r["item"] == "threshold"]
     if rs:
         print("\nthreshold: linear divergence threshold T0* (solver.linear.divergence_threshold)")
