@@ -11,6 +11,8 @@ Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a com
     python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long
     python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24
     python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 16x32
+    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24 --dt 0.025
+    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --scheme bilinear
     python benchmarks/td_checks.py threshold --bc FFFF --n 20x40 --scheme cubic bilinear  # T0*
     # item 1: growth-rate refinement, n x n, dt 0.05
     python benchmarks/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
@@ -145,7 +147,8 @@ def cmd_appendix(a):
         for e in a.log_T0:
             run(a.item, extra=dict(log10_T0=e), bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**e,
                 t_end=a.t_end, stop_growth=100.0, panel_scheme=a.scheme[0],
-                n_chord=parse_n(a.n)[0], n_span=parse_n(a.n)[1], output_every=5)
+                n_chord=parse_n(a.n)[0], n_span=parse_n(a.n)[1], dt=a.dt,
+                output_every=max(1, int(round(0.25 / a.dt))))
 
 
 def cmd_refine(a):
@@ -316,6 +319,7 @@ def cmd_table(a):
         for r in rs:
             tag = "" if r["n_chord"] == 20 and r["n_span"] == 40 else f" {r['n_chord']}x{r['n_span']}"
             tag += "" if r["scheme"] == "cubic" else f" {r['scheme']}"
+            tag += "" if r["dt"] == 0.05 else f" dt {r['dt']:g}"
             print(f"| {r['R1']:.4g}{tag} | 10^{r['log10_T0']:g} = {r['T0']:.4f} | "
                   f"{fmt(r['growth_rate'])} | {r['growth_t0']:.1f}-{r['growth_t1']:.1f} | "
                   f"{r['stability']} | {r['instability']} | {fmt(r['growth_frequency'])} | "
@@ -347,6 +351,7 @@ def main():
     s.add_argument("--scheme", nargs=1, default=["cubic"])
     s.add_argument("--item", default="appendix", help="record name (appendix_long: a longer record)")
     s.add_argument("--n", default="20x40", help="panels n_chord x n_span (default: the paper's 20x40)")
+    s.add_argument("--dt", type=float, default=0.05)
     s = sub.add_parser("refine")
     s.add_argument("--bc", default="FRFR", choices=list(REFINE))
     s.add_argument("--n", nargs="+", default=["12", "16", "20", "24"])
