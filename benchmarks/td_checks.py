@@ -33,7 +33,6 @@ import argparse
 import datetime
 import json
 import math
-import os
 import time
 from pathlib import Path
 
