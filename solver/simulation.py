@@ -38,6 +38,7 @@ def simulate(case: Case, store=None, progress: bool = False, kinematics=None) ->
     ``residual``, ``wall_step`` (s), and the rejected steps ``rejected_t``, ``rejected_dt`` (dim ``rejection``);
     attrs ``case`` (JSON), ``run_id``, ``status``, ``reason``, ``stop_reason``, ``t_reached``,
     ``wall_time``, ``n_steps``, ``n_iterations``, ``n_rejected``, ``rejection_reasons``,
+    ``resumed_from`` (JSON list of the checkpoint times the run resumed from; ``[]`` if none),
     ``solver_version``. ``kinematics`` is an optional callable t -> r for membrane="prescribed".
 
     A checkpoint ``<store>.ckpt`` is written every ``case.checkpoint_every`` steps; if one for the
@@ -106,6 +107,7 @@ class _Run:
         self.status, self.reason, self.stop_reason = "ok", "", "t_end"
         self.wall_before = 0.0
         self.A_ref = None
+        self.resumed_from: list[float] = []  # times of the checkpoints this run resumed from
 
     def nominal(self, t: float) -> int:
         """Index of the nominal step (multiple of case.dt) at or just below t."""
@@ -126,6 +128,7 @@ class _Run:
             "steps": self.steps,
             "A_ref": self.A_ref,
             "wall": wall,
+            "resumed_from": self.resumed_from,
         }
         tmp = self.ckpt_path.with_name(self.ckpt_path.name + ".tmp")
         with open(tmp, "wb") as fh:
@@ -151,6 +154,7 @@ class _Run:
         self.integ.set_state(blob["integ"])
         self.out, self.steps, self.A_ref = blob["out"], blob["steps"], blob["A_ref"]
         self.wall_before = blob["wall"]
+        self.resumed_from = list(blob.get("resumed_from", [])) + [float(self.integ.t)]
         return True
 
     def remove_checkpoint(self) -> None:
@@ -294,6 +298,7 @@ class _Run:
             n_steps=int(len(s["t_step"])),
             n_iterations=int(np.sum(s["iterations"])) if s["iterations"] else 0,
             n_rejected=len(rej),
+            resumed_from=json.dumps(self.resumed_from),
             rejection_reasons=json.dumps(sorted({r[2].split(" at t =")[0] for r in rej})),
         )
         return ds

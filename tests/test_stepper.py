@@ -8,6 +8,7 @@ Numbers behind the tolerances (8 x 8 panels, R1 = 1, T0 = 0.3, mode (1, 1), meas
   large amplitude (0.3 half-chords, Green-Lagrange, in-plane free): loss 15%, 7.8%, 2.7%, 0.5%.
 """
 
+import json
 import os
 import signal
 import subprocess
@@ -168,3 +169,5 @@ def test_coupled_resume_at_large_deflection_is_bit_for_bit(tmp_path, monkeypatch
     np.testing.assert_array_equal(resumed.r.values, clean.r.values)
     np.testing.assert_array_equal(resumed.iterations.values, clean.iterations.values)
     np.testing.assert_array_equal(resumed.residual.values, clean.residual.values)
+    assert json.loads(clean.attrs["resumed_from"]) == []
+    assert json.loads(resumed.attrs["resumed_from"]) == [pytest.approx(1.5)]  # checkpoint_every=30

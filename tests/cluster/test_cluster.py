@@ -331,16 +331,15 @@ def test_time_limit_kill_retry_and_resume(study):
     assert len(js) <= retries + 1, f"{len(js)} attempts, the profile allows {retries + 1}"
     limits = [minutes(j["Timelimit"]) for j in js]
     assert limits == sorted(limits) and limits[0] < limits[-1], f"retry limits not growing: {limits}"
-    # resumed, not restarted: a checkpoint existed before the kill, and the run's recorded compute
-    # time (checkpointed wall + this attempt's) exceeds the whole last attempt's elapsed time
+    # resumed, not restarted: a checkpoint existed before the kill, and the store says it
+    # resumed from one (attrs resumed_from: the checkpoint times, solver.simulation)
     kill = datetime.fromisoformat(js[0]["End"]).timestamp()
     assert any(t <= kill + 2 for t, _ in study["ckpt_seen"]), "no checkpoint existed when the run was killed"
     ds = open_store(study["wd"] / f"results/runs/{rid}.zarr")
     assert ds.attrs["status"] == "ok", ds.attrs.get("reason")
-    last_elapsed = int(js[-1]["ElapsedRaw"])
-    assert ds.attrs["wall_time"] > last_elapsed, (
-        f"wall_time {ds.attrs['wall_time']:.1f} s <= last attempt's {last_elapsed} s: it restarted "
-        "instead of resuming from its checkpoint")
+    resumed = json.loads(ds.attrs.get("resumed_from", "[]"))
+    assert resumed and resumed[0] > 0, (
+        f"resumed_from = {resumed}: it restarted instead of resuming from its checkpoint")
     assert not (study["wd"] / f"results/runs/{rid}.zarr.ckpt").exists(), "checkpoint left behind"
     assert not list((study["wd"] / "results/runs").glob("*.partial-*")), "partial stores left behind"
     # the same result as the uninterrupted local run, bit for bit
