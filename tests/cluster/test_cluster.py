@@ -126,7 +126,7 @@ def open_store(path):
     return xr.open_zarr(path, consolidated=True).load()
 
 
-def assert_same_store(a, b, what):
+def assert_same_store(a, b, what, skip_attrs=()):
     da, db = open_store(a), open_store(b)
     assert set(da.data_vars) == set(db.data_vars), f"{what}: variables differ"
     bad = []
@@ -142,7 +142,7 @@ def assert_same_store(a, b, what):
                    if x.dtype.kind == "f" else float("nan"))
             bad.append(f"{v} (from index {first} of dim {da[v].dims[0]!r}, max rel. diff {rel:.2g})")
     assert not bad, f"{what}: cluster and local run differ in " + "; ".join(bad)
-    for k in sorted((set(da.attrs) | set(db.attrs)) - WALL_ATTRS):
+    for k in sorted((set(da.attrs) | set(db.attrs)) - WALL_ATTRS - set(skip_attrs)):
         assert da.attrs.get(k) == db.attrs.get(k), (
             f"{what}: attr {k!r}: cluster {da.attrs.get(k)!r} != local {db.attrs.get(k)!r}")
 
@@ -344,7 +344,8 @@ def test_time_limit_kill_retry_and_resume(study):
     assert not list((study["wd"] / "results/runs").glob("*.partial-*")), "partial stores left behind"
     # the same result as the uninterrupted local run, bit for bit
     assert_same_store(study["wd"] / f"results/runs/{rid}.zarr", study["local"] / f"results/runs/{rid}.zarr",
-                      f"the run resumed after {len(js) - 1} kill(s) (store {rid}) vs the uninterrupted one")
+                      f"the run resumed after {len(js) - 1} kill(s) (store {rid}) vs the uninterrupted one",
+                      skip_attrs={"resumed_from"})  # the one attribute that says it resumed
 
 
 def test_jit_warmup_once_and_no_cache_race(study):
