@@ -33,7 +33,21 @@ def write_store(ds: xr.Dataset, store) -> Path:
     if store.exists():
         shutil.rmtree(store)
     os.replace(partial, store)
+    _remove_stale_partials(store)
     return store
+
+
+def _remove_stale_partials(store: Path) -> None:
+    """Delete ``<store>.partial-<pid>`` left by writers that were killed (their pid is gone):
+    the store they were writing is now complete, so they hold nothing of value."""
+    for p in store.parent.glob(f"{store.name}.partial-*"):
+        try:
+            pid = int(p.name.rsplit("-", 1)[1])
+            os.kill(pid, 0)  # raises if no such process
+        except ProcessLookupError:
+            shutil.rmtree(p, ignore_errors=True)
+        except (ValueError, PermissionError, OSError):
+            continue
 
 
 def _chunks(da: xr.DataArray) -> tuple:

@@ -1,5 +1,6 @@
 """Faults: corrupt or partial run stores are detected, moved aside (nothing deleted) and rerun."""
 
+import os
 from pathlib import Path
 
 import pytest
@@ -112,3 +113,21 @@ def test_killed_workflow_restarts_without_redoing_finished_runs(tmp_path):
         assert (runs / name).stat().st_mtime == mtime
     assert not list(runs.glob("*.partial-*")) and not list(runs.glob("*.ckpt"))
     assert (tmp_path / "results" / "tables" / "outcomes.csv").exists()
+
+
+def test_a_completed_store_removes_partials_of_killed_writers(tmp_path):
+    """A writer killed while writing leaves <store>.partial-<pid>; the next complete write of the
+    same store removes it (its pid is gone), and never a live writer's partial."""
+    import subprocess
+    import sys
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()  # a pid that no longer exists
+    store = tmp_path / "run.zarr"
+    stale = tmp_path / f"run.zarr.partial-{dead.pid}"
+    live = tmp_path / f"run.zarr.partial-{os.getpid()}x"  # not a pid: left alone
+    stale.mkdir()
+    live.mkdir()
+    synthetic_simulate(CASE, store=store)
+    assert verify_store(store, CASE.run_id) is None
+    assert not stale.exists() and live.exists()
