@@ -227,12 +227,14 @@ class _Run:
                 k = self.nominal(I.t)
                 on_grid = abs(I.t / c.dt - k) < 1e-6
                 stop = self.check_stop()
-                if (on_grid and k % c.output_every == 0) or stop or k >= n_total:
+                recorded = (on_grid and k % c.output_every == 0) or stop or k >= n_total
+                if recorded:
                     self.record()
                 # compression is checked at every step (~0.1 ms), not only at the stored ones:
                 # between two outputs a compressed membrane can wrinkle and blow up, and the
                 # run would then be reported as blew_up instead of compressed
-                T = min_principal_tension(self.mem, I.r_of(I.u[0]))
+                T = (self.out["min_tension"][-1] if recorded
+                     else min_principal_tension(self.mem, I.r_of(I.u[0])))
                 if T < -c.compression_limit * max(c.tensions):
                     self.status = "compressed"
                     self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "

@@ -34,10 +34,18 @@ def test_seed_zero_is_the_default_and_keeps_the_run_id():
 
 
 def test_seeded_symmetric_run_is_asymmetric_at_the_seed_level():
-    """Unseeded, the symmetric start stays symmetric to round-off; seeded at 1e-7, z_asymm is of
-    the order of the seed relative to the deflection (sigma = 1e-3) from the first step on."""
+    """Unseeded, the symmetric start stays symmetric to round-off; seeded at 1e-7, the stored
+    start has the z_asymm of the seeded shape (4.6e-5 relative to sigma = 1e-3) and it stays of
+    that order over the first time unit (measured 2.5e-5 at t = 1: the seed is not lost or
+    amplified at the start)."""
+    from solver.diagnostics import series
+
     c = Case(ic="symmetric", t_end=1.0, n_chord=6, n_span=6, R1=1.0, T0=0.3)
     za0 = simulate(c).z_asymm.values
-    za1 = simulate(c.replace(asymmetry_seed=1e-7)).z_asymm.values
+    c1 = c.replace(asymmetry_seed=1e-7)
+    za1 = simulate(c1).z_asymm.values
+    a1, a2 = lattice(c1)
+    expected = series(prescribed_z(c1, 0.0, a1, a2)[None], a1, a2)[1][0]
     assert za0.max() < 1e-12
-    assert 1e-5 < za1[-1] < 1e-3
+    assert za1[0] == pytest.approx(expected, rel=1e-9) and expected > 1e-5
+    assert 0.2 < za1[-1] / za1[0] < 2.0

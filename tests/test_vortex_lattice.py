@@ -136,10 +136,11 @@ def test_added_mass_tends_to_the_2d_flat_plate_value():
 
 
 def test_impulsive_start_lift_history():
-    # chi = 8, 4 x 16 panels, dt = 0.1. Measured CL/CL_steady: 9.08 (added-mass spike,
-    # first-order dGamma/dt), -3.00 (the BDF2 echo of the jump), then 0.916 falling to a
-    # minimum 0.869 at t = 0.9 (the discrete start-up dip, see the Wagner test) and a monotone
-    # rise to 0.998 at t = 40 (the starting vortex is then 40 half-chords away).
+    # chi = 8, 4 x 16 panels, dt = 0.1. Measured CL/CL_steady (default cubic scheme): 8.72
+    # (added-mass spike, first-order dGamma/dt), -2.81 (the BDF2 echo of the jump), then 0.908
+    # falling to a minimum 0.862 at t = 1.0 (the discrete start-up dip, see the Wagner test) and a
+    # monotone rise to 0.998 at t = 40 (the starting vortex is then 40 half-chords away); the
+    # bilinear scheme: 9.08, -3.00, 0.916, 0.869 at t = 0.9, 0.998.
     c = Case(membrane="prescribed", chi=8.0, n_chord=4, n_span=16, dt=0.1, t_end=40.0,
              wake_length=40.0, alpha_deg=5.0)
     ds = run_prescribed(c)
@@ -237,8 +238,9 @@ def test_wake_truncation_cost():
     # Steady CL after an impulsive start (t = 60, chi = 4, 4 x 16 panels, dt = 0.2) relative to
     # the steady solution, vs wake_length. Measured (%):
     #   L      2.5      5       10      20
-    #   trunc  -7.65   -3.12   -0.984  -0.273   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
-    #   lumped -0.30   -0.17   -0.11   -0.076   (far ring reaches the true starting vortex)
+    #   trunc  -7.43   -3.00   -0.943  -0.261   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
+    #   lumped -0.28   -0.16   -0.11   -0.072   (far ring reaches the true starting vortex)
+    # (default cubic scheme; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
     # (midpoint shedding; with the classic end-of-step lines lumped gave -0.17 ... -0.037 %)
     errs = {}
     c0 = Case(membrane="prescribed", chi=4.0, n_chord=4, n_span=16, dt=0.2, t_end=60.0,

@@ -118,18 +118,9 @@ def distribute_to_nodes(f_panel):
 SCHEMES = ("cubic", "bound_cubic", "bilinear")
 #: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
 TIP_INSET = 0.25
-#: (kinematics, load point, tip inset) of each scheme; _EXPERIMENTAL ones are for
-#: benchmarks/fidelity.py only
+#: (kinematics, load point, tip inset) of each scheme
 _PARTS = {"cubic": ("cubic", "colloc", TIP_INSET), "bound_cubic": ("cubic", "bound", TIP_INSET),
-          "bilinear": ("bilinear", "colloc", 0.0),
-          "x_bound_bilinear": ("bilinear", "bound", TIP_INSET),
-          "x_cubic_colloclin": ("cubic", "colloc_linear", TIP_INSET),
-          "x_bilinear_inset": ("bilinear", "colloc", TIP_INSET),
-          "x_bound_cubic_vload": ("cubic", "bound", TIP_INSET),
-          "x_cubic_avg": ("cubic", "avg", TIP_INSET)}
-#: schemes whose no-penetration condition takes the membrane velocity at the load point
-_VEL_AT_LOAD = ("x_bound_cubic_vload",)
-_EXPERIMENTAL = tuple(k for k in _PARTS if k.startswith("x_"))
+          "bilinear": ("bilinear", "colloc", 0.0)}
 
 
 def _lagrange(x, xp, lo, p):
@@ -172,8 +163,8 @@ class Stencil:
     linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
     """
 
-    def __init__(self, nc: int, ns: int, scheme: str = "bilinear"):
-        if scheme not in SCHEMES and scheme not in _EXPERIMENTAL:
+    def __init__(self, nc: int, ns: int, scheme: str):
+        if scheme not in SCHEMES:
             raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
         self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
         kin, load, self.inset = _PARTS[scheme]
@@ -189,46 +180,35 @@ class Stencil:
             vd = [_lagrange(x, i + 0.75, lo[i], p) for i in range(nc)]
             self.c_val = np.array([v for v, _ in vd])
             self.c_der = np.array([d for _, d in vd])  # per unit alpha1 / h1, i.e. h1 d/dalpha1
-        # load point: the bound vortex (1/4 line, linear) or the collocation point
+        # load point: the collocation point (the same interpolation as the kinematics) or the
+        # bound vortex (1/4 line, linear between the panel's node rows)
         if load == "colloc":
             self.l_idx, self.l_val = self.c_idx, self.c_val
-        elif load == "avg":
-            # the bound vortex of panel p lies mid-way between the collocation points p-1 and
-            # p: its load goes to both, half each (p = 0: the cubic extrapolated to 1/4 panel
-            # ahead of the leading edge)
-            M = np.zeros((nc, nc + 1))
-            for i in range(nc):
-                M[i, self.c_idx[i]] += 0.5 * self.c_val[i]
-                if i > 0:
-                    M[i, self.c_idx[i - 1]] += 0.5 * self.c_val[i - 1]
-                else:
-                    p = min(3, nc)
-                    v, _ = _lagrange(x, -0.25, 0, p)
-                    M[i, :p + 1] += 0.5 * v
-            self.l_idx = np.tile(np.arange(nc + 1), (nc, 1))
-            self.l_val = M
-        elif load == "colloc_linear":
-            self.l_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
-            self.l_val = np.tile([0.25, 0.75], (nc, 1))
         else:
             self.l_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
             self.l_val = np.tile([0.75, 0.25], (nc, 1))
+        # the same stencils as dense (nc, nc+1) row -> panel matrices: one matmul each (a
+        # scatter with np.add.at was 6x slower on the Jacobian's (nc, ns, 3, 3 Nn) loads)
+        self.C = self._dense(self.c_idx, self.c_val)
+        self.D = self._dense(self.c_idx, self.c_der)
+        self.L = self._dense(self.l_idx, self.l_val)
 
     # chordwise (axis 0) stencils and their transposes
-    @staticmethod
-    def _chord(f, idx, w):
-        shape = (-1,) + (1,) * (f.ndim - 1)
-        out = w[:, 0].reshape(shape) * f[idx[:, 0]]
-        for k in range(1, idx.shape[1]):
-            out = out + w[:, k].reshape(shape) * f[idx[:, k]]
-        return out
-
-    def _chord_t(self, g, idx, w):
-        out = np.zeros((self.nc + 1,) + g.shape[1:])
-        shape = (-1,) + (1,) * (g.ndim - 1)
+    def _dense(self, idx, w):
+        M = np.zeros((self.nc, self.nc + 1))
         for k in range(idx.shape[1]):
-            np.add.at(out, idx[:, k], w[:, k].reshape(shape) * g)
-        return out
+            M[np.arange(self.nc), idx[:, k]] += w[:, k]
+        return M
+
+    @staticmethod
+    def _chord(f, M):
+        """Node rows (nc+1, ...) -> panel rows (nc, ...) with the matrix M."""
+        return (M @ f.reshape(f.shape[0], -1)).reshape((M.shape[0],) + f.shape[1:])
+
+    @staticmethod
+    def _chord_t(g, M):
+        """The transpose: panel rows (nc, ...) -> node rows (nc+1, ...)."""
+        return (M.T @ g.reshape(g.shape[0], -1)).reshape((M.shape[1],) + g.shape[1:])
 
     # spanwise (axis 1): the inset lattice lines and their transposes
     def lines(self, f):
@@ -256,25 +236,17 @@ class Stencil:
         """Node data f (nc+1, ns+1, ...) at the collocation points (nc, ns, ...)."""
         if self.scheme == "bilinear":
             return at_collocation(f)
-        c = self._chord(self.lines(f), self.c_idx, self.c_val)
-        return 0.5 * (c[:, :-1] + c[:, 1:])
-
-    def velocity(self, v):
-        """The membrane velocity that enters the no-penetration condition (nc, ns, 3): at the
-        collocation points, or (_VEL_AT_LOAD schemes) at the load points."""
-        if self.scheme not in _VEL_AT_LOAD:
-            return self.colloc(v)
-        c = self._chord(self.lines(v), self.l_idx, self.l_val)
+        c = self._chord(self.lines(f), self.C)
         return 0.5 * (c[:, :-1] + c[:, 1:])
 
     def colloc_d1(self, f):
         """h1 d f / d alpha1 at the collocation points."""
-        c = self._chord(self.lines(f), self.c_idx, self.c_der)
+        c = self._chord(self.lines(f), self.D)
         return 0.5 * (c[:, :-1] + c[:, 1:])
 
     def colloc_d2(self, f):
         """(difference across the lattice panel) = db d f / d(arc) at the collocation points."""
-        c = self._chord(self.lines(f), self.c_idx, self.c_val)
+        c = self._chord(self.lines(f), self.C)
         return c[:, 1:] - c[:, :-1]
 
     def distribute(self, g):
@@ -287,7 +259,7 @@ class Stencil:
         s = np.zeros((g.shape[0], g.shape[1] + 1) + g.shape[2:])
         s[:, :-1] += h
         s[:, 1:] += h
-        return self.lines_t(self._chord_t(s, self.l_idx, self.l_val))
+        return self.lines_t(self._chord_t(s, self.L))
 
     def geometry(self, r, h1: float) -> "PanelGeometry":
         rl = self.lines(r)

@@ -288,7 +288,7 @@ class VortexLattice:
         geo = panel_geometry(r, self.h1, self.h2, self.stencil)
         pts = geo.collocation.reshape(-1, 3)
         nrm = geo.normal.reshape(-1, 3)
-        v_c = self.stencil.velocity(v).reshape(-1, 3)
+        v_c = self.stencil.colloc(v).reshape(-1, 3)
         # per-step cache (update != "iterate"): filled by the step's first evaluate
         cache = None
         if cache_key is not None:
@@ -368,7 +368,7 @@ class VortexLattice:
         """(S, G1): the node -> collocation-point value and d/dalpha1 matrices (N x Nn) of the
         scheme, from the node identity ``eye`` (nc+1, ns+1, Nn)."""
         N, Nn = self.nc * self.ns, eye.shape[-1]
-        S = self.stencil.velocity(eye).reshape(N, Nn)
+        S = self.stencil.colloc(eye).reshape(N, Nn)
         if self.scheme == "bilinear":
             G1 = 0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:])
         else:
