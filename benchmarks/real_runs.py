@@ -1,0 +1,215 @@
+"""Whole runs of real cases from t = 0: what the paper's figures actually cost per step.
+
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 \
+        python benchmarks/real_runs.py --label after [--cases hump updown] [--t-end 200]
+
+Four cases from the paper's figures at its resolution (20 x 40 panels, dt = 0.05, skewed start,
+Case defaults otherwise), each run from t = 0 to ``--t-end``:
+
+- ``hump``: FFFF, chi = 2, R1 = 1, T0 = 10^-0.3 -- a steady single hump (the aspect-ratio
+  section: "the aspect-ratio-two and four membranes have steady, single-hump shapes");
+- ``updown``: FFFF, chi = 1, R1 = 10^0.5, T0 = 10^-0.3 -- the up-down oscillation with upstream
+  travelling waves of fig. 5 (T0 = 10^-0.3 row);
+- ``heavy``: FFFF, chi = 1, R1 = 10, T0 = 10^-0.5 -- a large-R1 case, nonperiodic and spanwise
+  asymmetric in fig. 5;
+- ``frfr``: FRFR, chi = 1, R1 = 1, T0 = 10^-0.375 -- the spanwise travelling waves of the FRFR
+  detail figure (panel (e)).
+
+Per run it records wall time, ms/step (mean and max of each time window), iterations and
+Jacobian refactorizations per step, and the split of the time by part, measured by wrapping the
+stepper's and the fluid's methods with timers (a few microseconds per call; the wrapped names
+exist in every version compared). One JSON line per run is appended to ``--out``
+(benchmarks/real_runs.jsonl); ``--table`` prints the Markdown tables of RESULTS.md from it.
+The cost model's prediction (solver.study.cost) is stored beside each measurement.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+CASES = {
+    "hump": dict(bc="FFFF", chi=2.0, R1=1.0, T0=10**-0.3),
+    "updown": dict(bc="FFFF", chi=1.0, R1=10**0.5, T0=10**-0.3),
+    "heavy": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5),
+    "frfr": dict(bc="FRFR", chi=1.0, R1=1.0, T0=10**-0.375),
+}
+WINDOWS = (0.0, 2.0, 5.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)
+
+# (module, class, method, part): what is timed; the time of a part includes what it calls, the
+# split below subtracts the nested parts
+TIMED = [
+    ("solver.stepper", "Integrator", "_factorize", "jacobian+LU"),
+    ("solver.stepper", "Integrator", "residual", "residual"),
+    ("solver.fluid.lattice", "VortexLattice", "evaluate", "fluid evaluate"),
+    ("solver.fluid.lattice", "VortexLattice", "commit", "fluid commit"),
+    ("solver.stepper", "Factor", "solve", "quasi-Newton solves"),
+    ("solver.stepper", "Factor", "H", "quasi-Newton solves"),
+    ("solver.stepper", "Factor", "HT", "quasi-Newton solves"),
+]
+
+
+class Timers:
+    """Accumulated seconds and call counts per part, plus the per-step refactorization count."""
+
+    def __init__(self):
+        self.seconds = defaultdict(float)
+        self.calls = defaultdict(int)
+        self.depth = defaultdict(int)
+        self.factorizations_in_step = 0
+
+    def wrap(self, obj, name, part):
+        import functools
+
+        fn = getattr(obj, name)
+
+        @functools.wraps(fn)
+        def timed(*a, **k):
+            # nested calls of the same part (H calls solve) are counted once
+            self.depth[part] += 1
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                self.depth[part] -= 1
+                if self.depth[part] == 0:
+                    self.seconds[part] += time.perf_counter() - t0
+                    self.calls[part] += 1
+                if name == "_factorize":
+                    self.factorizations_in_step += 1
+
+        setattr(obj, name, timed)
+
+
+def install_timers() -> Timers:
+    import importlib
+
+    T = Timers()
+    for mod, cls, meth, part in TIMED:
+        klass = getattr(importlib.import_module(mod), cls)
+        if hasattr(klass, meth):
+            T.wrap(klass, meth, part)
+    return T
+
+
+def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) -> dict:
+    from solver import Case, simulate
+    from solver.stepper import Integrator
+    from solver.study.cost import estimate_runtime_minutes
+
+    timers = install_timers()
+    refac = []
+    orig_step = Integrator.step
+
+    def step(self):
+        timers.factorizations_in_step = 0
+        st = orig_step(self)
+        refac.append(timers.factorizations_in_step)
+        return st
+
+    Integrator.step = step
+    case = Case(ic="skewed", n_chord=n_chord, n_span=n_span, t_end=t_end, **CASES[name], **extra)
+    t0 = time.perf_counter()
+    ds = simulate(case, progress=False)
+    wall = time.perf_counter() - t0
+    Integrator.step = orig_step
+    t, w, it = ds.t_step.values, ds.wall_step.values, ds.iterations.values
+    refac = np.asarray(refac[: t.size])
+    windows = []
+    for a, b in zip(WINDOWS[:-1], WINDOWS[1:]):
+        m = (t > a) & (t <= b)
+        if m.any():
+            windows.append({"t": [a, b], "mean_ms": 1e3 * float(w[m].mean()),
+                            "max_ms": 1e3 * float(w[m].max()),
+                            "iterations": float(it[m].mean()), "refactor": float(refac[m].mean())})
+    s = dict(timers.seconds)
+    # exclusive split: residual contains the fluid evaluate
+    split = {
+        "jacobian+LU": s.get("jacobian+LU", 0.0),
+        "fluid evaluate": s.get("fluid evaluate", 0.0),
+        "membrane + residual assembly": s.get("residual", 0.0) - s.get("fluid evaluate", 0.0),
+        "quasi-Newton solves": s.get("quasi-Newton solves", 0.0),
+        "fluid commit": s.get("fluid commit", 0.0),
+    }
+    split["other"] = float(w.sum()) - sum(split.values())
+    zc = ds.z_center.values
+    return {
+        "case": name, "params": CASES[name], "extra": extra, "n_chord": n_chord, "n_span": n_span,
+        "t_end": t_end, "status": ds.attrs["status"], "t_reached": float(t[-1]) if t.size else 0.0,
+        "wall_s": wall, "steps": int(t.size), "mean_ms": 1e3 * float(w.mean()),
+        "iterations": float(it.mean()), "refactor_per_step": float(refac.mean()),
+        "windows": windows, "split_s": split,
+        "predicted_s": 60.0 * estimate_runtime_minutes(case),
+        "z_center_end": float(zc[-1]), "z_center_rms_last": float(np.sqrt(np.mean(zc[-200:] ** 2))),
+    }
+
+
+def table(path: Path, labels: list[str]) -> str:
+    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    rows = [r for r in rows if not labels or r["label"] in labels]
+    out = ["| case | label | commit | status, t reached | wall (min) | mean ms/step | max window "
+           "mean / run mean | iterations / step | refactor / step | predicted / measured |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        worst = max(wd["mean_ms"] for wd in r["windows"]) / r["mean_ms"]
+        out.append(f"| {r['case']} | {r['label']} | {r['commit']} | {r['status']}, {r['t_reached']:.0f} "
+                   f"| {r['wall_s'] / 60:.1f} | {r['mean_ms']:.1f} | {worst:.2f} | "
+                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | "
+                   f"{r['predicted_s'] / r['wall_s']:.2f} |")
+    out += ["", "| case | label | " + " | ".join(f"({a:g}, {b:g}]" for a, b in zip(WINDOWS[:-1], WINDOWS[1:]))
+            + " |", "|---|---|" + "---|" * (len(WINDOWS) - 1)]
+    for r in rows:
+        cells = {tuple(wd["t"]): wd for wd in r["windows"]}
+        out.append(f"| {r['case']} | {r['label']} | " + " | ".join(
+            (f"{cells[(a, b)]['mean_ms']:.0f} ({cells[(a, b)]['iterations']:.1f} it, "
+             f"{cells[(a, b)]['refactor']:.2f} LU)") if (a, b) in cells else "" for a, b in
+            zip(WINDOWS[:-1], WINDOWS[1:])) + " |")
+    out += ["", "| case | label | " + " | ".join(rows[0]["split_s"]) + " |",
+            "|---|---|" + "---|" * len(rows[0]["split_s"])]
+    for r in rows:
+        tot = sum(r["split_s"].values())
+        out.append(f"| {r['case']} | {r['label']} | " + " | ".join(
+            f"{100 * v / tot:.0f} %" for v in r["split_s"].values()) + " |")
+    return "\n".join(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", nargs="*", default=list(CASES))
+    ap.add_argument("--t-end", type=float, default=200.0)
+    ap.add_argument("--n-chord", type=int, default=20)
+    ap.add_argument("--n-span", type=int, default=40)
+    ap.add_argument("--label", default="current")
+    ap.add_argument("--case-kw", default="{}", help="extra Case fields as JSON")
+    ap.add_argument("--out", default=str(Path(__file__).with_name("real_runs.jsonl")))
+    ap.add_argument("--table", nargs="*", default=None, help="print the tables for these labels")
+    a = ap.parse_args()
+    if a.table is not None:
+        print(table(Path(a.out), a.table))
+        return
+    from threadpoolctl import threadpool_limits
+
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True, cwd=Path(__file__).parent).stdout.strip()
+    with threadpool_limits(1):
+        from solver.warmup import warm_up
+
+        warm_up()  # JIT outside the timings
+        for name in a.cases:
+            r = run_case(name, a.t_end, a.n_chord, a.n_span, json.loads(a.case_kw))
+            r.update(label=a.label, commit=commit, date=time.strftime("%Y-%m-%d %H:%M"))
+            print(json.dumps({k: r[k] for k in ("case", "label", "status", "t_reached", "wall_s",
+                                                "mean_ms", "iterations", "refactor_per_step")}),
+                  flush=True)
+            with open(a.out, "a") as f:
+                f.write(json.dumps(r) + "\n")
+
+
+if __name__ == "__main__":
+    main()
