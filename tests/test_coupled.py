@@ -204,11 +204,11 @@ def test_growth_rate_converges_under_panel_refinement():
 
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
-    # the follower load) against a finite-difference Jacobian of the full coupled residual at a
-    # large-deflection state (max|z| > 0.1 at t = 15; T0 = 0.45 = 0.9 T0* at 8 x 8). Measured
-    # ||J^-1 J_fd - I||_2 = 0.083 with the default panel scheme (the bilinear one, at the
-    # former T0 = 0.1: 0.029 at max|z| ~ 0.16, 0.054 at 0.4; with the flat-state fluid
-    # Jacobian 0.52, where Broyden then needed 14 iterations per step instead of 5).
+    # the follower load and the turning of the normal in n . Q) against a finite-difference
+    # Jacobian of the full coupled residual at a large-deflection state (max|z| > 0.1 at t = 15;
+    # T0 = 0.45 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0151 (0.083 before the
+    # n . Q term replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then
+    # needed 14 iterations per step instead of 5). The bound is twice the measured value.
     import scipy.linalg as sla
 
     from solver.simulation import _Run
@@ -235,7 +235,7 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
         Jfd[:, k] = (I.residual(du, t, U, wa)[0] - g0)[I.free] / 1e-7
     err = np.linalg.norm(sla.lu_solve(F.lu, Jfd) - np.eye(n), 2)
     print("||J^-1 J_fd - I|| =", err)
-    assert err < 0.1
+    assert err < 0.03
 
 
 def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error():

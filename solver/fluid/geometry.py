@@ -167,6 +167,7 @@ class Stencil:
         if scheme not in SCHEMES:
             raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
         self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
+        self._P = None  # distribution_matrix(), built on first use
         kin, load, self.inset = _PARTS[scheme]
         x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
         if kin == "bilinear":
@@ -260,6 +261,19 @@ class Stencil:
         s[:, :-1] += h
         s[:, 1:] += h
         return self.lines_t(self._chord_t(s, self.L))
+
+    def distribution_matrix(self):
+        """:meth:`distribute` as a sparse (Nn x N) matrix, nodes i*(ns+1)+j, panels i*ns+j
+        (computed once per stencil)."""
+        if self._P is None:
+            import scipy.sparse as sp
+
+            N = self.nc * self.ns
+            eye = np.eye(N).reshape(self.nc, self.ns, N)
+            P = self.distribute(eye).reshape(-1, N)
+            P[np.abs(P) < 1e-15] = 0.0
+            self._P = sp.csr_matrix(P)
+        return self._P
 
     def geometry(self, r, h1: float) -> "PanelGeometry":
         rl = self.lines(r)

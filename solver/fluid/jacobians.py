@@ -92,40 +92,52 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
 
     Frozen influence matrix and wake; the node velocity enters as v = (c_vel/dt) r + history
     and dGamma/dt = (c_gam/dt) Gamma + history. Kept: the response of Gamma to the normal
-    velocity (all three components through n) and to the slope in the U e_x . n term, the
+    velocity (all three components through n) and to the turning of the normal in n . Q (Q the
+    flow's tangential velocity relative to the membrane, q1 and q2 of ``ev``), the
     response of [p] to dGamma (unsteady and convective terms) and to the membrane's
     tangential velocity in Q . t1, Q . t2, and the follower load (:func:`load_stiffness`).
     At the flat state it reduces to :func:`flat_z_jacobian` in the z-z block.
+
+    Assembled from sparse panel operators around one dense inverse: with panels p = i*ns + j,
+    d[p] = -L dGamma + diag(e_k) S dr_k, dGamma = A^-1 (d rhs / dr_k) dr_k, and the load
+    F_m = -P diag(area n_m) [p], where L = (c_gam/dt) I + diag(q1/dc) D1 + diag(q2/db) D2 (the
+    chordwise and spanwise differences of the pressure formula), S and G1 the node ->
+    collocation value and slope operators, P the load distribution and
+    e_k = (c_vel/dt)(tau1_k g1/dc + tau2_k g2/db) the tangential-velocity term. So
+    J_mk = W_m (d rhs/dr_k) - P diag(area n_m e_k) S with W_m = P diag(area n_m) L A^-1: one
+    N x N inverse and sparse products (20 x 40: ~10x faster than solving for all 3 Nn columns).
     """
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
     geo = ev.geometry
-    q1, q2 = ev.q
+    q1, q2 = (q.reshape(N) for q in ev.q)
     cv, cg = c_vel / dt, c_gam / dt
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
     nrm = geo.normal.reshape(N, 3)
     A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
-    eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)
-    S, G1 = fl.colloc_operators(eye)
-    # d rhs / d r_(node, k): rhs = -n . (U e_x + u_w - v)
-    drhs = cv * nrm[:, None, :] * S[:, :, None]  # (N, Nn, 3)
-    drhs[:, :, 2] += (nrm[:, 2] * U)[:, None] * G1
-    dG = np.linalg.solve(A, drhs.reshape(N, 3 * Nn)).reshape(nc, ns, 3 * Nn)
-    d1 = dG.copy()
-    d1[1:] -= dG[:-1]
-    dGp = np.pad(dG, ((0, 0), (1, 1), (0, 0)))
-    d2 = 0.5 * (dGp[:, 2:] - dGp[:, :-2])
+    S = sp.csr_matrix(fl.stencil_op("colloc", Nn))
+    dc, db = geo.dc.reshape(N), geo.db.reshape(N)
+    # chordwise backward difference (row 0: itself) and spanwise central difference (zero pad)
+    D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
+    D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
+    L = cg * sp.eye(N) + sp.diags(q1 / dc) @ D1 + sp.diags(q2 / db) @ D2
     g = ev.gamma
-    g1 = g.copy()
-    g1[1:] -= g[:-1]
-    gp = np.pad(g, ((0, 0), (1, 1)))
-    g2 = 0.5 * (gp[:, 2:] - gp[:, :-2])
-    dc, db = geo.dc[..., None], geo.db[..., None]
-    # tangential membrane velocity in Q . t: dq = -(c_vel/dt) t . (S dr)
-    dq1 = (-cv * geo.tau1.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
-    dq2 = (-cv * geo.tau2.reshape(N, 1, 3) * S[:, :, None]).reshape(nc, ns, 3 * Nn)
-    ddp = -(cg * dG + q1[..., None] * d1 / dc + q2[..., None] * d2 / db
-            + dq1 * (g1 / geo.dc)[..., None] + dq2 * (g2 / geo.db)[..., None])
-    dFp = -(geo.area[..., None] * geo.normal)[..., :, None] * ddp[..., None, :]
-    J = fl.stencil.distribute(dFp).reshape(3 * Nn, 3 * Nn)
+    g1 = (D1 @ g.reshape(N))
+    g2 = (D2 @ g.reshape(N))
+    LAinv = np.asarray(L @ np.linalg.inv(A))  # (N, N)
+    P = fl.stencil.distribution_matrix()
+    an = (geo.area[..., None] * geo.normal).reshape(N, 3)
+    tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
+    J = np.zeros((Nn, 3, Nn, 3))
+    # the normal turns with the slopes: -dn . Q = q1 n . dE1 / dc + q2 n . dE2 / db (E1, E2: the
+    # stencil's tangent operators; at the flat state this is the U n_z G1 of flat_z_jacobian)
+    E1, E2 = (sp.csr_matrix(fl.stencil_op(name, Nn)) for name in ("colloc_d1", "colloc_d2"))
+    for m in range(3):
+        W = P @ (an[:, m:m + 1] * LAinv)  # (Nn, N)
+        for k in range(3):
+            drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
+                    + sp.diags(nrm[:, k] * q2 / db) @ E2)
+            e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
+            J[:, m, :, k] = (drhs.T @ W.T).T - (P @ sp.diags(an[:, m] * e) @ S).toarray()
+    J = J.reshape(3 * Nn, 3 * Nn)
     return J + load_stiffness(fl, r, ev.dp).toarray()
