@@ -612,8 +612,59 @@ def draw_accuracy(runs: _Runs):
     return fig
 
 
+VERDICT_COLORS = {"agree": "#b7e4b0", "disagree": "#f4b6b6", "not computed": "#dddddd"}
+
+
+def draw_paper_check(runs: _Runs, checks=None):
+    """The verdict table of a paper_check scene: one line per checked expectation (claim,
+    quantity, expected, measured, verdict coloured green / red / gray), the counts in the title.
+    ``checks``: its rows of results/tables/paper_check.csv (computed from the runs when None)."""
+    import pandas as pd
+
+    from .paper_check import check_scene, verdict_counts
+
+    if checks is None:
+        table = pd.DataFrame([{k: v for k, v in r.items() if k != "coords"} for r in runs.rows])
+        checks = pd.DataFrame(check_scene(runs.spec, table, runs.store_of))
+    checks = checks[checks["scene"] == runs.spec["name"]] if len(checks) else checks
+    n = max(len(checks), 1)
+    fig = plt.figure(figsize=(11.0, 1.2 + 0.24 * n))
+    ax = fig.add_axes((0.01, 0.01, 0.98, 1.0 - 0.9 / (1.2 + 0.24 * n)))
+    ax.set_axis_off()
+    if not len(checks):
+        _blank(ax, "no claims")
+        _suptitle(fig, runs.spec)
+        return fig
+
+    def short(s, w):
+        s = "" if s is None or (isinstance(s, float) and math.isnan(s)) else str(s)
+        return s if len(s) <= w else s[: w - 1] + "…"
+
+    cols = ["claim", "fig.", "quantity", "expected", "measured", "verdict", "resolution"]
+    cells, colours = [], []
+    for r in checks.to_dict("records"):
+        cells.append([short(r["claim_id"], 24), short(r["figure"], 4), short(r["quantity"], 14),
+                      short(r["expected"], 44), short(r["measured"], 40),
+                      r["verdict"] if r["status"] == "ok" else f"not computed ({r['status']})",
+                      short(r["resolution"], 20)])
+        c = VERDICT_COLORS.get(r["verdict"], "white")
+        colours.append(["white"] * 5 + [c, "white"])
+    tab = ax.table(cellText=cells, colLabels=cols, cellColours=colours, loc="upper center",
+                   cellLoc="left", colWidths=[0.15, 0.04, 0.1, 0.26, 0.23, 0.12, 0.1])
+    tab.auto_set_font_size(False)
+    tab.set_fontsize(6.5)
+    tab.scale(1.0, 1.15)
+    counts = verdict_counts(checks)
+    title = runs.spec["plot"].get("title") or runs.spec["name"]
+    desc = f" -- {runs.spec['description']}" if runs.spec.get("description") else ""
+    fig.suptitle(f"{title}{desc}\nagree {counts['agree']}, disagree {counts['disagree']}, "
+                 f"not computed {counts['not computed']}", fontsize=9)
+    return fig
+
+
 DRAW = {
     "accuracy": draw_accuracy,
+    "paper_check": draw_paper_check,
     "phase_mosaic": draw_phase_mosaic,
     "zasymm_mosaic": draw_zasymm_mosaic,
     "stability_map": draw_stability_map,
@@ -625,15 +676,20 @@ DRAW = {
 assert set(DRAW) == set(KINDS)
 
 
-def draw_scene(spec: dict, table, store_of, out=None):
+def draw_scene(spec: dict, table, store_of, out=None, checks=None):
     """Draw the figure of a scene.
 
     spec: :meth:`solver.study.scenes.Scene.spec` (name, kind, description, plot, coords, runs);
     table: pandas DataFrame of outcome rows (``run_id`` + outcome columns), e.g. the scene table;
-    store_of: run_id -> path of its store; out: PNG path (written) -- the figure is returned.
+    store_of: run_id -> path of its store; out: PNG path (written) -- the figure is returned;
+    checks: for a paper_check scene, the rows of results/tables/paper_check.csv (DataFrame;
+    computed from the runs when None).
     """
     runs = _Runs(spec, table, store_of)
-    fig = DRAW[spec["kind"]](runs)
+    if spec["kind"] == "paper_check":
+        fig = draw_paper_check(runs, checks)
+    else:
+        fig = DRAW[spec["kind"]](runs)
     if out is not None:
         Path(out).parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(out, dpi=DPI)

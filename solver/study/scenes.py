@@ -104,11 +104,15 @@ KINDS: dict[str, dict] = {
     # one movie per run (results/movies/<scene>/<run_id>.mp4: surface, sections, z_center trace);
     # the scene's figure is a poster of ``times`` snapshots per run, as ic_comparison
     "movie": {**_COMMON_PLOT, "times": 4, "fps": 20, "max_frames": 300, "t_range": None},
+    # the paper's claims about named points, checked against the runs' outcomes
+    # (solver.study.paper_check -> results/tables/paper_check.csv); the figure is the verdict table.
+    # Its points carry a ``claim`` each and it takes no axes or variants
+    "paper_check": {**_COMMON_PLOT},
 }
 
 SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plot")
 TOP_KEYS = ("defaults", "scenes", "cost", "classify", "simulator", "on_error", "threads_per_run")
-RESERVED_SCENE_NAMES = ("outcomes", "runs")
+RESERVED_SCENE_NAMES = ("outcomes", "runs", "paper_check")
 SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
 
 def _allowed_fields() -> str:
@@ -332,6 +336,8 @@ class Scene:
     point_keys: list
     runs: list = field(default_factory=list)
     variants: list = field(default_factory=list)  # labels (the "variant" coordinate), if any
+    # paper_check scenes: per point {point, run_id, case (summary), claims (normalized)}
+    claims: list = field(default_factory=list)
 
     @property
     def coord_names(self) -> list[str]:
@@ -339,7 +345,7 @@ class Scene:
 
     def spec(self) -> dict:
         """A JSON-able description (rule params: a change re-runs the scene's figure)."""
-        return {
+        out = {
             "name": self.name,
             "kind": self.kind,
             "description": self.description,
@@ -348,6 +354,9 @@ class Scene:
             "variants": self.variants,
             "runs": [[r.run_id, r.coords] for r in self.runs],
         }
+        if self.kind == "paper_check":
+            out["claims"] = self.claims
+        return out
 
 
 class Sweep:
@@ -364,6 +373,7 @@ class Sweep:
         for name, sc in config["scenes"].items():
             scene = _expand_scene(name, sc, self.defaults)
             self.scenes[name] = scene
+            _check_claim_ids(scene, self.scenes)
             for r in scene.runs:
                 self.runs.setdefault(r.run_id, r.case)
                 lst = self.scenes_of.setdefault(r.run_id, [])
@@ -434,11 +444,57 @@ class Sweep:
         return sum(estimate_runtime_minutes(c, self.cost) for c in self.runs.values()) / 60.0
 
 
+def _check_claim_ids(scene: Scene, scenes: dict) -> None:
+    """Claim ids are unique across every paper_check scene of a config."""
+    seen = {}
+    for other in scenes.values():
+        for entry in other.claims:
+            for c in entry["claims"]:
+                if c["id"] in seen and other is scene:
+                    first = seen[c["id"]]
+                    raise ConfigError(
+                        f"scene {scene.name!r}: points[{entry['point']}]: claim id {c['id']!r} is "
+                        f"used twice (first in scene {first[0]!r}, points[{first[1]}]); claim ids "
+                        "must be unique in a config"
+                    )
+                seen.setdefault(c["id"], (other.name, entry["point"]))
+
+
+def _split_claims(where: str, kind: str, sc: dict, points_raw):
+    """Points of a paper_check scene without their ``claim`` (returned separately, by index);
+    for other kinds a clear error where a point carries a claim."""
+    if kind != "paper_check":
+        if isinstance(points_raw, list):
+            for i, p in enumerate(points_raw):
+                if isinstance(p, dict) and "claim" in p:
+                    raise ConfigError(f"{where}: points[{i}]: 'claim' is allowed only in scenes of "
+                                      f"kind 'paper_check' (this scene is {kind!r})")
+        return points_raw, None
+    for key in ("axes", "variants"):
+        if sc.get(key):
+            raise ConfigError(f"{where}: kind 'paper_check' takes no {key!r}: give one point per "
+                              "checked case (several claims about one case: a list under 'claim')")
+    if not isinstance(points_raw, list) or not points_raw:
+        raise ConfigError(f"{where}: kind 'paper_check' needs 'points': a non-empty list of Case "
+                          "fields, each point with a 'claim'")
+    points, claims = [], []
+    for i, p in enumerate(points_raw):
+        if not isinstance(p, dict):
+            raise ConfigError(f"{where}: points[{i}]: must be a mapping of Case fields and a 'claim', got {p!r}")
+        if "claim" not in p:
+            raise ConfigError(f"{where}: points[{i}]: 'claim' is required in a scene of kind "
+                              "'paper_check' (id, figure, panel, quote, expect)")
+        p = dict(p)
+        claims.append(p.pop("claim"))
+        points.append(p)
+    return points, claims
+
+
 def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
     where = f"scene {name!r}"
     kind = sc["kind"]
     fixed = _overrides(f"{where}: fixed", sc.get("fixed"))
-    points_raw = sc.get("points")
+    points_raw, claims_raw = _split_claims(where, kind, sc, sc.get("points"))
     if points_raw is None:
         points = [{}]
     else:
@@ -517,12 +573,20 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
             except (ValueError, TypeError) as err:
                 raise ConfigError(f"{where}: the case with {_fmt(coords) or 'no axes'} is invalid: {err}")
             if c.run_id in seen:
+                hint = (" (several claims about one case: give them as a list under 'claim' of "
+                        "one point)" if kind == "paper_check" else "")
                 raise ConfigError(
                     f"{where}: the case with {_fmt(coords)} appears twice (duplicated point or "
-                    "axis value); each case may appear once per scene"
+                    f"axis value); each case may appear once per scene{hint}"
                 )
             seen.add(c.run_id)
             scene.runs.append(SceneRun(c.run_id, c, coords))
+    if claims_raw is not None:
+        from .paper_check import case_summary, parse_claims
+
+        for i, (raw, run) in enumerate(zip(claims_raw, scene.runs)):
+            scene.claims.append({"point": i, "run_id": run.run_id, "case": case_summary(run.case),
+                                 "claims": parse_claims(f"{where}: points[{i}]", raw, run.case)})
     _check_plot(scene)
     return scene
 

@@ -6,6 +6,7 @@ RUN_IDS = sorted(SWEEP.runs)
 SCENES = list(SWEEP.scenes)
 ACCURACY_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "accuracy"]
 MOVIE_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "movie"]
+PAPER_CHECK_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "paper_check"]
 # MP4 through the ffmpeg of imageio-ffmpeg; GIF (pillow) where that package is not installed
 MOVIE_EXT = "mp4" if importlib.util.find_spec("imageio_ffmpeg") else "gif"
 
@@ -42,6 +43,7 @@ def _quarantine_corrupt_stores():
     # does not regenerate missing intermediates under up-to-date outputs, recomputes the chain
     derived = [Path(f"results/outcomes/{rid}.json") for rid in bad]
     derived.append(Path("results/tables/outcomes.csv"))
+    derived.append(Path("results/tables/paper_check.csv"))
     for scene in SCENES:
         if bad & set(scene_run_ids(scene)):
             derived += [Path(f"results/tables/{scene}.csv"), Path(f"results/figures/{scene}.png"),
@@ -79,6 +81,24 @@ def scene_stores(wildcards):
 
 def classify_params():
     return config.get("classify") or {}
+
+
+def paper_check_specs():
+    """Specs (with their claims) of every paper_check scene: a change of a claim reruns the table."""
+    return json.dumps([SWEEP.scenes[s].spec() for s in PAPER_CHECK_SCENES], sort_keys=True)
+
+
+def paper_check_stores():
+    ids = dict.fromkeys(rid for s in PAPER_CHECK_SCENES for rid in scene_run_ids(s))
+    return expand("results/runs/{run_id}.zarr", run_id=list(ids))
+
+
+def paper_check_table_of(wildcards):
+    """The figure of a paper_check scene draws results/tables/paper_check.csv (so that the default
+    target builds it); other kinds need nothing more."""
+    if SWEEP.scenes[wildcards.scene].kind == "paper_check":
+        return ["results/tables/paper_check.csv"]
+    return []
 
 
 _quarantine_corrupt_stores()

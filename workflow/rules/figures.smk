@@ -5,6 +5,7 @@ rule figure:
     input:
         table="results/tables/{scene}.csv",
         stores=scene_stores,
+        checks=paper_check_table_of,
     output:
         report(
             "results/figures/{scene}.png",

@@ -61,3 +61,26 @@ rule accuracy_table:
         "../../environment.yml"
     script:
         "../scripts/accuracy_table.py"
+
+
+# The paper's claims of every paper_check scene against the outcomes (solver.study.paper_check).
+# Built as an input of those scenes' figures (rule figure), so the default target makes it.
+localrules:
+    paper_check,
+
+
+rule paper_check:
+    input:
+        tables=expand("results/tables/{scene}.csv", scene=PAPER_CHECK_SCENES),
+        stores=paper_check_stores(),
+    output:
+        "results/tables/paper_check.csv",
+    params:
+        specs=paper_check_specs(),
+        classify=classify_params(),
+    log:
+        "results/logs/paper_check.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/paper_check.py"

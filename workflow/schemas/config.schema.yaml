@@ -17,7 +17,7 @@ properties:
     minProperties: 1
     propertyNames:
       pattern: "^[A-Za-z0-9_-]+$"
-      not: {enum: [outcomes, runs]}
+      not: {enum: [outcomes, runs, paper_check]}
     additionalProperties: {$ref: "#/$defs/scene"}
   cost:
     description: Constants of solver.study.cost.estimate_runtime_minutes / estimate_mem_mb.
@@ -74,7 +74,7 @@ $defs:
   overrides:
     type: object
     additionalProperties: false
-    properties:
+    properties: &case_properties
       bc: {enum: [FFFF, FRFR]}
       ic: {enum: [skewed, symmetric, flat]}
       R1: {$ref: "#/$defs/positive_or_null"}
@@ -101,11 +101,12 @@ $defs:
       wake_coarsening: {$ref: "#/$defs/nonnegative"}
       wake_near: {$ref: "#/$defs/nonnegative"}
       fluid_update: {enum: [per_step, wake_per_step, iterate]}
-      panel_scheme: {enum: [cubic, bound_cubic, bilinear]}
+      panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
       max_halvings: {type: integer, minimum: 0}
       compression_limit: {$ref: "#/$defs/nonnegative"}
+      on_compression: {enum: [record, stop]}
       solver: {enum: [broyden, newton]}
       fluid: {enum: [vortex_lattice, none]}
       membrane: {enum: [dynamic, prescribed]}
@@ -138,13 +139,14 @@ $defs:
     properties:
       kind:
         enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison, movie,
-               accuracy]
+               accuracy, paper_check]
       description: {type: string}
       fixed: {$ref: "#/$defs/overrides"}
       points:
+        description: Case overrides per point (in a paper_check scene each with its claim, below)
         type: array
         minItems: 1
-        items: {$ref: "#/$defs/overrides"}
+        items: {type: object}
       variants:
         type: array
         minItems: 1
@@ -156,7 +158,53 @@ $defs:
       plot:
         description: options of the kind (solver.study.scenes.KINDS)
         type: object
+    if: {properties: {kind: {const: paper_check}}}
+    then:
+      description: a paper_check scene lists points with claims, and no axes or variants
+      required: [points]
+      properties:
+        points: {items: {$ref: "#/$defs/paper_point"}}
+        axes: false
+        variants: false
+    else:
+      properties:
+        points: {items: {$ref: "#/$defs/overrides"}}
+  paper_point:
+    description: Case overrides plus the paper's claim(s) about that case (solver.study.paper_check)
+    type: object
+    additionalProperties: false
+    required: [claim]
+    properties:
+      <<: *case_properties
+      claim:
+        anyOf:
+          - {$ref: "#/$defs/claim"}
+          - {type: array, minItems: 1, items: {$ref: "#/$defs/claim"}}
+  claim:
+    type: object
+    additionalProperties: false
+    required: [id, figure, quote, expect]
+    properties:
+      id: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+      figure: {type: [string, integer]}
+      panel: {type: string}
+      quote: {type: string, minLength: 1}
+      note: {type: string}
+      expect:
+        description: quantity -> expected class(es) or window (solver.study.paper_check.QUANTITIES)
+        type: object
+        minProperties: 1
+        propertyNames:
+          enum: [stability, instability, long_time, symmetry, sidedness, waves, wave_direction,
+                 growth_rate, growth_frequency, frequency, period, z_asymm_late, asymm_growth_rate,
+                 z_center_mean, z_center_amp, travelling_index, wave_nodes, wave_speed, amplitude,
+                 dz_mean, shape, switch_time]
+        additionalProperties:
+          anyOf:
+            - {type: string}
+            - {type: array, minItems: 1, items: {type: string}}
+            - {type: object}
   case_field:
     enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, tol, max_iter, max_halvings, compression_limit, solver, fluid, membrane, strain, inplane,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, tol, max_iter, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]

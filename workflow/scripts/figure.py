@@ -12,5 +12,6 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     spec = json.loads(sm.params.spec)
     table = pd.read_csv(sm.input.table)
     stores = {s.rsplit("/", 1)[-1][: -len(".zarr")]: s for s in sm.input.stores}
-    draw_scene(spec, table, stores.get, out=sm.output[0])
+    checks = pd.read_csv(sm.input.checks[0]) if sm.input.checks else None  # paper_check scenes
+    draw_scene(spec, table, stores.get, out=sm.output[0], checks=checks)
     print(f"drew {spec['kind']} of {len(spec['runs'])} runs")
