@@ -32,8 +32,9 @@ MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
 STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
+ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
-PANEL_SCHEMES = ("cubic", "bound_cubic", "bilinear")
+PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear")
 
 
 def _sig(x: float) -> float:
@@ -73,19 +74,27 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic"`` (default:
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic_te"`` (default:
             cubic chordwise interpolation of the nodes to the collocation points for positions,
-            slopes and velocities, the panel load back through its transpose, the two tip lines
-            of the lattice inset by 1/4 panel), ``"bilinear"`` (the scheme before: bilinear
-            panel-average slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"``
-            (loads at the bound vortex: the most accurate static threshold, but a spurious
-            short-wave flutter in the time domain: for linear thresholds only).
+            slopes and velocities, quadratic at the trailing-edge panel, the panel load back
+            through its transpose, the two tip lines of the lattice inset by 1/4 panel),
+            ``"cubic"`` (one-sided cubic at the trailing-edge panel: blows up in the paper's
+            skewed start at 20 x 40), ``"bilinear"`` (the first scheme: bilinear panel-average
+            slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
+            vortex: the most accurate static threshold, but a spurious short-wave flutter in the
+            time domain: for linear thresholds only).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
-        compression_limit: a run whose smallest principal membrane tension (recorded at every
-            snapshot) falls below -compression_limit x max(T0c, T0s) ends as "compressed" (the
-            bending-free membrane is ill-posed under compression). Give a large value (e.g. 1e9)
-            to compute through compression; ``min_tension`` in the store shows where it occurred.
+        compression_limit, on_compression: the membrane counts as compressed while its smallest
+            principal tension (checked at every step) is below -compression_limit x
+            max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):
+            the run goes on and records the episodes (attrs ``compressed_first_t``,
+            ``compressed_time``, ``compressed_min``; ``min_tension`` per snapshot); a run that
+            then fails within :data:`solver.simulation.COMPRESSION_BLAME` time units of a
+            compression ends as "compressed" (the failure's reason kept). Transient compression
+            of one trailing-edge cell in the paper's skewed start-up is common at 20 x 40 and
+            harmless (docs/fidelity.md). ``"stop"``: the run ends as "compressed" at the first
+            compressed step.
     Effects
         fluid, membrane ("dynamic" | "prescribed"), strain, inplane (False freezes x, y).
     Output
@@ -118,11 +127,12 @@ class Case:
     wake_coarsening: float = 0.1
     wake_near: float = 2.0
     fluid_update: str = "per_step"
-    panel_scheme: str = "cubic"
+    panel_scheme: str = "cubic_te"
     tol: float = 1e-6
     max_iter: int = 40
     max_halvings: int = 6
     compression_limit: float = 1.0
+    on_compression: str = "record"
     solver: str = "broyden"
     # effects
     fluid: str = "vortex_lattice"
@@ -263,6 +273,7 @@ def _validate(c: Case) -> None:
     _choice(c, "strain", STRAINS)
     _choice(c, "stop", STOPS)
     _choice(c, "solver", SOLVERS)
+    _choice(c, "on_compression", ON_COMPRESSION)
     _choice(c, "fluid_update", FLUID_UPDATES)
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     if not isinstance(c.inplane, bool):

@@ -8,6 +8,7 @@ step is returned and stored like any other.
 from __future__ import annotations
 
 import json
+import math
 import os
 import pickle
 import time
@@ -25,6 +26,11 @@ from .store import write_store
 STATUSES = ("ok", "not_converged", "blew_up", "compressed", "error")
 #: time after which the stop rule measures growth or decay (the start transient is over)
 T_GROWTH_REF = 1.0
+#: a run that fails (not converged, blown up) within this many time units after its last
+#: compressed step (on_compression="record") is reported as "compressed": measured, the
+#: wrinkling of a compressed bending-free membrane ends a run 0.04-4 time units later (cubic
+#: trailing-edge panel at 20 x 40: 0.04-0.06; T0 = 10^-0.75 at 10 x 10: a few time units)
+COMPRESSION_BLAME = 5.0
 
 
 def simulate(case: Case, store=None, progress: bool = False, kinematics=None) -> xr.Dataset:
@@ -39,6 +45,7 @@ def simulate(case: Case, store=None, progress: bool = False, kinematics=None) ->
     attrs ``case`` (JSON), ``run_id``, ``status``, ``reason``, ``stop_reason``, ``t_reached``,
     ``wall_time``, ``n_steps``, ``n_iterations``, ``n_rejected``, ``rejection_reasons``,
     ``resumed_from`` (JSON list of the checkpoint times the run resumed from; ``[]`` if none),
+    ``compressed_first_t``, ``compressed_time``, ``compressed_min`` (compression episodes),
     ``solver_version``. ``kinematics`` is an optional callable t -> r for membrane="prescribed".
 
     A checkpoint ``<store>.ckpt`` is written every ``case.checkpoint_every`` steps; if one for the
@@ -68,6 +75,10 @@ def _simulate(case, store, progress, kinematics):
         write_store(ds, store)
         run.remove_checkpoint()
     return ds
+
+
+def _nan(v) -> float:
+    return math.nan if v is None else float(v)
 
 
 def _base_attrs(case: Case) -> dict:
@@ -108,6 +119,9 @@ class _Run:
         self.wall_before = 0.0
         self.A_ref = None
         self.resumed_from: list[float] = []  # times of the checkpoints this run resumed from
+        # compression episodes (on_compression="record"): first and last compressed step, total
+        # compressed time, smallest tension and when
+        self.compression = {"first_t": None, "last_t": None, "time": 0.0, "min": None, "min_t": None}
 
     def nominal(self, t: float) -> int:
         """Index of the nominal step (multiple of case.dt) at or just below t."""
@@ -129,6 +143,7 @@ class _Run:
             "A_ref": self.A_ref,
             "wall": wall,
             "resumed_from": self.resumed_from,
+            "compression": self.compression,
         }
         tmp = self.ckpt_path.with_name(self.ckpt_path.name + ".tmp")
         with open(tmp, "wb") as fh:
@@ -155,6 +170,7 @@ class _Run:
         self.out, self.steps, self.A_ref = blob["out"], blob["steps"], blob["A_ref"]
         self.wall_before = blob["wall"]
         self.resumed_from = list(blob.get("resumed_from", [])) + [float(self.integ.t)]
+        self.compression = dict(blob["compression"])
         return True
 
     def remove_checkpoint(self) -> None:
@@ -236,11 +252,13 @@ class _Run:
                 T = (self.out["min_tension"][-1] if recorded
                      else min_principal_tension(self.mem, I.r_of(I.u[0])))
                 if T < -c.compression_limit * max(c.tensions):
-                    self.status = "compressed"
-                    self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
-                                   f"pretension at t = {I.t:.4g}: the bending-free membrane "
-                                   "is ill-posed under compression")
-                    break
+                    self.note_compression(T, I.t, st.dt)
+                    if c.on_compression == "stop":
+                        self.status = "compressed"
+                        self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
+                                       f"pretension at t = {I.t:.4g}: the bending-free membrane "
+                                       "is ill-posed under compression")
+                        break
                 if bar is not None and on_grid:
                     bar.update(k - bar.n)
                     if k % 50 == 0:
@@ -259,7 +277,32 @@ class _Run:
             self.record()
         if self.status != "ok":
             self.stop_reason = "failed"
+            self.blame_compression()
         return self.dataset(self.wall_before + time.perf_counter() - t0)
+
+    def note_compression(self, T: float, t: float, dt: float) -> None:
+        cp = self.compression
+        if cp["first_t"] is None:
+            cp["first_t"] = float(t)
+        cp["last_t"] = float(t)
+        cp["time"] += float(dt)
+        if cp["min"] is None or T < cp["min"]:
+            cp["min"], cp["min_t"] = float(T), float(t)
+
+    def blame_compression(self) -> None:
+        """A failure soon after a compressed step is the compression's (see COMPRESSION_BLAME)."""
+        cp = self.compression
+        if self.status in ("compressed", "error") or cp["last_t"] is None:
+            return
+        ago = float(self.integ.t) - cp["last_t"]
+        note = (f"the membrane was compressed (principal tension down to {cp['min']:.3g} at "
+                f"t = {cp['min_t']:.4g}; last compressed at t = {cp['last_t']:.4g})")
+        if ago <= COMPRESSION_BLAME:
+            self.reason = (f"{self.status} after compression: {self.reason}; {note}: the "
+                           "bending-free membrane is ill-posed under compression")
+            self.status = "compressed"
+        else:
+            self.reason = f"{self.reason}; earlier {note}"
 
     def dataset(self, wall: float) -> xr.Dataset:
         c, o, s = self.case, self.out, self.steps
@@ -301,6 +344,10 @@ class _Run:
             n_iterations=int(np.sum(s["iterations"])) if s["iterations"] else 0,
             n_rejected=len(rej),
             resumed_from=json.dumps(self.resumed_from),
+            # compression episodes (NaN / 0 when none): see Case.on_compression
+            compressed_first_t=_nan(self.compression["first_t"]),
+            compressed_time=float(self.compression["time"]),
+            compressed_min=_nan(self.compression["min"]),
             rejection_reasons=json.dumps(sorted({r[2].split(" at t =")[0] for r in rej})),
         )
         return ds

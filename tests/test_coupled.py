@@ -52,8 +52,10 @@ def thresholds():
 
 def test_divergence_threshold_values(thresholds):
     print("T0* at 8 x 8:", thresholds)
-    assert thresholds["FFFF"] == pytest.approx(0.49927, rel=2e-4)
-    assert thresholds["FRFR"] == pytest.approx(0.76150, rel=2e-4)
+    # regression values of the default scheme "cubic_te" at 8 x 8 (one-sided "cubic": 0.49927,
+    # 0.76150; converged: 0.5256, 0.8417, docs/fidelity.md)
+    assert thresholds["FFFF"] == pytest.approx(0.45562, rel=2e-4)
+    assert thresholds["FRFR"] == pytest.approx(0.74477, rel=2e-4)
     assert thresholds["FRFR"] > thresholds["FFFF"]  # free side edges destabilize
 
 
@@ -206,15 +208,16 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load and the turning of the normal in n . Q) against a finite-difference
     # Jacobian of the full coupled residual at a large-deflection state (max|z| > 0.1 at t = 15;
-    # T0 = 0.45 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0151 (0.083 before the
-    # n . Q term replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then
-    # needed 14 iterations per step instead of 5). The bound is twice the measured value.
+    # T0 = 0.41 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0080 with the default
+    # scheme (one-sided "cubic" at T0 = 0.45 = 0.9 T0*: 0.0151, and 0.083 before the n . Q term
+    # replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then needed 14
+    # iterations per step instead of 5). The bound is twice the measured value.
     import scipy.linalg as sla
 
     from solver.simulation import _Run
     from solver.stepper import fd_weights
 
-    c = Case(R1=10**-0.5, T0=0.45, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
+    c = Case(R1=10**-0.5, T0=0.41, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
              t_end=40.0)
     I = _Run(c, None).integ
     I.start()
@@ -235,7 +238,7 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
         Jfd[:, k] = (I.residual(du, t, U, wa)[0] - g0)[I.free] / 1e-7
     err = np.linalg.norm(sla.lu_solve(F.lu, Jfd) - np.eye(n), 2)
     print("||J^-1 J_fd - I|| =", err)
-    assert err < 0.03
+    assert err < 0.016
 
 
 def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error():

@@ -1,16 +1,16 @@
 """Hard cases of the paper (short horizons): each computes with finite, bounded energy and no NaN,
 or ends with the status that names its failure; none raises or hangs.
 
-Measured (8 x 8 panels, default panel scheme "cubic", symmetric IC sigma = 0.05, t = 10,
-dt = 0.05): all 'ok' except two that stop as 'compressed' -- the paper's fig. 5 lower-right
-family (FFFF, R1 = 10, T0 = 10^-0.75: principal tension -1.02 T0 at t = 8.4, max|z| 0.40) and
-aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: -1.04 T0 at t = 4.55, max|z| 0.75) -- which are
-where the paper's own runs failed (fig. 5 and the chi = 4 cells at R1 >= 1). (The former
-bilinear lattice, 2.5x stiffer than the continuum at 8 x 8, kept both 'ok'.) With
-``compression_limit: 1e9`` the fig. 5 case computes through it to t = 10 (tensions down to
--1.25 T0, max|z| 0.69); the chi = 4 case then blows up at t = 4.67 (max|z| 0.79): the
-bending-free model has no answer there. The near-slack membrane (T0 = 1e-3) stops as
-'compressed' at t = 0.55.
+Measured (8 x 8 panels, default panel scheme "cubic_te", symmetric IC sigma = 0.05, t = 10,
+dt = 0.05): all reach t = 10; two pass through compression (recorded, on_compression="record")
+-- the paper's fig. 5 lower-right family (FFFF, R1 = 10, T0 = 10^-0.75: first compressed at
+t = 9.00, principal tension down to -1.22 T0, 0.65 time units compressed, max|z| 0.37) and
+aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: first at t = 7.65, -1.03 T0, 0.55 time units,
+max|z| 1.05) -- which are where the paper's own runs failed (fig. 5 and the chi = 4 cells at
+R1 >= 1). With on_compression="stop" both end as 'compressed' there. (The one-sided "cubic"
+scheme compressed them at t = 8.4 and 4.55; the bilinear lattice, 2.5x stiffer than the
+continuum at 8 x 8, not at all.) The near-slack membrane (T0 = 1e-3) fails soon after it is
+compressed and is reported as 'compressed'.
 
 Under dt halving (dt = 0.05, 0.025, 0.0125, max over t <= 10 of the differences of max|z| and
 z_center between successive dt) the families converge at first order -- the paper's start holds
@@ -38,23 +38,34 @@ FAMILIES = {
 }
 
 
-#: families that end as 'compressed' at 8 x 8 (measured; see the module docstring)
-COMPRESSED = {"fig5_lower_right": 8.4, "aspect_ratio_4": 4.55}
+#: families that pass through compression at 8 x 8: time of the first compressed step (measured;
+#: see the module docstring)
+COMPRESSED = {"fig5_lower_right": 9.00, "aspect_ratio_4": 7.65}
 
 
 @pytest.mark.parametrize("name", sorted(FAMILIES))
 def test_hard_case_computes_with_bounded_energy(name):
-    ds = simulate(Case(**{**BASE, **FAMILIES[name]}))
-    if name in COMPRESSED:
-        assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
-        assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
+    case = Case(**{**BASE, **FAMILIES[name]})
+    ds = simulate(case)
+    assert ds.attrs["status"] == "ok", ds.attrs["reason"]
+    assert ds.attrs["t_reached"] == pytest.approx(10.0)
+    if name in COMPRESSED:  # the compression is recorded, not hidden
+        assert ds.attrs["compressed_first_t"] == pytest.approx(COMPRESSED[name], abs=0.2)
+        assert ds.attrs["compressed_min"] < -max(case.tensions) and ds.attrs["compressed_time"] > 0
     else:
-        assert ds.attrs["status"] == "ok", ds.attrs["reason"]
-        assert ds.attrs["t_reached"] == pytest.approx(10.0)
+        assert np.isnan(ds.attrs["compressed_first_t"]) and ds.attrs["compressed_time"] == 0.0
     z = ds.r.sel(xyz="z").values
     E = (ds.energy_kinetic + ds.energy_elastic).values
     assert np.all(np.isfinite(z)) and np.all(np.isfinite(E))
-    assert np.max(np.abs(z)) < Z_LIMIT and np.max(E) < 10.0
+    # energy per unit span (the energies scale with the area 4 chi; measured max 3.0, chi = 4)
+    assert np.max(np.abs(z)) < Z_LIMIT and np.max(E) / case.chi < 10.0
+
+
+@pytest.mark.parametrize("name", sorted(COMPRESSED))
+def test_on_compression_stop_ends_the_run_at_the_first_compressed_step(name):
+    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, on_compression="stop"))
+    assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
+    assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
 
 
 @pytest.mark.parametrize("name", [
@@ -81,11 +92,11 @@ def test_near_slack_membrane_stops_as_compressed(tmp_path):
     assert np.all(np.isfinite(ds.r.values))  # the last good state is kept
 
 
-def test_compression_limit_lets_a_run_compute_through_compression():
-    # measured (8 x 8, the fig. 5 lower-right family): the default limit stops the run at
-    # t = 8.4 with a principal tension of -1.02 T0; with the limit raised it reaches t = 10 with
-    # max|z| = 0.69 and tensions down to -0.222 = -1.25 T0
+def test_compression_limit_sets_what_counts_as_compressed():
+    # measured (8 x 8, the fig. 5 lower-right family): tensions down to -1.22 T0 by t = 10; with
+    # the limit raised nothing counts as compressed, and min_tension still shows the compression
     kw = {**BASE, **FAMILIES["fig5_lower_right"]}
-    ds = simulate(Case(**kw, compression_limit=1e9))
+    ds = simulate(Case(**kw, compression_limit=1e9, on_compression="stop"))
     assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(10.0)
-    assert np.nanmin(ds.min_tension.values) < -1.1 * kw["T0"]  # it was compressed, and says so
+    assert ds.attrs["compressed_time"] == 0.0
+    assert np.nanmin(ds.min_tension.values) < -1.1 * kw["T0"]

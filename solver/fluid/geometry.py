@@ -115,12 +115,15 @@ def distribute_to_nodes(f_panel):
 
 
 #: panel schemes (``VortexLattice(scheme=...)``, ``Case.panel_scheme``)
-SCHEMES = ("cubic", "bound_cubic", "bilinear")
+SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear")
 #: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
 TIP_INSET = 0.25
-#: (kinematics, load point, tip inset) of each scheme
-_PARTS = {"cubic": ("cubic", "colloc", TIP_INSET), "bound_cubic": ("cubic", "bound", TIP_INSET),
-          "bilinear": ("bilinear", "colloc", 0.0)}
+#: (kinematics, load point, tip inset, interpolation order of the trailing-edge panel) of each
+#: scheme (None: the interior order, one-sided)
+_PARTS = {"cubic_te": ("cubic", "colloc", TIP_INSET, 2),
+          "cubic": ("cubic", "colloc", TIP_INSET, None),
+          "bound_cubic": ("cubic", "bound", TIP_INSET, None),
+          "bilinear": ("bilinear", "colloc", 0.0, None)}
 
 
 def _lagrange(x, xp, lo, p):
@@ -142,7 +145,7 @@ class Stencil:
     surface (slope = the panel average d1 r), load transferred with the transpose of that
     interpolation (1/8 leading, 3/8 trailing corners), ring side lines on the node lines.
 
-    ``"cubic"`` (default): (1) the collocation point, its velocity and its tangents come from
+    ``"cubic"``: (1) the collocation point, its velocity and its tangents come from
     the cubic Lagrange interpolant in alpha1 through the 4 nearest node rows (stencil
     i-1 .. i+2, shifted inside at the edges), so that the no-penetration condition sees the
     local slope at the 3/4 point, not the panel average (an O(h) error); (2) the panel load goes
@@ -154,6 +157,15 @@ class Stencil:
     inset), which removes the first-order spanwise error of a lattice whose tip vortex sits on
     the edge (FRFR T0*: +2.5 % at 12 x 24 without, -0.5 % with). Collocation points lie mid-way
     between the (inset) lattice lines.
+
+    ``"cubic_te"`` (default): as "cubic", but the panel next to the trailing edge uses the
+    quadratic through its node rows nc-2 .. nc instead of the one-sided cubic nc-3 .. nc, whose
+    weights (0.055, -0.258, 0.602, 0.602) push node row nc-2 against the load: at 20 x 40 the
+    paper's skewed start (FFFF, chi = 2, R1 = 1, T0 = 10^-0.3 and chi = 1, R1 = 10,
+    T0 = 10^-0.5) then grows a node-to-node sawtooth in the last two rows, the trailing-edge cell
+    is compressed chordwise and the run blows up at t = 3.3-3.7; with the quadratic panel
+    (weights -0.094, 0.4375, 0.656) both compute through the start-up transient. Thresholds at
+    20 x 40 stay within 1.3 % (FFFF) and 2.6 % (FRFR) of the converged ones (benchmarks/FIDELITY.md).
 
     ``"bound_cubic"``: as "cubic", but each panel's force acts on its bound vortex (1/4 line)
     and goes to the nodes through the transpose of the linear interpolation that places that
@@ -168,7 +180,7 @@ class Stencil:
             raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
         self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
         self._P = None  # distribution_matrix(), built on first use
-        kin, load, self.inset = _PARTS[scheme]
+        kin, load, self.inset, te_order = _PARTS[scheme]
         x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
         if kin == "bilinear":
             idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
@@ -181,6 +193,14 @@ class Stencil:
             vd = [_lagrange(x, i + 0.75, lo[i], p) for i in range(nc)]
             self.c_val = np.array([v for v, _ in vd])
             self.c_der = np.array([d for _, d in vd])  # per unit alpha1 / h1, i.e. h1 d/dalpha1
+            if te_order is not None and te_order < p:
+                # the trailing-edge panel: order te_order on the last te_order + 1 node rows
+                # (the stencil's other entries point at node nc with weight 0)
+                q = te_order
+                v, d = _lagrange(x, nc - 0.25, nc - q, q)
+                self.c_idx[-1] = np.r_[np.arange(nc - q, nc + 1), np.full(p - q, nc)]
+                self.c_val[-1] = np.r_[v, np.zeros(p - q)]
+                self.c_der[-1] = np.r_[d, np.zeros(p - q)]
         # load point: the collocation point (the same interpolation as the kinematics) or the
         # bound vortex (1/4 line, linear between the panel's node rows)
         if load == "colloc":

@@ -141,7 +141,7 @@ class VortexLattice:
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate", scheme="cubic"):
+                 wake_near=4.0, update="iterate", scheme="cubic_te"):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
