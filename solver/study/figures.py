@@ -628,8 +628,9 @@ def draw_paper_check(runs: _Runs, checks=None):
         checks = pd.DataFrame(check_scene(runs.spec, table, runs.store_of))
     checks = checks[checks["scene"] == runs.spec["name"]] if len(checks) else checks
     n = max(len(checks), 1)
-    fig = plt.figure(figsize=(11.0, 1.2 + 0.24 * n))
-    ax = fig.add_axes((0.01, 0.01, 0.98, 1.0 - 0.9 / (1.2 + 0.24 * n)))
+    height = 0.8 + 0.2 * (n + 1)
+    fig = plt.figure(figsize=(12.0, height))
+    ax = fig.add_axes((0.01, 0.1 / height, 0.98, (height - 0.8) / height))
     ax.set_axis_off()
     if not len(checks):
         _blank(ax, "no claims")
@@ -638,22 +639,20 @@ def draw_paper_check(runs: _Runs, checks=None):
 
     def short(s, w):
         s = "" if s is None or (isinstance(s, float) and math.isnan(s)) else str(s)
-        return s if len(s) <= w else s[: w - 1] + "…"
+        return s if len(s) <= w else s[: w - 1] + "\u2026"
 
     cols = ["claim", "fig.", "quantity", "expected", "measured", "verdict", "resolution"]
     cells, colours = [], []
     for r in checks.to_dict("records"):
-        cells.append([short(r["claim_id"], 24), short(r["figure"], 4), short(r["quantity"], 14),
-                      short(r["expected"], 44), short(r["measured"], 40),
-                      r["verdict"] if r["status"] == "ok" else f"not computed ({r['status']})",
+        verdict = r["verdict"] if r["status"] == "ok" else f"not computed ({r['status']})"
+        cells.append([short(r["claim_id"], 28), short(r["figure"], 4), short(r["quantity"], 14),
+                      short(r["expected"], 52), short(r["measured"], 44), verdict,
                       short(r["resolution"], 20)])
-        c = VERDICT_COLORS.get(r["verdict"], "white")
-        colours.append(["white"] * 5 + [c, "white"])
-    tab = ax.table(cellText=cells, colLabels=cols, cellColours=colours, loc="upper center",
-                   cellLoc="left", colWidths=[0.15, 0.04, 0.1, 0.26, 0.23, 0.12, 0.1])
+        colours.append(["white"] * 5 + [VERDICT_COLORS.get(r["verdict"], "white"), "white"])
+    tab = ax.table(cellText=cells, colLabels=cols, cellColours=colours, bbox=(0, 0, 1, 1),
+                   cellLoc="left", colWidths=[0.15, 0.035, 0.085, 0.26, 0.22, 0.15, 0.1])
     tab.auto_set_font_size(False)
     tab.set_fontsize(6.5)
-    tab.scale(1.0, 1.15)
     counts = verdict_counts(checks)
     title = runs.spec["plot"].get("title") or runs.spec["name"]
     desc = f" -- {runs.spec['description']}" if runs.spec.get("description") else ""

@@ -392,7 +392,9 @@ def expected_text(check: dict) -> str:
             s += f" ({check['section']}, {at_s})"
         return s
     lo, hi = check["min"], check["max"]
-    if lo is not None and hi is not None:
+    if lo is not None and lo == hi:
+        win = f"= {_g(lo)}"
+    elif lo is not None and hi is not None:
         win = f"[{_g(lo)}, {_g(hi)}]"
     elif lo is not None:
         win = f">= {_g(lo)}"
@@ -454,8 +456,9 @@ def evaluate(check: dict, row: dict | None, ds=None, params=None) -> dict:
         v = row.get(check["quantity"])
         v = None if v is None or (isinstance(v, float) and math.isnan(v)) else str(v)
         if v is None:
-            lt = row.get("long_time")
-            why = f" (long_time {lt})" if check["quantity"] not in ("long_time",) and lt else ""
+            # why the classifier left it empty: the growth phase (stability) or the late window
+            ref = "stability" if check["quantity"] == "instability" else "long_time"
+            why = f" ({ref} {row[ref]})" if check["quantity"] != ref and row.get(ref) else ""
             return {"measured": "none" + why, "verdict": "disagree", "value": None}
         return {"measured": v, "verdict": "agree" if v in check["allowed"] else "disagree", "value": v}
     if k == "numeric":

@@ -164,8 +164,8 @@ $defs:
       required: [points]
       properties:
         points: {items: {$ref: "#/$defs/paper_point"}}
-        axes: false
-        variants: false
+        axes: {not: {}}
+        variants: {not: {}}
     else:
       properties:
         points: {items: {$ref: "#/$defs/overrides"}}
