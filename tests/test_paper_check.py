@@ -458,3 +458,14 @@ def test_synthetic_end_to_end_paper_check_table(tmp_path):
     counts = job_counts(snakemake(tmp_path, "-n", "--profile", str(PROFILE), config=cfg).stdout)
     assert counts.get("paper_check") == 1 and counts.get("figure", 0) >= 1
     assert "simulate" not in counts and "classify" not in counts
+
+
+def test_paper_check_config_dag(tmp_path):
+    """Dry run of config/paper_check.yaml: one run per point, one table, one figure per scene."""
+    from test_workflow import job_counts, snakemake
+
+    res = snakemake(tmp_path, "-n", "--quiet", "rules", "--configfile", str(ROOT / "config" / "paper_check.yaml"))
+    counts = job_counts(res.stdout + res.stderr)
+    sw = Sweep.from_config(ROOT / "config" / "paper_check.yaml")
+    assert counts["simulate"] == counts["classify"] == len(sw.runs)
+    assert counts["paper_check"] == 1 and counts["figure"] == counts["tabulate_scene"] == len(sw.scenes)
