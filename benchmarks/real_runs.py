@@ -123,7 +123,7 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
     refac = np.asarray(refac[: t.size])
     windows = []
     for a, b in zip(WINDOWS[:-1], WINDOWS[1:]):
-        m = (t > a) & (t <= b)
+        m = (t > a + 1e-9) & (t <= b + 1e-9)
         if m.any():
             windows.append({"t": [a, b], "mean_ms": 1e3 * float(w[m].mean()),
                             "max_ms": 1e3 * float(w[m].max()),
@@ -187,6 +187,8 @@ def main():
     ap.add_argument("--n-span", type=int, default=40)
     ap.add_argument("--label", default="current")
     ap.add_argument("--case-kw", default="{}", help="extra Case fields as JSON")
+    ap.add_argument("--stepper-kw", default="{}",
+                    help='solver.stepper module constants to set, as JSON (e.g. {"REFACTOR_ITERS": 4})')
     ap.add_argument("--out", default=str(Path(__file__).with_name("real_runs.jsonl")))
     ap.add_argument("--table", nargs="*", default=None, help="print the tables for these labels")
     a = ap.parse_args()
@@ -197,13 +199,20 @@ def main():
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, cwd=Path(__file__).parent).stdout.strip()
+    from solver import stepper
+
+    for k, v in json.loads(a.stepper_kw).items():
+        if not hasattr(stepper, k):
+            raise SystemExit(f"solver.stepper has no constant {k!r}")
+        setattr(stepper, k, v)
     with threadpool_limits(1):
         from solver.warmup import warm_up
 
         warm_up()  # JIT outside the timings
         for name in a.cases:
             r = run_case(name, a.t_end, a.n_chord, a.n_span, json.loads(a.case_kw))
-            r.update(label=a.label, commit=commit, date=time.strftime("%Y-%m-%d %H:%M"))
+            r.update(label=a.label, commit=commit, date=time.strftime("%Y-%m-%d %H:%M"),
+                     stepper_kw=json.loads(a.stepper_kw))
             print(json.dumps({k: r[k] for k in ("case", "label", "status", "t_reached", "wall_s",
                                                 "mean_ms", "iterations", "refactor_per_step")}),
                   flush=True)

@@ -1,14 +1,17 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
-# With the default panel scheme ("cubic", docs/fidelity.md) the FFFF divergence threshold at
-# 10 x 10 panels is 0.509 = 10^-0.293, within 3 % of its converged value 0.526 = 10^-0.279 (the
-# former bilinear lattice: 0.32, 38 % low), so the mosaics use the paper's T0 = 10^-0.3 and
-# 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels). The paper's third value,
-# 10^-0.75, is left out: there every FFFF run of this config (R1 = 0.1, 1, 10; 8 to 16 panels,
-# and R1 = 1 at 20 x 40) stops as `compressed` within t < 15 (principal tension below -T0), and
-# computing through it (compression_limit: 1.0e9) fails a few time units later (wrinkling of the
-# bending-free membrane); see docs/fidelity.md. The snapshot mosaics use the symmetric IC: the
+# Panel scheme: this coarse config uses `panel_scheme: cubic` (one-sided cubic also at the
+# trailing-edge panel), not the Case default `cubic_te`: at 10 x 10 its FFFF divergence threshold
+# is 0.509 = 10^-0.293, within 3 % of the converged 0.526 = 10^-0.279 (cubic_te: 0.485 =
+# 10^-0.314, so the paper's unstable T0 = 10^-0.3 would come out stable; the first bilinear
+# lattice: 0.32), and its trailing-edge sawtooth, which ends skewed runs at 20 x 40, was not seen
+# in this config's runs (docs/fidelity.md). So the mosaics use the paper's T0 = 10^-0.3 and
+# 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels, with cubic_te). The paper's
+# third value, 10^-0.75, is left out: there every FFFF run of this config (R1 = 0.1, 1, 10; 8 to
+# 16 panels, and R1 = 1 at 20 x 40) was compressed within t < 15 (principal tension below -T0),
+# and computing through it fails a few time units later (wrinkling of the bending-free
+# membrane); see docs/fidelity.md. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
 # to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
 # (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
@@ -22,6 +25,7 @@
 defaults:
   n_chord: 10
   n_span: 10
+  panel_scheme: cubic
   dt: 0.05
   t_end: 80.0
   tol: 1.0e-4
