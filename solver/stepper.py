@@ -265,20 +265,26 @@ class Integrator:
 
             J = (K[f][:, f] + sp.diags(diag)).tocsc()
             return Factor(spla.splu(J), sparse=True, U=U, dt=h)
-        J = K[f][:, f].toarray()
-        J[np.diag_indices_from(J)] += diag
         cv = self._vel_weights(t)[0] * h  # 1.5 for BDF2 at equal steps
         zmax = np.max(np.abs(u[self.z_dofs]))
         ev = self.last_ev
         if ev is not None and ev.geometry is not None and zmax > JAC_FLAT_BELOW:
-            # large deflection: all force components about the last evaluated surface
-            Jfl = jacobians.jacobian(self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv, c_gam=cv)
-            J -= Jfl[np.ix_(f, f)]
-        else:
-            Jfl = jacobians.flat_z_jacobian(self.fluid, h, U, c_vel=cv, c_gam=cv)
-            # positions of the free z DOFs within the free-DOF vector
-            pos = np.searchsorted(f, self.z_dofs[self.free_z])
-            J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
+            # large deflection: all force components about the last evaluated surface, built on
+            # the free DOFs in the factorization's precision; the sparse stiffness scattered in
+            J = jacobians.jacobian(self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv,
+                                   c_gam=cv, dofs=f, dtype=JACOBIAN_DTYPE)
+            J *= -1.0
+            Kf = K[f][:, f].tocoo()
+            Kf.sum_duplicates()
+            J[Kf.row, Kf.col] += Kf.data.astype(J.dtype)
+            J[np.diag_indices_from(J)] += diag.astype(J.dtype)
+            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
+        # near the flat state: the exact flat-state z-z fluid Jacobian
+        J = K[f][:, f].toarray()
+        J[np.diag_indices_from(J)] += diag
+        Jfl = jacobians.flat_z_jacobian(self.fluid, h, U, c_vel=cv, c_gam=cv)
+        pos = np.searchsorted(f, self.z_dofs[self.free_z])  # free z DOFs within the free DOFs
+        J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
         J = J.astype(JACOBIAN_DTYPE, copy=False)
         return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
 

@@ -86,7 +86,7 @@ def load_stiffness(fl, r, dp):
                          shape=(n, n))
 
 def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
-             c_gam: float = 1.5) -> np.ndarray:
+             c_gam: float = 1.5, dofs=None, dtype=np.float64) -> np.ndarray:
     """Approximate dF/dr, dense (3Nn x 3Nn), node-major DOFs (i*(ns+1)+j)*3+k, about the
     surface r evaluated as ``ev`` (the initial quasi-Newton Jacobian at large deflection).
 
@@ -106,6 +106,10 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     e_k = (c_vel/dt)(tau1_k g1/dc + tau2_k g2/db) the tangential-velocity term. So
     J_mk = W_m (d rhs/dr_k) - P diag(area n_m e_k) S with W_m = P diag(area n_m) L A^-1: one
     N x N inverse and sparse products (20 x 40: ~10x faster than solving for all 3 Nn columns).
+
+    ``dofs`` (sorted DOF indices): return only J[dofs][:, dofs], assembled block by block without
+    the full matrix (the stepper's free DOFs); ``dtype`` of the result (the stepper factors it in
+    single precision).
     """
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
@@ -124,20 +128,34 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     g = ev.gamma
     g1 = (D1 @ g.reshape(N))
     g2 = (D2 @ g.reshape(N))
-    LAinv = np.asarray(L @ np.linalg.inv(A))  # (N, N)
+    # (N, N); in the result's precision (single: half the time; the Jacobian is approximate)
+    LAinv = np.asarray(L @ np.linalg.inv(A.astype(dtype)))
     P = fl.stencil.distribution_matrix()
     an = (geo.area[..., None] * geo.normal).reshape(N, 3)
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
-    J = np.zeros((Nn, 3, Nn, 3))
+    dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)
+    comp, node = dofs % 3, dofs // 3
+    sel = [np.flatnonzero(comp == m) for m in range(3)]  # positions in dofs of component m
+    nodes = [node[i] for i in sel]
+    J = np.zeros((dofs.size, dofs.size), dtype=dtype)
     # the normal turns with the slopes: -dn . Q = q1 n . dE1 / dc + q2 n . dE2 / db (E1, E2: the
     # stencil's tangent operators; at the flat state this is the U n_z G1 of flat_z_jacobian)
     E1, E2 = (sp.csr_matrix(fl.stencil_op(name, Nn)) for name in ("colloc_d1", "colloc_d2"))
+    cols = []
+    for k in range(3):
+        drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
+                + sp.diags(nrm[:, k] * q2 / db) @ E2)
+        e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
+        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), sp.diags(e) @ S[:, nodes[k]]))
     for m in range(3):
-        W = P @ (an[:, m:m + 1] * LAinv)  # (Nn, N)
+        Pm = P[nodes[m]]
+        W = Pm @ (an[:, m:m + 1] * LAinv)  # (rows of component m, N)
+        WT = np.ascontiguousarray(W.T)
+        Pan = Pm @ sp.diags(an[:, m])
         for k in range(3):
-            drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
-                    + sp.diags(nrm[:, k] * q2 / db) @ E2)
-            e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
-            J[:, m, :, k] = (drhs.T @ W.T).T - (P @ sp.diags(an[:, m] * e) @ S).toarray()
-    J = J.reshape(3 * Nn, 3 * Nn)
-    return J + load_stiffness(fl, r, ev.dp).toarray()
+            drhsT, eS = cols[k]
+            J[np.ix_(sel[m], sel[k])] = (drhsT @ WT).T - (Pan @ eS).toarray()
+    Ls = load_stiffness(fl, r, ev.dp)[dofs][:, dofs].tocoo()
+    Ls.sum_duplicates()
+    J[Ls.row, Ls.col] += Ls.data.astype(dtype)
+    return J
