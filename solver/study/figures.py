@@ -28,26 +28,65 @@ from .scenes import KINDS  # noqa: E402
 
 __all__ = ["draw_scene", "snapshot_window", "format_value"]
 
-IC_COLORS = {"skewed": "black", "symmetric": "purple", "flat": "tab:green"}
+IC_COLORS = {"skewed": "black", "symmetric": "purple", "flat": "tab:brown"}
 DPI = 110
 
 
 # ----- helpers ---------------------------------------------------------------------------------
 
 
+def _pow10(name: str, v):
+    """The exponent of a power of ten as a string ('-0.5'), or None."""
+    if isinstance(v, float) and v > 0 and name not in ("nu", "t_end", "dt"):
+        k = math.log10(v)
+        if abs(k * 1000 - round(k * 1000)) < 1e-6:
+            ks = f"{round(k, 3):g}"
+            return "0" if ks == "-0" else ks
+    return None
+
+
 def format_value(name: str, v) -> str:
     """'R1=10^-0.5' for powers of ten (up to 3 decimals in the exponent), else 'R1=0.3'."""
+    ks = _pow10(name, v)
+    if ks is not None:
+        return f"{name}=1" if ks == "0" else f"{name}=10^{ks}"
     if isinstance(v, float) and v > 0:
-        k = math.log10(v)
-        if abs(k * 1000 - round(k * 1000)) < 1e-6 and name not in ("nu", "t_end", "dt"):
-            ks = f"{round(k, 3):g}"
-            return f"{name}=1" if ks in ("0", "-0") else f"{name}=10^{ks}"
         return f"{name}={v:.3g}"
     return f"{name}={v}"
 
 
+#: mathtext symbols of the Case fields a figure labels (others are written as their names)
+SYMBOLS = {"R1": "R_1", "R3": "R_3", "T0": "T_0", "T0c": "T_{0c}", "T0s": "T_{0s}", "nu": r"\nu",
+           "chi": r"\chi", "sigma": r"\sigma", "eta": r"\eta", "dt": r"\Delta t"}
+#: axis labels of the quantities drawn (lengths in units of the half-chord L, time in L/U)
+T_LABEL = r"$t$ ($L/U$)"
+LOG_ZASYMM = r"$\log_{10}|z_\mathrm{asymm}|$"
+LOG_ZCENTER = r"$\log_{10}|z_\mathrm{center}|$"
+ZCENTER = r"$z_\mathrm{center}$"
+ZC_MEAN = r"$\langle z\rangle_c$"
+
+
+def symbol(name: str) -> str:
+    """'$R_1$' for a Case field with a symbol, else the name."""
+    return f"${SYMBOLS[name]}$" if name in SYMBOLS else name
+
+
+def math_value(name: str, v) -> str:
+    """'$R_1 = 10^{-0.5}$' (mathtext) for a field with a symbol, else format_value's text
+    ('ic=skewed')."""
+    if name not in SYMBOLS:
+        return format_value(name, v)
+    ks = _pow10(name, v)
+    sym = SYMBOLS[name]
+    if ks is not None:
+        return f"${sym} = 1$" if ks == "0" else f"${sym} = 10^{{{ks}}}$"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return f"${sym} = {v:.3g}$"
+    return f"${sym}$ = {v}"
+
+
 def _label(coords: dict, skip=()) -> str:
-    return ", ".join(format_value(k, v) for k, v in coords.items() if k not in skip)
+    return ", ".join(math_value(k, v) for k, v in coords.items() if k not in skip)
 
 
 def _blank(ax, text: str) -> None:
@@ -177,41 +216,65 @@ def _grid(runs: _Runs, x: str, y: str, skip=()):
     if y in other:
         iy = other.index(y)
         rows_ = sorted(rows_, key=lambda rk: -rk[iy] if isinstance(rk[iy], (int, float)) else 0)
-    labels = [", ".join(format_value(c, v) for c, v in zip(other, rk)) for rk in rows_]
+    labels = ["\n".join(math_value(c, v) for c, v in zip(other, rk)) for rk in rows_]
     return xs, rows_, cells, labels
 
 
-def _suptitle(fig, spec):
+def _suptitle(fig, spec, y_in=0.12):
+    """The scene's title (and description), wrapped to the figure's width, ``y_in`` inches below
+    its top edge."""
     import textwrap
 
     title = spec["plot"].get("title") or spec["name"]
     if spec.get("description"):
         title += f" -- {spec['description']}"
     width = max(30, int(fig.get_figwidth() * 11))
-    fig.suptitle("\n".join(textwrap.wrap(title, width)), fontsize=9)
+    fig.suptitle("\n".join(textwrap.wrap(title, width)), fontsize=9, va="top",
+                 y=1 - y_in / fig.get_figheight())
+
+
+def _footer(fig, text, y_in=0.08, fontsize=6.5):
+    """A wrapped explanatory line (the figure's key) ``y_in`` inches above its bottom edge."""
+    import textwrap
+
+    width = max(40, int(0.92 * fig.get_figwidth() * 72 / (0.52 * fontsize)))  # characters a line
+    fig.text(0.5, y_in / fig.get_figheight(), "\n".join(textwrap.wrap(text, width)), ha="center",
+             va="bottom", fontsize=fontsize, color="0.25")
 
 
 def _mid(n: int) -> int:
     return n // 2
 
 
-def _surface(ax, x, y, z, zlim=None):
-    ax.plot_surface(x, y, z, cmap="viridis", linewidth=0, antialiased=False, rstride=1, cstride=1)
-    jm, im = _mid(z.shape[1]), _mid(z.shape[0])
-    ax.plot(x[:, jm], y[:, jm], z[:, jm], color="red", lw=1.0)
-    ax.plot(x[im, :], y[im, :], z[im, :], color="blue", lw=1.0)
+def _surface(ax, x, y, z, zlim=None, zoom=1.3, lines=True):
+    """The 3-D surface z(x, y) coloured by z; ``lines``: its midspan line in red and its midchord
+    line in blue on top (the paper's mosaics)."""
+    ax.computed_zorder = False  # the highlighted lines stay on top of the surface
+    ax.plot_surface(x, y, z, cmap="viridis", linewidth=0, antialiased=False, rstride=1, cstride=1,
+                    zorder=1)
+    if lines:
+        jm, im = _mid(z.shape[1]), _mid(z.shape[0])
+        ax.plot(x[:, jm], y[:, jm], z[:, jm], color="red", lw=1.2, zorder=3, gid="midspan")
+        ax.plot(x[im, :], y[im, :], z[im, :], color="blue", lw=1.2, zorder=3, gid="midchord")
     ax.set_axis_off()
     if zlim is not None:
         ax.set_zlim(*zlim)
     try:
-        ax.set_box_aspect((np.ptp(x), np.ptp(y), max(np.ptp(z), 0.3 * np.ptp(x))), zoom=1.3)
+        ax.set_box_aspect((np.ptp(x), np.ptp(y), max(np.ptp(z), 0.3 * np.ptp(x))), zoom=zoom)
     except TypeError:  # pragma: no cover - older matplotlib
         pass
     ax.view_init(elev=25, azim=-60)
 
 
+def _enlarge(ax, fx=1.3, fy=1.5):
+    """Grow an axes about its centre (3-D axes leave wide empty margins around the box)."""
+    b = ax.get_position()
+    cx, cy = 0.5 * (b.x0 + b.x1), 0.5 * (b.y0 + b.y1)
+    ax.set_position((cx - 0.5 * fx * b.width, cy - 0.5 * fy * b.height, fx * b.width, fy * b.height))
+
+
 def _snapshots(ds, spec_window, n):
-    """(times, x, y, z) at n times over the snapshot window of a run."""
+    """(times, x, y, z, window) at n times over the snapshot window of a run."""
     t = ds["t"].values.astype(float)
     w0, w1 = snapshot_window(t, ds["z_center"].values, spec_window)
     k = np.nonzero((t >= w0 - 1e-9) & (t <= w1 + 1e-9))[0]
@@ -223,6 +286,8 @@ def _snapshots(ds, spec_window, n):
 
 
 def _midspan(ax, x, z, color_last="red"):
+    """Midspan snapshots z(x, y = 0), gray to ``color_last`` (the last time). The z = 0 plane is
+    marked by the (fixed) leading and trailing edges."""
     jm = _mid(z.shape[2])
     cols = _grays(len(z))
     for k in range(len(z)):
@@ -230,49 +295,73 @@ def _midspan(ax, x, z, color_last="red"):
         ax.plot(x[k, :, jm], z[k, :, jm], color=color_last if last else cols[k], lw=1.0 if last else 0.6)
 
 
+def _zero_marks(ax, y0, y1):
+    """Small orange lines at z = 0 just outside the side edges y0, y1 (midchord snapshots)."""
+    d = 0.08 * (y1 - y0)
+    ax.plot([y0 - d, y0], [0, 0], color="orange", lw=0.9, solid_capstyle="butt")
+    ax.plot([y1, y1 + d], [0, 0], color="orange", lw=0.9, solid_capstyle="butt")
+
+
 def _midchord(ax, y, z, color_last="blue"):
+    """Midchord snapshots z(x = 0, y), gray to ``color_last``, with the z = 0 plane marked by small
+    orange lines beside the side edges (the paper's fig. 4)."""
     im = _mid(z.shape[1])
     cols = _grays(len(z))
     for k in range(len(z)):
         last = k == len(z) - 1
         ax.plot(y[k, im, :], z[k, im, :], color=color_last if last else cols[k], lw=1.0 if last else 0.6)
-    y0, y1 = y[-1, im, 0], y[-1, im, -1]
-    d = 0.08 * (y1 - y0)
-    ax.plot([y0 - d, y0], [0, 0], color="orange", lw=0.8)
-    ax.plot([y1, y1 + d], [0, 0], color="orange", lw=0.8)
+    _zero_marks(ax, y[-1, im, 0], y[-1, im, -1])
 
 
 # ----- kinds -----------------------------------------------------------------------------------
 
 
-def _mosaic_frame(runs, x, y, skip=(), cell_w=1.6, cell_h=1.5, sub_rows=1):
+def _mosaic_frame(runs, x, y, skip=(), cell_w=1.6, cell_h=1.5, left=1.0, bottom=0.5, top=0.6,
+                  wspace=0.12, hspace=0.25):
+    """Figure and grid of a mosaic; margins in inches (row labels at the left, column labels and the
+    key at the bottom, the title at the top)."""
     xs, rks, cells, labels = _grid(runs, x, y, skip)
     nc, nr = max(len(xs), 1), max(len(rks), 1)
-    fig = plt.figure(figsize=(1.2 + cell_w * nc, 0.8 + cell_h * nr), dpi=DPI)
-    gs = fig.add_gridspec(nr, nc, left=0.9 / (1.2 + cell_w * nc), right=0.99, bottom=0.35 / (0.8 + cell_h * nr),
-                          top=1 - 0.45 / (0.8 + cell_h * nr), wspace=0.12, hspace=0.25)
+    W, H = left + cell_w * nc + 0.15, top + cell_h * nr + bottom
+    fig = plt.figure(figsize=(W, H), dpi=DPI)
+    gs = fig.add_gridspec(nr, nc, left=left / W, right=1 - 0.15 / W, bottom=bottom / H, top=1 - top / H,
+                          wspace=wspace, hspace=hspace)
     return fig, gs, xs, rks, cells, labels
 
 
-def _label_frame(fig, gs, xs, labels, x, rks):
+def _label_frame(fig, gs, xs, labels, x, rks, left_in=0.1, below_in=0.08):
+    """Column labels (the values of x) under the bottom row, ``below_in`` inches below it, and row
+    labels (the other coordinates) ``left_in`` inches left of the first column."""
+    W, H = fig.get_figwidth(), fig.get_figheight()
     for c, xv in enumerate(xs):
-        ax = fig.add_subplot(gs[len(rks) - 1, c], frameon=False)
-        ax.set_axis_off()
-        ax.text(0.5, -0.12, format_value(x, xv), ha="center", va="top", fontsize=7, transform=ax.transAxes)
+        b = gs[len(rks) - 1, c].get_position(fig)
+        fig.text(0.5 * (b.x0 + b.x1), b.y0 - below_in / H, math_value(x, xv), ha="center", va="top",
+                 fontsize=8)
     for r, lab in enumerate(labels):
-        ax = fig.add_subplot(gs[r, 0], frameon=False)
-        ax.set_axis_off()
-        ax.text(-0.08, 0.5, lab.replace(", ", "\n"), ha="right", va="center", fontsize=7, transform=ax.transAxes)
+        b = gs[r, 0].get_position(fig)
+        fig.text(b.x0 - left_in / W, 0.5 * (b.y0 + b.y1), lab, ha="right", va="center", fontsize=8)
 
 
 def draw_phase_mosaic(runs: _Runs):
+    """Per (x, y) cell, from top to bottom: midspan snapshots (gray to red), midchord snapshots (gray
+    to blue, small orange lines at z = 0) over a late window, and the 3-D surface at the last of
+    them with its midspan and midchord lines in red and blue (the paper's figs. 5, 7, 9, 11)."""
     p = runs.spec["plot"]
     x, y = p["x"], p["y"]
-    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=2.6)
+    nsub = 3 if p["surface"] else 2
+    ratios = [1.0, 1.0, 1.1][:nsub]
+    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=0.78 * sum(ratios),
+                                                    left=1.55, bottom=0.75, top=0.55, hspace=0.2)
+    names = ["midspan\n$z(x)$", "midchord\n$z(y)$", "3-D"][:nsub]
     for r, rk in enumerate(rks):
+        sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, 0], hspace=0.1, height_ratios=ratios)
+        for k, name in enumerate(names):  # which line of the cell is which, left of the first column
+            b = sub[k, 0].get_position(fig)
+            fig.text(b.x0 - 0.06 / fig.get_figwidth(), 0.5 * (b.y0 + b.y1), name, ha="right",
+                     va="center", fontsize=6, color="0.3")
         for c, xv in enumerate(xs):
             rows = cells.get((rk, _key(xv)))
-            sub = GridSpecFromSubplotSpec(3 if p["surface"] else 2, 1, gs[r, c], hspace=0.08)
+            sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, c], hspace=0.1, height_ratios=ratios)
             if not rows:
                 continue
             row = rows[0]
@@ -280,70 +369,166 @@ def draw_phase_mosaic(runs: _Runs):
             if not _ok(row) or ds is None:
                 _blank(fig.add_subplot(sub[:, 0]), _status_text(row))
                 continue
-            tt, X, Y, Z, _ = _snapshots(ds, p["window"], p["n_snapshots"])
+            tt, X, Y, Z, (w0, w1) = _snapshots(ds, p["window"], p["n_snapshots"])
             a1 = fig.add_subplot(sub[0, 0])
             _midspan(a1, X, Z)
             _bare(a1)
-            a1.set_title(f"max|z| = {np.nanmax(np.abs(Z)):.2g}", fontsize=6, pad=2)
+            a1.set_title(rf"$t\in[{w0:.4g}, {w1:.4g}]$, $|z|_{{\max}}$ = {np.nanmax(np.abs(Z)):.2g}",
+                         fontsize=5.5, pad=2)
             a2 = fig.add_subplot(sub[1, 0])
             _midchord(a2, Y, Z)
             _bare(a2)
+            for a in (a1, a2):
+                a.margins(x=0.03, y=0.1)
             if p["surface"]:
                 a3 = fig.add_subplot(sub[2, 0], projection="3d")
-                _surface(a3, X[-1], Y[-1], Z[-1])
-    _label_frame(fig, gs, xs, labels, x, rks)
+                _surface(a3, X[-1], Y[-1], Z[-1], zoom=1.75)
+                _enlarge(a3, 1.15, 1.35)
+    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.5, below_in=0.06)
+    n = p["n_snapshots"]
+    _footer(fig, f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
+                 f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
+                 + ("; the 3-D surface at the last time, midspan line red, midchord line blue" if p["surface"] else "")
+                 + ". Snapshots equally spaced over the window t in [t0, t1] of its title "
+                 f"(window: {p['window']}; auto = between the last two successive extrema of z_center). "
+                 "Each cell on its own scale (|z|max in its title); lengths in L, t in L/U.")
     _suptitle(fig, runs.spec)
     return fig
 
 
-def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool, hashes=None):
+def _ic_order(v):
+    order = list(IC_COLORS)
+    return (order.index(v) if v in order else len(order), str(v))
+
+
+def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool, hashes=None,
+                   ylabel="", key=""):
+    """Grid of log10|var|(t), one small plot per value of ``curve_by`` in each cell (the paper's
+    pairs: skewed in black, symmetric in purple), all on one scale unless ``normalize``."""
     p = runs.spec["plot"]
     x, y = p["x"], p["y"]
-    skip = (curve_by,) if curve_by else ()
-    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, skip=skip, cell_w=1.5, cell_h=1.1)
-    shared = None
+    groups = [None]
+    if curve_by:
+        vals = {_value(r, r["coords"], curve_by) for r in runs.rows}
+        if len(vals) > 1:
+            groups = sorted(vals, key=_ic_order)
+    skip = (curve_by,) if groups != [None] else ()
+    ng = len(groups)
+    cell_w = 1.5 if ng == 1 else 0.1 + 0.85 * ng
+    legend = groups != [None] or bool(hashes)
+    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, skip=skip, cell_w=cell_w, cell_h=1.15,
+                                                    left=1.55, bottom=1.0 if legend else 0.8, top=0.55,
+                                                    wspace=0.18,
+                                                    hspace=0.22)
+    t_max = 0.0
+    drawn_axes, lo, hi = [], np.inf, -np.inf
     for r, rk in enumerate(rks):
         for c, xv in enumerate(xs):
             rows = cells.get((rk, _key(xv)))
             if not rows:
                 continue
-            ax = fig.add_subplot(gs[r, c], sharey=None if normalize else shared)
-            shared = shared or ax
-            _bare(ax)
-            failed = []
-            drawn = 0
-            for k, row in enumerate(rows):
-                ds = runs.ds(row)
-                if not _ok(row) or ds is None or var not in ds:
-                    failed.append(f"{row['coords'].get(curve_by, '') if curve_by else ''} {row.get('status')}".strip())
-                    continue
-                t = ds["t"].values
-                v = np.abs(ds[var].values.astype(float))
-                with np.errstate(divide="ignore"):
-                    lv = np.log10(v)
-                lv[~np.isfinite(lv)] = np.nan
-                color = IC_COLORS.get(row["coords"].get(curve_by), f"C{k}") if curve_by else "black"
-                ax.plot(t, lv, color=color, lw=0.6)
-                drawn += 1
+            sub = GridSpecFromSubplotSpec(1, ng, gs[r, c], wspace=0.06)
+            cell_axes, cell_lo, cell_hi = [], np.inf, -np.inf
+            for g, gv in enumerate(groups):
+                mine = [row for row in rows if gv is None or _match(_value(row, row["coords"], curve_by), gv)]
+                ax = fig.add_subplot(sub[0, g])
+                _bare(ax)
+                failed = []
+                drawn = 0
+                for k, row in enumerate(mine):
+                    ds = runs.ds(row)
+                    if not _ok(row) or ds is None or var not in ds:
+                        failed.append(_status_text(row))
+                        continue
+                    t = ds["t"].values.astype(float)
+                    v = np.abs(ds[var].values.astype(float))
+                    with np.errstate(divide="ignore"):
+                        lv = np.log10(v)
+                    lv[~np.isfinite(lv)] = np.nan
+                    cv = _value(row, row["coords"], curve_by) if curve_by else None
+                    color = IC_COLORS.get(cv, f"C{k}") if curve_by else "black"
+                    ax.plot(t, lv, color=color, lw=0.7, gid=f"{var}:{cv}" if curve_by else var)
+                    if len(t):
+                        t_max = max(t_max, float(t[-1]))
+                    if np.isfinite(lv).any():
+                        cell_lo, cell_hi = min(cell_lo, np.nanmin(lv)), max(cell_hi, np.nanmax(lv))
+                    drawn += 1
+                if failed:
+                    ax.text(0.5, 0.5, "\n".join(failed), ha="center", va="center", fontsize=6,
+                            color="crimson", transform=ax.transAxes)
+                if hashes and g == 0:  # the pair's hash marks, across the left edge of its first plot
+                    for level, col in hashes:
+                        ax.plot([-0.09, 0.07], [level, level], color=col, lw=1.4, clip_on=False,
+                                transform=ax.get_yaxis_transform(), solid_capstyle="butt",
+                                gid=f"hash:{level:g}")
+                if r == len(rks) - 1:
+                    ax.set_xlabel(T_LABEL, fontsize=6, labelpad=1)
+                cell_axes.append((ax, r, c, g, drawn))
+            if normalize and np.isfinite(cell_lo):
+                pad = 0.05 * max(cell_hi - cell_lo, 1e-3)
+                for ax, *_ in cell_axes:
+                    ax.set_ylim(cell_lo - pad, cell_hi + pad)
+            lo, hi = min(lo, cell_lo), max(hi, cell_hi)
+            drawn_axes += cell_axes
+    if not normalize and np.isfinite(lo):
+        levels = [lv for lv, _ in hashes or []]
+        lo, hi = min([lo, *[lv - 1 for lv in levels]]), max([hi, *[lv + 0.3 for lv in levels]])
+        for ax, *_ in drawn_axes:
+            ax.set_ylim(lo - 0.04 * (hi - lo), hi + 0.04 * (hi - lo))
+    for ax, r, c, g, drawn in drawn_axes:
+        if t_max > 0:
+            ax.set_xlim(0.0, t_max)
+        if r == len(rks) - 1:  # time axis under the bottom row
+            ticks = matplotlib.ticker.MaxNLocator(3, integer=True).tick_values(0.0, t_max or 1.0)
+            if ng > 1:  # side by side plots: no label at the shared edge
+                ticks = [v for v in ticks if v <= 0.8 * (t_max or 1.0)]
+            ax.set_xticks(ticks)
+            ax.tick_params(axis="x", labelsize=5.5, length=2, pad=1)
+        if c == 0 and g == 0 and not normalize:  # the scale at the left of the first column
             if hashes:
-                for level, col in hashes:
-                    ax.axhline(level, xmin=0, xmax=0.06, color=col, lw=1.2)
-            if failed:
-                ax.text(0.5, 0.5, "\n".join(failed), ha="center", va="center", fontsize=6,
-                        color="crimson", transform=ax.transAxes)
-            if not drawn:
-                ax.set_axis_off()
-    _label_frame(fig, gs, xs, labels, x, rks)
+                ax.set_yticks([lv for lv, _ in hashes])
+                for lab, (_, col) in zip(ax.get_yticklabels(), hashes):
+                    lab.set_color(col)
+            else:
+                ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+            ax.tick_params(axis="y", labelsize=5.5, length=0, pad=8)
+        if c == 0 and g == 0:
+            ax.set_ylabel(ylabel, fontsize=6, labelpad=1)
+    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.45, below_in=0.32)
+    if legend:
+        from matplotlib.lines import Line2D
+
+        shown = [gv for gv in groups if gv is not None]
+        handles = [Line2D([], [], color=IC_COLORS.get(gv, "C0"), lw=1.2) for gv in shown]
+        names = [f"{gv} initial condition" + (" (asymmetric)" if gv == "skewed" else "") for gv in shown]
+        for level, col in hashes or []:
+            handles.append(Line2D([], [], color=col, lw=1.6))
+            names.append(f"hash mark: {ylabel} = {level:g}")
+        fig.legend(handles, names, loc="lower center", ncol=len(names), fontsize=7, frameon=False,
+                   bbox_to_anchor=(0.5, 0.3 / fig.get_figheight()))
+    if key:
+        _footer(fig, key, y_in=0.06)
     _suptitle(fig, runs.spec)
     return fig
 
 
 def draw_zasymm_mosaic(runs: _Runs):
-    return _series_mosaic(runs, "z_asymm", "ic", normalize=False, hashes=[(-7, "green"), (0, "orange")])
+    """log10|z_asymm(t)| per (x, y) cell, a pair of plots for the skewed (asymmetric; black) and the
+    symmetric (purple) initial condition, green and orange hash marks at -7 and 0 (bottom of the
+    paper's figs. 5, 7, 9, 11)."""
+    return _series_mosaic(runs, "z_asymm", "ic", normalize=False, hashes=[(-7, "green"), (0, "orange")],
+                          ylabel=LOG_ZASYMM,
+                          key="z_asymm = int |z - z_refl| / int |z| over the membrane, z_refl: z reflected "
+                              "in the midspan plane (0 for a spanwise-symmetric shape). All plots on one scale.")
 
 
 def draw_zcenter_mosaic(runs: _Runs):
-    return _series_mosaic(runs, "z_center", None, normalize=runs.spec["plot"]["normalize"])
+    """log10|z_center(t)| per (x, y) cell, each on its own vertical range when ``normalize`` (the
+    paper's fig. 20)."""
+    norm = runs.spec["plot"]["normalize"]
+    return _series_mosaic(runs, "z_center", None, normalize=norm, ylabel=LOG_ZCENTER,
+                          key="Each cell scaled to its own range of log10|z_center| over the time shown."
+                          if norm else "All plots on one scale.")
 
 
 MARKERS = {
@@ -423,10 +608,10 @@ def draw_stability_map(runs: _Runs):
                 ax.plot(bx, by, lw=1.2, label=lab3, **style)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel(x, fontsize=8)
-        ax.set_ylabel(y, fontsize=8)
+        ax.set_xlabel(symbol(x), fontsize=9)
+        ax.set_ylabel(symbol(y), fontsize=9)
         ax.tick_params(labelsize=7)
-        ax.set_title(", ".join(format_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
+        ax.set_title(", ".join(math_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
     for k in range(len(panels), nrow * ncol):
         axes[k // ncol][k % ncol].set_axis_off()
     handles, labels = [], []
@@ -452,6 +637,10 @@ def _colour_windows(spec, t_end):
 
 
 def draw_detail(runs: _Runs):
+    """One column per run (the paper's figs. 4, 6, 8, 10, 12-16): midspan (left) and midchord (right)
+    snapshots overlaid at the top and arrayed below with increasing time, gray darkening to red and
+    blue at the last time (small orange lines: z = 0 beside the midchord snapshots); z_center(t) with
+    the snapshot window between green lines; colour plots of <z>_c(alpha2, t) over time windows."""
     p = runs.spec["plot"]
     rows = runs.rows
     n = max(len(rows), 1)
@@ -459,33 +648,41 @@ def draw_detail(runs: _Runs):
     cw = p["colour_windows"]
     nwin = cw if isinstance(cw, int) else len(cw)
     heights = [1.6] + [0.45] * ns + [1.1, 1.2]
-    H = sum(heights) + 1.0
-    fig = plt.figure(figsize=(max(3.4 * n, 4.5), H), dpi=DPI)
-    outer = fig.add_gridspec(1, n, left=0.05, right=0.98, top=1 - 0.55 / H, bottom=0.35 / H, wspace=0.25)
+    H = sum(heights) + 2.0
+    fig = plt.figure(figsize=(max(3.6 * n, 4.8), H), dpi=DPI)
+    outer = fig.add_gridspec(1, n, left=0.06 if n > 1 else 0.12, right=0.97, top=1 - 0.75 / H,
+                             bottom=0.85 / H, wspace=0.3)
     for c, row in enumerate(rows):
-        col = GridSpecFromSubplotSpec(len(heights), 1, outer[0, c], height_ratios=heights, hspace=0.35)
+        col = GridSpecFromSubplotSpec(len(heights), 1, outer[0, c], height_ratios=heights, hspace=0.45)
         head = fig.add_subplot(col[0, 0])
-        head.set_title(_label(row["coords"]), fontsize=7)
+        head.set_title(_label(row["coords"]), fontsize=7, pad=12)
         ds = runs.ds(row)
         if not _ok(row) or ds is None:
             _blank(head, _status_text(row))
             continue
         head.set_axis_off()
-        top = GridSpecFromSubplotSpec(1, 2, col[0, 0], wspace=0.1)
+        top = GridSpecFromSubplotSpec(1, 2, col[0, 0], wspace=0.3)
         tt, X, Y, Z, (w0, w1) = _snapshots(ds, p["window"], p["n_overlay"])
         a = fig.add_subplot(top[0, 0])
         _midspan(a, X, Z)
-        _bare(a)
         b = fig.add_subplot(top[0, 1])
         _midchord(b, Y, Z)
-        _bare(b)
+        for ax, name, xl in ((a, "midspan", "$x$"), (b, "midchord", "$y$")):
+            ax.margins(x=0.03, y=0.08)
+            ax.set_title(name, fontsize=6.5, pad=2)
+            ax.set_xlabel(xl, fontsize=6, labelpad=0)
+            ax.set_ylabel("$z$", fontsize=6, labelpad=0)
+            ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+            ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+            ax.tick_params(labelsize=5, length=2, pad=1)
         lim_a, lim_b = a.get_ylim(), b.get_ylim()  # the arrayed snapshots share the overlays' scales
+        xlim_a, xlim_b = a.get_xlim(), b.get_xlim()
         t_all = ds["t"].values.astype(float)
         ka = np.nonzero((t_all >= w0 - 1e-9) & (t_all <= w1 + 1e-9))[0]
-        ka = ka[np.linspace(0, len(ka) - 1, min(ns, len(ka))).round().astype(int)] if len(ka) else ka
-        r_arr = ds["r"].isel(t=np.unique(ka)).values.astype(float) if len(ka) else None
+        ka = np.unique(ka[np.linspace(0, len(ka) - 1, min(ns, len(ka))).round().astype(int)]) if len(ka) else ka
+        r_arr = ds["r"].isel(t=ka).values.astype(float) if len(ka) else None
         for k in range(ns):
-            sub = GridSpecFromSubplotSpec(1, 2, col[1 + k, 0], wspace=0.1)
+            sub = GridSpecFromSubplotSpec(1, 2, col[1 + k, 0], wspace=0.3)
             a = fig.add_subplot(sub[0, 0])
             b = fig.add_subplot(sub[0, 1])
             _bare(a)
@@ -499,14 +696,22 @@ def draw_detail(runs: _Runs):
             jm, im = _mid(r_arr.shape[2]), _mid(r_arr.shape[1])
             a.plot(r_arr[k, :, jm, 0], r_arr[k, :, jm, 2], color="red" if last else shade, lw=0.9)
             b.plot(r_arr[k, im, :, 1], r_arr[k, im, :, 2], color="blue" if last else shade, lw=0.9)
+            _zero_marks(b, r_arr[k, im, 0, 1], r_arr[k, im, -1, 1])
             a.set_ylim(*lim_a)
             b.set_ylim(*lim_b)
+            a.set_xlim(*xlim_a)
+            b.set_xlim(*xlim_b)
+            a.set_ylabel(f"$t$ = {t_all[ka[k]]:.4g}", rotation=0, fontsize=5, ha="right", va="center",
+                         labelpad=2)
         az = fig.add_subplot(col[1 + ns, 0])
         az.plot(t_all, ds["z_center"].values, color="black", lw=0.6)
         az.axvline(w0, color="green", lw=0.8)
         az.axvline(w1, color="green", lw=0.8)
-        az.set_ylabel("z_center", fontsize=7, labelpad=1)
-        az.tick_params(labelsize=6)
+        az.set_xlim(t_all[0], t_all[-1])
+        az.set_ylabel(ZCENTER, fontsize=6.5, labelpad=1)
+        az.set_xlabel(T_LABEL, fontsize=6.5, labelpad=1)
+        az.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
+        az.tick_params(labelsize=5.5, length=2, pad=1)
         wins = _colour_windows(cw, float(t_all[-1]))
         sub = GridSpecFromSubplotSpec(1, nwin, col[2 + ns, 0], wspace=0.15)
         zc = ds["zc_mean"].values.astype(float)
@@ -521,34 +726,44 @@ def draw_detail(runs: _Runs):
             if m.sum() >= 2:
                 im_ = ax.pcolormesh(t_all[m], a2, zc[m].T, shading="nearest", cmap="viridis",
                                     vmin=vmin, vmax=vmax)
-            ax.set_xlabel(f"[{u0:.4g}, {u1:.4g}]", fontsize=6, labelpad=1)
+            ax.set_xlabel(rf"$t\in[{u0:.4g}, {u1:.4g}]$", fontsize=5.5, labelpad=1)
             ax.set_xticks([])
-            ax.tick_params(labelsize=5)
+            ax.tick_params(labelsize=5, length=2, pad=1)
             if k:
                 ax.set_yticks([])
             else:
-                ax.set_ylabel("alpha2", fontsize=6, labelpad=1)
+                ax.set_ylabel(r"$\alpha_2$", fontsize=6.5, labelpad=1)
         if im_ is not None:
             cb = fig.colorbar(im_, ax=axes, fraction=0.05, pad=0.02)
             cb.ax.tick_params(labelsize=5)
+            cb.set_label(ZC_MEAN, fontsize=6.5, labelpad=2)
+    _footer(fig, f"Snapshots: {p['n_overlay']} overlaid, {ns} arrayed with increasing time downwards, "
+                 "equally spaced between the green lines of z_center(t) (window: "
+                 f"{p['window']}; auto = between the last two successive extrema of z_center); "
+                 "midspan z(x, y = 0), midchord z(x = 0, y), gray darkening to red and blue at the last "
+                 "time, small orange lines: z = 0. <z>_c: the chordwise average of z. Lengths in L, "
+                 "t in L/U.", y_in=0.08)
     _suptitle(fig, runs.spec)
     return fig
 
 
 def draw_ic_comparison(runs: _Runs):
+    """One row per run: 3-D snapshots from left to right with increasing time, t and
+    Delta z = z_max - z_min at the top of each (the paper's figs. 2, 3; the poster of a movie)."""
     p = runs.spec["plot"]
     rows = runs.rows
     times = p["times"]
     nt = times if isinstance(times, int) else len(times)
     nr = max(len(rows), 1)
-    fig = plt.figure(figsize=(1.6 * nt + 1.4, 1.7 * nr + 0.6), dpi=DPI)
-    gs = fig.add_gridspec(nr, nt + 1, width_ratios=[0.9] + [1.6] * nt, left=0.01, right=0.99,
-                          top=1 - 0.45 / (1.7 * nr + 0.6), bottom=0.02, wspace=0.02, hspace=0.3)
+    H = 1.7 * nr + 1.0
+    fig = plt.figure(figsize=(1.6 * nt + 1.5, H), dpi=DPI)
+    gs = fig.add_gridspec(nr, nt + 1, width_ratios=[1.0] + [1.6] * nt, left=0.01, right=0.99,
+                          top=1 - 0.55 / H, bottom=0.4 / H, wspace=0.02, hspace=0.35)
     for r, row in enumerate(rows):
         lab = fig.add_subplot(gs[r, 0])
         lab.set_axis_off()
         lab.text(0.95, 0.5, _label(row["coords"]).replace(", ", "\n"), ha="right", va="center",
-                 fontsize=7, transform=lab.transAxes)
+                 fontsize=7.5, transform=lab.transAxes)
         ds = runs.ds(row)
         if not _ok(row) or ds is None:
             _blank(fig.add_subplot(gs[r, 1:]), _status_text(row))
@@ -560,8 +775,10 @@ def draw_ic_comparison(runs: _Runs):
         for k in range(len(idx)):
             ax = fig.add_subplot(gs[r, 1 + k], projection="3d")
             z = R[k, ..., 2]
-            _surface(ax, R[k, ..., 0], R[k, ..., 1], z)
-            ax.set_title(f"t = {t[idx[k]]:.4g}\ndz = {np.ptp(z):.3g}", fontsize=6, pad=-2)
+            _surface(ax, R[k, ..., 0], R[k, ..., 1], z, lines=False)
+            ax.set_title(f"$t$ = {t[idx[k]]:.4g}\n$\\Delta z$ = {np.ptp(z):.3g}", fontsize=7, pad=-2)
+    _footer(fig, "Delta z = z_max - z_min of each snapshot; colour: z, each snapshot on its own scale; "
+                 "t in L/U, lengths in L.", y_in=0.08)
     _suptitle(fig, runs.spec)
     return fig
 

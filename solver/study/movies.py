@@ -2,7 +2,7 @@
 z_center trace with a moving marker, as the paper's supplementary movies show them.
 
 Frames are the run's stored output times, evenly thinned to at most ``max_frames``; the title of
-the surface gives t and dz = z_max - z_min, as in the paper's snapshots. The file is written with
+the surface gives t and Delta z = z_max - z_min, as in the paper's snapshots. The file is written with
 ffmpeg (H.264 MP4, from the ``imageio-ffmpeg`` package) or, for a ``.gif`` name or where ffmpeg is
 not available, as a GIF with pillow. Units: lengths in half-chords L, time in L/U.
 """
@@ -75,14 +75,21 @@ def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=No
     ax_chord = fig.add_subplot(gs[1, 1])
     ax_zc = fig.add_subplot(gs[2, :])
     fig.suptitle(title or f"run {ds.attrs.get('run_id', '')}", fontsize=10)
-    ax_span.set(xlim=(a1[0], a1[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_1$ (midspan)", ylabel="z")
-    ax_chord.set(xlim=(a2[0], a2[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_2$ (midchord)", ylabel="z")
-    for ax in (ax_span, ax_chord):
+    ax_span.set(xlim=(a1[0], a1[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_1$ ($L$)",
+                ylabel=r"$z$ ($L$)")
+    ax_chord.set(xlim=(a2[0], a2[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_2$ ($L$)",
+                 ylabel=r"$z$ ($L$)")
+    for ax, name in ((ax_span, "midspan"), (ax_chord, "midchord")):
+        ax.text(0.01, 0.95, name, transform=ax.transAxes, ha="left", va="top", fontsize=9)
         ax.axhline(0.0, color="0.8", lw=0.8)
+    d = 0.06 * (a2[-1] - a2[0])  # z = 0 beside the side edges, as the paper's midchord snapshots
+    ax_chord.set_xlim(a2[0] - 1.5 * d, a2[-1] + 1.5 * d)
+    ax_chord.plot([a2[0] - d, a2[0]], [0, 0], color="orange", lw=1.5)
+    ax_chord.plot([a2[-1], a2[-1] + d], [0, 0], color="orange", lw=1.5)
     (l_span,) = ax_span.plot(a1, z[0, :, mj], color="red", lw=1.5)
     (l_chord,) = ax_chord.plot(a2, z[0, mi, :], color="blue", lw=1.5)
     ax_zc.plot(t, zc, color="black", lw=0.8)
-    ax_zc.set(xlim=(t[0], t[-1]), xlabel="t (L/U)", ylabel=r"$z_{center}$")
+    ax_zc.set(xlim=(t[0], t[-1]), xlabel=r"$t$ ($L/U$)", ylabel=r"$z_\mathrm{center}$ ($L$)")
     (marker,) = ax_zc.plot([ts[0]], [zc[idx[0]]], "o", color="red", ms=5)
     norm = matplotlib.colors.Normalize(-zlim, zlim)
     state = {"surf": None}
@@ -92,12 +99,14 @@ def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=No
             state["surf"].remove()
         state["surf"] = ax3.plot_surface(x[k], y[k], z[k], facecolors=plt.get_cmap(CMAP)(norm(z[k])),
                                          rstride=1, cstride=1, linewidth=0, antialiased=False, shade=False)
-        ax3.set_title(f"t = {ts[k]:.2f}, dz = {np.ptp(z[k]):.3g}", fontsize=10)
+        ax3.set_title(rf"$t$ = {ts[k]:.2f}, $\Delta z$ = {np.ptp(z[k]):.3g}", fontsize=10)
         l_span.set_ydata(z[k, :, mj])
         l_chord.set_ydata(z[k, mi, :])
         marker.set_data([ts[k]], [zc[idx[k]]])
 
-    ax3.set(xlim=(-1, 1), ylim=(a2[0], a2[-1]), zlim=(-zlim, zlim), xlabel="x", ylabel="y", zlabel="z")
+    ax3.set(xlim=(-1, 1), ylim=(a2[0], a2[-1]), zlim=(-zlim, zlim), xlabel="$x$", ylabel="$y$", zlabel="$z$")
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=CMAP)
+    fig.colorbar(sm, ax=ax3, shrink=0.55, pad=0.16).set_label("$z$ ($L$)")
     ax3.view_init(elev=25, azim=-60)
     out = Path(out)
     exe = ffmpeg_exe()
