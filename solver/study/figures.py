@@ -178,6 +178,20 @@ class _Runs:
         return self._open[rid]
 
 
+def _field(row, key, ds=None):
+    """A Case field of a run: its coordinate in the scene, its outcome row, or (for a value fixed
+    by the scene) the case recorded in its store."""
+    v = _value(row, row["coords"], key)
+    if v is None and ds is not None:
+        import json
+
+        try:
+            v = json.loads(ds.attrs.get("case", "{}")).get(key)
+        except (TypeError, ValueError):
+            v = None
+    return v
+
+
 def _isnan(v) -> bool:
     return isinstance(v, float) and math.isnan(v)
 
@@ -351,7 +365,7 @@ def draw_phase_mosaic(runs: _Runs):
     nsub = 3 if p["surface"] else 2
     ratios = [1.0, 1.0, 1.1][:nsub]
     fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=0.78 * sum(ratios),
-                                                    left=1.55, bottom=0.75, top=0.55, hspace=0.2)
+                                                    left=1.7, bottom=0.75, top=0.55, hspace=0.2)
     names = ["midspan\n$z(x)$", "midchord\n$z(y)$", "3-D"][:nsub]
     for r, rk in enumerate(rks):
         sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, 0], hspace=0.1, height_ratios=ratios)
@@ -374,7 +388,7 @@ def draw_phase_mosaic(runs: _Runs):
             _midspan(a1, X, Z)
             _bare(a1)
             a1.set_title(rf"$t\in[{w0:.4g}, {w1:.4g}]$, $|z|_{{\max}}$ = {np.nanmax(np.abs(Z)):.2g}",
-                         fontsize=5.5, pad=2)
+                         fontsize=6, pad=2)
             a2 = fig.add_subplot(sub[1, 0])
             _midchord(a2, Y, Z)
             _bare(a2)
@@ -384,7 +398,7 @@ def draw_phase_mosaic(runs: _Runs):
                 a3 = fig.add_subplot(sub[2, 0], projection="3d")
                 _surface(a3, X[-1], Y[-1], Z[-1], zoom=1.75)
                 _enlarge(a3, 1.15, 1.35)
-    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.5, below_in=0.06)
+    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.58, below_in=0.06)
     n = p["n_snapshots"]
     _footer(fig, f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
                  f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
@@ -415,13 +429,13 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
     skip = (curve_by,) if groups != [None] else ()
     ng = len(groups)
     cell_w = 1.5 if ng == 1 else 0.1 + 0.85 * ng
-    legend = groups != [None] or bool(hashes)
+    legend = bool(curve_by) or bool(hashes)
     fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, skip=skip, cell_w=cell_w, cell_h=1.15,
                                                     left=1.55, bottom=1.0 if legend else 0.8, top=0.55,
                                                     wspace=0.18,
                                                     hspace=0.22)
     t_max = 0.0
-    drawn_axes, lo, hi = [], np.inf, -np.inf
+    drawn_axes, lo, hi, seen = [], np.inf, -np.inf, []
     for r, rk in enumerate(rks):
         for c, xv in enumerate(xs):
             rows = cells.get((rk, _key(xv)))
@@ -445,7 +459,9 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
                     with np.errstate(divide="ignore"):
                         lv = np.log10(v)
                     lv[~np.isfinite(lv)] = np.nan
-                    cv = _value(row, row["coords"], curve_by) if curve_by else None
+                    cv = _field(row, curve_by, ds) if curve_by else None
+                    if curve_by and cv not in seen:
+                        seen.append(cv)
                     color = IC_COLORS.get(cv, f"C{k}") if curve_by else "black"
                     ax.plot(t, lv, color=color, lw=0.7, gid=f"{var}:{cv}" if curve_by else var)
                     if len(t):
@@ -457,8 +473,9 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
                     ax.text(0.5, 0.5, "\n".join(failed), ha="center", va="center", fontsize=6,
                             color="crimson", transform=ax.transAxes)
                 if hashes and g == 0:  # the pair's hash marks, across the left edge of its first plot
+                    w_in = ax.get_position().width * fig.get_figwidth()
                     for level, col in hashes:
-                        ax.plot([-0.09, 0.07], [level, level], color=col, lw=1.4, clip_on=False,
+                        ax.plot([-0.06 / w_in, 0.06 / w_in], [level, level], color=col, lw=1.4, clip_on=False,
                                 transform=ax.get_yaxis_transform(), solid_capstyle="butt",
                                 gid=f"hash:{level:g}")
                 if r == len(rks) - 1:
@@ -498,7 +515,7 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
     if legend:
         from matplotlib.lines import Line2D
 
-        shown = [gv for gv in groups if gv is not None]
+        shown = sorted(seen, key=_ic_order)
         handles = [Line2D([], [], color=IC_COLORS.get(gv, "C0"), lw=1.2) for gv in shown]
         names = [f"{gv} initial condition" + (" (asymmetric)" if gv == "skewed" else "") for gv in shown]
         for level, col in hashes or []:
