@@ -247,12 +247,18 @@ def _suptitle(fig, spec, y_in=0.12):
                  y=1 - y_in / fig.get_figheight())
 
 
-def _footer(fig, text, y_in=0.08, fontsize=6.5):
-    """A wrapped explanatory line (the figure's key) ``y_in`` inches above its bottom edge."""
+def _wrap(text, width_in, fontsize=6.5):
+    """``text`` wrapped to about ``width_in`` inches at ``fontsize`` points, and its height in inches."""
     import textwrap
 
-    width = max(40, int(0.92 * fig.get_figwidth() * 72 / (0.52 * fontsize)))  # characters a line
-    fig.text(0.5, y_in / fig.get_figheight(), "\n".join(textwrap.wrap(text, width)), ha="center",
+    width = max(40, int(0.92 * width_in * 72 / (0.52 * fontsize)))  # characters a line
+    lines = textwrap.wrap(text, width)
+    return "\n".join(lines), len(lines) * 1.25 * fontsize / 72
+
+
+def _footer(fig, text, y_in=0.08, fontsize=6.5):
+    """A wrapped explanatory line (the figure's key) ``y_in`` inches above its bottom edge."""
+    fig.text(0.5, y_in / fig.get_figheight(), _wrap(text, fig.get_figwidth(), fontsize)[0], ha="center",
              va="bottom", fontsize=fontsize, color="0.25")
 
 
@@ -331,16 +337,23 @@ def _midchord(ax, y, z, color_last="blue"):
 
 
 def _mosaic_frame(runs, x, y, skip=(), cell_w=1.6, cell_h=1.5, left=1.0, bottom=0.5, top=0.6,
-                  wspace=0.12, hspace=0.25):
-    """Figure and grid of a mosaic; margins in inches (row labels at the left, column labels and the
-    key at the bottom, the title at the top)."""
+                  wspace=0.12, hspace=0.25, key="", legend_rows=0):
+    """Figure and grid of a mosaic; margins in inches (row labels at the left, column labels, a legend
+    of ``legend_rows`` rows and the ``key`` at the bottom, the title at the top). Returns the figure,
+    the grid, the columns' x values, the rows' keys, the cells, the row labels and the height (inches)
+    under the legend."""
     xs, rks, cells, labels = _grid(runs, x, y, skip)
     nc, nr = max(len(xs), 1), max(len(rks), 1)
-    W, H = left + cell_w * nc + 0.15, top + cell_h * nr + bottom
+    W = left + cell_w * nc + 0.15
+    key_h = (_wrap(key, W)[1] + 0.12) if key else 0.05
+    bottom += key_h + 0.2 * legend_rows
+    H = top + cell_h * nr + bottom
     fig = plt.figure(figsize=(W, H), dpi=DPI)
     gs = fig.add_gridspec(nr, nc, left=left / W, right=1 - 0.15 / W, bottom=bottom / H, top=1 - top / H,
                           wspace=wspace, hspace=hspace)
-    return fig, gs, xs, rks, cells, labels
+    if key:
+        _footer(fig, key, y_in=0.06)
+    return fig, gs, xs, rks, cells, labels, key_h
 
 
 def _label_frame(fig, gs, xs, labels, x, rks, left_in=0.1, below_in=0.08):
@@ -364,8 +377,15 @@ def draw_phase_mosaic(runs: _Runs):
     x, y = p["x"], p["y"]
     nsub = 3 if p["surface"] else 2
     ratios = [1.0, 1.0, 1.1][:nsub]
-    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=0.78 * sum(ratios),
-                                                    left=1.7, bottom=0.75, top=0.55, hspace=0.2)
+    n = p["n_snapshots"]
+    key = (f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
+           f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
+           + ("; the 3-D surface at the last time, midspan line red, midchord line blue" if p["surface"] else "")
+           + ". Snapshots equally spaced over the window t in [t0, t1] of its title "
+           f"(window: {p['window']}; auto = between the last two successive extrema of z_center). "
+           "Each cell on its own scale (|z|max in its title); lengths in L, t in L/U.")
+    fig, gs, xs, rks, cells, labels, _ = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=0.78 * sum(ratios),
+                                                       left=1.7, bottom=0.45, top=0.55, hspace=0.2, key=key)
     names = ["midspan\n$z(x)$", "midchord\n$z(y)$", "3-D"][:nsub]
     for r, rk in enumerate(rks):
         sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, 0], hspace=0.1, height_ratios=ratios)
@@ -398,14 +418,7 @@ def draw_phase_mosaic(runs: _Runs):
                 a3 = fig.add_subplot(sub[2, 0], projection="3d")
                 _surface(a3, X[-1], Y[-1], Z[-1], zoom=1.75)
                 _enlarge(a3, 1.15, 1.35)
-    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.58, below_in=0.06)
-    n = p["n_snapshots"]
-    _footer(fig, f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
-                 f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
-                 + ("; the 3-D surface at the last time, midspan line red, midchord line blue" if p["surface"] else "")
-                 + ". Snapshots equally spaced over the window t in [t0, t1] of its title "
-                 f"(window: {p['window']}; auto = between the last two successive extrema of z_center). "
-                 "Each cell on its own scale (|z|max in its title); lengths in L, t in L/U.")
+    _label_frame(fig, gs, xs, labels, x, rks, left_in=0.58, below_in=0.14 if p["surface"] else 0.06)
     _suptitle(fig, runs.spec)
     return fig
 
@@ -430,10 +443,10 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
     ng = len(groups)
     cell_w = 1.5 if ng == 1 else 0.1 + 0.85 * ng
     legend = bool(curve_by) or bool(hashes)
-    fig, gs, xs, rks, cells, labels = _mosaic_frame(runs, x, y, skip=skip, cell_w=cell_w, cell_h=1.15,
-                                                    left=1.55, bottom=1.0 if legend else 0.8, top=0.55,
-                                                    wspace=0.18,
-                                                    hspace=0.22)
+    narrow = 1.7 + cell_w * max(len({_key(r["coords"].get(x)) for r in runs.rows}), 1) < 10.0
+    fig, gs, xs, rks, cells, labels, key_h = _mosaic_frame(
+        runs, x, y, skip=skip, cell_w=cell_w, cell_h=1.15, left=1.55, bottom=0.62, top=0.55, wspace=0.18,
+        hspace=0.22, key=key, legend_rows=(2 if narrow else 1) if legend else 0)
     t_max = 0.0
     drawn_axes, lo, hi, seen = [], np.inf, -np.inf, []
     for r, rk in enumerate(rks):
@@ -521,10 +534,8 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
         for level, col in hashes or []:
             handles.append(Line2D([], [], color=col, lw=1.6))
             names.append(f"hash mark: {ylabel} = {level:g}")
-        fig.legend(handles, names, loc="lower center", ncol=len(names), fontsize=7, frameon=False,
-                   bbox_to_anchor=(0.5, 0.3 / fig.get_figheight()))
-    if key:
-        _footer(fig, key, y_in=0.06)
+        fig.legend(handles, names, loc="lower center", ncol=2 if narrow else len(names), fontsize=7, frameon=False,
+                   bbox_to_anchor=(0.5, key_h / fig.get_figheight()), borderaxespad=0.1)
     _suptitle(fig, runs.spec)
     return fig
 
