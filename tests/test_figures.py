@@ -230,3 +230,25 @@ def assert_not_blank(png):
     img = mpimg.imread(png)[..., :3]
     assert img.shape[0] > 100 and img.shape[1] > 100
     assert np.mean(np.any(img < 0.9, axis=-1)) > 0.01 and img.std() > 0.02
+
+
+def test_seed_switch_figure_reads_the_seed_table(tmp_path):
+    """benchmarks/seed_switch_figure.py: the numbers come from the Markdown table (any column order,
+    a '0 (round-off)' seed, Unicode minus signs), and the figure is drawn."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "seed_switch_figure.py"
+    spec = importlib.util.spec_from_file_location("seed_switch_figure", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    md = tmp_path / "SEED.md"
+    md.write_text("# t\n\ntext\n\n| switch time | asymmetry_seed | z_center(120) |\n|---|---|---|\n"
+                  "| 30.4 | 0 (round-off) | \u22120.32 |\n| 12.4 | 1e-4 | +0.32 |\n\nafter\n| x |\n",
+                  encoding="utf-8")
+    rows = mod.read_table(md)
+    assert [(r["seed"], r["switch"], r["z_center_end"]) for r in rows] == [(0.0, 30.4, -0.32), (1e-4, 12.4, 0.32)]
+    out = mod.draw(rows, tmp_path / "seed.png")
+    assert_not_blank(out)
+    real = mod.read_table(path.parent / "SEED.md")  # the committed table parses
+    assert real and all(r["switch"] > 0 for r in real)
