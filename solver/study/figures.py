@@ -3,10 +3,13 @@
 One function per figure kind (see :data:`solver.study.scenes.KINDS`), all called through
 :func:`draw_scene`. Runs whose status is not ``ok`` are left blank and marked with their status.
 
-Conventions shared with the paper: midspan snapshots (z against x along alpha2 = 0) in shades of gray
-ending in red, midchord snapshots (z against y along alpha1 = 0) ending in blue, the 3-D surface
-with those two lines; log10|z_asymm| black for the skewed and purple for the symmetric initial
-condition with green/orange hash marks at -7 and 0.
+Conventions shared with the paper (its captions): midspan snapshots (z against x along alpha2 = 0)
+in shades of gray ending in red, midchord snapshots (z against y along alpha1 = 0) ending in blue
+with small orange lines at z = 0 beside the side edges, the 3-D surface with those two lines in red
+and blue; log10|z_asymm| as a pair of plots per cell, black for the skewed (asymmetric) and purple
+for the symmetric initial condition, with green and orange hash marks at -7 and 0; 3-D snapshots
+titled with t and Delta z = z_max - z_min. Axes carry symbols (R_1, T_0, ...) and units: lengths
+in half-chords L, time in L/U; each figure states what is drawn in a key at its bottom.
 """
 
 from __future__ import annotations
