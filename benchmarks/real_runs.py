@@ -150,18 +150,30 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
     }
 
 
+def predicted_seconds(r: dict) -> float:
+    """The current cost model's wall time for the run of row r (whole run to its t_end)."""
+    from solver import Case
+    from solver.study.cost import estimate_runtime_minutes
+
+    case = Case(ic="skewed", n_chord=r["n_chord"], n_span=r["n_span"], t_end=r["t_end"],
+                **r["params"], **r["extra"])
+    return 60.0 * estimate_runtime_minutes(case)
+
+
 def table(path: Path, labels: list[str]) -> str:
     rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
     rows = [r for r in rows if not labels or r["label"] in labels]
+    for r in rows:  # the cost model as it is now (the stored predicted_s: as it was then)
+        r["predicted_s"] = predicted_seconds(r)
     out = ["| case | label | commit | status, t reached | wall (min) | mean ms/step | max window "
            "mean / run mean | iterations / step | refactor / step | predicted / measured |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         worst = max(wd["mean_ms"] for wd in r["windows"]) / r["mean_ms"]
+        ratio = f"{r['predicted_s'] / r['wall_s']:.2f}" if r["status"] == "ok" else "-"
         out.append(f"| {r['case']} | {r['label']} | {r['commit']} | {r['status']}, {r['t_reached']:.0f} "
                    f"| {r['wall_s'] / 60:.1f} | {r['mean_ms']:.1f} | {worst:.2f} | "
-                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | "
-                   f"{r['predicted_s'] / r['wall_s']:.2f} |")
+                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | {ratio} |")
     out += ["", "| case | label | " + " | ".join(f"({a:g}, {b:g}]" for a, b in zip(WINDOWS[:-1], WINDOWS[1:]))
             + " |", "|---|---|" + "---|" * (len(WINDOWS) - 1)]
     for r in rows:

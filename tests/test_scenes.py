@@ -276,13 +276,15 @@ def test_cost_model_formula_and_monotonicity():
     assert w["wake_segments"] < 0.5 * full
     per_step = (81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"]
                 + COST["iterations_per_step"] * (81**2 * COST["seconds_per_point2"] + COST["seconds_per_iteration"]))
-    expect = COST["overhead_minutes"] + 800 * per_step / 60
+    refactor = COST["refactorizations"] * 81**3 * COST["seconds_per_point3"]
+    expect = COST["overhead_minutes"] + (800 * per_step + refactor) / 60
     assert estimate_runtime_minutes(c) == pytest.approx(expect)
     assert estimate_runtime_minutes(c.replace(n_span=16)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(t_end=80.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(wake_length=20.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(fluid="none")) < estimate_runtime_minutes(c)
-    zero = {"seconds_per_interaction": 0.0, "seconds_per_point2": 0.0, "seconds_per_iteration": 0.0}
+    zero = {"seconds_per_interaction": 0.0, "seconds_per_point2": 0.0, "seconds_per_iteration": 0.0,
+            "seconds_per_point3": 0.0}
     assert estimate_runtime_minutes(c, zero) == COST["overhead_minutes"]
     assert estimate_runtime_minutes(c.replace(fluid_update="iterate")) > \
         estimate_runtime_minutes(c.replace(fluid_update="wake_per_step")) > estimate_runtime_minutes(c)

@@ -26,11 +26,19 @@ COST = {
     # benchmarks/RESULTS.md for the fit (3.79e-9, 8.01e-9, 0.99e-3; every size from 8 x 8 to
     # 20 x 40 within +-13 %).
     "seconds_per_interaction": 3.8e-9,
-    "seconds_per_point2": 8.0e-9,
+    # per iteration: refitted on whole real runs (benchmarks/real_runs.py, 20 x 40 to t = 200:
+    # 10.5 ms per iteration in the late windows, i.e. the fluid evaluate and the two
+    # quasi-Newton solves on ~2,200 free DOFs; the synthetic-step fit gave 8.0e-9, 60 % of it)
+    "seconds_per_point2": 1.28e-8,
     "seconds_per_iteration": 1.0e-3,
-    # nonlinear (quasi-Newton) iterations per time step, a run's mean: 0-1 at steady states,
-    # 3-5 in transients and oscillations (a 20 x 40 run to t = 1000: 1.1)
-    "iterations_per_step": 3.0,
+    # nonlinear (quasi-Newton) iterations per time step, a run's mean: 1-2 at steady states,
+    # 5-6 in transients and oscillations; the four real runs to t = 200: 3.4-5.6 (mean 4.5)
+    "iterations_per_step": 4.5,
+    # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
+    # ~ points^3): ~100 in the start-up of a skewed run at 20 x 40 (0.16 per step for t <= 30),
+    # a few afterwards; 0.3 s each at 20 x 40 = 4.7e-10 s x points^3
+    "refactorizations": 100,
+    "seconds_per_point3": 4.7e-10,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
     # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
@@ -79,16 +87,18 @@ def work_estimate(case: Case) -> dict:
 def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     """Estimated wall time of one run in minutes (single thread).
 
-    minutes = overhead + steps x [points x (body + wake segments) x seconds_per_interaction
-                                  + iterations_per_step x (points^2 x seconds_per_point2
-                                                           + seconds_per_iteration)] / 60
+    minutes = overhead + {steps x [points x (body + wake segments) x seconds_per_interaction
+                                   + iterations_per_step x (points^2 x seconds_per_point2
+                                                            + seconds_per_iteration)]
+                          + refactorizations x points^3 x seconds_per_point3} / 60
 
     with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
     over the run (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with
     "iterate" both sums count (iterations_per_step + 1) times. In vacuo (``fluid="none"``) the fluid terms vanish and the
     elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"`` runs are costed
     at their cap ``t_end`` (an upper bound). Constants: :data:`COST`, fitted by
-    benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels (override with the config key ``cost:``).
+    benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels, the per-iteration and refactorization
+    terms from whole real runs (benchmarks/real_runs.py; override with the config key ``cost:``).
     """
     c = {**COST, **(cost or {})}
     w = work_estimate(case)
@@ -103,7 +113,9 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
         segments = body + wake
     per_step = (w["points"] * segments * c["seconds_per_interaction"]
                 + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
-    return c["overhead_minutes"] + w["steps"] * per_step / 60.0
+    refactor = 0.0 if case.fluid == "none" else (
+        min(c["refactorizations"], w["steps"]) * w["points"] ** 3 * c["seconds_per_point3"])
+    return c["overhead_minutes"] + (w["steps"] * per_step + refactor) / 60.0
 
 
 def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:

@@ -28,6 +28,8 @@ properties:
       seconds_per_point2: {type: number, minimum: 0}
       seconds_per_iteration: {type: number, minimum: 0}
       iterations_per_step: {type: number, minimum: 0}
+      refactorizations: {type: number, minimum: 0}
+      seconds_per_point3: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
       min_runtime_minutes: {type: number, minimum: 0}
