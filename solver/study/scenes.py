@@ -88,7 +88,7 @@ _GRID_PLOT = {"x": "R1", "y": "T0"}
 KINDS: dict[str, dict] = {
     # R1-T0 grid; per cell midspan and midchord snapshot sequences over a late window + a 3-D surface
     "phase_mosaic": {**_COMMON_PLOT, **_GRID_PLOT, "n_snapshots": 11, "window": "auto", "surface": True},
-    # R1-T0 grid; log10|z_asymm(t)| per cell, one curve per ic (black skewed, purple symmetric)
+    # R1-T0 grid; log10|z_asymm(t)| per cell, a side-by-side pair per ic (black skewed, purple symmetric)
     "zasymm_mosaic": {**_COMMON_PLOT, **_GRID_PLOT},
     # stable/unstable, divergence/flutter markers and boundary line; one panel per remaining axes
     "stability_map": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc"},
