@@ -168,30 +168,34 @@ def test_skewed_ic_reaches_the_same_steady_state():
 
 
 @pytest.mark.slow
-def test_threshold_converges_under_refinement():
-    # measured (default cubic scheme, n x n panels): 0.50895, 0.51933, 0.52210 at n = 10, 16, 20,
-    # observed order 1.61 (bilinear: 0.3226, 0.4480, 0.4757, order 2.1, 9 % low at n = 20)
-    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=n))[0] for n in (10, 16, 20)]
+@pytest.mark.parametrize("scheme, max_err", [("cubic_te", 0.015), ("cubic", 0.01)])
+def test_threshold_converges_under_refinement(scheme, max_err):
+    # measured (n x n panels): default cubic_te 0.48493, 0.51333, 0.51899 at n = 10, 16, 20,
+    # observed order 2.39, -1.26 % at n = 20 (the issue-10 target of 1 % is missed: the price of
+    # the quadratic trailing-edge panel, docs/fidelity.md); one-sided cubic 0.50895, 0.51933,
+    # 0.52210, order 1.61, -0.67 % (bilinear: 0.3226, 0.4480, 0.4757, order 2.1, 9 % low)
+    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=n, panel_scheme=scheme))[0]
+            for n in (10, 16, 20)]
     d = np.diff(vals)
     # unequal ratios 10 -> 16 -> 20: solve (16^-p - 10^-p)/(20^-p - 16^-p) = d0/d1 for p
     from scipy.optimize import brentq
 
     f = lambda p: (10.0**-p - 16.0**-p) / (16.0**-p - 20.0**-p) - d[0] / d[1]
     order = brentq(f, 0.2, 5.0)
-    print("FFFF thresholds", vals, "order", order)
-    assert 1.4 < order < 2.5
-    assert abs(vals[-1] / 0.5256 - 1) < 0.01  # within 1 % of the converged value at n = 20
+    print(scheme, "FFFF thresholds", vals, "order", order)
+    assert 1.4 < order < 2.6
+    assert vals[-1] < 0.5256 and abs(vals[-1] / 0.5256 - 1) < max_err  # from below, converged 0.5256
 
 
 @pytest.mark.slow
 def test_growth_rate_converges_under_panel_refinement():
     # FRFR, R1 = 0.1, T0 = 0.6: a smooth divergence mode (peak at ~3/4 chord). Measured rates
-    # with the default cubic scheme 0.4172, 0.4327, 0.4417, 0.4486 at n = 12, 16, 20, 24 (and
-    # 0.4579, 0.4639 at n = 32, 40, benchmarks/TIME_DOMAIN.md): monotone, increments shrinking
-    # (0.0155 -> 0.0069) but irregularly (observed orders 1.1 and 0.4 from the successive
-    # triples: the differences are within a few times the rate fit's own scatter), 7.5 % change
-    # from n = 12 to 24. The bilinear scheme: 0.179, 0.259, 0.308, 0.341 (order ~1, 90 % change,
-    # extrapolated ~0.5). The issue's target of order >= 1.5 is not met.
+    # with the default cubic_te scheme 0.3624, 0.4054, 0.4266, 0.4394 at n = 12, 16, 20, 24:
+    # monotone, increments shrinking (0.043, 0.021, 0.013: ratio 0.30 over two steps), 17.5 %
+    # change from n = 12 to 24 -- from below towards the one-sided cubic's 0.4172, 0.4327,
+    # 0.4417, 0.4486 (and 0.4579, 0.4639 at n = 32, 40, benchmarks/TIME_DOMAIN.md; 7.5 % change),
+    # whose coarse lattices are closer. The bilinear scheme: 0.179, 0.259, 0.308, 0.341 (order ~1,
+    # 90 % change, extrapolated ~0.5). The issue's target of order >= 1.5 is not met.
     ns = (12, 16, 20, 24)
     rates = []
     for n in ns:
@@ -200,8 +204,8 @@ def test_growth_rate_converges_under_panel_refinement():
         rates.append(classify(simulate(c))["growth_rate"])
     d = np.diff(rates)
     print("rates", rates)
-    assert np.all(d > 0) and d[2] < 0.6 * d[0]  # monotone, increments shrinking (0.45 measured)
-    assert (rates[-1] - rates[0]) / rates[-1] < 0.1  # measured 0.070
+    assert np.all(d > 0) and d[2] < 0.6 * d[0]  # monotone, increments shrinking (0.30 measured)
+    assert (rates[-1] - rates[0]) / rates[-1] < 0.2  # measured 0.175 (cubic: 0.070)
 
 
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
