@@ -170,7 +170,7 @@ class _Run:
         self.out, self.steps, self.A_ref = blob["out"], blob["steps"], blob["A_ref"]
         self.wall_before = blob["wall"]
         self.resumed_from = list(blob.get("resumed_from", [])) + [float(self.integ.t)]
-        self.compression = dict(blob["compression"])
+        self.compression = dict(blob.get("compression", self.compression))  # older checkpoints
         return True
 
     def remove_checkpoint(self) -> None:
