@@ -143,42 +143,42 @@ scenes:
       - {n_chord: 10, n_span: 20}
     plot: {reference: 0}
 
-  # ---- paper checks: a reduced subset, NOT part of the default (uncomment the block to add) -----
+  # ---- paper checks: a reduced subset ----------------------------------------------------------
   # Five claims of config/paper_check.yaml's kind on runs this config already makes (the
   # stability_map and ic_comparison runs, 10 x 10 panels): no extra runs, only the paper_check
   # table (results/tables/paper_check.csv) and its figure, seconds. The full set, at the paper's
   # 20 x 40: snakemake --configfile config/paper_check.yaml --cores 2 (docs/paper_check.md).
   # BEGIN paper_check_quick
-  # paper_check_quick:
-  #   kind: paper_check
-  #   description: Five claims of the paper on runs of this config, 10 x 10 panels (coarse)
-  #   fixed: {nu: 0.0, chi: 1.0}
-  #   points:
-  #     - {bc: FFFF, R1: {log10: 1}, T0: {log10: -0.25}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
-  #        stop_growth: 100.0, t_end: 40.0, output_every: 2,
-  #        claim: {id: q-st-ffff-T025, figure: "20", panel: "row T0 = 10^-0.25, R1 = 10",
-  #                quote: "At the largest T0, 10^-0.25 (close to the stability boundary), the membranes become unstable by divergence with flutter.",
-  #                expect: {stability: unstable, instability: flutter_divergence}}}
-  #     - {bc: FFFF, R1: {log10: -1}, T0: {log10: -0.75}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
-  #        stop_growth: 100.0, t_end: 40.0, output_every: 2,
-  #        claim: {id: q-st-ffff-T075, figure: "20", panel: "row T0 = 10^-0.75, R1 = 10^-1",
-  #                quote: "At T0 = 10^-0.75, irregular (nonsinusoidal) oscillations are seen during the exponential growth regime; the type of instability is unclear here.",
-  #                expect: {stability: unstable, instability: oscillatory_irregular}}}
-  #     - {bc: FFFF, R1: {log10: -1}, T0: {log10: 0.25}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
-  #        stop_growth: 100.0, t_end: 40.0, output_every: 2,
-  #        claim: {id: q-st-ffff-stable, figure: "19", panel: "FFFF, (R1, T0) = (10^-1, 10^0.25)",
-  #                quote: "For some (R1, T0) values, as t exceeds 1 the membrane deflection decays exponentially in time and tends to the flat, horizontal state: a stable equilibrium.",
-  #                note: "T0 = 10^0.25 is above the boundary the paper puts just above 10^-0.25",
-  #                expect: {stability: stable}}}
-  #     - {bc: FRFR, R1: {log10: -1}, T0: {log10: -0.75}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
-  #        stop_growth: 100.0, t_end: 40.0, output_every: 2,
-  #        claim: {id: q-st-frfr-T075, figure: "19", panel: "FRFR, (R1, T0) = (10^-1, 10^-0.75)",
-  #                quote: "Divergence (without flutter) is the most common instability type, but flutter with divergence is also observed close to the stability boundary for FFFF membranes with aspect ratio one.",
-  #                expect: {stability: unstable, instability: divergence}}}
-  #     - {bc: FFFF, R1: {log10: -0.5}, T0: {log10: -0.5}, ic: skewed,
-  #        claim: {id: q-fig02a-switch, figure: "2", panel: "(a)",
-  #                quote: "Near t = 29, the membrane suddenly shifts to a spanwise-symmetric shape ... by t = 41, the membrane has assumed a single-hump shape that remains spanwise-symmetric at later times",
-  #                note: "switch = z_asymm falls below 0.1; to t = 80 only",
-  #                expect: {switch_time: {series: z_asymm, level: 0.1, direction: down, min: 23.0, max: 35.0},
-  #                         symmetry: symmetric, shape: {is: single_hump, section: span, at: last}}}}
+  paper_check_quick:
+    kind: paper_check
+    description: Five claims of the paper on runs of this config, 10 x 10 panels (coarse)
+    fixed: {nu: 0.0, chi: 1.0}
+    points:
+      - {bc: FFFF, R1: {log10: 1}, T0: {log10: -0.25}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
+         stop_growth: 100.0, t_end: 40.0, output_every: 2,
+         claim: {id: q-st-ffff-T025, figure: "20", panel: "row T0 = 10^-0.25, R1 = 10",
+                 quote: "At the largest T0, 10^-0.25 (close to the stability boundary), the membranes become unstable by divergence with flutter.",
+                 expect: {stability: unstable, instability: flutter_divergence}}}
+      - {bc: FFFF, R1: {log10: -1}, T0: {log10: -0.75}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
+         stop_growth: 100.0, t_end: 40.0, output_every: 2,
+         claim: {id: q-st-ffff-T075, figure: "20", panel: "row T0 = 10^-0.75, R1 = 10^-1",
+                 quote: "At T0 = 10^-0.75, irregular (nonsinusoidal) oscillations are seen during the exponential growth regime; the type of instability is unclear here.",
+                 expect: {stability: unstable, instability: oscillatory_irregular}}}
+      - {bc: FFFF, R1: {log10: -1}, T0: {log10: 0.25}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
+         stop_growth: 100.0, t_end: 40.0, output_every: 2,
+         claim: {id: q-st-ffff-stable, figure: "19", panel: "FFFF, (R1, T0) = (10^-1, 10^0.25)",
+                 quote: "For some (R1, T0) values, as t exceeds 1 the membrane deflection decays exponentially in time and tends to the flat, horizontal state: a stable equilibrium.",
+                 note: "T0 = 10^0.25 is above the boundary the paper puts just above 10^-0.25",
+                 expect: {stability: stable}}}
+      - {bc: FRFR, R1: {log10: -1}, T0: {log10: -0.75}, ic: symmetric, sigma: 1.0e-5, stop: growth_measured,
+         stop_growth: 100.0, t_end: 40.0, output_every: 2,
+         claim: {id: q-st-frfr-T075, figure: "19", panel: "FRFR, (R1, T0) = (10^-1, 10^-0.75)",
+                 quote: "Divergence (without flutter) is the most common instability type, but flutter with divergence is also observed close to the stability boundary for FFFF membranes with aspect ratio one.",
+                 expect: {stability: unstable, instability: divergence}}}
+      - {bc: FFFF, R1: {log10: -0.5}, T0: {log10: -0.5}, ic: skewed,
+         claim: {id: q-fig02a-switch, figure: "2", panel: "(a)",
+                 quote: "Near t = 29, the membrane suddenly shifts to a spanwise-symmetric shape ... by t = 41, the membrane has assumed a single-hump shape that remains spanwise-symmetric at later times",
+                 note: "switch = z_asymm falls below 0.1; to t = 80 only",
+                 expect: {switch_time: {series: z_asymm, level: 0.1, direction: down, min: 23.0, max: 35.0},
+                          symmetry: symmetric, shape: {is: single_hump, section: span, at: last}}}}
   # END paper_check_quick

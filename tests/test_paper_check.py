@@ -379,20 +379,14 @@ def test_paper_check_config_covers_the_paper_and_states_its_cost():
     assert int(n.group(1)) == len(claims) and int(n.group(2)) == sum(len(c["checks"]) for c, _ in claims)
 
 
-def quick_subset():
-    """The commented-out paper_check scene of config/config.yaml, uncommented."""
-    text = (ROOT / "config" / "config.yaml").read_text()
-    m = re.search(r"# BEGIN paper_check_quick\n(.*?)\n\s*# END paper_check_quick", text, re.S)
-    return yaml.safe_load("\n".join(re.sub(r"^  # ?", "", line) for line in m.group(1).splitlines()))
-
-
 def test_reduced_subset_in_the_default_config_adds_no_runs():
     cfg = load_config(ROOT / "config" / "config.yaml")
-    assert "paper_check_quick" not in cfg["scenes"]  # commented out: not part of the default
-    base = Sweep(copy.deepcopy(cfg))
-    cfg["scenes"].update(quick_subset())
+    assert "paper_check_quick" in cfg["scenes"]  # part of the default
     schema_validate(cfg)
-    sw = Sweep(cfg)
+    sw = Sweep(copy.deepcopy(cfg))
+    base_cfg = copy.deepcopy(cfg)
+    del base_cfg["scenes"]["paper_check_quick"]
+    base = Sweep(base_cfg)
     scene = sw.scenes["paper_check_quick"]
     assert 3 <= sum(len(e["claims"]) for e in scene.claims) <= 5
     assert set(sw.runs) == set(base.runs)  # every claim is about a run the default already makes
