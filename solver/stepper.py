@@ -57,8 +57,6 @@ JAC_FLAT_BELOW = 1e-3
 #: its condition number) costs no iterations (benchmarks/RESULTS.md) and halves the time of the
 #: two LU solves per iteration and of the factorization; the residual stays double precision.
 JACOBIAN_DTYPE = np.float32
-#: committed states extrapolated by the predictor (3: quadratic, 4: cubic)
-PREDICTOR_POINTS = 3
 #: successful reduced steps before dt is grown back (by a factor 2, when aligned)
 GROW_AFTER = 8
 
@@ -322,9 +320,8 @@ class Integrator:
         t = self.t + h
         U = self.U(t)
         wa = fd_weights(t, [t] + self.ts[:3], 2)
-        k = PREDICTOR_POINTS if self.n >= PREDICTOR_POINTS else 3
-        wp = fd_weights(t, self.ts[:k], 0)
-        u = sum(w * v for w, v in zip(wp, self.u))  # predictor: extrapolation of k states
+        wp = fd_weights(t, self.ts[:3], 0)
+        u = wp[0] * self.u[0] + wp[1] * self.u[1] + wp[2] * self.u[2]  # predictor
         # driven / fixed DOFs take their prescribed values
         fixed = ~self.mask
         drive = np.zeros(self.shape)

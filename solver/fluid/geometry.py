@@ -179,7 +179,7 @@ class Stencil:
         if scheme not in SCHEMES:
             raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
         self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
-        self._P = None  # distribution_matrix(), built on first use
+        self._matrices = {}  # matrix(), built on first use
         kin, load, self.inset, te_order = _PARTS[scheme]
         x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
         if kin == "bilinear":
@@ -282,18 +282,24 @@ class Stencil:
         s[:, 1:] += h
         return self.lines_t(self._chord_t(s, self.L))
 
-    def distribution_matrix(self):
-        """:meth:`distribute` as a sparse (Nn x N) matrix, nodes i*(ns+1)+j, panels i*ns+j
-        (computed once per stencil)."""
-        if self._P is None:
+    def matrix(self, name: str):
+        """The linear map ``name`` as a sparse matrix, built once per stencil: ``"colloc"``,
+        ``"colloc_d1"``, ``"colloc_d2"`` (nodes -> collocation points, N x Nn) or ``"distribute"``
+        (panel loads -> node loads, Nn x N); nodes i*(ns+1)+j, panels i*ns+j."""
+        if name not in self._matrices:
             import scipy.sparse as sp
 
-            N = self.nc * self.ns
-            eye = np.eye(N).reshape(self.nc, self.ns, N)
-            P = self.distribute(eye).reshape(-1, N)
-            P[np.abs(P) < 1e-15] = 0.0
-            self._P = sp.csr_matrix(P)
-        return self._P
+            nc, ns = self.nc, self.ns
+            N, Nn = nc * ns, (nc + 1) * (ns + 1)
+            if name == "distribute":
+                M = self.distribute(np.eye(N).reshape(nc, ns, N)).reshape(Nn, N)
+            elif name in ("colloc", "colloc_d1", "colloc_d2"):
+                M = getattr(self, name)(np.eye(Nn).reshape(nc + 1, ns + 1, Nn)).reshape(N, Nn)
+            else:
+                raise ValueError(f"no stencil matrix {name!r}")
+            M[np.abs(M) < 1e-15] = 0.0
+            self._matrices[name] = sp.csr_matrix(M)
+        return self._matrices[name]
 
     def geometry(self, r, h1: float) -> "PanelGeometry":
         rl = self.lines(r)

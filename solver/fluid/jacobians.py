@@ -119,7 +119,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
     nrm = geo.normal.reshape(N, 3)
     A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
-    S = sp.csr_matrix(fl.stencil_op("colloc", Nn))
+    S = fl.stencil.matrix("colloc")
     dc, db = geo.dc.reshape(N), geo.db.reshape(N)
     # chordwise backward difference (row 0: itself) and spanwise central difference (zero pad)
     D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
@@ -130,7 +130,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     g2 = (D2 @ g.reshape(N))
     # (N, N); in the result's precision (single: half the time; the Jacobian is approximate)
     LAinv = np.asarray(L @ np.linalg.inv(A.astype(dtype)))
-    P = fl.stencil.distribution_matrix()
+    P = fl.stencil.matrix("distribute")
     an = (geo.area[..., None] * geo.normal).reshape(N, 3)
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
     dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)
@@ -140,7 +140,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     J = np.zeros((dofs.size, dofs.size), dtype=dtype)
     # the normal turns with the slopes: -dn . Q = q1 n . dE1 / dc + q2 n . dE2 / db (E1, E2: the
     # stencil's tangent operators; at the flat state this is the U n_z G1 of flat_z_jacobian)
-    E1, E2 = (sp.csr_matrix(fl.stencil_op(name, Nn)) for name in ("colloc_d1", "colloc_d2"))
+    E1, E2 = fl.stencil.matrix("colloc_d1"), fl.stencil.matrix("colloc_d2")
     cols = []
     for k in range(3):
         drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1

@@ -375,11 +375,6 @@ class VortexLattice:
             G1 = self.stencil.colloc_d1(eye)
         return S, G1.reshape(N, Nn) / self.h1
 
-    def stencil_op(self, name: str, Nn: int):
-        """The stencil's node -> collocation-point operator ``name`` as an (N x Nn) matrix."""
-        eye = np.eye(Nn).reshape(self.nc + 1, self.ns + 1, Nn)
-        return getattr(self.stencil, name)(eye).reshape(self.nc * self.ns, Nn)
-
     def drop_factorization(self) -> None:
         """Forget the carried LU (the next evaluate factors afresh). Called where a run may be
         restarted from a checkpoint, so that the restarted and the uninterrupted run take the
