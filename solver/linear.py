@@ -26,8 +26,10 @@ import scipy.linalg as sla
 from .case import Case
 
 
-def steady_aero_stiffness(case: Case, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
-    """A_s restricted to the free z nodes of ``case.bc`` and those node indices (flattened)."""
+def steady_aero_stiffness(case: Case, eps: float = 1e-6,
+                          far: float = 1e5) -> tuple[np.ndarray, np.ndarray]:
+    """A_s restricted to the free z nodes of ``case.bc`` and those node indices (flattened);
+    ``far``: length of the steady wake behind the trailing edge (half-chords)."""
     from .membrane import Membrane
     from .fluid.lattice import VortexLattice
 
@@ -40,7 +42,7 @@ def steady_aero_stiffness(case: Case, eps: float = 1e-6) -> tuple[np.ndarray, np
     for col, k in enumerate(free):
         r = r0.copy()
         r.reshape(-1, 3)[k, 2] = eps
-        A[:, col] = fluid.solve_steady(r).force[..., 2].reshape(-1)[free] / eps
+        A[:, col] = fluid.solve_steady(r, far=far).force[..., 2].reshape(-1)[free] / eps
     return A, free
 
 
@@ -54,13 +56,14 @@ def laplacian_stiffness(case: Case, free: np.ndarray) -> np.ndarray:
     return K[zd][:, zd].toarray() / case.tensions[0]
 
 
-def divergence_threshold(case: Case) -> tuple[float, np.ndarray]:
+def divergence_threshold(case: Case, far: float = 1e5) -> tuple[float, np.ndarray]:
     """(T0*, mode) for the bc, chi and resolution of ``case`` (isotropic pretension).
 
     Below T0* the flat state is statically unstable (divergence); ``mode`` is the critical
-    shape on the free z nodes.
+    shape on the free z nodes. ``far``: the steady wake's length (default: practically infinite;
+    the time stepper's explicit wake is case.wake_length long, see solver.stability).
     """
-    A, free = steady_aero_stiffness(case)
+    A, free = steady_aero_stiffness(case, far=far)
     L = laplacian_stiffness(case, free)
     w, V = sla.eig(A, L)
     real = np.abs(w.imag) < 1e-9 * np.abs(w).max()

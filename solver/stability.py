@@ -1,11 +1,4 @@
-"""Linear stability of the flat pre-strained state from the discrete one-step map (Arnoldi).
-
-EXPERIMENTAL (issue 12 is open): the map and its in-vacuo spectrum are validated
-(tests/test_stability.py); the agreement with the time domain was checked under the former
-bilinear panel scheme only (1.5e-4); under the default cubic scheme ARPACK does not converge near
-the threshold (FFFF 8 x 8, 0.9 T0*), and a map point costs 2-30x a time-domain probe because the
-wake's ring of eigenvalues at |mu| ~ 0.97 crowds the leading ones (benchmarks/STABILITY.md). Use
-the time-domain ``stability_map`` scenes for results.
+"""Linear stability of the flat pre-strained state: eigenvalues of the time stepper's one-step map.
 
 What is linearized
 ------------------
@@ -22,6 +15,11 @@ linear state x is
           Gamma (nc, ns) at every level of the lattice's ring-strength history (the BDF dGamma/dt),
           the committed wake strengths (rows, ns), newest first: the wake's memory ].
 
+An eigenvalue mu of Phi is a mode exp(s t) of the discrete linear dynamics, s = log(mu) / dt:
+growth rate Re s = log|mu| / dt, angular frequency |arg mu| / dt. Because the map IS the time
+stepper's (same discretization, same dt), a sigma = 1e-5 time-domain run grows at exactly the
+leading rate once the other modes have decayed (tests/test_stability.py; benchmarks/STABILITY.md).
+
 The lumped far ring: its length grows with t (it reaches back to the starting vortex), so its
 strength, a running length-weighted mean of the rows that leave the explicit wake, changes by
 O(dt / t) per step. In the t -> infinity limit it is frozen; it is then an exactly neutral,
@@ -29,31 +27,31 @@ decoupled mode (mu = 1) that carries the old history, which is dropped here: the
 the base (zero) strength. In a time-domain run its strength is O(1/t) of the history and its
 influence at the body (>= wake_length behind it) is small; the agreement tests bound both.
 
-How the map is applied (and why)
---------------------------------
-Matrix free, by the ACTUAL nonlinear step: x is scaled to a small amplitude eps (max|x| = EPS),
-written into the integrator's and the lattice's committed state (``set_state``), one step is
-taken with ``Integrator.step`` at a tight nonlinear tolerance (TOL, the iteration error then lies
-at round-off), the new committed state is read back (``get_state``) and divided by eps. The
-coupled problem is odd under the reflection z -> -z (Gamma -> -Gamma, the wake in the trailing-edge
-plane), so Phi(eps x)/eps = Phi'(0) x + O(eps^2): with EPS = 1e-6 the nonlinear error is ~1e-10
-relative; in-plane displacements are O(eps^2) and are discarded. The step therefore contains the
-same discretization (membrane, collocation, load transfer, wake layout, coarsening, BDF weights,
-dt) as the time stepper BY CONSTRUCTION, and stays exact when any of those changes: nothing of the
-discretization is re-implemented here. (The alternative, an exact linear solve with the flat-state
-Jacobian of membrane and fluid, would duplicate the lattice's linearization, flat_z_jacobian, and
-would silently drift from the time stepper when its discretization changes; its cost per
-application is the same order: the wake sum at the collocation points dominates both.)
+Two implementations of the same map
+-----------------------------------
+* :class:`StepMap` (the reference): matrix free, by the ACTUAL nonlinear step. x is scaled to a
+  small amplitude (max|x| = EPS), written into the integrator's and the lattice's committed state,
+  one step is taken with ``Integrator.step`` at a tight nonlinear tolerance (TOL), the new state
+  is read back and divided by the amplitude. The problem is odd under z -> -z (Gamma -> -Gamma),
+  so the amplitude error is O(EPS^2) (~1e-10 relative). Nothing of the discretization is
+  re-implemented, so it is exact by construction, but one application costs one time step.
+* :class:`LinearStep` (the engine): the same map assembled from the flat-state operators of the
+  membrane and the lattice (the lattice's own matrices and wake kernel), so that one application
+  costs one wake evaluation and one dense triangular solve. It agrees with StepMap to round-off
+  (tests), which is what makes it the time stepper's linearization and not a second model.
 
-Eigenvalues: scipy.sparse.linalg.eigs (ARPACK, implicitly restarted Arnoldi) on Phi'(0) for the
-eigenvalues of largest modulus. growth rate = log|mu| / dt, angular frequency = |arg mu| / dt.
-
-Cost (benchmarks/STABILITY.md): one application costs one time step, and the spectrum is hostile
-to Krylov methods (mu = exp(s dt) crowd near 1; the wake's delay line adds a dense ring of
-pseudo-modes at |mu| ~ 0.97-0.98), so Arnoldi needs thousands of applications: at 8 x 8 and
-10 x 10 this is 2-30 times the cost of a time-domain probe. The way out (not built) is a shift-
-invert about mu = 1 whose inner solve uses the delay structure (history levels and wake rows are
-shifted copies, so the solve reduces to (z_0, Gamma_0)).
+Eigenvalues (:func:`modes`)
+---------------------------
+The map's spectrum is hostile to Krylov methods on Phi itself: mu = exp(s dt) crowd near 1 (rates
+differing by 0.1 differ in |mu| by 0.5 % at dt = 0.05), and the wake's delay line adds rings of
+pseudo-modes at |mu| ~ 0.94-0.98 (rates -0.4 .. -1.2). So the engine uses a shift-invert about
+sigma = exp(shift dt) (``shift``: a growth rate to the right of the modes of interest): Arnoldi
+(ARPACK, scipy.sparse.linalg.eigs) on (Phi - sigma I)^-1 finds the k eigenvalues nearest sigma,
+i.e. to first order in dt the modes nearest s = shift in the complex s plane. The solve with
+Phi - sigma I reduces by the map's delay structure to one dense system of dimension nz + N (see
+LinearStep), factored once per sigma. Every mode with |s - shift| < ``search_radius`` (attrs of
+the table) is in the table; with shift = 1 (default) that means every unstable mode of
+frequency below sqrt(search_radius^2 - 1) (attrs ``complete_below_frequency``).
 """
 
 from __future__ import annotations
@@ -63,16 +61,45 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .case import Case
 
-#: amplitude (max |x|) at which the nonlinear step is applied
+#: amplitude (max |x|) at which StepMap applies the nonlinear step
 EPS = 1e-6
-#: nonlinear tolerance of the linearization's steps (case.tol is the time stepper's)
+#: nonlinear tolerance of StepMap's steps (case.tol is the time stepper's)
 TOL = 1e-12
 #: a frequency below this times 1/dt (|arg mu| < FREQ_ZERO) counts as zero (a real eigenvalue)
 FREQ_ZERO = 1e-9
+#: default shift of the shift-invert, a growth rate (1 / time unit): right of the modes sought
+SHIFT = 0.5
+#: eigenvalues the Arnoldi iteration first converges per shift (nearest the shift); doubled,
+#: up to K_MAX, while the disk they fill is too small to reach the neutral line
+K_EIGS = 16
+K_MAX = 64
+#: a disk must reach this multiple of ``shift`` (radius in the s plane) to extend the search
+R_MIN = 1.25
+#: default frequency up to which every growing mode is found (angular, 1 / time unit)
+MAX_FREQUENCY = 4.0
+
+
+def _dense_mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """A @ x for a real dense A and a real or complex x (a complex x as two real columns: numpy
+    would otherwise copy A to complex at every product)."""
+    if not np.iscomplexobj(x):
+        return A @ x
+    y = A @ np.ascontiguousarray(x).view(float).reshape(-1, 2)
+    return y[:, 0] + 1j * y[:, 1]
+
+
+def _fluid_key(case: Case) -> Case:
+    """The case with its membrane parameters normalized: equal keys share flow operators."""
+    return dataclasses.replace(case, R1=1.0, R3=1.0, T0=1.0, T0c=None, T0s=None, nu=0.0,
+                               strain="green_lagrange", ic="symmetric", sigma=1e-5, t_end=1.0,
+                               stop="t_end", stop_growth=100.0, output_every=1, tol=1e-6,
+                               max_iter=40)
 
 
 class StepMap:
@@ -206,26 +233,266 @@ class StepMap:
         E = np.eye(self.n)
         return np.column_stack([self.apply(E[:, k]) for k in range(self.n)])
 
-    # ----- modes --------------------------------------------------------------------------------
-    def eigs(self, k: int = 6, tol: float = 1e-7, ncv: int | None = None, v0=None,
-             maxiter: int = 2000):
-        """The k eigenvalues of largest |mu| and their eigenvectors (columns). ``maxiter``:
-        ARPACK restarts (raises ArpackNoConvergence beyond)."""
-        n = self.n
-        k = min(k, n - 2)
-        if n <= 400 or k >= n - 2:
-            mu, V = np.linalg.eig(self.matrix())
-            order = np.argsort(-np.abs(mu))[:k]
-            return mu[order], V[:, order]
+    def z_shape(self, v) -> np.ndarray:
+        """The mode's z on the whole node lattice (latest level; fixed nodes 0), normalized to
+        max |z| = 1 with the largest component real and positive."""
+        z = np.zeros(self.shape_nodes[0] * self.shape_nodes[1], dtype=complex)
+        z[self.free_z] = self.split(v)["z"][0]
+        a = z[np.argmax(np.abs(z))]
+        if a != 0:
+            z = z / a
+        return z.reshape(self.shape_nodes)
+
+
+class LinearStep:
+    """The linearized one-step map of ``case`` about the flat state, ASSEMBLED from the flat-state
+    operators of the membrane and the lattice (the fast engine; :class:`StepMap` is its
+    independent check: the two agree to round-off, tests/test_stability.py).
+
+    State layout and meaning exactly as :class:`StepMap` (``split``, ``n``). At linear order about
+    r = flat, Gamma = 0, U = 1, equal steps dt, the step's residual in the new level (Z', G')
+    given the history (Z0, Z1, Z2; G0, G1; wake rows W) is, on the free z nodes and the N panels
+    (p = i ns + j):
+
+        membrane: m (a0 Z' + a1 Z0 + a2 Z1 + a3 Z2) + K Z' - Pa (gdot + Dc G') = 0,
+        flow:     A0 G' - G1 Z' - S (b0 Z' + b1 Z0 + b2 Z1) + w(W) = 0,
+
+    with a = (2, -5, 4, -1)/dt^2 (the stepper's r_tt), b = (3, -4, 1)/(2 dt) (BDF2 node velocity
+    and dGamma/dt, gdot = b0 G' + b1 G0 + b2 G1), m = R1 x lumped nodal area, K the z-z block of
+    the membrane stiffness at the flat pre-strained state (T0c L_c + T0s L_s), A0 the flat body
+    influence (n = e_z; the implicit Kutta ring, U dt/2 long, folded into the trailing-edge
+    column), S and G1 the stencil's node -> collocation value and d/dalpha1 operators (n_x =
+    -d1 z), Pa the load distribution times the panel areas, Dc the chordwise difference of the
+    pressure formula over dc (q1 = U = 1 at the flat state; the spanwise and the normal-turning
+    terms are of second order since [p] = 0 there), and w(W) the z velocity at the collocation
+    points of the committed wake rows W, by the lattice's own wake layout and kernel
+    (:meth:`~solver.fluid.lattice.VortexLattice.wake_layout`, ``wake_velocity``: midpoint lines,
+    far-wake coarsening, the lumped far ring at zero strength as in StepMap). Sign of [p] and
+    normal as in :mod:`solver.fluid.lattice` (+z normal, [p] = p_+ - p_-, load -[p] n).
+
+    Shift-invert: (Phi - sigma I) x = b has the delay structure of the map (history levels and
+    wake rows are shifted copies), so every part of x follows from (Z0, G0) by a recursion and
+    the solve reduces to one dense system T(sigma) (Z0, G0) = rhs(b) of dimension nz + N; the
+    wake enters T(sigma) as B(sigma) = sum_k sigma^-k w(row k) (ns wake evaluations per sigma).
+    An eigenvalue mu of the map is a zero of det T(mu).
+
+    ``flow``: a LinearStep of a case that differs only in membrane parameters (R1, T0, nu, R3,
+    strain): its flow operators (and B(sigma)) are reused (a boundary search varies T0 or R1).
+    """
+
+    def __init__(self, case: Case, flow: "LinearStep | None" = None):
+        from .membrane import Membrane
+
+        if flow is not None and _fluid_key(flow.case) == _fluid_key(case):
+            self.__dict__.update(flow._flow)
+        else:
+            self._build_flow(case)
+        self._flow = {k: v for k, v in self.__dict__.items() if k != "_flow"}
+        self.case = case
+        self.dt = dt = case.dt
+        self.wa = np.array([2.0, -5.0, 4.0, -1.0]) / dt**2
+        self.wv = np.array([3.0, -4.0, 1.0]) / (2.0 * dt)
+        mem = Membrane.from_case(case)
+        self.mem = mem
+        self.m = case.R1 * np.repeat(mem.lumped_area.reshape(-1), 3)[self.zdof]
+        self.K = mem.stiffness(mem.reference())[self.zdof][:, self.zdof].tocsr()
+        self._J0 = None
+        self.n_solves = 0
+
+    def _build_flow(self, case: Case) -> None:
+        from .fluid.geometry import panel_geometry
+
+        sm = StepMap(case)  # the layout and the saturated lattice
+        I = sm.integ
+        self.free_z, self.zdof, self.nz = sm.free_z, sm.zdof, sm.nz
+        self.parts, self.sizes, self.n = sm.parts, sm.sizes, sm.n
+        self.shape_nodes, self.n_u = sm.shape_nodes, sm.n_u
+        self.fluid = fl = I.fluid
+        self._B = {}
+        if fl is None:
+            return
+        nc, ns = case.n_chord, case.n_span
+        N, Nn = nc * ns, (nc + 1) * (ns + 1)
+        self.N, self.nc, self.ns = N, nc, ns
+        self.r = I.ref
+        geo = panel_geometry(self.r, fl.h1, fl.h2, fl.stencil)
+        # the wake as the step's evaluate sees it at U = 1 from the saturated committed state
+        self.D = fl._distance(I.ts[0] + case.dt, 1.0)
+        self.wake_rows = sm.wake_rows
+        self._far_rows = fl.wake(self.D)[1].shape[0] - sm.wake_rows  # the far ring (0 or 1)
+        offsets, strengths, newest = fl.wake_layout(self.D)
+        self.pts = geo.collocation.reshape(N, 3)
+        # z velocity per unit strength of each (coarsened) wake ring at the collocation points:
+        # the lattice's wake_velocity as a matrix (one kernel call instead of one per solve)
+        from .fluid import biot_savart as bs
+
+        self.Wz = np.ascontiguousarray(bs.lattice_influence(
+            self.pts, fl._wake_nodes(self.r, offsets), fl.core)[..., 2].reshape(N, -1))
+        self.A0 = np.ascontiguousarray(fl.body_influence(geo, newest)[..., 2].reshape(N, N))
+        S, G1 = fl.colloc_operators(np.eye(Nn).reshape(nc + 1, ns + 1, Nn))
+        self.S, self.G1 = (sp.csr_matrix(M[:, self.free_z]) for M in (S, G1))
+        P = fl.stencil.matrix("distribute")
+        self.Pa = (P[self.free_z] @ sp.diags(geo.area.reshape(N))).tocsr()
+        D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
+        self.Dc = (sp.diags(1.0 / geo.dc.reshape(N)) @ D1).tocsr()
+        self.te = np.arange((nc - 1) * ns, N)  # the trailing-edge panels
+        # where the explicit wake ends behind x_TE + h1/4 (the far ring beyond has zero strength):
+        # the steady limit of this map is a steady wake of this length (linear.divergence_threshold)
+        self.wake_extent = float(offsets[-1 - self._far_rows])
+
+    def split(self, x) -> dict:
+        out, k = {}, 0
+        for (name, shape), size in zip(self.parts, self.sizes):
+            out[name] = np.asarray(x[k:k + size]).reshape(shape)
+            k += size
+        return out
+
+    # ----- the linear step ----------------------------------------------------------------------
+    def wake_w(self, W: np.ndarray) -> np.ndarray:
+        """z velocity (N,) at the collocation points of the committed wake rows W (rows, ns):
+        the lattice's wake layout (midpoint lines, coarsening: linear in W) and the rings'
+        influence matrix ``Wz`` (the kernel of ``VortexLattice.wake_velocity``, per ring)."""
+        full = np.concatenate([W, np.zeros((self._far_rows, self.ns))])
+        return _dense_mv(self.Wz, self.fluid.wake_layout(self.D, full)[1].ravel())
+
+    def residual(self, Zp, Z0, Z1, Z2, Gp=None, G0=None, G1=None, W=None) -> np.ndarray:
+        """The step's linear residual (membrane rows on the free z nodes, then the N flow rows)."""
+        a, b = self.wa, self.wv
+        rm = self.m * (a[0] * Zp + a[1] * Z0 + a[2] * Z1 + a[3] * Z2) + self.K @ Zp
+        if self.fluid is None:
+            return rm
+        rm = rm - self.Pa @ (b[0] * Gp + b[1] * G0 + b[2] * G1 + self.Dc @ Gp)
+        rf = (_dense_mv(self.A0, Gp) - self.G1 @ Zp - self.S @ (b[0] * Zp + b[1] * Z0 + b[2] * Z1)
+              + self.wake_w(W))
+        return np.concatenate([rm, rf])
+
+    def T(self, sigma=None) -> np.ndarray:
+        """The reduced matrix T(sigma) of (Z0, G0) (see the class doc); ``sigma=None``: the new
+        level's matrix J0 of the plain step (the limit T(sigma)/sigma, sigma -> infinity)."""
+        a, b = self.wa, self.wv
+        if sigma is None:
+            ck, ca, cb = 1.0, a[0], b[0]
+        else:
+            s = sigma
+            ck, ca, cb = s, a[0] * s + a[1] + a[2] / s + a[3] / s**2, b[0] * s + b[1] + b[2] / s
+        dtype = complex if np.iscomplexobj(sigma) else float
+        Mzz = (ck * self.K).toarray().astype(dtype)
+        Mzz[np.diag_indices_from(Mzz)] += ca * self.m
+        if self.fluid is None:
+            return Mzz
+        Mzg = -(self.Pa @ (cb * sp.eye(self.N) + ck * self.Dc)).toarray()
+        Mgz = (-ck * self.G1 - cb * self.S).toarray()
+        Mgg = (ck * self.A0).astype(dtype)
+        if sigma is not None:
+            Mgg[:, self.te] += self.B(sigma)
+        return np.block([[Mzz, Mzg], [Mgz, Mgg]])
+
+    def B(self, sigma) -> np.ndarray:
+        """B(sigma) (N, ns): the wake's response to the trailing-edge strengths of a mode mu =
+        sigma, rows W_k = sigma^-k Gamma_TE (k = 0 .. rows-1)."""
+        key = complex(sigma)
+        if key not in self._B:
+            ns = self.ns
+            powers = sigma ** -np.arange(self.wake_rows, dtype=float)
+            out = np.empty((self.N, ns), dtype=powers.dtype)
+            for j in range(ns):
+                W = np.zeros((self.wake_rows, ns), dtype=powers.dtype)
+                W[:, j] = powers
+                out[:, j] = self.wake_w(W)
+            self._B[key] = out
+        return self._B[key]
+
+    def _levels(self, x):
+        p = self.split(x)
+        Z = p["z"]
+        if self.fluid is None:
+            return Z, None, None
+        return Z, p["gamma"].reshape(len(p["gamma"]), self.N), p["wake"]
+
+    def _pack(self, Z, G=None, W=None) -> np.ndarray:
+        out = [np.asarray(Z).ravel()]
+        if self.fluid is not None:
+            out += [np.asarray(G).ravel(), np.asarray(W).ravel()]
+        return np.concatenate(out)
+
+    def apply(self, x) -> np.ndarray:
+        """Phi x: one linear step from the state x."""
+        if self._J0 is None:
+            self._J0 = sla.lu_factor(self.T(None), check_finite=False)
+        Z, G, W = self._levels(x)
+        nz = self.nz
+        z0 = np.zeros(nz)
+        if self.fluid is None:
+            h = self.residual(z0, Z[0], Z[1], Z[2])
+        else:
+            h = self.residual(z0, Z[0], Z[1], Z[2], np.zeros(self.N), G[0], G[1], W)
+        y = -sla.lu_solve(self._J0, h, check_finite=False)
+        Zn = np.vstack([y[:nz], Z[:-1]])
+        if self.fluid is None:
+            return self._pack(Zn)
+        Gp = y[nz:]
+        return self._pack(Zn, np.vstack([Gp, G[:-1]]), np.vstack([Gp[self.te], W[:-1]]))
+
+    def shift_invert(self, sigma) -> spla.LinearOperator:
+        """(Phi - sigma I)^-1 as a LinearOperator (real or complex sigma), by the reduced solve."""
+        dtype = complex if np.imag(sigma) != 0 else float
+        s = complex(sigma) if dtype is complex else float(np.real(sigma))
+        lu = sla.lu_factor(self.T(s), check_finite=False)
+        nz = self.nz
+
+        def solve(b):
+            b = np.asarray(b).ravel().astype(dtype, copy=False)
+            bZ, bG, bW = self._levels(b)
+            # the parts of x that do not depend on the unknowns (Z0, G0), which enter the
+            # residual only through the weighted sums (0.0 there)
+            Z1c = -bZ[1] / s
+            Z2c = (Z1c - bZ[2]) / s
+            if self.fluid is None:
+                rc = self.residual(bZ[0], 0.0, Z1c, Z2c)
+            else:
+                Wc = np.empty_like(bW)
+                Wc[0] = (bG[0][self.te] - bW[0]) / s
+                for k in range(1, Wc.shape[0]):
+                    Wc[k] = (Wc[k - 1] - bW[k]) / s
+                rc = self.residual(bZ[0], 0.0, Z1c, Z2c, bG[0], 0.0, -bG[1] / s, Wc)
+            y = -sla.lu_solve(lu, rc, check_finite=False)
+            self.n_solves += 1
+            Z = np.empty_like(bZ)
+            Z[0] = y[:nz]
+            for k in range(1, Z.shape[0]):
+                Z[k] = (Z[k - 1] - bZ[k]) / s
+            if self.fluid is None:
+                return self._pack(Z)
+            G0 = y[nz:]
+            G = np.vstack([G0, (G0 - bG[1]) / s])
+            W = s ** -np.arange(Wc.shape[0], dtype=float)[:, None] * G0[self.te][None, :] + Wc
+            return self._pack(Z, G, W)
+
+        return spla.LinearOperator((self.n, self.n), matvec=solve, dtype=dtype)
+
+    def matrix(self) -> np.ndarray:
+        """The dense map (n applications: small lattices only, for checks)."""
+        E = np.eye(self.n)
+        return np.column_stack([self.apply(E[:, k]) for k in range(self.n)])
+
+    # ----- eigenvalues --------------------------------------------------------------------------
+    def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,
+             tol: float = 1e-7, ncv: int | None = None, maxiter: int = 5000):
+        """The k eigenvalues mu of Phi nearest sigma = exp((shift + i frequency) dt) and their
+        eigenvectors (columns), by ARPACK on (Phi - sigma I)^-1; and the radius |mu - sigma|
+        within which every eigenvalue is among them."""
+        sigma = np.exp(complex(shift, frequency) * self.dt)
+        if frequency == 0:
+            sigma = sigma.real
+        k = min(k, self.n - 2)
+        op = self.shift_invert(sigma)
         if ncv is None:
-            ncv = min(n - 1, max(2 * k + 2, 20))
-        if v0 is None:
-            rng = np.random.default_rng(0)
-            v0 = rng.standard_normal(n)
-        mu, V = spla.eigs(self.operator(), k=k, which="LM", tol=tol, ncv=ncv, v0=v0,
-                          maxiter=maxiter)
-        order = np.argsort(-np.abs(mu))
-        return mu[order], V[:, order]
+            ncv = min(self.n - 1, max(2 * k + 1, 40))
+        v0 = np.random.default_rng(0).standard_normal(self.n).astype(op.dtype)
+        nu, V = spla.eigs(op, k=k, which="LM", tol=tol, ncv=ncv, v0=v0, maxiter=maxiter)
+        mu = sigma + 1.0 / nu
+        order = np.argsort(np.abs(mu - sigma))
+        return mu[order], V[:, order], float(np.max(np.abs(mu - sigma)))
 
     def z_shape(self, v) -> np.ndarray:
         """The mode's z on the whole node lattice (latest level; fixed nodes 0), normalized to
@@ -244,15 +511,7 @@ def _symmetric(z: np.ndarray) -> bool:
     return bool(np.linalg.norm(z - f) <= np.linalg.norm(z + f))
 
 
-def _compute(case: Case, k: int):
-    m = StepMap(case)
-    # ask for a few more than k: complex pairs come together and the last one may be split
-    kk = k + 2
-    mu, V = m.eigs(kk)
-    return m, mu, V
-
-
-def _rows(m: StepMap, mu, V):
+def _rows(m: LinearStep, mu, V):
     dt = m.dt
     rows = []
     for idx in range(mu.size):
@@ -261,14 +520,14 @@ def _rows(m: StepMap, mu, V):
         ang = abs(np.angle(w))
         freq = ang / dt if ang > FREQ_ZERO else 0.0
         rows.append({
-            "mu": complex(w),
-            "abs_mu": float(abs(w)),
             "growth_rate": float(np.log(abs(w)) / dt) if w != 0 else -np.inf,
             "frequency": float(freq),
             "frequency_cycles": float(freq / (2 * np.pi)),
-            "real": bool(freq == 0.0),
             "symmetric": _symmetric(z.real if np.linalg.norm(z.real) >= np.linalg.norm(z.imag)
                                     else z.imag),
+            "real": bool(freq == 0.0),
+            "mu": complex(w),
+            "abs_mu": float(abs(w)),
             "z_fraction": float(np.linalg.norm(m.split(V[:, idx])["z"][0])
                                 / max(np.linalg.norm(V[:, idx]), 1e-300)),
             "_z": z,
@@ -276,46 +535,97 @@ def _rows(m: StepMap, mu, V):
     return rows
 
 
-def _dedupe(rows):
-    """One row per complex-conjugate pair (the one with arg mu >= 0)."""
-    out = []
-    for r in rows:
-        if np.imag(r["mu"]) < 0 and any(abs(q["mu"] - np.conj(r["mu"])) <= 1e-8 * max(abs(r["mu"]), 1e-300)
-                                        for q in rows):
-            continue
-        out.append(r)
-    return out
+def _coverage(shift: float, centres, radii, step: float = 1e-3) -> float:
+    """The largest W such that every s = g + i w with 0 <= g <= shift, 0 <= w <= W lies in one
+    of the disks |s - (shift + i c)| < r (first order in dt of the disks |mu - sigma| < rho)."""
+    if shift <= 0:
+        return 0.0
+    w = 0.0
+    top = max(c + r for c, r in zip(centres, radii))
+    while w <= top:
+        h = max((math.sqrt(r * r - (w - c) ** 2) if abs(w - c) < r else -1.0)
+                for c, r in zip(centres, radii))
+        if h < shift:
+            return w
+        w += step
+    return w
 
 
-def modes(case: Case, k: int = 6):
+def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
+                 flow: "LinearStep | None" = None, until_typed: bool = False):
+    """Shift-invert Arnoldi at centres shift + i c, c = 0 < c1 < c2 < ..., placed so that their
+    disks cover the strip 0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage).
+    ``until_typed``: stop as soon as a growing real AND a growing oscillatory mode are found (the
+    point's type is then flutter_divergence whatever else grows)."""
+    m = LinearStep(case, flow)
+    found, vecs, centres, radii = [], [], [], []
+    c, covered, stalled = 0.0, -1.0, 0
+    while True:
+        kk = max(k, K_EIGS)
+        while True:
+            mu, V, rho = m.eigs(kk, shift, c)
+            sigma = abs(np.exp(complex(shift, c) * m.dt))
+            # |mu - sigma| = |sigma| dt |s - centre| (1 + O(dt |s - centre|)): a disk in s
+            r = rho / (sigma * m.dt)
+            if r >= R_MIN * shift or kk >= K_MAX:
+                break
+            kk = min(2 * kk, K_MAX)
+        centres.append(c)
+        radii.append(r)
+        for j in range(mu.size):
+            w, v = mu[j], V[:, j]
+            if w.imag < 0:  # the conjugate pair's representative with arg mu >= 0
+                w, v = np.conj(w), np.conj(v)
+            if not any(abs(w - q) <= 1e-7 * abs(w) for q in found):
+                found.append(w)
+                vecs.append(v)
+        cover = _coverage(shift, centres, radii)
+        grow = [q for q in found if abs(q) > 1.0]
+        typed = (any(abs(np.angle(q)) <= FREQ_ZERO for q in grow)
+                 and any(abs(np.angle(q)) > FREQ_ZERO for q in grow))
+        stalled = stalled + 1 if cover <= covered else 0
+        if (cover >= max_frequency or r < R_MIN * shift or (until_typed and typed)
+                or stalled >= 3):
+            break  # done, or crowded beyond K_MAX, or no progress: the table says how far
+        covered = cover
+        # the next disk, assumed as large as this one, overlaps the first uncovered frequency
+        c = cover + 0.8 * math.sqrt(r * r - shift * shift)
+    rows = _rows(m, np.array(found), np.array(vecs).T)
+    rows.sort(key=lambda r_: -r_["growth_rate"])
+    info = {"dt": m.dt, "n_state": m.n, "n_solves": m.n_solves, "shift": shift,
+            "centres": [float(x) for x in centres], "search_radius": [float(x) for x in radii],
+            "complete_below_frequency": float(cover)}
+    return m, rows[:k], info
+
+
+def modes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY,
+          flow: "LinearStep | None" = None):
     """The k leading modes of the flat state of ``case`` (one row per real eigenvalue or per
     complex-conjugate pair), as a pandas DataFrame sorted by growth rate (descending).
 
     Columns: growth_rate (1/time), frequency (angular, >= 0), frequency_cycles (cycles per unit
     time, as in the outcome tables), symmetric (spanwise symmetry of the mode shape), real,
     mu (the map's eigenvalue), abs_mu, z_fraction (share of the eigenvector on the latest z).
-    ``attrs``: dt, n_state, n_applied (map applications).
+    The modes are the K_EIGS (or k, if larger) eigenvalues nearest s = ``shift``; ``attrs``:
+    dt, n_state, n_solves (shift-invert solves), shift, search_radius (every mode with
+    |s - shift| below it is among them), complete_below_frequency (every growing mode of lower
+    frequency is among them). ``flow``: a LinearStep whose flow operators to reuse.
     """
     import pandas as pd
 
-    m, mu, V = _compute(case, k)
-    rows = _dedupe(_rows(m, mu, V))
-    rows.sort(key=lambda r: -r["growth_rate"])
-    df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows[:k]])
-    df.attrs.update(dt=m.dt, n_state=m.n, n_applied=m.n_applied)
+    _, rows, info = _solve_modes(case, k, shift, max_frequency, flow)
+    df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows])
+    df.attrs.update(info)
     return df
 
 
-def mode_shapes(case: Case, k: int = 6):
+def mode_shapes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY):
     """The k leading modes' z on the nodes: an xarray Dataset with dims (mode, i, j), coords
     alpha1, alpha2 and per mode growth_rate, frequency, symmetric; variables z_real, z_imag
     (normalized to max |z| = 1, the largest component real)."""
     import xarray as xr
 
-    m, mu, V = _compute(case, k)
-    rows = _dedupe(_rows(m, mu, V))
-    rows.sort(key=lambda r: -r["growth_rate"])
-    rows = rows[:k]
+    m, rows, info = _solve_modes(case, k, shift, max_frequency)
     Z = np.array([r["_z"] for r in rows])
     mem = m.mem
     return xr.Dataset(
@@ -325,7 +635,7 @@ def mode_shapes(case: Case, k: int = 6):
                 "growth_rate": ("mode", [r["growth_rate"] for r in rows]),
                 "frequency": ("mode", [r["frequency"] for r in rows]),
                 "symmetric": ("mode", [r["symmetric"] for r in rows])},
-        attrs={"dt": m.dt, "case": str(case.to_dict(drop_defaults=True))})
+        attrs={**info, "case": str(case.to_dict(drop_defaults=True))})
 
 
 def point_type(df) -> str:
@@ -340,12 +650,14 @@ def point_type(df) -> str:
     return "flutter_divergence" if real and osc else ("divergence" if real else "flutter")
 
 
-def leading(case: Case, k: int = 4) -> dict:
+def leading(case: Case, k: int = 4, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY,
+            flow=None) -> dict:
     """Growth rate, frequency, symmetry of the leading mode and the point's type."""
-    df = modes(case, k)
+    df = modes(case, k, shift, max_frequency, flow)
     top = df.iloc[0]
     return {"growth_rate": float(top.growth_rate), "frequency": float(top.frequency),
-            "symmetric": bool(top.symmetric), "real": bool(top.real), "type": point_type(df)}
+            "symmetric": bool(top.symmetric), "real": bool(top.real), "type": point_type(df),
+            "complete_below_frequency": df.attrs["complete_below_frequency"]}
 
 
 def _with(case: Case, axis: str, value: float) -> Case:
@@ -356,19 +668,23 @@ def _with(case: Case, axis: str, value: float) -> Case:
 
 
 def boundary(case: Case, axis: str = "T0", bracket=(0.05, 1.0), k: int = 4, xtol: float = 1e-6,
-             log: bool = True) -> dict:
+             log: bool = True, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY) -> dict:
     """The critical value of ``axis`` where the leading growth rate crosses zero (brentq on the
     leading growth rate; in log10 of the value with ``log``), the type of the crossing mode
     (divergence: real, flutter: oscillatory) and the point type just on the unstable side
-    (divergence / flutter / flutter_divergence), its frequency and symmetry."""
+    (divergence / flutter / flutter_divergence), its frequency and symmetry. The flow operators
+    are built once (``axis`` must be a membrane parameter: T0, R1, nu, R3)."""
     from scipy.optimize import brentq
 
+    if axis not in ("T0", "T0c", "T0s", "R1", "nu", "R3"):
+        raise ValueError(f"boundary along {axis!r}: allowed T0, T0c, T0s, R1, nu, R3")
     cache = {}
+    flow = LinearStep(case)
 
     def lead(s):
         v = 10.0**s if log else s
         if s not in cache:
-            cache[s] = leading(_with(case, axis, v), k)
+            cache[s] = leading(_with(case, axis, v), k, shift, max_frequency, flow)
         return cache[s]
 
     lo, hi = (math.log10(b) for b in bracket) if log else bracket

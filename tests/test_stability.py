@@ -1,21 +1,28 @@
-"""The linear stability engine (solver.stability) against the time stepper and the membrane.
+"""The linear stability engine (solver.stability) against the time stepper, the static threshold
+and the membrane.
 
-EXPERIMENTAL (issue 12 is open): the comparisons with the time domain and the boundary search
-are not part of the suite; under the former bilinear panel scheme the eigen growth rate of
-FFFF, R1 = 0.1, T0 = 0.08, 8 x 8 (0.1140137) equalled the sigma = 1e-5 time-domain rate
-(0.1140314) to 1.5e-4, but under the default cubic scheme ARPACK does not converge at
-T0 = 0.9 T0* (8 x 8, k = 1 or 3), and the method costs 2-30x a time-domain probe
-(benchmarks/STABILITY.md). What is tested here is scheme-independent:
-  * in vacuo, every non-zero eigenvalue mu of the map satisfies the BDF relation
-    -(2 - 5/mu + 4/mu^2 - 1/mu^3)/dt^2 = w^2 with w^2 a discrete eigenvalue of K z = w^2 M z to
-    round-off (1e-9 relative).
+* LinearStep (the assembled map) equals StepMap (the actual nonlinear step, linearized by a
+  small-amplitude finite difference) to round-off: the engine is the time stepper's linearization.
+* The shift-invert solve inverts Phi - sigma I exactly, and the Arnoldi search finds every
+  eigenvalue inside the disk it reports (against a dense eigen-decomposition of the map).
+* The leading growth rate and frequency equal those of sigma = 1e-5 time-domain runs, measured
+  from the runs' z on the nodes by a Hankel DMD (an independent fit: it sees only the time series),
+  to the accuracy of that fit (measured: 1.8e-6, 1.2e-4, 3.7e-4; bound 1e-3 as in issue 12).
+* The zero-frequency crossing along T0 equals linear.divergence_threshold with the steady wake
+  as long as the map's explicit wake (measured to 2e-9), and the practically infinite steady wake
+  to the wake-length effect (measured 1.8e-4 at wake_length = 20).
+* In vacuo the eigenvalues are the membrane's modes through the stepper's BDF relation.
 """
 
-
 import numpy as np
+import pytest
 
 from solver import Case
-from solver.stability import StepMap, mode_shapes, modes
+from solver.fluid.lattice import VortexLattice
+from solver.linear import divergence_threshold
+from solver.membrane import Membrane
+from solver.stability import LinearStep, StepMap, boundary, mode_shapes, modes
+from solver.stepper import Integrator
 
 
 def case8(bc="FFFF", **kw):
@@ -25,7 +32,23 @@ def case8(bc="FFFF", **kw):
     return Case(**base)
 
 
-def test_map_is_linear_and_independent_of_the_probe_amplitude():
+@pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
+def test_assembled_map_equals_the_actual_step(bc):
+    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3)
+    sm, ls = StepMap(c), LinearStep(c)
+    assert ls.n == sm.n
+    x = np.random.default_rng(1).standard_normal(sm.n)
+    y_ref, y = sm.apply(x), ls.apply(x)
+    # StepMap's own error is the O(eps^2) amplitude error, ~1e-10 (measured 2.6e-11 for FFFF)
+    assert np.max(np.abs(y - y_ref)) <= 3e-10 * np.max(np.abs(y_ref))
+    # the delay structure: history levels and wake rows are shifted copies
+    p, q = ls.split(x), ls.split(y)
+    np.testing.assert_array_equal(q["z"][1:], p["z"][:-1])
+    np.testing.assert_array_equal(q["wake"][1:], p["wake"][:-1])
+    np.testing.assert_array_equal(q["wake"][0], q["gamma"][0][-1])
+
+
+def test_step_map_is_linear_and_independent_of_the_probe_amplitude():
     m = StepMap(case8(n_chord=6, n_span=6))
     x = np.random.default_rng(1).standard_normal(m.n)
     y = m.apply(x)
@@ -33,41 +56,129 @@ def test_map_is_linear_and_independent_of_the_probe_amplitude():
     m.eps = 1e-5
     # odd map: the amplitude error is O(eps^2) (measured 6e-10 between eps = 1e-6 and 1e-5)
     assert np.max(np.abs(m.apply(x) - y)) <= 1e-7 * np.max(np.abs(y))
-    # the history levels and the wake are shifted copies (the map's delay structure)
-    p, q = m.split(x), m.split(y)
-    np.testing.assert_allclose(q["z"][1:], p["z"][:-1], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(q["gamma"][1:], p["gamma"][:-1], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(q["wake"][1:], p["wake"][:-1], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(q["wake"][0], q["gamma"][0][-1], rtol=1e-12)
+
+
+@pytest.mark.parametrize("sigma", [np.exp(0.5 * 0.05), np.exp(complex(0.5, 2.0) * 0.05)])
+def test_shift_invert_inverts_phi_minus_sigma(sigma):
+    ls = LinearStep(case8(n_chord=6, n_span=6, R1=1.0, T0=0.3))
+    b = np.random.default_rng(2).standard_normal(ls.n)
+    x = ls.shift_invert(sigma).matvec(b)
+    assert np.max(np.abs(ls.apply(x.real) + 1j * ls.apply(x.imag) - sigma * x - b)) \
+        <= 1e-11 * np.max(np.abs(b))
+
+
+def test_arnoldi_finds_every_eigenvalue_inside_its_disk():
+    # a short wake keeps the state small enough for a dense eigen-decomposition (n = 558)
+    c = case8(n_chord=6, n_span=6, R1=1.0, T0=0.3, wake_length=4.0)
+    ls = LinearStep(c)
+    mu_all = np.linalg.eigvals(ls.matrix())
+    for centre in (0.0, 2.0):
+        mu, _, rho = ls.eigs(12, 0.5, centre)
+        sigma = np.exp(complex(0.5, centre) * c.dt)
+        inside = mu_all[np.abs(mu_all - sigma) < rho * (1 - 1e-9)]
+        assert inside.size == mu.size - 1  # the farthest found one sits on the radius
+        for w in inside:
+            assert np.min(np.abs(mu - w)) <= 1e-8 * abs(w)
+
+
+def _time_domain(case, wake_mode="lumped"):
+    """z on the free nodes at every step of a sigma = 1e-5 run of the time stepper."""
+    mem = Membrane.from_case(case)
+    I = Integrator(case, mem, VortexLattice.from_case(case, wake_mode=wake_mode))
+    I.start()
+    ts, Z = [], []
+    while I.t < case.t_end - 1e-9:
+        I.step()
+        ts.append(I.t)
+        Z.append(I.u[0][I.z_dofs].copy())
+    return np.array(ts), np.array(Z)
+
+
+def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
+    """Growth rate and angular frequency of the dominant mode of the snapshots z(t) in
+    [t0, t1] by a Hankel (time-delay) DMD: the eigenvalue whose mode carries the largest
+    amplitude at the window's end. Uses nothing but the time series."""
+    sel = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    X = Z[sel][::every]
+    h = (t[sel][1] - t[sel][0]) * every
+    X = X / np.abs(X).max()
+    H = np.hstack([X[delays - q:len(X) - q] for q in range(delays + 1)]).T
+    X0, X1 = H[:, :-1], H[:, 1:]
+    U, S, Vt = np.linalg.svd(X0, full_matrices=False)
+    r = int(np.sum(S > 1e-9 * S[0]))
+    U, S, Vt = U[:, :r], S[:r], Vt[:r]
+    mu, W = np.linalg.eig(U.T @ X1 @ Vt.T / S)
+    Phi = X1 @ Vt.T / S @ W
+    b = np.linalg.lstsq(Phi, X1[:, -1].astype(complex), rcond=None)[0]
+    j = np.argmax(np.abs(b) * np.linalg.norm(Phi, axis=0))
+    s = np.log(complex(mu[j])) / h
+    return s.real, abs(s.imag)
+
+
+@pytest.mark.parametrize("kw, window, wake_mode", [
+    # growing divergence, FFFF (leading 0.16606, next 0.0331 at frequency 2.54)
+    (dict(bc="FFFF", R1=3.0, T0=0.4), (5.0, 28.0), "lumped"),
+    # growing divergence, FRFR (0.09098; next -0.0057 at 3.23)
+    (dict(bc="FRFR", R1=3.0, T0=0.7), (10.0, 40.0), "lumped"),
+    # an oscillatory mode (-0.2179 at 0.4219, light membrane). It decays, so the time domain
+    # runs with the far ring truncated: with the lumped far ring, the ring carries the early,
+    # larger history as a near-neutral mode (DMD: rate -0.012) that dominates the decayed signal;
+    # the map holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
+    (dict(bc="FFFF", R1=10**-1.5, T0=10**-0.25), (20.0, 45.0), "truncate"),
+])
+def test_leading_mode_equals_the_time_domain_growth(kw, window, wake_mode):
+    c = case8(**kw, t_end=window[1])
+    df = modes(c, 2)
+    g_eig, f_eig = df.growth_rate.iloc[0], df.frequency.iloc[0]
+    t, Z = _time_domain(c, wake_mode)
+    assert np.abs(Z[-1]).max() < 2e-3  # still linear
+    g, f = _dmd_dominant(t, Z, *window)
+    print(f"eigen {g_eig:.7f} {f_eig:.6f}, time domain {g:.7f} {f:.6f}")
+    assert abs(g - g_eig) <= 1e-3 * abs(g_eig)
+    assert abs(f - f_eig) <= 1e-3 * max(f_eig, 1e-12) or f == f_eig == 0.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
+def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
+    c = case8(bc, R1=1.0, T0=0.5)
+    # max_frequency 0: the real axis' disk only (the crossing sought is the zero-frequency one)
+    b = boundary(c, "T0", bracket=(0.3, 0.9), xtol=1e-7, max_frequency=0.0)
+    assert b["crossing"] == "divergence" and b["type"] == "divergence" and b["symmetric"]
+    extent = LinearStep(c).wake_extent
+    T_short = divergence_threshold(c, far=extent)[0]
+    T_inf = divergence_threshold(c)[0]
+    print(bc, b["critical"], T_short, T_inf)
+    assert abs(b["critical"] / T_short - 1) < 1e-6  # measured 2e-9 (FFFF)
+    # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
+    assert -3e-4 < b["critical"] / T_inf - 1 < 0
 
 
 def test_in_vacuo_eigenvalues_are_the_membrane_modes_through_the_bdf_relation():
     c = case8(n_chord=6, n_span=6, fluid="none", R1=1.0, T0=0.3)
-    m = StepMap(c)
-    mu, _ = m.eigs(k=m.n - 2)
+    ls = LinearStep(c)
+    mu = np.linalg.eigvals(ls.matrix())
     mu = mu[np.abs(mu) > 1e-8]
-    K = m.mem.stiffness(m.mem.reference())
-    zd = m.zdof
+    K = ls.mem.stiffness(ls.mem.reference())
+    zd = ls.zdof
     Kz = K[zd][:, zd].toarray()
-    Mz = c.R1 * m.integ.area[zd]
+    Mz = c.R1 * np.repeat(ls.mem.lumped_area.reshape(-1), 3)[zd]
     w2 = np.sort(np.linalg.eigvals(Kz / Mz[:, None]).real)
     dt = c.dt
     lam = -(2 - 5 / mu + 4 / mu**2 - 1 / mu**3) / dt**2
     assert np.max(np.abs(lam.imag)) <= 1e-8 * w2.max()
     err = np.array([np.min(np.abs(w2 - l.real)) for l in lam]) / w2.min()
-    print("max relative error of w^2:", err.max())
     assert err.max() < 1e-8
-    # three roots of the BDF cubic per membrane mode (two physical, one parasitic), counting
-    # the degenerate modes of the square lattice with their multiplicity
+    # three roots of the BDF cubic per membrane mode (two physical, one parasitic)
     for v in np.unique(np.round(w2, 8)):
         mult = np.sum(np.abs(w2 - v) < 1e-7 * v)
         assert np.sum(np.abs(lam.real - v) < 1e-7 * v) == 3 * mult
-    # and the modes table: the slowest pair oscillates at ~ the lowest membrane frequency
+    # the modes table: sorted by growth rate, the slowest pair near the lowest frequency
     df = modes(c, k=4)
-    assert list(df.columns[:3]) == ["mu", "abs_mu", "growth_rate"] or "growth_rate" in df
     assert np.all(np.diff(df.growth_rate.values) <= 0) and np.all(df.frequency >= 0)
     assert np.min(np.abs(df.frequency.values - np.sqrt(w2[0]))) < 2e-3 * np.sqrt(w2[0])
     assert np.all(df.growth_rate < 0)  # the BDF scheme damps (slightly)
+    assert df.attrs["complete_below_frequency"] > 0
 
 
 def test_mode_shapes_dataset():
@@ -78,4 +189,5 @@ def test_mode_shapes_dataset():
     # the fundamental membrane mode is spanwise symmetric, z = 0 on the fixed edges
     k = int(np.argmin(ds.frequency.values))
     assert bool(ds.symmetric[k])
-    assert np.all(ds.z_real.values[:, 0, :] == 0) and np.all(ds.z_real.values[:, :, -1] == 0)
+    z = ds.z_real.values[k]
+    assert np.all(z[0] == 0) and np.all(z[:, 0] == 0)

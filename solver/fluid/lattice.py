@@ -264,6 +264,35 @@ class VortexLattice:
         nodes[..., 0] += offsets[:, None]
         return nodes
 
+    def wake_velocity(self, pts, r, offsets, strengths):
+        """Velocity (P, 3) induced at the points ``pts`` (P, 3) by the committed wake rings of
+        ``strengths`` (rows, ns) whose lines sit at ``offsets`` (rows+1,) behind the trailing
+        edge of the surface r (the layout of :meth:`wake_layout`). Linear in ``strengths``."""
+        if strengths.shape[0] == 0:
+            return np.zeros((len(pts), 3))
+        return bs.lattice_velocity(pts, self._wake_nodes(r, offsets), strengths, self.core,
+                                   parallel=self.parallel)
+
+    def wake_layout(self, D: float, strengths=None):
+        """(offsets, strengths, newest_len): the wake as ``evaluate`` sees it at distance D from
+        the committed state: line offsets behind x_TE + h1/4 (midpoint lines, far-wake
+        coarsening applied), ring strengths (rows, ns) and the length of the newest ring (the
+        implicit Kutta ring, folded into the trailing-edge column). ``strengths`` (committed
+        rows, the lumped far ring included, as :meth:`wake` orders them) replaces the committed
+        strengths: the layout is linear in them (used by the linear stability engine)."""
+        offsets, committed = self.wake(D)
+        if strengths is None:
+            strengths = committed
+        elif strengths.shape != committed.shape:
+            raise ValueError(f"wake strengths must have shape {committed.shape}")
+        newest = D - self._D_last
+        if self.shed == "midpoint":
+            offsets, newest = midpoint_lines(offsets, D), 0.5 * newest
+        if self.wake_coarsening > 0:
+            offsets, strengths = coarsen_wake(offsets, strengths, self.wake_coarsening,
+                                              self.wake_near, keep_last=self.sheet.has_far_ring)
+        return offsets, strengths, newest
+
     def body_influence(self, geo: PanelGeometry, newest_len: float):
         """Velocity per unit strength (N, nc, ns, 3) of the body rings at the collocation
         points, the newest wake ring (length newest_len) folded into the trailing-edge column."""
@@ -304,12 +333,7 @@ class VortexLattice:
         t2 = tm()
         u_w = None if cache is None else cache.get("u_w")  # never modified below
         if u_w is None:
-            if wake_gamma.shape[0] > 0:
-                wnodes = self._wake_nodes(r, wake_offsets)
-                u_w = bs.lattice_velocity(pts, wnodes, wake_gamma, self.core,
-                                          parallel=self.parallel)
-            else:
-                u_w = np.zeros((N, 3))
+            u_w = self.wake_velocity(pts, r, wake_offsets, wake_gamma)
             if cache is not None:
                 cache["u_w"] = u_w
         t3 = tm()
@@ -386,13 +410,7 @@ class VortexLattice:
         free-stream speed U; the committed state is not modified."""
         t, U = float(t), float(U)
         D = self._distance(t, U)
-        offsets, strengths = self.wake(D)
-        newest = D - self._D_last
-        if self.shed == "midpoint":
-            offsets, newest = midpoint_lines(offsets, D), 0.5 * newest
-        if self.wake_coarsening > 0:
-            offsets, strengths = coarsen_wake(offsets, strengths, self.wake_coarsening,
-                                              self.wake_near, keep_last=self.sheet.has_far_ring)
+        offsets, strengths, newest = self.wake_layout(D)
         key = None
         if self.update != "iterate":
             key = (t, U, self._t_last, self._D_last, self.sheet.count, self.sheet.head)
