@@ -30,6 +30,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/classify.smk"
 include: "workflow/rules/tabulate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/stability.smk"
 
 
 localrules:
@@ -39,6 +40,7 @@ localrules:
     tabulate,
     tabulate_scene,
     accuracy_table,
+    crossing_table,
     figure,
     movie,
 
@@ -51,4 +53,5 @@ rule all:
         expand("results/tables/{scene}.csv", scene=SCENES),
         expand("results/figures/{scene}.png", scene=SCENES),
         expand("results/tables/{scene}_errors.csv", scene=ACCURACY_SCENES),
+        expand("results/tables/crossings/{scene}.csv", scene=EIGEN_MAPS),
         movie_files(),

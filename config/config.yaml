@@ -99,6 +99,29 @@ scenes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1, 1]}
       T0: {log10: [-0.75, -0.25, 0.25]}
+    plot: {method: time_domain}
+
+  # the same figure type by the linear stability engine (solver.stability; no runs): a reduced
+  # version of the appendix's map (config/paper.yaml fig19_eigen), the boundary root-found in T0
+  stability_eigen:
+    kind: stability_map
+    description: chi = 1, nu = 0; leading eigenvalues of the time stepper's linear map
+    fixed: {nu: 0.0, chi: 1.0}
+    axes:
+      bc: [FFFF, FRFR]
+      R1: {log10: [-1, 0, 1]}
+      T0: {log10: [-0.75, -0.5, -0.25, 0.0]}
+    plot: {method: eigen}
+
+  # T0_crit(R1) by the engine, both BCs: the scan's sign changes, root-found
+  stability_boundary:
+    kind: stability_boundary
+    description: chi = 1, nu = 0; critical T0 against R1
+    fixed: {nu: 0.0, chi: 1.0}
+    axes:
+      bc: [FFFF, FRFR]
+      R1: {log10: [-1.5, -0.5, 0.5]}
+      T0: {log10: [-0.75, -0.25, 0.25]}
 
   # what accuracy costs in time: numerics varied one at a time around the defaults above, errors
   # against the finest run (variant 0) -> results/tables/accuracy_errors.csv and the figure. The

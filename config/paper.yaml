@@ -265,20 +265,34 @@ scenes:
     plot: {x: R1, y: T0c, surface: false}
 
   # ---- appendix B: stability boundaries ----------------------------------------------------------
+  # by the linear stability engine (solver.stability; no runs): the leading eigenvalues of the
+  # time stepper's linear map at every grid point (the paper's sigma = 1e-5 runs measure the same
+  # growth; tests/test_stability.py), the boundary root-found in T0 between grid values.
+  # 108 lines of 13 points (results/stability/<line>.json); method: time_domain gives the paper's
+  # runs instead (1,404 of them)
   fig19:
     kind: stability_map
     description: >-
-      Fig. 19: stability and instability type (divergence / flutter with divergence), FFFF and FRFR,
-      nu = 0 and 0.5, chi = 1, 2, 4; symmetric IC with sigma = 1e-5, stopped once growth or decay
-      by 100x is measured
-    fixed: {ic: symmetric, sigma: 1.0e-5, stop: growth_measured, stop_growth: 100.0, t_end: 300.0,
-            output_every: 2}
+      Fig. 19: stability and instability type (divergence / flutter / both), FFFF and FRFR,
+      nu = 0 and 0.5, chi = 1, 2, 4; leading eigenvalues of the linearized time stepper
     axes:
       bc: [FFFF, FRFR]
       nu: [0.0, 0.5]
       chi: [1.0, 2.0, 4.0]
       R1: {log10_range: [-2, 2, 0.5]}
       T0: {log10_range: [-1, 0.5, 0.125]}
+    plot: {x: R1, y: T0, color_by: bc, method: eigen}
+  # T0_crit(R1) by the engine (one row per crossing: results/tables/fig19_boundary.csv), the
+  # appendix's cases; the scan's sign changes root-found to 1e-4 in log10 T0
+  fig19_boundary:
+    kind: stability_boundary
+    description: "Appendix: critical T0 against R1, FFFF and FRFR, nu = 0 and 0.5, chi = 1, 2, 4"
+    axes:
+      bc: [FFFF, FRFR]
+      nu: [0.0, 0.5]
+      chi: [1.0, 2.0, 4.0]
+      R1: {log10_range: [-2, 2, 0.5]}
+      T0: {log10_range: [-1, 0.5, 0.25]}
     plot: {x: R1, y: T0, color_by: bc}
   fig20:
     kind: zcenter_mosaic

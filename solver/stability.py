@@ -595,7 +595,7 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
     info = {"dt": m.dt, "n_state": m.n, "n_solves": m.n_solves, "shift": shift,
             "centres": [float(x) for x in centres], "search_radius": [float(x) for x in radii],
             "complete_below_frequency": float(cover)}
-    return m, rows[:k], info
+    return m, rows, info
 
 
 def modes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY,
@@ -614,7 +614,7 @@ def modes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = M
     import pandas as pd
 
     _, rows, info = _solve_modes(case, k, shift, max_frequency, flow)
-    df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows])
+    df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows[:k]])
     df.attrs.update(info)
     return df
 
@@ -626,6 +626,7 @@ def mode_shapes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: flo
     import xarray as xr
 
     m, rows, info = _solve_modes(case, k, shift, max_frequency)
+    rows = rows[:k]
     Z = np.array([r["_z"] for r in rows])
     mem = m.mem
     return xr.Dataset(
@@ -650,14 +651,68 @@ def point_type(df) -> str:
     return "flutter_divergence" if real and osc else ("divergence" if real else "flutter")
 
 
-def leading(case: Case, k: int = 4, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY,
-            flow=None) -> dict:
-    """Growth rate, frequency, symmetry of the leading mode and the point's type."""
-    df = modes(case, k, shift, max_frequency, flow)
-    top = df.iloc[0]
-    return {"growth_rate": float(top.growth_rate), "frequency": float(top.frequency),
-            "symmetric": bool(top.symmetric), "real": bool(top.real), "type": point_type(df),
-            "complete_below_frequency": df.attrs["complete_below_frequency"]}
+def point(case: Case, flow: "LinearStep | None" = None, k: int = 4, shift: float = SHIFT,
+          max_frequency: float = MAX_FREQUENCY):
+    """(record, LinearStep) of one parameter point: the leading mode (growth_rate, frequency,
+    frequency_cycles, symmetric, real), the point's type (stable / divergence / flutter /
+    flutter_divergence), stability (stable / unstable), instability (the type, None if
+    stable), complete_below_frequency, n_solves, and ``modes``: the k leading modes as
+    [growth_rate, frequency, symmetric] lists. The LinearStep is returned for reuse (``flow``)."""
+    m, rows, info = _solve_modes(case, k, shift, max_frequency, flow)
+    import pandas as pd
+
+    # the type from every mode found (not only the k leading)
+    df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows])
+    top = rows[0]
+    kind = point_type(df)
+    rows = rows[:k]
+    rec = {"growth_rate": top["growth_rate"], "frequency": top["frequency"],
+           "frequency_cycles": top["frequency_cycles"], "symmetric": top["symmetric"],
+           "real": top["real"], "type": kind, "stability": "stable" if kind == "stable" else "unstable",
+           "instability": None if kind == "stable" else kind,
+           "complete_below_frequency": info["complete_below_frequency"],
+           "n_solves": info["n_solves"],
+           "modes": [[r["growth_rate"], r["frequency"], r["symmetric"]] for r in rows]}
+    return rec, m
+
+
+def crossing(case: Case, axis: str, lo: float, hi: float, flow: "LinearStep | None" = None,
+             xtol: float = 1e-6, log: bool = True, cache: dict | None = None, **kw) -> dict:
+    """The value of ``axis`` in (lo, hi) where the leading growth rate changes sign (brentq, in
+    log10 of the value with ``log``): critical, the crossing mode's kind (divergence: real,
+    flutter: oscillatory), its frequency and symmetry, and the point type just on the unstable
+    side. ``cache`` (log10 value or value -> record) is filled and reused; ``kw`` go to
+    :func:`point`. The flow operators are reused along the way (``axis`` must be a membrane
+    parameter: T0, T0c, T0s, R1, nu, R3)."""
+    from scipy.optimize import brentq
+
+    if axis not in ("T0", "T0c", "T0s", "R1", "nu", "R3"):
+        raise ValueError(f"a crossing along {axis!r}: allowed T0, T0c, T0s, R1, nu, R3")
+    cache = {} if cache is None else cache
+    holder = {"flow": flow}
+
+    def lead(s):
+        if s not in cache:
+            rec, m = point(_with(case, axis, 10.0**s if log else s), holder["flow"], **kw)
+            holder["flow"] = m
+            cache[s] = rec
+        return cache[s]
+
+    a, b = (math.log10(lo), math.log10(hi)) if log else (lo, hi)
+    g_a, g_b = lead(a)["growth_rate"], lead(b)["growth_rate"]
+    if g_a * g_b > 0:
+        raise ValueError(f"the leading growth rate has the same sign at both ends of ({lo}, {hi}): "
+                         f"{g_a:.4g}, {g_b:.4g}")
+    n0 = len(cache)
+    s = brentq(lambda s: lead(s)["growth_rate"], a, b, xtol=xtol)
+    at = lead(s)
+    unstable = a if g_a > 0 else b
+    d = min(1e-3, 0.5 * abs(unstable - s)) * math.copysign(1.0, unstable - s)
+    side = lead(s + d)
+    return {"axis": axis, "critical": 10.0**s if log else s, "growth_rate": at["growth_rate"],
+            "frequency": at["frequency"], "crossing": "divergence" if at["real"] else "flutter",
+            "type": side["type"], "symmetric": at["symmetric"], "lo": lo, "hi": hi,
+            "evaluations": len(cache) - n0 + 2, "flow": holder["flow"]}
 
 
 def _with(case: Case, axis: str, value: float) -> Case:
@@ -669,34 +724,9 @@ def _with(case: Case, axis: str, value: float) -> Case:
 
 def boundary(case: Case, axis: str = "T0", bracket=(0.05, 1.0), k: int = 4, xtol: float = 1e-6,
              log: bool = True, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY) -> dict:
-    """The critical value of ``axis`` where the leading growth rate crosses zero (brentq on the
-    leading growth rate; in log10 of the value with ``log``), the type of the crossing mode
-    (divergence: real, flutter: oscillatory) and the point type just on the unstable side
-    (divergence / flutter / flutter_divergence), its frequency and symmetry. The flow operators
-    are built once (``axis`` must be a membrane parameter: T0, R1, nu, R3)."""
-    from scipy.optimize import brentq
-
-    if axis not in ("T0", "T0c", "T0s", "R1", "nu", "R3"):
-        raise ValueError(f"boundary along {axis!r}: allowed T0, T0c, T0s, R1, nu, R3")
-    cache = {}
-    flow = LinearStep(case)
-
-    def lead(s):
-        v = 10.0**s if log else s
-        if s not in cache:
-            cache[s] = leading(_with(case, axis, v), k, shift, max_frequency, flow)
-        return cache[s]
-
-    lo, hi = (math.log10(b) for b in bracket) if log else bracket
-    g_lo, g_hi = lead(lo)["growth_rate"], lead(hi)["growth_rate"]
-    if g_lo * g_hi > 0:
-        raise ValueError(f"leading growth rate has the same sign at both ends of {bracket}: "
-                         f"{g_lo:.4g}, {g_hi:.4g}")
-    s = brentq(lambda s: lead(s)["growth_rate"], lo, hi, xtol=xtol)
-    at = lead(s)
-    unstable_side = lo if g_lo > 0 else hi
-    d = 1e-3 * (unstable_side - s) / max(abs(unstable_side - s), 1e-300)
-    side = lead(s + d)
-    return {"axis": axis, "critical": 10.0**s if log else s, "growth_rate": at["growth_rate"],
-            "frequency": at["frequency"], "crossing": "divergence" if at["real"] else "flutter",
-            "type": side["type"], "symmetric": at["symmetric"], "evaluations": len(cache)}
+    """The critical value of ``axis`` in ``bracket`` where the leading growth rate crosses zero
+    (see :func:`crossing`; the flow operators are built once)."""
+    out = crossing(case, axis, *bracket, xtol=xtol, log=log, k=k, shift=shift,
+                   max_frequency=max_frequency)
+    out.pop("flow")
+    return out

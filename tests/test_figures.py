@@ -39,7 +39,7 @@ SCENES = {
                "plot": {"n_snapshots": 3, "n_overlay": 4, "colour_windows": 2}},
     "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.3}, "axes": {"ic": ["skewed", "symmetric"]},
            "plot": {"times": [0.0, 5.0, 10.0]}},
-    "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], **GRID}},
+    "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], **GRID}, "plot": {"method": "time_domain"}},
 }
 CONFIG = {"defaults": DEFAULTS, "scenes": SCENES}
 FAILED = {"R1": 1.0, "T0": 0.5, "ic": "skewed"}  # this run stops early: blank cells with its status

@@ -97,6 +97,14 @@ BAD = [
                  id="variant-and-axis"),
     pytest.param(cfg_with(variants=[{}, {"dt": 0.05}]), ["appears twice"], False, id="duplicated-variant"),
     pytest.param(cfg_with(variants=[]), ["variants must be a non-empty list"], True, id="empty-variants"),
+    pytest.param(cfg_with(kind="stability_map", plot={"method": "eigne"}), ["plot.method = 'eigne'",
+                 "allowed 'eigen'", "'time_domain'"], False, id="stability-method"),
+    pytest.param(cfg_with(kind="stability_map", fixed={"fluid": "none"}),
+                 ["linear stability engine needs", "'vortex_lattice'"], False, id="eigen-in-vacuo"),
+    pytest.param(cfg_with(kind="stability_boundary", axes={"R1": [0.1, 1.0], "T0": [0.3]}),
+                 ["'stability_boundary' needs at least two values of 'T0'"], False, id="boundary-one-T0"),
+    pytest.param(cfg_with(kind="stability_boundary", plot={"y": "chi"}, axes={"R1": [0.1], "chi": [1.0, 2.0], "T0": [0.3]}),
+                 ["plot.y = 'chi'", "scans a membrane parameter"], False, id="boundary-scan-chi"),
     pytest.param(cfg_with(variants=[{"dtt": 0.1}]), ["variants[0]", "'dtt' is not a Case field",
                  "did you mean 'dt'"], True, id="variant-typo"),
     pytest.param(cfg_with(kind="accuracy"), ["kind 'accuracy' needs 'variants'"], False,
@@ -258,7 +266,14 @@ def test_embedded_configs_expand():
     assert paper.scenes["accuracy"].runs[0].case.dt == 0.025
     big = paper.scenes["fig19"]
     assert len(big.runs) == 2 * 2 * 3 * 9 * 13
-    assert all(r.case.stop == "growth_measured" and r.case.sigma == 1e-5 for r in big.runs)
+    # the appendix's map by the stability engine: no runs, 108 lines of 13 T0 values at 20 x 40
+    cfg = load_config(ROOT / "config" / "paper.yaml")
+    for name in ("fig19", "fig19_boundary"):
+        del cfg["scenes"][name]
+    assert big.eigen and set(Sweep(cfg).runs) == set(paper.runs)  # the engine's points add no run
+    lines = big.lines()
+    assert len(lines) == 2 * 2 * 3 * 9 and all(len(ln["points"]) == 13 for ln in lines)
+    assert all(r.case.n_chord == 20 and r.case.n_span == 40 for r in big.runs)
     assert paper.scenes["fig05_mosaic"].runs[0].case.n_span == 40
     assert len(paper.runs) < sum(len(s.runs) for s in paper.scenes.values())
 
@@ -317,3 +332,30 @@ def test_cost_model_wake_rows_match_the_coarsened_wake(ratio, near, length):
     lines, _ = coarsen_wake(offsets, np.zeros((n + 1, 2)), ratio, near, keep_last=True)
     # measured: 64/65.2, 50/49.8, 55/55.5, 84/88.2, 401/401 rows (coarsened / model)
     assert wake_rows(length, c) == pytest.approx(len(lines) - 1, rel=0.06)
+
+
+def test_eigen_scenes_add_no_runs_and_group_points_into_lines():
+    cfg = copy.deepcopy(BASE)
+    axes = {"bc": ["FFFF", "FRFR"], "R1": {"log10": [-1, 1]}, "T0": {"log10": [-0.75, -0.3, 0.0]}}
+    cfg["scenes"]["map"] = {"kind": "stability_map", "axes": axes}
+    cfg["scenes"]["bnd"] = {"kind": "stability_boundary", "axes": axes}
+    cfg["scenes"]["td"] = {"kind": "stability_map", "axes": axes, "plot": {"method": "time_domain"}}
+    sw = Sweep(cfg)
+    assert sw.scenes["map"].eigen and sw.scenes["bnd"].eigen and not sw.scenes["td"].eigen
+    td_ids = {r.run_id for r in sw.scenes["td"].runs}
+    mosaic_ids = {r.run_id for r in sw.scenes["mosaic"].runs}
+    assert set(sw.runs) == td_ids | mosaic_ids  # the eigen scenes' points are not runs
+    lines = sw.scenes["map"].lines()
+    assert len(lines) == 4 and all(len(ln["points"]) == 3 for ln in lines)
+    for ln in lines:
+        T0 = [Case.from_dict(cd).T0 for _, _, cd in ln["points"]]
+        assert T0 == sorted(T0) and ln["axis"] == "T0"
+        assert len({(c["bc"], c["R1"]) for _, c, _ in ln["points"]}) == 1
+    # the same points and options give the same line ids (the two kinds share results)
+    assert [ln["id"] for ln in lines] == [ln["id"] for ln in sw.scenes["bnd"].lines()]
+    assert set(sw.eigen_lines()) == {ln["id"] for ln in lines}
+    spec = sw.scenes["map"].spec()
+    assert spec["lines"] == lines and spec["plot"]["method"] == "eigen"
+    cfg["scenes"]["map"]["plot"] = {"max_frequency": 2.0}
+    assert Sweep(cfg).scenes["map"].lines()[0]["id"] != lines[0]["id"]
+    assert sw.line_runtime_minutes(lines[0]) >= COST["min_runtime_minutes"]

@@ -191,3 +191,29 @@ def test_mode_shapes_dataset():
     assert bool(ds.symmetric[k])
     z = ds.z_real.values[k]
     assert np.all(z[0] == 0) and np.all(z[:, 0] == 0)
+
+
+def test_a_failed_point_is_a_row_and_the_line_goes_on(monkeypatch):
+    import solver.stability as stab
+    from solver.study.stability_scene import compute_line
+
+    c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0)
+    pts = [[f"p{i}", {"T0": T0}, c.replace(T0=T0).to_dict(drop_defaults=True)]
+           for i, T0 in enumerate((0.1, 0.3, 1.5))]
+    line = {"id": "0" * 16, "axis": "T0", "max_frequency": 2.0, "xtol": 1e-4, "points": pts}
+    real = stab.point
+
+    def flaky(case, *a, **kw):
+        if abs(case.T0 - 0.3) < 1e-12:
+            raise stab.spla.ArpackNoConvergence("no convergence (test)", [], [])
+        return real(case, *a, **kw)
+
+    monkeypatch.setattr(stab, "point", flaky)
+    out = compute_line(line, progress=lambda m: None)
+    st = [p["status"] for p in out["points"]]
+    assert st == ["ok", "failed", "ok"] and "ArpackNoConvergence" in out["points"][1]["reason"]
+    assert out["crossings"] == []  # no crossing is sought next to a failed point
+    monkeypatch.setattr(stab, "point", real)
+    out = compute_line(line, progress=lambda m: None)
+    (x,) = out["crossings"]
+    assert x["status"] == "ok" and 0.3 < x["critical"] < 1.5 and x["crossing"] in ("divergence", "flutter")

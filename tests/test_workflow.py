@@ -74,7 +74,8 @@ SYNTHETIC = {
                    "plot": {"n_snapshots": 4, "colour_windows": 2}},
         "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed", "symmetric"]},
                "plot": {"times": 4}},
-        "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]}},
+        "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]},
+                      "plot": {"method": "time_domain"}},
         "movie": {"kind": "movie", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed"]},
                   "plot": {"max_frames": 12, "fps": 10}},
         "accuracy": {"kind": "accuracy", "points": [{"R1": 0.1, "T0": 0.2}],
@@ -292,7 +293,7 @@ def test_real_solver_end_to_end(tmp_path):
                        "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
                        "plot": {"n_snapshots": 3, "colour_windows": 2}},
             "stability": {"kind": "stability_map", "fixed": {"ic": "symmetric"},
-                          "axes": {"R1": [0.3], "T0": [0.3, 1.0]}},
+                          "axes": {"R1": [0.3], "T0": [0.3, 1.0]}, "plot": {"method": "time_domain"}},
         },
     }
     snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=cfg)
@@ -306,3 +307,33 @@ def test_real_solver_end_to_end(tmp_path):
     for rid in out["run_id"]:
         meta = json.loads((tmp_path / f"results/outcomes/{rid}.json").read_text())
         assert meta["n_steps"] > 0
+
+
+def test_eigen_scenes_end_to_end(tmp_path):
+    """stability_map (method eigen) and stability_boundary by the real engine on a 6 x 6 lattice
+    with a short wake: tables, crossings and figures, and no run store."""
+    axes = {"bc": ["FFFF", "FRFR"], "R1": [0.3, 3.0], "T0": [0.2, 0.5, 1.2]}
+    cfg = {
+        "defaults": {"n_chord": 6, "n_span": 6, "wake_length": 4.0},
+        "scenes": {"map": {"kind": "stability_map", "axes": axes},
+                   "bnd": {"kind": "stability_boundary", "axes": axes}},
+    }
+    snakemake(tmp_path, "--cores", "2", config=cfg)
+    assert not (tmp_path / "results/runs").exists()
+    pts = pd.read_csv(tmp_path / "results/tables/map.csv")
+    assert len(pts) == 12 and (pts.status == "ok").all()
+    assert set(pts.type) <= {"stable", "divergence", "flutter", "flutter_divergence"}
+    assert ((pts.growth_rate > 0) == (pts.stability == "unstable")).all()
+    # stable at the largest pretension, unstable (divergence) at the smallest, for each line
+    for _, g in pts.groupby(["bc", "R1"]):
+        g = g.sort_values("T0")
+        assert g.stability.iloc[0] == "unstable" and g.stability.iloc[-1] == "stable"
+    bnd = pd.read_csv(tmp_path / "results/tables/bnd.csv")
+    assert len(bnd) >= 4 and (bnd.status == "ok").all()
+    crossings = pd.read_csv(tmp_path / "results/tables/crossings/map.csv")
+    pd.testing.assert_frame_equal(crossings, bnd)  # the same lines (same ids): the same crossings
+    for b in bnd.itertuples():
+        lo, hi = b.lo, b.hi
+        assert lo < b.critical < hi
+    for name in ("map", "bnd"):
+        assert_not_blank(tmp_path / f"results/figures/{name}.png")

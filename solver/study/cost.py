@@ -14,7 +14,8 @@ import numpy as np
 
 from ..case import Case
 
-__all__ = ["COST", "wake_rows", "work_estimate", "estimate_runtime_minutes", "estimate_mem_mb"]
+__all__ = ["COST", "wake_rows", "work_estimate", "estimate_runtime_minutes", "estimate_mem_mb",
+           "estimate_eigen_minutes"]
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
@@ -49,6 +50,10 @@ COST = {
     "max_runtime_minutes": 2880,
     # memory request: base + per-run arrays (see estimate_mem_mb)
     "mem_mb_base": 1000,
+    # linear stability engine (solver.stability, one point of an eigen scene): seconds per point
+    # at 20 x 40 panels (benchmarks/STABILITY.md: 1.6-20 s, crowded heavy-membrane spectra up to
+    # ~60 s), scaled by (panels / 800)^1.5 (the dense reduced solves and the wake matrix)
+    "eigen_seconds_per_point": 20.0,
 }
 
 
@@ -130,3 +135,10 @@ def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:
     return int(c["mem_mb_base"] + math.ceil(2 * (traj + matrices + wake) / 1e6))
 
 
+
+
+def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) -> float:
+    """Estimated wall minutes of one line of ``n_points`` points of an eigen scene (one thread)."""
+    c = {**COST, **(cost or {})}
+    panels = case.n_chord * case.n_span
+    return c["overhead_minutes"] + n_points * c["eigen_seconds_per_point"] * (panels / 800.0) ** 1.5 / 60.0

@@ -172,6 +172,7 @@ class _Runs:
             self.rows.append(row)
         self.store_of = store_of
         self._open = {}
+        self.lines = None  # eigen scenes: line id -> solver.study.stability_scene.compute_line result
 
     def ds(self, row):
         rid = row["run_id"]
@@ -565,6 +566,7 @@ def draw_zcenter_mosaic(runs: _Runs):
 MARKERS = {
     "divergence": dict(marker="o", color="gray", ms=5, ls="none"),
     "flutter_divergence": dict(marker="^", color="purple", ms=6, ls="none"),
+    "flutter": dict(marker="v", color="darkorange", ms=6, ls="none"),
     "oscillatory_irregular": dict(marker="^", mfc="none", mec="purple", ms=6, ls="none"),
     "stable": dict(marker="o", mfc="none", mec="0.75", ms=3, ls="none"),
     "neutral": dict(marker="s", mfc="none", mec="0.4", ms=4, ls="none"),
@@ -590,6 +592,80 @@ def stability_boundary(points):
         below = max(yv for yv in un if yv < ymin_st)
         out.append((xv, math.sqrt(below * ymin_st) if below > 0 and ymin_st > 0 else 0.5 * (below + ymin_st)))
     return out
+
+
+def _crossing_rows(lines, coords_of_line=None):
+    """(coords, crossing) of every successful crossing of the eigen lines (dict id -> result)."""
+    out = []
+    for res in (lines or {}).values():
+        for c in res["crossings"]:
+            if c.get("status") == "ok":
+                out.append((c["coords"], c))
+    return out
+
+
+def _root_boundary(lines, panel_coords, pk, cb, group, x, y):
+    """[(x, y_critical)] of an eigen stability map panel and colour group: per line the largest
+    crossing (stable above it), sorted by x."""
+    best = {}
+    for coords, c in _crossing_rows(lines):
+        if tuple(_key(coords.get(k)) for k in panel_coords) != pk:
+            continue
+        if cb and coords.get(cb) != group:
+            continue
+        xv = coords.get(x)
+        if xv is not None and c["critical"] > best.get(xv, -math.inf):
+            best[xv] = c["critical"]
+    return sorted(best.items())
+
+
+def draw_stability_boundary(runs: _Runs):
+    """Critical y (T0) against x (R1) from the eigen lines, one curve per color_by group and one
+    panel per other coordinate; marker by the crossing's kind (divergence: dot, flutter:
+    triangle), every crossing of a line drawn (the largest joined)."""
+    p = runs.spec["plot"]
+    x, y, cb = p["x"], p["y"], p["color_by"]
+    crossings = _crossing_rows(runs.lines)
+    panel_coords = [c for c in runs.spec["coords"] if c not in (x, y, cb)]
+    panels = []
+    for coords, _ in crossings:
+        pk = tuple(_key(coords.get(c)) for c in panel_coords)
+        if pk not in panels:
+            panels.append(pk)
+    groups = list(dict.fromkeys(coords.get(cb) if cb else None for coords, _ in crossings))
+    n = max(len(panels), 1)
+    ncol = min(n, 3)
+    nrow = math.ceil(n / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 3.0 * nrow + 0.6), dpi=DPI, squeeze=False)
+    for ip, pk in enumerate(panels or [()]):
+        ax = axes[ip // ncol][ip % ncol]
+        for ig, g in enumerate(groups):
+            style = LINE_STYLES[ig % len(LINE_STYLES)]
+            curve = _root_boundary(runs.lines, panel_coords, pk, cb, g, x, y)
+            if curve:
+                bx, by = zip(*curve)
+                ax.plot(bx, by, lw=1.2, color=style["color"], label=f"{y}* {g}" if g else f"{y}*")
+            for coords, c in crossings:
+                if tuple(_key(coords.get(k)) for k in panel_coords) != pk or (cb and coords.get(cb) != g):
+                    continue
+                ax.plot(coords.get(x), c["critical"], ls="none", color=style["color"],
+                        marker="o" if c["crossing"] == "divergence" else "^", ms=4)
+        if not crossings:
+            _blank(ax, "no crossing in the scanned range")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(symbol(x), fontsize=9)
+        ax.set_ylabel(f"critical {symbol(y)}", fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.set_title(", ".join(math_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, frameon=False, title="dot: divergence, triangle: flutter",
+                      title_fontsize=6)
+    for k in range(len(panels or [()]), nrow * ncol):
+        axes[k // ncol][k % ncol].set_axis_off()
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    _suptitle(fig, runs.spec)
+    return fig
 
 
 def draw_stability_map(runs: _Runs):
@@ -631,7 +707,8 @@ def draw_stability_map(runs: _Runs):
                             label=None if lab2 in used_labels else lab2)
                     used_labels.add(lab2)
                 pts.append((xv, yv, stab))
-            bnd = stability_boundary(pts)
+            bnd = (_root_boundary(runs.lines, panel_coords, pk, cb, g, x, y)
+                   if runs.lines is not None else stability_boundary(pts))
             if bnd:
                 bx, by = zip(*bnd)
                 style = LINE_STYLES[ig % len(LINE_STYLES)]
@@ -915,6 +992,7 @@ DRAW = {
     "phase_mosaic": draw_phase_mosaic,
     "zasymm_mosaic": draw_zasymm_mosaic,
     "stability_map": draw_stability_map,
+    "stability_boundary": draw_stability_boundary,
     "zcenter_mosaic": draw_zcenter_mosaic,
     "detail": draw_detail,
     "ic_comparison": draw_ic_comparison,
@@ -923,16 +1001,19 @@ DRAW = {
 assert set(DRAW) == set(KINDS)
 
 
-def draw_scene(spec: dict, table, store_of, out=None, checks=None):
+def draw_scene(spec: dict, table, store_of, out=None, checks=None, lines=None):
     """Draw the figure of a scene.
 
     spec: :meth:`solver.study.scenes.Scene.spec` (name, kind, description, plot, coords, runs);
     table: pandas DataFrame of outcome rows (``run_id`` + outcome columns), e.g. the scene table;
     store_of: run_id -> path of its store; out: PNG path (written) -- the figure is returned;
     checks: for a paper_check scene, the rows of results/tables/paper_check.csv (DataFrame;
-    computed from the runs when None).
+    computed from the runs when None); lines: for an eigen scene, line id -> the result of
+    solver.study.stability_scene.compute_line (the root-found boundary).
     """
-    runs = _Runs(spec, table, store_of)
+    # a stability_boundary table has one row per crossing, not per point: drawn from the lines
+    runs = _Runs(spec, None if spec["kind"] == "stability_boundary" else table, store_of)
+    runs.lines = lines if "lines" in spec else None
     if spec["kind"] == "paper_check":
         fig = draw_paper_check(runs, checks)
     else:

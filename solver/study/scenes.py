@@ -48,7 +48,7 @@ from pathlib import Path
 
 from .. import case as _case
 from ..case import Case, _sig
-from .cost import COST, estimate_mem_mb, estimate_runtime_minutes
+from .cost import COST, estimate_eigen_minutes, estimate_mem_mb, estimate_runtime_minutes
 
 __all__ = [
     "ConfigError",
@@ -90,8 +90,17 @@ KINDS: dict[str, dict] = {
     "phase_mosaic": {**_COMMON_PLOT, **_GRID_PLOT, "n_snapshots": 11, "window": "auto", "surface": True},
     # R1-T0 grid; log10|z_asymm(t)| per cell, a side-by-side pair per ic (black skewed, purple symmetric)
     "zasymm_mosaic": {**_COMMON_PLOT, **_GRID_PLOT},
-    # stable/unstable, divergence/flutter markers and boundary line; one panel per remaining axes
-    "stability_map": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc"},
+    # stable/unstable, divergence/flutter markers and boundary line; one panel per remaining axes.
+    # method eigen (default): each point's type from the linear stability engine (solver.stability,
+    # no run stores), the boundary root-found along y between grid values of opposite growth;
+    # time_domain: one sigma-start run per point, the boundary a staircase between grid values
+    "stability_map": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc", "method": "eigen",
+                      "max_frequency": 4.0, "xtol": 1e-4},
+    # the critical y (T0) against x (R1) by the linear stability engine: per line of the other
+    # coordinates, the leading growth rate on the scene's y values (the scan) and the root between
+    # each sign change (results/tables/<scene>.csv: one row per crossing)
+    "stability_boundary": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc", "max_frequency": 4.0,
+                           "xtol": 1e-4},
     # R1-T0 grid; log10|z_center(t)| per cell, normalized by its maximum
     "zcenter_mosaic": {**_COMMON_PLOT, **_GRID_PLOT, "normalize": True},
     # one column per case: overlaid + vertically arrayed snapshots, z_center(t), <z>_c(alpha2, t)
@@ -340,6 +349,36 @@ class Scene:
     claims: list = field(default_factory=list)
 
     @property
+    def eigen(self) -> bool:
+        """Computed by the linear stability engine (no runs, no stores): stability_boundary
+        scenes and stability_map scenes with method eigen."""
+        return self.kind == "stability_boundary" or (
+            self.kind == "stability_map" and self.plot.get("method") == "eigen")
+
+    def lines(self) -> list[dict]:
+        """Eigen scenes: the points grouped into lines along plot y (every other coordinate
+        equal), each {id, axis, max_frequency, xtol, points: [[point_id, coords, case]]} with
+        the points in increasing y; ``id`` hashes the content (results/stability/<id>.json)."""
+        if not self.eigen:
+            return []
+        y = self.plot["y"]
+        groups: dict = {}
+        for r in self.runs:
+            key = json.dumps({k: v for k, v in r.coords.items() if k != y}, sort_keys=True,
+                             default=str)
+            groups.setdefault(key, []).append(r)
+        out = []
+        for runs in groups.values():
+            runs = sorted(runs, key=lambda r: getattr(r.case, y))
+            body = {"axis": y, "max_frequency": float(self.plot["max_frequency"]),
+                    "xtol": float(self.plot["xtol"]),
+                    "points": [[r.run_id, r.coords, r.case.to_dict(drop_defaults=True)]
+                               for r in runs]}
+            lid = hashlib.sha1(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()
+            out.append({"id": lid[:16], **body})
+        return out
+
+    @property
     def coord_names(self) -> list[str]:
         return list(self.point_keys) + [a for a in self.axes if a not in self.point_keys]
 
@@ -356,6 +395,8 @@ class Scene:
         }
         if self.kind == "paper_check":
             out["claims"] = self.claims
+        if self.eigen:
+            out["lines"] = self.lines()
         return out
 
 
@@ -374,6 +415,8 @@ class Sweep:
             scene = _expand_scene(name, sc, self.defaults)
             self.scenes[name] = scene
             _check_claim_ids(scene, self.scenes)
+            if scene.eigen:
+                continue  # no runs: solver.stability computes these scenes (rule stability_line)
             for r in scene.runs:
                 self.runs.setdefault(r.run_id, r.case)
                 lst = self.scenes_of.setdefault(r.run_id, [])
@@ -419,7 +462,8 @@ class Sweep:
             row.update(self.run_params(rid))
             row["est_runtime_min"] = round(estimate_runtime_minutes(case, self.cost), 3)
             rows.append(row)
-        return pd.DataFrame(rows)
+        # the columns also without runs (a config of eigen scenes only)
+        return pd.DataFrame(rows, columns=["run_id", "scenes", *CASE_FIELDS, "est_runtime_min"])
 
     def digest(self) -> str:
         blob = json.dumps(
@@ -434,6 +478,16 @@ class Sweep:
         """Scheduler time limit for a run: attempt x safety_factor x estimate, at least
         min_runtime_minutes, at most max_runtime_minutes."""
         est = estimate_runtime_minutes(self.runs[run_id], self.cost)
+        m = max(self.cost["min_runtime_minutes"], math.ceil(attempt * self.cost["safety_factor"] * est))
+        return int(min(m, self.cost["max_runtime_minutes"]))
+
+    def eigen_lines(self) -> dict:
+        """line id -> line (:meth:`Scene.lines`) of every eigen scene."""
+        return {ln["id"]: ln for sc in self.scenes.values() for ln in sc.lines()}
+
+    def line_runtime_minutes(self, line: dict, attempt: int = 1) -> int:
+        case = Case.from_dict(line["points"][0][2])
+        est = estimate_eigen_minutes(case, len(line["points"]), self.cost)
         m = max(self.cost["min_runtime_minutes"], math.ceil(attempt * self.cost["safety_factor"] * est))
         return int(min(m, self.cost["max_runtime_minutes"]))
 
@@ -601,8 +655,28 @@ def _check_plot(scene: Scene) -> None:
                 f"{where}.{key} = {p[key]!r} is not an axis or point field of the scene; "
                 f"allowed: {', '.join(coords) or '(the scene has no axes)'}"
             )
-    if scene.kind == "stability_map" and p["color_by"] is not None and p["color_by"] not in CASE_FIELDS:
+    if (scene.kind in ("stability_map", "stability_boundary") and p["color_by"] is not None
+            and p["color_by"] not in CASE_FIELDS):
         raise _unknown_field(f"{where}.color_by", p["color_by"])
+    if scene.kind == "stability_map" and p["method"] not in ("eigen", "time_domain"):
+        raise ConfigError(f"{where}.method = {p['method']!r} is invalid: allowed 'eigen' (the "
+                          "linear stability engine, default) or 'time_domain' (one run per point)")
+    if scene.eigen:
+        for key in ("max_frequency", "xtol"):
+            if not _is_number(p[key]) or not p[key] >= (0 if key == "max_frequency" else 1e-12):
+                raise ConfigError(f"{where}.{key} = {p[key]!r} is invalid: allowed a number "
+                                  f"{'>= 0' if key == 'max_frequency' else '> 0'}")
+        if p["y"] not in ("T0", "T0c", "T0s", "R1", "nu", "R3"):
+            raise ConfigError(f"{where}.y = {p['y']!r}: the linear stability engine scans a "
+                              "membrane parameter; allowed T0, T0c, T0s, R1, nu, R3")
+        bad = [r.case for r in scene.runs if r.case.membrane != "dynamic" or r.case.fluid != "vortex_lattice"]
+        if bad:
+            raise ConfigError(f"scene {scene.name!r}: the linear stability engine needs "
+                              "membrane 'dynamic' and fluid 'vortex_lattice'")
+    if scene.kind == "stability_boundary":
+        if len({getattr(r.case, p["y"]) for r in scene.runs}) < 2:
+            raise ConfigError(f"scene {scene.name!r}: kind 'stability_boundary' needs at least two "
+                              f"values of {p['y']!r} (the scan; give them in axes)")
     for key in ("n_snapshots", "n_overlay"):
         if key in p and (not isinstance(p[key], int) or isinstance(p[key], bool) or p[key] < 1):
             raise ConfigError(f"{where}.{key} = {p[key]!r} is invalid: allowed an integer >= 1")

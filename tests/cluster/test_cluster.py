@@ -48,7 +48,7 @@ CONFIG = {
                    "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
                    "plot": {"n_snapshots": 3, "colour_windows": 2}},
         "stability": {"kind": "stability_map", "fixed": {"ic": "symmetric"},
-                      "axes": {"R1": [0.3], "T0": [0.3, 1.0]}},
+                      "axes": {"R1": [0.3], "T0": [0.3, 1.0]}, "plot": {"method": "time_domain"}},
         "long": {"kind": "detail", "points": [LONG], "plot": {"n_snapshots": 3, "colour_windows": 2}},
     },
     # set by _config(): min_runtime_minutes 1 and a safety_factor that gives the long run a

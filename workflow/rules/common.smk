@@ -7,6 +7,10 @@ SCENES = list(SWEEP.scenes)
 ACCURACY_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "accuracy"]
 MOVIE_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "movie"]
 PAPER_CHECK_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "paper_check"]
+# scenes of the linear stability engine (no runs): one job per line (rule stability_line)
+EIGEN_SCENES = [s for s in SCENES if SWEEP.scenes[s].eigen]
+EIGEN_MAPS = [s for s in EIGEN_SCENES if SWEEP.scenes[s].kind == "stability_map"]
+LINES = SWEEP.eigen_lines()
 # MP4 through the ffmpeg of imageio-ffmpeg; GIF (pillow) where that package is not installed
 MOVIE_EXT = "mp4" if importlib.util.find_spec("imageio_ffmpeg") else "gif"
 
@@ -55,6 +59,7 @@ def _quarantine_corrupt_stores():
 
 wildcard_constraints:
     run_id="[0-9a-f]{16}",
+    line_id="[0-9a-f]{16}",
     scene="|".join(SCENES),
 
 
@@ -68,7 +73,20 @@ def scene_spec(wildcards):
 
 
 def scene_run_ids(scene):
+    """The runs of a scene (none for an eigen scene: its points are not runs)."""
+    if SWEEP.scenes[scene].eigen:
+        return []
     return list(dict.fromkeys(r.run_id for r in SWEEP.scenes[scene].runs))
+
+
+def scene_lines(wildcards):
+    """results/stability/<line id>.json of an eigen scene (nothing for other kinds)."""
+    ids = [ln["id"] for ln in SWEEP.scenes[wildcards.scene].lines()]
+    return expand("results/stability/{line_id}.json", line_id=ids)
+
+
+def line_spec(wildcards):
+    return json.dumps(LINES[wildcards.line_id], sort_keys=True)
 
 
 def scene_outcomes(wildcards):

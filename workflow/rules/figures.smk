@@ -6,6 +6,7 @@ rule figure:
         table="results/tables/{scene}.csv",
         stores=scene_stores,
         checks=paper_check_table_of,
+        lines=scene_lines,
     output:
         report(
             "results/figures/{scene}.png",

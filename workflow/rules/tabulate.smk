@@ -34,6 +34,7 @@ rule tabulate_scene:
     input:
         runs="results/tables/runs.csv",
         outcomes=scene_outcomes,
+        lines=scene_lines,
     output:
         "results/tables/{scene}.csv",
     params:
@@ -84,3 +85,20 @@ rule paper_check:
         "../../environment.yml"
     script:
         "../scripts/paper_check.py"
+
+
+# The crossings (root-found boundary) of an eigen stability_map scene; a stability_boundary scene's
+# own table is its crossings.
+rule crossing_table:
+    input:
+        lines=scene_lines,
+    output:
+        "results/tables/crossings/{scene}.csv",
+    params:
+        spec=scene_spec,
+    log:
+        "results/logs/tabulate/crossings/{scene}.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/tabulate.py"

@@ -30,6 +30,7 @@ properties:
       iterations_per_step: {type: number, minimum: 0}
       refactorizations: {type: number, minimum: 0}
       seconds_per_point3: {type: number, minimum: 0}
+      eigen_seconds_per_point: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
       min_runtime_minutes: {type: number, minimum: 0}
@@ -140,8 +141,8 @@ $defs:
     required: [kind]
     properties:
       kind:
-        enum: [phase_mosaic, zasymm_mosaic, stability_map, zcenter_mosaic, detail, ic_comparison, movie,
-               accuracy, paper_check]
+        enum: [phase_mosaic, zasymm_mosaic, stability_map, stability_boundary, zcenter_mosaic, detail,
+               ic_comparison, movie, accuracy, paper_check]
       description: {type: string}
       fixed: {$ref: "#/$defs/overrides"}
       points:

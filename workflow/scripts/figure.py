@@ -6,6 +6,7 @@ import json
 import pandas as pd
 
 from solver.study.figures import draw_scene
+from solver.study.stability_scene import load_results
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
@@ -13,5 +14,6 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     table = pd.read_csv(sm.input.table)
     stores = {s.rsplit("/", 1)[-1][: -len(".zarr")]: s for s in sm.input.stores}
     checks = pd.read_csv(sm.input.checks[0]) if sm.input.checks else None  # paper_check scenes
-    draw_scene(spec, table, stores.get, out=sm.output[0], checks=checks)
-    print(f"drew {spec['kind']} of {len(spec['runs'])} runs")
+    lines = load_results(sm.input.lines) if sm.input.lines else None  # eigen scenes
+    draw_scene(spec, table, stores.get, out=sm.output[0], checks=checks, lines=lines)
+    print(f"drew {spec['kind']} of {len(spec['runs'])} {'points' if lines else 'runs'}")
