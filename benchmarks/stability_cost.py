@@ -1,35 +1,65 @@
-"""Cost per stability-map point: the eigen method (solver.stability.modes) against the
-time-domain probe (sigma = 1e-5 run with stop = growth_measured, t_end = 60, as the
-stability_map scene runs it), same case, same resolution, same dt, one thread.
+"""Cost per stability-map point: the linear stability engine (solver.stability.point, as the eigen
+stability_map scenes run it: max_frequency 4) against the time-domain probe (sigma = 1e-5 run with
+stop = growth_measured, stop_growth = 100, as the time-domain stability_map scenes run it, capped
+at t_end), same case, same resolution, same dt, one thread, side by side in one process.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/stability_cost.py [n_chord n_span]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/stability_cost.py [n_chord] [--out FILE]
+
+Points: the twelve of config/paper_check.yaml's pc_stability scene (the appendix's claims, both
+BCs, nu = 0 / 0.5, chi = 1 / 2 / 4) unless --quick (four of them). Writes one JSON line per point.
 """
 
-import sys
+import argparse
+import json
 import time
 
 from solver import Case, simulate
-from solver.stability import modes
+from solver.stability import point
 from solver.study.outcomes import classify
 
+POINTS = [  # bc, chi, nu, R1, log10 T0
+    ("FFFF", 1.0, 0.0, 1.0, -0.25), ("FFFF", 1.0, 0.0, 1.0, -0.3), ("FFFF", 1.0, 0.0, 10**-1.5, -0.5),
+    ("FFFF", 1.0, 0.0, 1.0, -0.75), ("FFFF", 1.0, 0.0, 1.0, 0.0), ("FFFF", 1.0, 0.5, 10**0.5, -0.3),
+    ("FRFR", 1.0, 0.0, 0.1, -0.375), ("FRFR", 1.0, 0.5, 1.0, -0.1), ("FFFF", 2.0, 0.0, 1.0, -0.5),
+    ("FRFR", 2.0, 0.5, 1.0, -0.375), ("FFFF", 4.0, 0.5, 10**-0.5, -0.3), ("FRFR", 4.0, 0.0, 1.0, -0.25),
+]
+QUICK = [0, 1, 6, 8]
 
-def main(nc=10, ns=10):
-    c = Case(bc="FFFF", R1=0.1, T0=0.08, n_chord=nc, n_span=ns, ic="symmetric", sigma=1e-5,
-             stop="growth_measured", t_end=60.0, output_every=4)
-    simulate(Case(bc="FFFF", R1=0.1, T0=0.08, n_chord=4, n_span=4, ic="symmetric",
-                  t_end=1.0))  # JIT
-    t0 = time.perf_counter()
-    ds = simulate(c)
-    t_td = time.perf_counter() - t0
-    row = classify(ds)
-    t0 = time.perf_counter()
-    df = modes(c, k=4)
-    t_eig = time.perf_counter() - t0
-    print(f"{nc} x {ns}: time domain {t_td:.1f} s ({ds.attrs['n_steps']} steps, growth rate "
-          f"{row['growth_rate']:.6f}); eigen {t_eig:.1f} s ({df.attrs['n_applied']} map "
-          f"applications, state {df.attrs['n_state']}, growth rate {df.growth_rate.iloc[0]:.6f}); "
-          f"ratio eigen / time domain {t_eig / t_td:.2f}")
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("n_chord", nargs="?", type=int, default=20)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--t-end", type=float, default=150.0)
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    n = a.n_chord
+    simulate(Case(R1=1.0, T0=0.3, n_chord=4, n_span=4, ic="symmetric", t_end=0.5))  # JIT
+    out = open(a.out, "a") if a.out else None
+    for k in (QUICK if a.quick else range(len(POINTS))):
+        bc, chi, nu, R1, lt = POINTS[k]
+        c = Case(bc=bc, chi=chi, nu=nu, R1=R1, T0=10.0**lt, n_chord=n, n_span=2 * n, ic="symmetric",
+                 sigma=1e-5, stop="growth_measured", stop_growth=100.0, t_end=a.t_end, output_every=2)
+        t0 = time.perf_counter()
+        rec, _ = point(c)
+        t_eig = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        ds = simulate(c)
+        t_td = time.perf_counter() - t0
+        row = classify(ds)
+        res = {"bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt, "n": f"{n} x {2 * n}",
+               "eigen_s": round(t_eig, 2), "eigen_type": rec["type"],
+               "eigen_growth_rate": rec["growth_rate"], "eigen_frequency": rec["frequency"],
+               "complete_below_frequency": rec["complete_below_frequency"],
+               "n_solves": rec["n_solves"], "td_s": round(t_td, 2),
+               "td_t_reached": float(ds.attrs.get("t_reached", float("nan"))),
+               "td_stability": row["stability"], "td_instability": row["instability"],
+               "td_growth_rate": row["growth_rate"], "ratio": round(t_eig / t_td, 3)}
+        print(json.dumps(res), flush=True)
+        if out:
+            out.write(json.dumps(res) + "\n")
+            out.flush()
 
 
 if __name__ == "__main__":
-    main(*(int(a) for a in sys.argv[1:3]))
+    main()

@@ -40,18 +40,22 @@ Two implementations of the same map
   costs one wake evaluation and one dense triangular solve. It agrees with StepMap to round-off
   (tests), which is what makes it the time stepper's linearization and not a second model.
 
-Eigenvalues (:func:`modes`)
----------------------------
+Eigenvalues (:func:`modes`, :func:`point`)
+------------------------------------------
 The map's spectrum is hostile to Krylov methods on Phi itself: mu = exp(s dt) crowd near 1 (rates
 differing by 0.1 differ in |mu| by 0.5 % at dt = 0.05), and the wake's delay line adds rings of
-pseudo-modes at |mu| ~ 0.94-0.98 (rates -0.4 .. -1.2). So the engine uses a shift-invert about
-sigma = exp(shift dt) (``shift``: a growth rate to the right of the modes of interest): Arnoldi
-(ARPACK, scipy.sparse.linalg.eigs) on (Phi - sigma I)^-1 finds the k eigenvalues nearest sigma,
-i.e. to first order in dt the modes nearest s = shift in the complex s plane. The solve with
+pseudo-modes at |mu| ~ 0.94-0.98 (rates -0.4 .. -1.2, wake-dominated: z_fraction ~ 1e-5). So the
+engine uses shift-invert: Arnoldi (ARPACK, scipy.sparse.linalg.eigs) on (Phi - sigma I)^-1
+finds the k eigenvalues nearest sigma = exp((shift + i c) dt), i.e. to first order in dt the
+modes in a disk about s = shift + i c of the complex s plane (s = log(mu)/dt). The solve with
 Phi - sigma I reduces by the map's delay structure to one dense system of dimension nz + N (see
-LinearStep), factored once per sigma. Every mode with |s - shift| < ``search_radius`` (attrs of
-the table) is in the table; with shift = 1 (default) that means every unstable mode of
-frequency below sqrt(search_radius^2 - 1) (attrs ``complete_below_frequency``).
+LinearStep), factored once per sigma. Disks are placed along Re s = ``shift`` (default 0.5) at
+c = 0, c1, c2, ... (k doubled up to K_MAX while a disk is too small to reach the neutral line)
+until their union covers the strip 0 <= Re s <= shift, 0 <= Im s <= ``max_frequency`` (default
+4): every growing mode of lower frequency (and growth rate <= shift) is then in the table, whose
+attrs state how far the cover reached (``complete_below_frequency``; a crowded spectrum, e.g. of
+heavy membranes, can stop it short, and the value says so). A point's type needs only that strip
+and one more disk about s = FAR_SHIFT = 3 on the real axis, for strongly growing modes beyond it.
 """
 
 from __future__ import annotations
@@ -83,6 +87,9 @@ K_MAX = 64
 R_MIN = 1.25
 #: default frequency up to which every growing mode is found (angular, 1 / time unit)
 MAX_FREQUENCY = 4.0
+#: a last disk about this growth rate (real) catches strongly growing modes beyond the strip
+FAR_SHIFT = 3.0
+K_FAR = 8
 
 
 def _dense_mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -590,11 +597,21 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
         covered = cover
         # the next disk, assumed as large as this one, overlaps the first uncovered frequency
         c = cover + 0.8 * math.sqrt(r * r - shift * shift)
+    # strongly growing modes, beyond the strip's disks: one more disk about s = FAR_SHIFT
+    mu, V, rho = m.eigs(K_FAR, FAR_SHIFT, 0.0)
+    for j in range(mu.size):
+        w, v = mu[j], V[:, j]
+        if w.imag < 0:
+            w, v = np.conj(w), np.conj(v)
+        if not any(abs(w - q) <= 1e-7 * abs(w) for q in found):
+            found.append(w)
+            vecs.append(v)
+    far_radius = rho / (math.exp(FAR_SHIFT * m.dt) * m.dt)
     rows = _rows(m, np.array(found), np.array(vecs).T)
     rows.sort(key=lambda r_: -r_["growth_rate"])
     info = {"dt": m.dt, "n_state": m.n, "n_solves": m.n_solves, "shift": shift,
             "centres": [float(x) for x in centres], "search_radius": [float(x) for x in radii],
-            "complete_below_frequency": float(cover)}
+            "complete_below_frequency": float(cover), "far_radius": float(far_radius)}
     return m, rows, info
 
 
