@@ -109,7 +109,34 @@ def _fluid_key(case: Case) -> Case:
                                max_iter=40)
 
 
-class StepMap:
+class _MapState:
+    """The state layout shared by StepMap and LinearStep: ``parts`` (name, shape), ``sizes``,
+    ``n``, ``free_z``, ``shape_nodes``; subclasses define ``apply``."""
+
+    def split(self, x) -> dict:
+        out, k = {}, 0
+        for (name, shape), size in zip(self.parts, self.sizes):
+            out[name] = np.asarray(x[k:k + size]).reshape(shape)
+            k += size
+        return out
+
+    def matrix(self) -> np.ndarray:
+        """The dense map (n applications: small lattices only, for checks)."""
+        E = np.eye(self.n)
+        return np.column_stack([self.apply(E[:, k]) for k in range(self.n)])
+
+    def z_shape(self, v) -> np.ndarray:
+        """The mode's z on the whole node lattice (latest level; fixed nodes 0), normalized to
+        max |z| = 1 with the largest component real and positive."""
+        z = np.zeros(self.shape_nodes[0] * self.shape_nodes[1], dtype=complex)
+        z[self.free_z] = self.split(v)["z"][0]
+        a = z[np.argmax(np.abs(z))]
+        if a != 0:
+            z = z / a
+        return z.reshape(self.shape_nodes)
+
+
+class StepMap(_MapState):
     """The linearized one-step map of ``case`` about the flat state at U = 1, matrix free.
 
     ``apply(x)`` returns Phi'(0) x; ``n`` is the state dimension; ``split(x)`` names the parts.
@@ -173,12 +200,6 @@ class StepMap:
         self._lu = None
 
     # ----- state vector <-> integrator state ----------------------------------------------------
-    def split(self, x) -> dict:
-        out, k = {}, 0
-        for (name, shape), size in zip(self.parts, self.sizes):
-            out[name] = np.asarray(x[k:k + size]).reshape(shape)
-            k += size
-        return out
 
     def _write(self, x: np.ndarray) -> None:
         p = self.split(x)
@@ -235,23 +256,8 @@ class StepMap:
     def operator(self) -> spla.LinearOperator:
         return spla.LinearOperator((self.n, self.n), matvec=self.apply, dtype=float)
 
-    def matrix(self) -> np.ndarray:
-        """The dense map (n applications: small lattices only, for checks)."""
-        E = np.eye(self.n)
-        return np.column_stack([self.apply(E[:, k]) for k in range(self.n)])
 
-    def z_shape(self, v) -> np.ndarray:
-        """The mode's z on the whole node lattice (latest level; fixed nodes 0), normalized to
-        max |z| = 1 with the largest component real and positive."""
-        z = np.zeros(self.shape_nodes[0] * self.shape_nodes[1], dtype=complex)
-        z[self.free_z] = self.split(v)["z"][0]
-        a = z[np.argmax(np.abs(z))]
-        if a != 0:
-            z = z / a
-        return z.reshape(self.shape_nodes)
-
-
-class LinearStep:
+class LinearStep(_MapState):
     """The linearized one-step map of ``case`` about the flat state, ASSEMBLED from the flat-state
     operators of the membrane and the lattice (the fast engine; :class:`StepMap` is its
     independent check: the two agree to round-off, tests/test_stability.py).
@@ -327,7 +333,7 @@ class LinearStep:
         self.D = fl._distance(I.ts[0] + case.dt, 1.0)
         self.wake_rows = sm.wake_rows
         self._far_rows = fl.wake(self.D)[1].shape[0] - sm.wake_rows  # the far ring (0 or 1)
-        offsets, strengths, newest = fl.wake_layout(self.D)
+        offsets, _, newest = fl.wake_layout(self.D)
         self.pts = geo.collocation.reshape(N, 3)
         # z velocity per unit strength of each (coarsened) wake ring at the collocation points:
         # the lattice's wake_velocity as a matrix (one kernel call instead of one per solve)
@@ -347,12 +353,6 @@ class LinearStep:
         # the steady limit of this map is a steady wake of this length (linear.divergence_threshold)
         self.wake_extent = float(offsets[-1 - self._far_rows])
 
-    def split(self, x) -> dict:
-        out, k = {}, 0
-        for (name, shape), size in zip(self.parts, self.sizes):
-            out[name] = np.asarray(x[k:k + size]).reshape(shape)
-            k += size
-        return out
 
     # ----- the linear step ----------------------------------------------------------------------
     def wake_w(self, W: np.ndarray) -> np.ndarray:
@@ -477,10 +477,6 @@ class LinearStep:
 
         return spla.LinearOperator((self.n, self.n), matvec=solve, dtype=dtype)
 
-    def matrix(self) -> np.ndarray:
-        """The dense map (n applications: small lattices only, for checks)."""
-        E = np.eye(self.n)
-        return np.column_stack([self.apply(E[:, k]) for k in range(self.n)])
 
     # ----- eigenvalues --------------------------------------------------------------------------
     def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,
@@ -500,16 +496,6 @@ class LinearStep:
         mu = sigma + 1.0 / nu
         order = np.argsort(np.abs(mu - sigma))
         return mu[order], V[:, order], float(np.max(np.abs(mu - sigma)))
-
-    def z_shape(self, v) -> np.ndarray:
-        """The mode's z on the whole node lattice (latest level; fixed nodes 0), normalized to
-        max |z| = 1 with the largest component real and positive."""
-        z = np.zeros(self.shape_nodes[0] * self.shape_nodes[1], dtype=complex)
-        z[self.free_z] = self.split(v)["z"][0]
-        a = z[np.argmax(np.abs(z))]
-        if a != 0:
-            z = z / a
-        return z.reshape(self.shape_nodes)
 
 
 def _symmetric(z: np.ndarray) -> bool:
