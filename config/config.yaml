@@ -105,7 +105,7 @@ scenes:
   # version of the appendix's map (config/paper.yaml fig19_eigen), the boundary root-found in T0
   stability_eigen:
     kind: stability_map
-    description: chi = 1, nu = 0; leading eigenvalues of the time stepper's linear map
+    description: chi = 1, nu = 0; linear stability engine
     fixed: {nu: 0.0, chi: 1.0}
     axes:
       bc: [FFFF, FRFR]
