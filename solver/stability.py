@@ -253,8 +253,6 @@ class StepMap(_MapState):
         self.n_applied += 1
         return self._read() / s
 
-    def operator(self) -> spla.LinearOperator:
-        return spla.LinearOperator((self.n, self.n), matvec=self.apply, dtype=float)
 
 
 class LinearStep(_MapState):
@@ -286,7 +284,7 @@ class LinearStep(_MapState):
     Shift-invert: (Phi - sigma I) x = b has the delay structure of the map (history levels and
     wake rows are shifted copies), so every part of x follows from (Z0, G0) by a recursion and
     the solve reduces to one dense system T(sigma) (Z0, G0) = rhs(b) of dimension nz + N; the
-    wake enters T(sigma) as B(sigma) = sum_k sigma^-k w(row k) (ns wake evaluations per sigma).
+    wake enters T(sigma) as B(sigma) = sum_k sigma^-k w(row k) (ns wake products per sigma).
     An eigenvalue mu of the map is a zero of det T(mu).
 
     ``flow``: a LinearStep of a case that differs only in membrane parameters (R1, T0, nu, R3,
@@ -319,7 +317,7 @@ class LinearStep(_MapState):
         I = sm.integ
         self.free_z, self.zdof, self.nz = sm.free_z, sm.zdof, sm.nz
         self.parts, self.sizes, self.n = sm.parts, sm.sizes, sm.n
-        self.shape_nodes, self.n_u = sm.shape_nodes, sm.n_u
+        self.shape_nodes = sm.shape_nodes
         self.fluid = fl = I.fluid
         self._B = {}
         if fl is None:
@@ -477,7 +475,6 @@ class LinearStep(_MapState):
 
         return spla.LinearOperator((self.n, self.n), matvec=solve, dtype=dtype)
 
-
     # ----- eigenvalues --------------------------------------------------------------------------
     def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,
              tol: float = 1e-7, ncv: int | None = None, maxiter: int = 5000):
@@ -544,12 +541,23 @@ def _coverage(shift: float, centres, radii, step: float = 1e-3) -> float:
     return w
 
 
+def _collect(found: list, vecs: list, mu, V) -> None:
+    """Append the eigenpairs (mu, columns of V) not yet in ``found``, each conjugate pair by its
+    representative with arg mu >= 0."""
+    for j in range(mu.size):
+        w, v = mu[j], V[:, j]
+        if w.imag < 0:
+            w, v = np.conj(w), np.conj(v)
+        if not any(abs(w - q) <= 1e-7 * abs(w) for q in found):
+            found.append(w)
+            vecs.append(v)
+
+
 def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
-                 flow: "LinearStep | None" = None, until_typed: bool = False):
+                 flow: "LinearStep | None" = None):
     """Shift-invert Arnoldi at centres shift + i c, c = 0 < c1 < c2 < ..., placed so that their
-    disks cover the strip 0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage).
-    ``until_typed``: stop as soon as a growing real AND a growing oscillatory mode are found (the
-    point's type is then flutter_divergence whatever else grows)."""
+    disks cover the strip 0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage), then
+    one disk about s = FAR_SHIFT; returns (LinearStep, rows sorted by growth rate, info)."""
     m = LinearStep(case, flow)
     found, vecs, centres, radii = [], [], [], []
     c, covered, stalled = 0.0, -1.0, 0
@@ -565,33 +573,17 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
             kk = min(2 * kk, K_MAX)
         centres.append(c)
         radii.append(r)
-        for j in range(mu.size):
-            w, v = mu[j], V[:, j]
-            if w.imag < 0:  # the conjugate pair's representative with arg mu >= 0
-                w, v = np.conj(w), np.conj(v)
-            if not any(abs(w - q) <= 1e-7 * abs(w) for q in found):
-                found.append(w)
-                vecs.append(v)
+        _collect(found, vecs, mu, V)
         cover = _coverage(shift, centres, radii)
-        grow = [q for q in found if abs(q) > 1.0]
-        typed = (any(abs(np.angle(q)) <= FREQ_ZERO for q in grow)
-                 and any(abs(np.angle(q)) > FREQ_ZERO for q in grow))
         stalled = stalled + 1 if cover <= covered else 0
-        if (cover >= max_frequency or r < R_MIN * shift or (until_typed and typed)
-                or stalled >= 3):
+        if cover >= max_frequency or r < R_MIN * shift or stalled >= 3:
             break  # done, or crowded beyond K_MAX, or no progress: the table says how far
         covered = cover
         # the next disk, assumed as large as this one, overlaps the first uncovered frequency
         c = cover + 0.8 * math.sqrt(r * r - shift * shift)
     # strongly growing modes, beyond the strip's disks: one more disk about s = FAR_SHIFT
     mu, V, rho = m.eigs(K_FAR, FAR_SHIFT, 0.0)
-    for j in range(mu.size):
-        w, v = mu[j], V[:, j]
-        if w.imag < 0:
-            w, v = np.conj(w), np.conj(v)
-        if not any(abs(w - q) <= 1e-7 * abs(w) for q in found):
-            found.append(w)
-            vecs.append(v)
+    _collect(found, vecs, mu, V)
     far_radius = rho / (math.exp(FAR_SHIFT * m.dt) * m.dt)
     rows = _rows(m, np.array(found), np.array(vecs).T)
     rows.sort(key=lambda r_: -r_["growth_rate"])
@@ -609,10 +601,11 @@ def modes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = M
     Columns: growth_rate (1/time), frequency (angular, >= 0), frequency_cycles (cycles per unit
     time, as in the outcome tables), symmetric (spanwise symmetry of the mode shape), real,
     mu (the map's eigenvalue), abs_mu, z_fraction (share of the eigenvector on the latest z).
-    The modes are the K_EIGS (or k, if larger) eigenvalues nearest s = ``shift``; ``attrs``:
-    dt, n_state, n_solves (shift-invert solves), shift, search_radius (every mode with
-    |s - shift| below it is among them), complete_below_frequency (every growing mode of lower
-    frequency is among them). ``flow``: a LinearStep whose flow operators to reuse.
+    The modes are the k fastest growing of those found by the disks of the module doc;
+    ``attrs``: dt, n_state, n_solves (shift-invert solves), shift, centres and search_radius
+    (the disks' centres' frequencies and radii in the s plane), complete_below_frequency (every
+    growing mode of lower frequency, growth rate <= shift, is among them), far_radius (the disk
+    about s = FAR_SHIFT). ``flow``: a LinearStep whose flow operators to reuse.
     """
     import pandas as pd
 

@@ -594,7 +594,7 @@ def stability_boundary(points):
     return out
 
 
-def _crossing_rows(lines, coords_of_line=None):
+def _crossing_rows(lines):
     """(coords, crossing) of every successful crossing of the eigen lines (dict id -> result)."""
     out = []
     for res in (lines or {}).values():
@@ -604,7 +604,7 @@ def _crossing_rows(lines, coords_of_line=None):
     return out
 
 
-def _root_boundary(lines, panel_coords, pk, cb, group, x, y):
+def _root_boundary(lines, panel_coords, pk, cb, group, x):
     """[(x, y_critical)] of an eigen stability map panel and colour group: per line the largest
     crossing (stable above it), sorted by x."""
     best = {}
@@ -641,7 +641,7 @@ def draw_stability_boundary(runs: _Runs):
         ax = axes[ip // ncol][ip % ncol]
         for ig, g in enumerate(groups):
             style = LINE_STYLES[ig % len(LINE_STYLES)]
-            curve = _root_boundary(runs.lines, panel_coords, pk, cb, g, x, y)
+            curve = _root_boundary(runs.lines, panel_coords, pk, cb, g, x)
             if curve:
                 bx, by = zip(*curve)
                 ax.plot(bx, by, lw=1.2, color=style["color"], label=f"{y}* {g}" if g else f"{y}*")
@@ -707,7 +707,7 @@ def draw_stability_map(runs: _Runs):
                             label=None if lab2 in used_labels else lab2)
                     used_labels.add(lab2)
                 pts.append((xv, yv, stab))
-            bnd = (_root_boundary(runs.lines, panel_coords, pk, cb, g, x, y)
+            bnd = (_root_boundary(runs.lines, panel_coords, pk, cb, g, x)
                    if runs.lines is not None else stability_boundary(pts))
             if bnd:
                 bx, by = zip(*bnd)
