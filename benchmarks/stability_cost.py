@@ -6,7 +6,10 @@ at t_end), same case, same resolution, same dt, one thread, side by side in one 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/stability_cost.py [n_chord] [--out FILE]
 
 Points: the twelve of config/paper_check.yaml's pc_stability scene (the appendix's claims, both
-BCs, nu = 0 / 0.5, chi = 1 / 2 / 4) unless --quick (four of them). Writes one JSON line per point.
+BCs, nu = 0 / 0.5, chi = 1 / 2 / 4) unless --quick (four of them); ``--heavy`` adds three heavy
+membranes of the appendix's map (R1 = 10, 10^1.5, 100: crowded spectra). ``--eigen-only`` skips
+the time-domain probe (to compare two versions of the engine side by side: run the script with
+PYTHONPATH pointing at each). Writes one JSON line per point.
 """
 
 import argparse
@@ -24,6 +27,8 @@ POINTS = [  # bc, chi, nu, R1, log10 T0
     ("FRFR", 2.0, 0.5, 1.0, -0.375), ("FFFF", 4.0, 0.5, 10**-0.5, -0.3), ("FRFR", 4.0, 0.0, 1.0, -0.25),
 ]
 QUICK = [0, 1, 6, 8]
+HEAVY = [("FFFF", 1.0, 0.0, 10.0, -0.25), ("FRFR", 1.0, 0.0, 10**1.5, 0.0),
+         ("FFFF", 1.0, 0.0, 100.0, -0.5)]
 
 
 def main():
@@ -32,22 +37,36 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--t-end", type=float, default=150.0)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--heavy", action="store_true")
+    ap.add_argument("--eigen-only", action="store_true")
+    ap.add_argument("--label", default="")
     a = ap.parse_args()
     n = a.n_chord
     simulate(Case(R1=1.0, T0=0.3, n_chord=4, n_span=4, ic="symmetric", t_end=0.5))  # JIT
     out = open(a.out, "a") if a.out else None
-    for k in (QUICK if a.quick else range(len(POINTS))):
-        bc, chi, nu, R1, lt = POINTS[k]
+    points = [POINTS[k] for k in (QUICK if a.quick else range(len(POINTS)))]
+    for bc, chi, nu, R1, lt in points + (HEAVY if a.heavy else []):
         c = Case(bc=bc, chi=chi, nu=nu, R1=R1, T0=10.0**lt, n_chord=n, n_span=2 * n, ic="symmetric",
                  sigma=1e-5, stop="growth_measured", stop_growth=100.0, t_end=a.t_end, output_every=2)
         t0 = time.perf_counter()
         rec, _ = point(c)
         t_eig = time.perf_counter() - t0
+        res = {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt,
+               "n": f"{n} x {2 * n}", "eigen_s": round(t_eig, 2), "eigen_type": rec["type"],
+               "eigen_growth_rate": rec["growth_rate"], "eigen_frequency": rec["frequency"],
+               "complete_below_frequency": rec["complete_below_frequency"],
+               "n_solves": rec["n_solves"]}
+        if a.eigen_only:
+            print(json.dumps(res), flush=True)
+            if out:
+                out.write(json.dumps(res) + "\n")
+                out.flush()
+            continue
         t0 = time.perf_counter()
         ds = simulate(c)
         t_td = time.perf_counter() - t0
         row = classify(ds)
-        res = {"bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt, "n": f"{n} x {2 * n}",
+        res = {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt, "n": f"{n} x {2 * n}",
                "eigen_s": round(t_eig, 2), "eigen_type": rec["type"],
                "eigen_growth_rate": rec["growth_rate"], "eigen_frequency": rec["frequency"],
                "complete_below_frequency": rec["complete_below_frequency"],

@@ -90,6 +90,12 @@ MAX_FREQUENCY = 4.0
 #: a last disk about this growth rate (real) catches strongly growing modes beyond the strip
 FAR_SHIFT = 3.0
 K_FAR = 8
+#: Arnoldi basis of the far disk: its nearest eigenvalues are many near-neutral modes at about
+#: the same distance, so a small basis converges slowly
+NCV_FAR = 64
+#: ARPACK tolerance of the far disk (|d mu| <= tol |mu - sigma|: ~3e-5 in s); only its modes
+#: outside the strip's disks (computed at 1e-7) enter the table
+FAR_TOL = 1e-5
 
 
 def _dense_mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -340,6 +346,18 @@ class LinearStep(_MapState):
         self.Wz = np.ascontiguousarray(bs.lattice_influence(
             self.pts, fl._wake_nodes(self.r, offsets), fl.core)[..., 2].reshape(N, -1))
         self.A0 = np.ascontiguousarray(fl.body_influence(geo, newest)[..., 2].reshape(N, N))
+        # the layout's ring strengths as a matrix on the committed rows (far ring last), applied
+        # to ns unit rows at a time (the layout treats every strip alike)
+        n_rows = sm.wake_rows + self._far_rows
+        cols = []
+        for k0 in range(0, n_rows, ns):
+            E = np.zeros((n_rows, ns))
+            for j in range(min(ns, n_rows - k0)):
+                E[k0 + j, j] = 1.0
+            R = fl.wake_layout(self.D, E)[1]
+            cols += [R[:, j] for j in range(min(ns, n_rows - k0))]
+        self.Cw = np.column_stack(cols)
+
         S, G1 = fl.colloc_operators(np.eye(Nn).reshape(nc + 1, ns + 1, Nn))
         self.S, self.G1 = (sp.csr_matrix(M[:, self.free_z]) for M in (S, G1))
         P = fl.stencil.matrix("distribute")
@@ -355,10 +373,11 @@ class LinearStep(_MapState):
     # ----- the linear step ----------------------------------------------------------------------
     def wake_w(self, W: np.ndarray) -> np.ndarray:
         """z velocity (N,) at the collocation points of the committed wake rows W (rows, ns):
-        the lattice's wake layout (midpoint lines, coarsening: linear in W) and the rings'
-        influence matrix ``Wz`` (the kernel of ``VortexLattice.wake_velocity``, per ring)."""
-        full = np.concatenate([W, np.zeros((self._far_rows, self.ns))])
-        return _dense_mv(self.Wz, self.fluid.wake_layout(self.D, full)[1].ravel())
+        the lattice's wake layout (midpoint lines, coarsening: linear in W and the same for
+        every strip, so a matrix ``Cw`` on the rows) and the rings' influence matrix ``Wz``
+        (the kernel of ``VortexLattice.wake_velocity``, per ring)."""
+        rings = self.Cw[:, :W.shape[0]] @ W  # the far ring (last column of Cw) at zero strength
+        return _dense_mv(self.Wz, rings.ravel())
 
     def residual(self, Zp, Z0, Z1, Z2, Gp=None, G0=None, G1=None, W=None) -> np.ndarray:
         """The step's linear residual (membrane rows on the free z nodes, then the N flow rows)."""
@@ -378,8 +397,7 @@ class LinearStep(_MapState):
         if sigma is None:
             ck, ca, cb = 1.0, a[0], b[0]
         else:
-            s = sigma
-            ck, ca, cb = s, a[0] * s + a[1] + a[2] / s + a[3] / s**2, b[0] * s + b[1] + b[2] / s
+            ck, ca, cb = self._coefficients(sigma)
         dtype = complex if np.iscomplexobj(sigma) else float
         Mzz = (ck * self.K).toarray().astype(dtype)
         Mzz[np.diag_indices_from(Mzz)] += ca * self.m
@@ -397,14 +415,9 @@ class LinearStep(_MapState):
         sigma, rows W_k = sigma^-k Gamma_TE (k = 0 .. rows-1)."""
         key = complex(sigma)
         if key not in self._B:
-            ns = self.ns
             powers = sigma ** -np.arange(self.wake_rows, dtype=float)
-            out = np.empty((self.N, ns), dtype=powers.dtype)
-            for j in range(ns):
-                W = np.zeros((self.wake_rows, ns), dtype=powers.dtype)
-                W[:, j] = powers
-                out[:, j] = self.wake_w(W)
-            self._B[key] = out
+            c = self.Cw[:, :self.wake_rows] @ powers  # the rings' strengths per unit Gamma_TE
+            self._B[key] = np.einsum("prj,r->pj", self.Wz.reshape(self.N, -1, self.ns), c)
         return self._B[key]
 
     def _levels(self, x):
@@ -438,12 +451,52 @@ class LinearStep(_MapState):
         Gp = y[nz:]
         return self._pack(Zn, np.vstack([Gp, G[:-1]]), np.vstack([Gp[self.te], W[:-1]]))
 
+    def _coefficients(self, s):
+        """(ck, ca, cb): the weights of the stiffness, the mass and the BDF velocity in T(s)."""
+        a, b = self.wa, self.wv
+        return s, a[0] * s + a[1] + a[2] / s + a[3] / s**2, b[0] * s + b[1] + b[2] / s
+
+    def factor(self, sigma):
+        """A solver of T(sigma) y = r (the function y = f(r)), by the block structure of T: the
+        z-z block (stiffness and lumped mass, sparse) is factored sparse and eliminated, which
+        leaves the dense N x N Schur complement of the flow (the result equals a dense solve of
+        T to round-off; tests)."""
+        dtype = complex if np.iscomplexobj(sigma) else float
+        ck, ca, cb = self._coefficients(sigma)
+        Mzz = (ck * self.K + sp.diags(ca * self.m)).astype(dtype).tocsc()
+        zz = spla.splu(Mzz)
+        if self.fluid is None:
+            return zz.solve
+        nz = self.nz
+        Mzg = (-(self.Pa @ (cb * sp.eye(self.N) + ck * self.Dc))).astype(dtype).tocsr()
+        Mgz = (-ck * self.G1 - cb * self.S).astype(dtype).tocsr()
+        Sg = (ck * self.A0).astype(dtype)
+        Sg[:, self.te] += self.B(sigma)
+        Sg -= Mgz @ zz.solve(Mzg.toarray())
+        lu = sla.lu_factor(Sg, check_finite=False)
+
+        def solve(r):
+            rz, rg = r[:nz], r[nz:]
+            g = sla.lu_solve(lu, rg - Mgz @ zz.solve(rz), check_finite=False)
+            return np.concatenate([zz.solve(rz - Mzg @ g), g])
+
+        return solve
+
     def shift_invert(self, sigma) -> spla.LinearOperator:
         """(Phi - sigma I)^-1 as a LinearOperator (real or complex sigma), by the reduced solve."""
         dtype = complex if np.imag(sigma) != 0 else float
         s = complex(sigma) if dtype is complex else float(np.real(sigma))
-        lu = sla.lu_factor(self.T(s), check_finite=False)
+        solve_T = self.factor(s)
         nz = self.nz
+        if self.fluid is not None:
+            rows = self.wake_rows
+            # the wake recursion W_k = (W_{k-1} - b_k) / s in closed form:
+            # W_k = s^-k (W_0 - sum_{j=1..k} s^(j-1) b_j)
+            # (error ~ eps / (|s| - 1) relative; the powers stay far from overflow unless the
+            # wake is very long and the shift far from the unit circle: then the plain loop)
+            closed = rows * abs(math.log(abs(s))) < 600.0
+            up = s ** np.arange(rows - 1, dtype=float)[:, None]
+            down = s ** -np.arange(rows, dtype=float)[:, None]
 
         def solve(b):
             b = np.asarray(b).ravel().astype(dtype, copy=False)
@@ -457,10 +510,13 @@ class LinearStep(_MapState):
             else:
                 Wc = np.empty_like(bW)
                 Wc[0] = (bG[0][self.te] - bW[0]) / s
-                for k in range(1, Wc.shape[0]):
-                    Wc[k] = (Wc[k - 1] - bW[k]) / s
+                if closed:
+                    Wc[1:] = down[1:] * (Wc[0] - np.cumsum(up * bW[1:], axis=0))
+                else:
+                    for k in range(1, Wc.shape[0]):
+                        Wc[k] = (Wc[k - 1] - bW[k]) / s
                 rc = self.residual(bZ[0], 0.0, Z1c, Z2c, bG[0], 0.0, -bG[1] / s, Wc)
-            y = -sla.lu_solve(lu, rc, check_finite=False)
+            y = -solve_T(rc)
             self.n_solves += 1
             Z = np.empty_like(bZ)
             Z[0] = y[:nz]
@@ -470,7 +526,7 @@ class LinearStep(_MapState):
                 return self._pack(Z)
             G0 = y[nz:]
             G = np.vstack([G0, (G0 - bG[1]) / s])
-            W = s ** -np.arange(Wc.shape[0], dtype=float)[:, None] * G0[self.te][None, :] + Wc
+            W = down * G0[self.te][None, :] + Wc
             return self._pack(Z, G, W)
 
         return spla.LinearOperator((self.n, self.n), matvec=solve, dtype=dtype)
@@ -487,7 +543,9 @@ class LinearStep(_MapState):
         k = min(k, self.n - 2)
         op = self.shift_invert(sigma)
         if ncv is None:
-            ncv = min(self.n - 1, max(2 * k + 1, 40))
+            # a wide basis converges in fewer applications (k = 16: 80 vs 200 with 2k + 1); for
+            # large k the basis's orthogonalization (n x ncv) takes over
+            ncv = min(self.n - 1, max(5 * k, 40) if k <= 16 else 2 * k + 16)
         v0 = np.random.default_rng(0).standard_normal(self.n).astype(op.dtype)
         nu, V = spla.eigs(op, k=k, which="LM", tol=tol, ncv=ncv, v0=v0, maxiter=maxiter)
         mu = sigma + 1.0 / nu
@@ -561,8 +619,9 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
     m = LinearStep(case, flow)
     found, vecs, centres, radii = [], [], [], []
     c, covered, stalled = 0.0, -1.0, 0
+    kk = max(k, K_EIGS)
     while True:
-        kk = max(k, K_EIGS)
+        # each disk starts with the previous disk's k: the spectrum crowds with frequency
         while True:
             mu, V, rho = m.eigs(kk, shift, c)
             sigma = abs(np.exp(complex(shift, c) * m.dt))
@@ -579,11 +638,22 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
         if cover >= max_frequency or r < R_MIN * shift or stalled >= 3:
             break  # done, or crowded beyond K_MAX, or no progress: the table says how far
         covered = cover
-        # the next disk, assumed as large as this one, overlaps the first uncovered frequency
-        c = cover + 0.8 * math.sqrt(r * r - shift * shift)
+        # the next disk's half-width on the strip, assumed to shrink as it did from the last
+        # disk to this one (radii fall with frequency); its centre overlaps the first uncovered
+        # frequency, or sits midway to max_frequency when one disk reaches it
+        half = math.sqrt(r * r - shift * shift)
+        if len(radii) > 1:
+            half *= min(1.0, r / radii[-2])
+        c = cover + 0.8 * half
+        if max_frequency - cover <= 1.6 * half:
+            c = 0.5 * (cover + max_frequency)
     # strongly growing modes, beyond the strip's disks: one more disk about s = FAR_SHIFT
-    mu, V, rho = m.eigs(K_FAR, FAR_SHIFT, 0.0)
-    _collect(found, vecs, mu, V)
+    mu, V, rho = m.eigs(K_FAR, FAR_SHIFT, 0.0, ncv=NCV_FAR, tol=FAR_TOL)
+    s_far = np.log(mu.astype(complex)) / m.dt
+    outside = [j for j in range(mu.size)
+               if all(abs(complex(s_far[j].real, abs(s_far[j].imag)) - complex(shift, c_)) >= r_
+                      for c_, r_ in zip(centres, radii))]
+    _collect(found, vecs, mu[outside], V[:, outside])
     far_radius = rho / (math.exp(FAR_SHIFT * m.dt) * m.dt)
     rows = _rows(m, np.array(found), np.array(vecs).T)
     rows.sort(key=lambda r_: -r_["growth_rate"])

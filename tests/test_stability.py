@@ -67,6 +67,19 @@ def test_shift_invert_inverts_phi_minus_sigma(sigma):
         <= 1e-11 * np.max(np.abs(b))
 
 
+@pytest.mark.parametrize("bc,fluid", [("FFFF", "vortex_lattice"), ("FRFR", "vortex_lattice"),
+                                      ("FFFF", "none")])
+@pytest.mark.parametrize("sigma", [np.exp(0.5 * 0.05), np.exp(complex(0.5, 2.0) * 0.05)])
+def test_block_factorization_solves_the_reduced_system(bc, fluid, sigma):
+    """The z block eliminated (sparse) and the flow's Schur complement factored dense equal a
+    dense solve of T(sigma) (round-off: measured 8e-13 at 20 x 40)."""
+    ls = LinearStep(case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, fluid=fluid))
+    T = ls.T(sigma)
+    r = np.random.default_rng(3).standard_normal(T.shape[0]) * (1 + 0.3j if T.dtype == complex else 1)
+    y = ls.factor(sigma)(r)
+    assert np.max(np.abs(T @ y - r)) <= 1e-12 * np.max(np.abs(T)) * np.max(np.abs(y))
+
+
 def test_arnoldi_finds_every_eigenvalue_inside_its_disk():
     # a short wake keeps the state small enough for a dense eigen-decomposition (n = 558)
     c = case8(n_chord=6, n_span=6, R1=1.0, T0=0.3, wake_length=4.0)
