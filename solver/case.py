@@ -53,6 +53,10 @@ class Case:
             U = 1), or ``"flat"`` (no perturbation; used with ``mode`` for in-vacuo checks).
         R1: membrane mass density rho_s h / (rho_f L), > 0.
         R3: stretching rigidity E h / (rho_f U^2 L), > 0.
+        bending: bending rigidity D / (rho_f U^2 L^3) >= 0 (default 0: the paper's bending-free
+            membrane). A regularization study of the model, not in the paper: linear Kirchhoff
+            bending of the deflection z (small slopes), hinged at the fixed edges
+            (:class:`solver.membrane.Membrane`, docs/fidelity.md).
         T0 or (T0c, T0s): pretension(s), > 0.
         nu: Poisson ratio in [0, 0.5].  chi: aspect ratio W/(2L), > 0.
         asymmetry_seed: amplitude (half-chords) of a fixed smooth perturbation added to the
@@ -107,6 +111,7 @@ class Case:
     ic: str = "skewed"
     R1: float | None = None
     R3: float = 1.0
+    bending: float = 0.0
     T0: float | None = None
     T0c: float | None = None
     T0s: float | None = None
@@ -285,6 +290,7 @@ def _validate(c: Case) -> None:
         if c.fluid == "none":
             _fail("fluid", c.fluid, "'vortex_lattice' when membrane='prescribed' (nothing to solve)")
     _number(c, "R3", lo=0.0, lo_open=True)
+    _number(c, "bending", lo=0.0)
     _number(c, "nu", lo=0.0, hi=0.5)
     _number(c, "chi", lo=0.0, lo_open=True)
     _number(c, "sigma", lo=0.0)

@@ -12,7 +12,8 @@ isotropic pretension the threshold is
 
     T0* = largest real eigenvalue lambda of A_s z = lambda L z,   L = L_c + L_s,
 
-the same for every R1 and nu. It is computed here from the same discrete operators the time
+the same for every R1 and nu. With a bending rigidity (Case.bending = D) the stiffness is
+T0 L + K_b and T0* is the largest real eigenvalue of (A_s - K_b) z = lambda L z. It is computed here from the same discrete operators the time
 stepper uses, by finite differences of the steady solve (the steady problem is linear in z at
 the flat state), and is an independent check of the time-domain growth/decay (flutter-type
 instabilities, which depend on R1, are not captured by this static criterion).
@@ -47,13 +48,23 @@ def steady_aero_stiffness(case: Case, eps: float = 1e-6,
 
 
 def laplacian_stiffness(case: Case, free: np.ndarray) -> np.ndarray:
-    """L = d^2 W/dz^2 at the flat state divided by T0 (isotropic pretension), free z nodes."""
+    """L = d^2 W/dz^2 of the stretching energy at the flat state divided by T0 (isotropic
+    pretension), free z nodes (the bending part, if any, is :func:`bending_stiffness`)."""
     from .membrane import Membrane
 
-    mem = Membrane.from_case(case)
+    mem = Membrane.from_case(case.replace(bending=0.0))
     K = mem.stiffness(mem.reference())
     zd = 3 * free + 2
     return K[zd][:, zd].toarray() / case.tensions[0]
+
+
+def bending_stiffness(case: Case, free: np.ndarray) -> np.ndarray:
+    """K_b = d^2 W_b/dz^2 (Case.bending; zero without), free z nodes."""
+    from .membrane import Membrane
+
+    if case.bending == 0:
+        return np.zeros((free.size, free.size))
+    return Membrane.from_case(case)._Kb[free][:, free].toarray()
 
 
 def divergence_threshold(case: Case, far: float = 1e5) -> tuple[float, np.ndarray]:
@@ -65,7 +76,7 @@ def divergence_threshold(case: Case, far: float = 1e5) -> tuple[float, np.ndarra
     """
     A, free = steady_aero_stiffness(case, far=far)
     L = laplacian_stiffness(case, free)
-    w, V = sla.eig(A, L)
+    w, V = sla.eig(A - bending_stiffness(case, free), L)
     real = np.abs(w.imag) < 1e-9 * np.abs(w).max()
     k = np.argmax(np.where(real, w.real, -np.inf))
     return float(w[k].real), np.real(V[:, k])

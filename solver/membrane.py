@@ -22,6 +22,18 @@ state r = (alpha1, alpha2, 0) carries the uniform tensions (per unit length)
 
 which are the paper's formulas T0c/T0s (green_lagrange) and Ks (e_c + nu e_s) (linearized).
 
+Bending (optional, ``bending`` = D > 0; the paper's membrane has none). A regularization of the
+bending-free model: the linear Kirchhoff energy of the deflection z (small slopes),
+
+    W_b = D/2 iint (d11 z + d22 z)^2 dalpha1 dalpha2,
+
+discretized by the 5-point Laplacian at the interior nodes (i = 1 .. n_chord-1, j = 1 .. n_span-1)
+weighted by the cell area h1 h2: W_b = D/2 h1 h2 |L z|^2, so K_b = D h1 h2 L^T L acts on z only.
+With z = 0 on a fixed edge and no curvature row there this is the hinged (simply supported)
+plate (the ghost-node reflection z_-1 = -z_1); at the free side edges of FRFR the rows stop one
+node in (the discrete natural condition d22 z ~ 0 next to the edge). Its flat-state eigenvalues
+in vacuo: R1 w^2 = T0c k1^2 + T0s k2^2 + D (k1^2 + k2^2)^2 to second order (tests).
+
 Discretization. Bilinear (Q1) elements on the cells of a uniform node lattice, 2 x 2 Gauss
 quadrature (exact for the flat-state linearization; no hourglass modes; no diagonal, so the
 lattice and the energy are symmetric under alpha2 -> -alpha2). The discrete force is the exact
@@ -261,11 +273,13 @@ class Membrane:
     """
 
     def __init__(self, n_chord: int, n_span: int, chi: float, e_c: float, e_s: float,
-                 nu: float, Ks: float, strain: str = "green_lagrange"):
+                 nu: float, Ks: float, strain: str = "green_lagrange", bending: float = 0.0):
         if strain not in STRAIN_LAWS:
             raise ValueError(f"strain = {strain!r}: allowed {STRAIN_LAWS}")
         if n_chord < 1 or n_span < 1:
             raise ValueError("n_chord and n_span must be >= 1")
+        if not bending >= 0.0:
+            raise ValueError(f"bending = {bending!r}: must be >= 0")
         self.n_chord, self.n_span = int(n_chord), int(n_span)
         self.chi, self.e_c, self.e_s = float(chi), float(e_c), float(e_s)
         self.nu, self.Ks, self.strain = float(nu), float(Ks), strain
@@ -312,11 +326,32 @@ class Membrane:
         self.lumped_area = np.outer(w1, w2)
 
         self._build_pattern()
+        self.bending = float(bending)
+        self._Kb, self._Kb_dof = self._bending_operator() if bending > 0 else (None, None)
 
     @classmethod
     def from_case(cls, case) -> "Membrane":
         e_c, e_s = case.prestrain
-        return cls(case.n_chord, case.n_span, case.chi, e_c, e_s, case.nu, case.Ks, case.strain)
+        return cls(case.n_chord, case.n_span, case.chi, e_c, e_s, case.nu, case.Ks, case.strain,
+                   bending=case.bending)
+
+    def _bending_operator(self):
+        """(K_b on the nodes' z, the same scattered on the 3N DOFs): D h1 h2 L^T L (module doc)."""
+        nc, ns = self.n_chord, self.n_span
+
+        def second_difference(n, h):  # interior rows 1 .. n-1 of the (n+1)-node lattice
+            return sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 1, n + 1)) / h**2
+
+        def interior(n):
+            return sp.eye(n + 1, format="csr")[1:-1]
+
+        L = (sp.kron(second_difference(nc, self.h1), interior(ns))
+             + sp.kron(interior(nc), second_difference(ns, self.h2)))
+        Kb = (self.bending * self.h1 * self.h2 * (L.T @ L)).tocsr()
+        z = 3 * np.arange((nc + 1) * (ns + 1)) + 2
+        Kc = Kb.tocoo()
+        Kd = sp.csr_matrix((Kc.data, (z[Kc.row], z[Kc.col])), shape=(self.n_dof, self.n_dof))
+        return Kb, Kd
 
     # ----- sparsity pattern (once) ------------------------------------------------------------
     def _build_pattern(self) -> None:
@@ -362,7 +397,12 @@ class Membrane:
     # ----- energy, force, stiffness -----------------------------------------------------------
     def energy(self, r) -> float:
         """Total discrete elastic energy W(r)."""
-        return float(_energy_kernel(self._check(r), self._D1, self._D2, self._wq, self._mat))
+        r = self._check(r)
+        w = float(_energy_kernel(r, self._D1, self._D2, self._wq, self._mat))
+        if self._Kb is not None:
+            z = r[:, :, 2].reshape(-1)
+            w += 0.5 * float(z @ (self._Kb @ z))
+        return w
 
     def force(self, r, out: np.ndarray | None = None) -> np.ndarray:
         """Elastic nodal force -dW/dr, shape (n_chord+1, n_span+1, 3) (written into ``out`` if
@@ -374,7 +414,13 @@ class Membrane:
         else:
             raise ValueError(f"out must be a C-contiguous float64 array of shape {self.shape}")
         self._run(r, f, self._no_data, True, False)
+        self._add_bending_force(r, f)
         return f
+
+    def _add_bending_force(self, r, f) -> None:
+        if self._Kb is not None:
+            z = self._check(r)[:, :, 2].reshape(-1)
+            f[:, :, 2] -= (self._Kb @ z).reshape(f.shape[:2])
 
     def _run(self, r, f, data, want_force, want_stiffness) -> None:
         _force_stiffness_kernel(self._check(r), self._Wt, self.h1, self.h2, self._mat, self._pos,
@@ -391,14 +437,18 @@ class Membrane:
         """Hessian d^2W/dr^2 as a symmetric (3N x 3N) CSR matrix (DOFs flattened as r.reshape(-1))."""
         data = np.empty(self.nnz)
         self._run(r, self._no_force, data, False, True)
-        return self._csr(data)
+        return self._with_bending(self._csr(data))
+
+    def _with_bending(self, K: sp.csr_matrix) -> sp.csr_matrix:
+        return K if self._Kb_dof is None else (K + self._Kb_dof).tocsr()
 
     def force_and_stiffness(self, r) -> tuple[np.ndarray, sp.csr_matrix]:
         """(force(r), stiffness(r)) in one pass over the cells."""
         f = np.empty(self.shape)
         data = np.empty(self.nnz)
         self._run(r, f, data, True, True)
-        return f, self._csr(data)
+        self._add_bending_force(r, f)
+        return f, self._with_bending(self._csr(data))
 
     # ----- boundary conditions ----------------------------------------------------------------
     def free_mask(self, bc: str, inplane: bool = True) -> np.ndarray:

@@ -36,9 +36,10 @@ ANISO = (10**-0.3, 10**-0.75)
 G = 1.0 / math.sqrt(3.0)
 
 
-def membrane(strain="green_lagrange", nu=0.3, T=ANISO, R3=1.0, chi=1.3, nc=5, ns=7, bc="FFFF"):
+def membrane(strain="green_lagrange", nu=0.3, T=ANISO, R3=1.0, chi=1.3, nc=5, ns=7, bc="FFFF",
+             bending=0.0):
     case = Case(bc=bc, R1=1.0, R3=R3, T0c=T[0], T0s=T[1], nu=nu, chi=chi, n_chord=nc,
-                n_span=ns, strain=strain)
+                n_span=ns, strain=strain, bending=bending)
     return Membrane.from_case(case), case
 
 
@@ -224,11 +225,15 @@ def numerical_modes(mem, bc, R1, k):
     return lam, V * s[:, None], z, M
 
 
-def analytic_modes(bc, chi, T0c, T0s, R1, count):
-    """Lowest `count` (omega^2, m, n) of R1 z_tt = T0c z_11 + T0s z_22 on [-1,1] x [-chi,chi]."""
+def analytic_modes(bc, chi, T0c, T0s, R1, count, D=0.0):
+    """Lowest `count` (omega^2, m, n) of R1 z_tt = T0c z_11 + T0s z_22 - D lap^2 z on
+    [-1,1] x [-chi,chi] (D > 0: hinged edges, FFFF)."""
     n0 = 0 if bc == "FRFR" else 1
-    modes = [((T0c * (m * np.pi / 2) ** 2 + T0s * (n * np.pi / (2 * chi)) ** 2) / R1, m, n)
-             for m in range(1, 10) for n in range(n0, 16)]
+    modes = []
+    for m in range(1, 10):
+        for n in range(n0, 16):
+            k1, k2 = m * np.pi / 2, n * np.pi / (2 * chi)
+            modes.append(((T0c * k1**2 + T0s * k2**2 + D * (k1**2 + k2**2) ** 2) / R1, m, n))
     return sorted(modes)[:count]
 
 
@@ -297,6 +302,43 @@ def test_invacuo_convergence_order(bc, chi, T):
               f"{[modes[i][1:] for i in keep]} orders {np.round(orders[direction], 3)}")
     for p in orders.values():
         assert np.all((1.9 <= p) & (p <= 2.1))
+
+
+@pytest.mark.parametrize("chi", [1.0, 2.0])
+@pytest.mark.parametrize("D", [1e-3, 3e-2])
+def test_bending_invacuo_frequencies_of_the_hinged_plate(chi, D):
+    """With bending, FFFF: the discrete modes are still the sampled sine modes, and the
+    frequencies converge to those of the pre-tensioned hinged plate at second order."""
+    R1, count, T = 0.7, 6, ANISO
+    modes = analytic_modes("FFFF", chi, *T, R1, count, D=D)
+    errs = []
+    for N in (16, 32, 64):
+        mem, _ = membrane(nu=0.3, T=T, chi=chi, nc=N, ns=int(N * chi), bending=D)
+        got = matched_eigenvalues(mem, "FFFF", R1, modes, count + 4)
+        assert np.all(got[:, 1] >= 1 - 1e-8)
+        errs.append(np.abs(got[:, 0] / np.array([w2 for w2, _, _ in modes]) - 1))
+    orders = np.log2(errs[1] / errs[2])
+    print(f"\nchi={chi} D={D}: errors at 64 {np.round(errs[2], 6)} orders {np.round(orders, 3)}")
+    assert np.all((1.9 <= orders) & (orders <= 2.1))
+
+
+def test_bending_force_and_stiffness_are_the_energy_derivatives():
+    mem, _ = membrane(bending=0.05)
+    r = large_state(mem, seed=3)
+    f, K = mem.force_and_stiffness(r)
+    check_against_fd(mem.energy, r.reshape(-1), -f.reshape(-1), "bending gradient")
+    Kd = K.toarray()
+    assert np.array_equal(Kd, Kd.T)
+    check_against_fd(lambda x: -mem.force(x).reshape(-1), r.reshape(-1), Kd, "bending Jacobian")
+    # bending acts on z alone, and a zero rigidity is the plain membrane bit for bit
+    plain, _ = membrane()
+    r = large_state(plain, seed=3)
+    bent, _ = membrane(bending=0.05)
+    d = (bent.force(r) - plain.force(r))
+    assert np.all(d[..., :2] == 0) and np.abs(d[..., 2]).max() > 0
+    assert np.array_equal(membrane(bending=0.0)[0].force(r), plain.force(r))
+    with pytest.raises(ValueError, match="bending"):
+        Case(R1=1.0, T0=0.3, bending=-1.0)
 
 
 # ----- 4. spanwise reflection symmetry -------------------------------------------------------------

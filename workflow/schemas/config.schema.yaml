@@ -82,6 +82,7 @@ $defs:
       ic: {enum: [skewed, symmetric, flat]}
       R1: {$ref: "#/$defs/positive_or_null"}
       R3: {$ref: "#/$defs/positive"}
+      bending: {$ref: "#/$defs/nonnegative"}
       T0: {$ref: "#/$defs/positive_or_null"}
       T0c: {$ref: "#/$defs/positive_or_null"}
       T0s: {$ref: "#/$defs/positive_or_null"}
@@ -208,6 +209,6 @@ $defs:
             - {type: array, minItems: 1, items: {type: string}}
             - {type: object}
   case_field:
-    enum: [bc, ic, R1, R3, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
+    enum: [bc, ic, R1, R3, bending, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
            n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, tol, max_iter, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
