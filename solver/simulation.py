@@ -256,8 +256,7 @@ class _Run:
                     if c.on_compression == "stop":
                         self.status = "compressed"
                         self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
-                                       f"pretension at t = {I.t:.4g}: the bending-free membrane "
-                                       "is ill-posed under compression")
+                                       f"pretension at t = {I.t:.4g}: {self.compression_note()}")
                         break
                 if bar is not None and on_grid:
                     bar.update(k - bar.n)
@@ -289,6 +288,12 @@ class _Run:
         if cp["min"] is None or T < cp["min"]:
             cp["min"], cp["min_t"] = float(T), float(t)
 
+    def compression_note(self) -> str:
+        if self.case.bending > 0:
+            return (f"the membrane (bending rigidity {self.case.bending:g}) failed under "
+                    "compression")
+        return "the bending-free membrane is ill-posed under compression"
+
     def blame_compression(self) -> None:
         """A failure soon after a compressed step is the compression's (see COMPRESSION_BLAME)."""
         cp = self.compression
@@ -298,8 +303,8 @@ class _Run:
         note = (f"the membrane was compressed (principal tension down to {cp['min']:.3g} at "
                 f"t = {cp['min_t']:.4g}; last compressed at t = {cp['last_t']:.4g})")
         if ago <= COMPRESSION_BLAME:
-            self.reason = (f"{self.status} after compression: {self.reason}; {note}: the "
-                           "bending-free membrane is ill-posed under compression")
+            self.reason = (f"{self.status} after compression: {self.reason}; {note}: "
+                           f"{self.compression_note()}")
             self.status = "compressed"
         else:
             self.reason = f"{self.reason}; earlier {note}"

@@ -110,8 +110,8 @@ def _dense_mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
 def _fluid_key(case: Case) -> Case:
     """The case with its membrane parameters normalized: equal keys share flow operators."""
     return dataclasses.replace(case, R1=1.0, R3=1.0, T0=1.0, T0c=None, T0s=None, nu=0.0,
-                               strain="green_lagrange", ic="symmetric", sigma=1e-5, t_end=1.0,
-                               stop="t_end", stop_growth=100.0, output_every=1, tol=1e-6,
+                               bending=0.0, strain="green_lagrange", ic="symmetric", sigma=1e-5,
+                               t_end=1.0, stop="t_end", stop_growth=100.0, output_every=1, tol=1e-6,
                                max_iter=40)
 
 
