@@ -35,6 +35,7 @@ SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear")
+PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 
 def _sig(x: float) -> float:
@@ -87,6 +88,11 @@ class Case:
             slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
             vortex: the most accurate static threshold, but a spurious short-wave flutter in the
             time domain: for linear thresholds only).
+        pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
+            (default: the unsteady Bernoulli expression per panel from ring-strength differences,
+            Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
+            trailing edge with [p] = 0 there; on the lattice the Bernoulli expression minus its
+            value at the trailing edge, extrapolated linearly from the last two load points).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
         compression_limit, on_compression: the membrane counts as compressed while its smallest
@@ -133,6 +139,7 @@ class Case:
     wake_near: float = 2.0
     fluid_update: str = "per_step"
     panel_scheme: str = "cubic_te"
+    pressure: str = "bernoulli"
     tol: float = 1e-6
     max_iter: int = 40
     max_halvings: int = 6
@@ -281,6 +288,7 @@ def _validate(c: Case) -> None:
     _choice(c, "on_compression", ON_COMPRESSION)
     _choice(c, "fluid_update", FLUID_UPDATES)
     _choice(c, "panel_scheme", PANEL_SCHEMES)
+    _choice(c, "pressure", PRESSURE_FORMS)
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":

@@ -279,7 +279,8 @@ class LinearStep(_MapState):
     the membrane stiffness at the flat pre-strained state (T0c L_c + T0s L_s), A0 the flat body
     influence (n = e_z; the implicit Kutta ring, U dt/2 long, folded into the trailing-edge
     column), S and G1 the stencil's node -> collocation value and d/dalpha1 operators (n_x =
-    -d1 z), Pa the load distribution times the panel areas, Dc the chordwise difference of the
+    -d1 z), Pa the load distribution times the panel areas (times lattice.te_matrix with
+    pressure "te_zero"), Dc the chordwise difference of the
     pressure formula over dc (q1 = U = 1 at the flat state; the spanwise and the normal-turning
     terms are of second order since [p] = 0 there), and w(W) the z velocity at the collocation
     points of the committed wake rows W, by the lattice's own wake layout and kernel
@@ -362,6 +363,10 @@ class LinearStep(_MapState):
         self.S, self.G1 = (sp.csr_matrix(M[:, self.free_z]) for M in (S, G1))
         P = fl.stencil.matrix("distribute")
         self.Pa = (P[self.free_z] @ sp.diags(geo.area.reshape(N))).tocsr()
+        if fl.pressure == "te_zero":  # [p] minus its trailing-edge value (Case.pressure)
+            from .fluid.lattice import te_matrix
+
+            self.Pa = (self.Pa @ te_matrix(nc, ns, fl.scheme)).tocsr()
         D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
         self.Dc = (sp.diags(1.0 / geo.dc.reshape(N)) @ D1).tocsr()
         self.te = np.arange((nc - 1) * ns, N)  # the trailing-edge panels

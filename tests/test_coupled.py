@@ -208,11 +208,16 @@ def test_growth_rate_converges_under_panel_refinement():
     assert (rates[-1] - rates[0]) / rates[-1] < 0.2  # measured 0.175 (cubic: 0.070)
 
 
-def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
+# measured ||J^-1 J_fd - I||: bernoulli 0.0076, te_zero 0.20 (the "te_zero" form moves the last two
+# panels' pressure into every panel of the strip, so the terms the Jacobian leaves out there -
+# the change of the flow's tangential velocity times the bound vorticity - weigh on all panels;
+# quasi-Newton then takes 6 instead of 4 iterations at this state); bounds twice the measured
+@pytest.mark.parametrize("pressure,bound", [("bernoulli", 0.016), ("te_zero", 0.4)])
+def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load and the turning of the normal in n . Q) against a finite-difference
-    # Jacobian of the full coupled residual at a large-deflection state (max|z| > 0.1 at t = 15;
-    # T0 = 0.41 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0080 with the default
+    # Jacobian of the full coupled residual at a large-deflection state (max|z| = 0.17, t <= 15;
+    # T0 = 0.41 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0076 with the default
     # scheme (one-sided "cubic" at T0 = 0.45 = 0.9 T0*: 0.0151, and 0.083 before the n . Q term
     # replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then needed 14
     # iterations per step instead of 5). The bound is twice the measured value.
@@ -222,10 +227,10 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
     from solver.stepper import fd_weights
 
     c = Case(R1=10**-0.5, T0=0.41, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
-             t_end=40.0)
+             t_end=40.0, pressure=pressure)
     I = _Run(c, None).integ
     I.start()
-    while I.t < 15.0:
+    while I.t < 15.0 and np.max(np.abs(I.u[0][I.z_dofs])) < 0.17:  # te_zero grows faster
         I.step()
     assert np.max(np.abs(I.u[0][I.z_dofs])) > 0.1
     t = I.t + I.dt_cur
@@ -241,8 +246,8 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences():
         du[I.free[k]] += 1e-7
         Jfd[:, k] = (I.residual(du, t, U, wa)[0] - g0)[I.free] / 1e-7
     err = np.linalg.norm(sla.lu_solve(F.lu, Jfd) - np.eye(n), 2)
-    print("||J^-1 J_fd - I|| =", err)
-    assert err < 0.016
+    print(pressure, "||J^-1 J_fd - I|| =", err)
+    assert err < bound
 
 
 def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error():

@@ -32,9 +32,10 @@ def case8(bc="FFFF", **kw):
     return Case(**base)
 
 
-@pytest.mark.parametrize("bc,bending", [("FFFF", 0.0), ("FRFR", 0.0), ("FFFF", 0.01)])
-def test_assembled_map_equals_the_actual_step(bc, bending):
-    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending)
+@pytest.mark.parametrize("bc,bending,pressure", [("FFFF", 0.0, "bernoulli"), ("FRFR", 0.0, "bernoulli"),
+                                               ("FFFF", 0.01, "bernoulli"), ("FFFF", 0.0, "te_zero")])
+def test_assembled_map_equals_the_actual_step(bc, bending, pressure):
+    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure)
     sm, ls = StepMap(c), LinearStep(c)
     assert ls.n == sm.n
     x = np.random.default_rng(1).standard_normal(sm.n)

@@ -100,6 +100,30 @@ def test_steady_lift_slope_and_convergence(chi):
     assert abs(richardson / ref - 1) < 0.003  # measured 0.02%, 0.15%, 0.01%
 
 
+def test_te_zero_pressure_vanishes_at_the_trailing_edge_and_costs_half_an_order():
+    """pressure = "te_zero" (the paper's [p](alpha1 = 1) = 0 imposed on the lattice's pressure):
+    the extrapolated trailing-edge value is zero in every strip, and since the lattice's bound
+    vorticity falls like (1 - x)^(1/2) towards the trailing edge, the subtracted value is
+    O(h^(1/2)): the steady lift slope converges to the Bernoulli form's limit at order 1/2 from
+    below (measured -7.0 %, -5.0 %, -3.5 % at 8, 16, 32 chordwise panels; orders 0.49, 0.51)."""
+    from solver.fluid.lattice import te_weights
+
+    s = math.sin(math.radians(5.0))
+    ref = VortexLattice(8, 16, 1.0, 0.05, 20.0).solve_steady(
+        flat_nodes(8, 16, 1.0), v=[0.0, 0.0, -s]).cl / s  # bernoulli: converged chordwise
+    err = []
+    for nc in (8, 16, 32):
+        f = VortexLattice(nc, 16, 1.0, 0.05, 20.0, pressure="te_zero")
+        ev = f.solve_steady(flat_nodes(nc, 16, 1.0), v=[0.0, 0.0, -s])
+        w_last, w_prev = te_weights(f.scheme)
+        te = w_last * ev.dp[-1] + w_prev * ev.dp[-2]
+        assert np.abs(te).max() <= 1e-12 * np.abs(ev.dp).max()
+        err.append(ev.cl / s / ref - 1)
+    assert all(e < 0 for e in err)
+    orders = [math.log2(err[k] / err[k + 1]) for k in range(2)]
+    assert all(0.4 < p < 0.6 for p in orders), orders
+
+
 @pytest.mark.parametrize("chi", [1.0, 2.0])
 def test_inclined_plate_matches_planar_problem(chi):
     # The geometric 5-degree plate (horizontal wake from the trailing edge) differs from the
@@ -298,10 +322,11 @@ def test_wake_bookkeeping_ramped_stream():
 # ----- the linearization for the implicit coupling ---------------------------------------------
 
 
+@pytest.mark.parametrize("pressure", ["bernoulli", "te_zero"])
 @pytest.mark.parametrize("committed", [0, 2])
-def test_flat_z_jacobian_matches_finite_differences(committed):
+def test_flat_z_jacobian_matches_finite_differences(committed, pressure):
     nc, ns, chi, dt, U = 4, 3, 0.8, 0.05, 1.0
-    f = VortexLattice(nc, ns, chi, dt, 5.0, U0=U)
+    f = VortexLattice(nc, ns, chi, dt, 5.0, U0=U, pressure=pressure)
     r0 = flat_nodes(nc, ns, chi)
     for k in range(1, committed + 1):  # flat committed history: Gamma = 0
         f.commit(f.evaluate(r0, np.zeros_like(r0), k * dt, U), k * dt, U)

@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .geometry import flat_nodes, panel_geometry
-from .lattice import Evaluation
+from .lattice import Evaluation, te_matrix
 
 
 def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 1.5):
@@ -36,7 +36,10 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     dG = np.linalg.solve(A0, U * G1 + (c_vel / dt) * S).reshape(nc, ns, Nn)
     d1 = dG.copy()
     d1[1:] -= dG[:-1]
-    dFp = geo.area[..., None] * ((c_gam / dt) * dG + U * d1 / geo.dc[..., None])
+    dp = ((c_gam / dt) * dG + U * d1 / geo.dc[..., None]).reshape(N, Nn)
+    if fl.pressure == "te_zero":
+        dp = te_matrix(nc, ns, fl.scheme) @ dp
+    dFp = geo.area[..., None] * dp.reshape(nc, ns, Nn)
     return fl.stencil.distribute(dFp).reshape(Nn, Nn)
 
 def load_stiffness(fl, r, dp):
@@ -100,7 +103,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
 
     Assembled from sparse panel operators around one dense inverse: with panels p = i*ns + j,
     d[p] = -L dGamma + diag(e_k) S dr_k, dGamma = A^-1 (d rhs / dr_k) dr_k, and the load
-    F_m = -P diag(area n_m) [p], where L = (c_gam/dt) I + diag(q1/dc) D1 + diag(q2/db) D2 (the
+    F_m = -P diag(area n_m) [p] (with pressure "te_zero", [p] -> E [p]: lattice.te_matrix),
+    where L = (c_gam/dt) I + diag(q1/dc) D1 + diag(q2/db) D2 (the
     chordwise and spanwise differences of the pressure formula), S and G1 the node ->
     collocation value and slope operators, P the load distribution and
     e_k = (c_vel/dt)(tau1_k g1/dc + tau2_k g2/db) the tangential-velocity term. So
@@ -125,6 +129,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
     D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
     L = cg * sp.eye(N) + sp.diags(q1 / dc) @ D1 + sp.diags(q2 / db) @ D2
+    E = te_matrix(nc, ns, fl.scheme) if fl.pressure == "te_zero" else sp.eye(N)
+    L = E @ L
     g = ev.gamma
     g1 = (D1 @ g.reshape(N))
     g2 = (D2 @ g.reshape(N))
@@ -146,7 +152,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
         drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
                 + sp.diags(nrm[:, k] * q2 / db) @ E2)
         e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
-        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), sp.diags(e) @ S[:, nodes[k]]))
+        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), E @ sp.diags(e) @ S[:, nodes[k]]))
     for m in range(3):
         Pm = P[nodes[m]]
         W = Pm @ (an[:, m:m + 1] * LAinv)  # (rows of component m, N)

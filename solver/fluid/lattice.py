@@ -77,6 +77,32 @@ STALE_SWEEPS = 4
 
 #: what ``update="..."`` recomputes at every evaluate of a step (see VortexLattice)
 UPDATES = ("iterate", "wake_per_step", "per_step")
+#: the pressure jump's discrete forms (Case.pressure)
+PRESSURE_FORMS = ("bernoulli", "te_zero")
+
+
+def te_weights(scheme: str) -> tuple[float, float]:
+    """(w_last, w_prev): [p] at the trailing edge extrapolated linearly from the load points of
+    the last two panels of a strip, w_last [p]_last + w_prev [p]_prev. The load sits at the
+    collocation point (3/4 panel, 1/4 panel before the trailing edge) or, for the bound-vortex
+    schemes, at the bound vortex (3/4 panel before it)."""
+    d = 0.75 if _PARTS[scheme][1] == "bound" else 0.25
+    return 1.0 + d, -d
+
+
+def te_matrix(nc: int, ns: int, scheme: str):
+    """E (N x N, panels p = i ns + j): [p] minus its trailing-edge value in every strip, the
+    "te_zero" form as a linear map on the per-panel Bernoulli [p] (sparse)."""
+    import scipy.sparse as sp
+
+    w_last, w_prev = te_weights(scheme)
+    row = np.zeros(nc)
+    row[-1] += w_last
+    if nc > 1:
+        row[-2] += w_prev
+    else:
+        row[-1] += w_prev
+    return (sp.eye(nc * ns) - sp.kron(np.outer(np.ones(nc), row), sp.eye(ns))).tocsr()
 
 
 @dataclass(frozen=True)
@@ -141,11 +167,14 @@ class VortexLattice:
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate", scheme="cubic_te"):
+                 wake_near=4.0, update="iterate", scheme="cubic_te", pressure="bernoulli"):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
             raise ValueError("need wake_coarsening >= 0 and wake_near >= 0")
+        if pressure not in PRESSURE_FORMS:
+            raise ValueError(f"pressure {pressure!r} is invalid: allowed {PRESSURE_FORMS}")
+        self.pressure = pressure
         self.update = update
         self.wake_coarsening = float(wake_coarsening)
         self.wake_near = float(wake_near)
@@ -184,7 +213,8 @@ class VortexLattice:
         if case.fluid == "none":
             raise ValueError("case.fluid == 'none': no flow model is built for in-vacuo cases")
         kw = {"wake_coarsening": case.wake_coarsening, "wake_near": case.wake_near,
-              "update": case.fluid_update, "scheme": case.panel_scheme}
+              "update": case.fluid_update, "scheme": case.panel_scheme,
+              "pressure": case.pressure}
         kw.update(kwargs)
         return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kw)
 
@@ -355,6 +385,9 @@ class VortexLattice:
         q1 = np.einsum("ijk,ijk->ij", Q, geo.tau1)
         q2 = np.einsum("ijk,ijk->ij", Q, geo.tau2)
         dp = -(gdot + q1 * d1 / geo.dc + q2 * d2 / geo.db)
+        if self.pressure == "te_zero":  # the paper's [p](alpha1 = 1) = 0 (Case.pressure)
+            w_last, w_prev = te_weights(self.scheme)
+            dp = dp - (w_last * dp[-1] + w_prev * (dp[-2] if nc > 1 else dp[-1]))[None, :]
         force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
         lift = float(force[..., 2].sum())
         cl = lift / (0.5 * U * U * 4.0 * self.chi) if U != 0 else math.nan
