@@ -43,8 +43,15 @@ def steady(a, out):
 
 
 def thresholds(a, out):
+    """The static problem (A_s - K_b) z = T0 L z (solver.linear): its largest real eigenvalue
+    (the divergence threshold T0*) and its eigenvalue of largest real part (with "te_zero" a
+    complex pair: no static divergence on the lattice; its zero eigenvalues are the strip-constant
+    pressures that the trailing-edge subtraction removes)."""
+    import numpy as np
+    import scipy.linalg as sla
+
     from solver import Case
-    from solver.linear import divergence_threshold
+    from solver.linear import divergence_threshold, laplacian_stiffness, steady_aero_stiffness
 
     for bc in ("FFFF", "FRFR"):
         for n in (8, 12, 16, 20):
@@ -52,6 +59,11 @@ def thresholds(a, out):
             for pr in FORMS:
                 c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, pressure=pr)
                 res[pr] = divergence_threshold(c)[0]
+                A, free = steady_aero_stiffness(c)
+                w = sla.eigvals(A, laplacian_stiffness(c, free))
+                w = w[np.isfinite(w)]
+                lead = w[np.argmax(w.real)]
+                res[pr + "_leading"] = [float(lead.real), float(abs(lead.imag))]
             emit(res, out)
 
 
