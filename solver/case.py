@@ -34,7 +34,7 @@ STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
-PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear")
+PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 
@@ -87,7 +87,9 @@ class Case:
             skewed start at 20 x 40), ``"bilinear"`` (the first scheme: bilinear panel-average
             slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
             vortex: the most accurate static threshold, but a spurious short-wave flutter in the
-            time domain: for linear thresholds only).
+            time domain: for linear thresholds only) or ``"split_te"`` (as cubic_te, the
+            pressure's chordwise convective part on the bound vortex and the rest at the
+            collocation point: docs/fidelity.md).
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
@@ -289,6 +291,8 @@ def _validate(c: Case) -> None:
     _choice(c, "fluid_update", FLUID_UPDATES)
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     _choice(c, "pressure", PRESSURE_FORMS)
+    if c.pressure == "te_zero" and c.panel_scheme == "split_te":
+        _fail("pressure", c.pressure, "'bernoulli' with panel_scheme 'split_te'")
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":

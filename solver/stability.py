@@ -367,6 +367,11 @@ class LinearStep(_MapState):
             from .fluid.lattice import te_matrix
 
             self.Pa = (self.Pa @ te_matrix(nc, ns, fl.scheme)).tocsr()
+        # the convective part's distribution (split_te: from the bound vortices)
+        self.Pc = self.Pa
+        if fl.stencil.split:
+            PB = fl.stencil.matrix("distribute_bound")
+            self.Pc = (PB[self.free_z] @ sp.diags(geo.area.reshape(N))).tocsr()
         D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
         self.Dc = (sp.diags(1.0 / geo.dc.reshape(N)) @ D1).tocsr()
         self.te = np.arange((nc - 1) * ns, N)  # the trailing-edge panels
@@ -390,7 +395,7 @@ class LinearStep(_MapState):
         rm = self.m * (a[0] * Zp + a[1] * Z0 + a[2] * Z1 + a[3] * Z2) + self.K @ Zp
         if self.fluid is None:
             return rm
-        rm = rm - self.Pa @ (b[0] * Gp + b[1] * G0 + b[2] * G1 + self.Dc @ Gp)
+        rm = rm - self.Pa @ (b[0] * Gp + b[1] * G0 + b[2] * G1) - self.Pc @ (self.Dc @ Gp)
         rf = (_dense_mv(self.A0, Gp) - self.G1 @ Zp - self.S @ (b[0] * Zp + b[1] * Z0 + b[2] * Z1)
               + self.wake_w(W))
         return np.concatenate([rm, rf])
@@ -408,7 +413,7 @@ class LinearStep(_MapState):
         Mzz[np.diag_indices_from(Mzz)] += ca * self.m
         if self.fluid is None:
             return Mzz
-        Mzg = -(self.Pa @ (cb * sp.eye(self.N) + ck * self.Dc)).toarray()
+        Mzg = -(cb * self.Pa + ck * (self.Pc @ self.Dc)).toarray()
         Mgz = (-ck * self.G1 - cb * self.S).toarray()
         Mgg = (ck * self.A0).astype(dtype)
         if sigma is not None:
@@ -473,7 +478,7 @@ class LinearStep(_MapState):
         if self.fluid is None:
             return zz.solve
         nz = self.nz
-        Mzg = (-(self.Pa @ (cb * sp.eye(self.N) + ck * self.Dc))).astype(dtype).tocsr()
+        Mzg = (-(cb * self.Pa + ck * (self.Pc @ self.Dc))).astype(dtype).tocsr()
         Mgz = (-ck * self.G1 - cb * self.S).astype(dtype).tocsr()
         Sg = (ck * self.A0).astype(dtype)
         Sg[:, self.te] += self.B(sigma)

@@ -211,9 +211,14 @@ def test_growth_rate_converges_under_panel_refinement():
 # measured ||J^-1 J_fd - I||: bernoulli 0.0076, te_zero 0.20 (the "te_zero" form moves the last two
 # panels' pressure into every panel of the strip, so the terms the Jacobian leaves out there -
 # the change of the flow's tangential velocity times the bound vorticity - weigh on all panels;
-# quasi-Newton then takes 6 instead of 4 iterations at this state); bounds twice the measured
-@pytest.mark.parametrize("pressure,bound", [("bernoulli", 0.016), ("te_zero", 0.4)])
-def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, bound):
+# quasi-Newton then takes 6 instead of 4 iterations at this state); split_te 0.036 (the
+# follower-load term keeps the collocation point's corner weights for both parts of the load);
+# bounds twice the measured
+@pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.016),
+                                                   ("te_zero", "cubic_te", 0.4),
+                                                   ("bernoulli", "split_te", 0.072)])
+def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme,
+                                                                              bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load and the turning of the normal in n . Q) against a finite-difference
     # Jacobian of the full coupled residual at a large-deflection state (max|z| = 0.17, t <= 15;
@@ -227,7 +232,7 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pr
     from solver.stepper import fd_weights
 
     c = Case(R1=10**-0.5, T0=0.41, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
-             t_end=40.0, pressure=pressure)
+             t_end=40.0, pressure=pressure, panel_scheme=scheme)
     I = _Run(c, None).integ
     I.start()
     while I.t < 15.0 and np.max(np.abs(I.u[0][I.z_dofs])) < 0.17:  # te_zero grows faster
@@ -246,7 +251,7 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pr
         du[I.free[k]] += 1e-7
         Jfd[:, k] = (I.residual(du, t, U, wa)[0] - g0)[I.free] / 1e-7
     err = np.linalg.norm(sla.lu_solve(F.lu, Jfd) - np.eye(n), 2)
-    print(pressure, "||J^-1 J_fd - I|| =", err)
+    print(pressure, scheme, "||J^-1 J_fd - I|| =", err)
     assert err < bound
 
 

@@ -14,6 +14,8 @@ and the membrane.
 * In vacuo the eigenvalues are the membrane's modes through the stepper's BDF relation.
 """
 
+import math
+
 import numpy as np
 import pytest
 
@@ -32,10 +34,13 @@ def case8(bc="FFFF", **kw):
     return Case(**base)
 
 
-@pytest.mark.parametrize("bc,bending,pressure", [("FFFF", 0.0, "bernoulli"), ("FRFR", 0.0, "bernoulli"),
-                                               ("FFFF", 0.01, "bernoulli"), ("FFFF", 0.0, "te_zero")])
-def test_assembled_map_equals_the_actual_step(bc, bending, pressure):
-    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure)
+@pytest.mark.parametrize("bc,bending,pressure,scheme", [
+    ("FFFF", 0.0, "bernoulli", "cubic_te"), ("FRFR", 0.0, "bernoulli", "cubic_te"),
+    ("FFFF", 0.01, "bernoulli", "cubic_te"), ("FFFF", 0.0, "te_zero", "cubic_te"),
+    ("FRFR", 0.0, "bernoulli", "split_te")])
+def test_assembled_map_equals_the_actual_step(bc, bending, pressure, scheme):
+    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure,
+              panel_scheme=scheme)
     sm, ls = StepMap(c), LinearStep(c)
     assert ls.n == sm.n
     x = np.random.default_rng(1).standard_normal(sm.n)
@@ -231,3 +236,38 @@ def test_a_failed_point_is_a_row_and_the_line_goes_on(monkeypatch):
     out = compute_line(line, progress=lambda m: None)
     (x,) = out["crossings"]
     assert x["status"] == "ok" and 0.3 < x["critical"] < 1.5 and x["crossing"] in ("divergence", "flutter")
+
+
+def generalized_aero_force(n, omega, scheme):
+    """phi^T F(omega) / phi: the lattice's linear load on the smooth first membrane mode phi
+    (FFFF, chi = 1, n x 16 panels) oscillating at angular frequency omega (the map's own
+    reduced flow rows at sigma = exp(i omega dt)): real part the aerodynamic stiffness, imaginary
+    part the aerodynamic damping."""
+    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=16, panel_scheme=scheme))
+    i, j = np.unravel_index(m.free_z, m.shape_nodes)
+    phi = np.sin(np.pi * i / n) * np.sin(np.pi * j / 16)
+    s = np.exp(1j * omega * m.dt)
+    ck, _, cb = m._coefficients(s)
+    Mgg = (ck * m.A0).astype(complex)
+    Mgg[:, m.te] += m.B(s)
+    G = np.linalg.solve(Mgg, (ck * m.G1 + cb * m.S) @ phi)
+    return complex(phi @ (m.Pa @ (cb * G) + m.Pc @ (ck * (m.Dc @ G))) / s)
+
+
+def test_split_te_places_both_parts_of_the_pressure_at_second_order():
+    """The aerodynamic stiffness (omega = 0) and damping (omega = 0.23, the near-boundary flutter
+    mode) of a smooth mode against chordwise refinement 16, 32, 64. cubic_te applies the
+    convective part (q1 x the bound vortex, at the 1/4 line) at the 3/4 point: its stiffness is
+    first order (measured 1.924, 1.991, 2.022: order 1.08); split_te puts that part on the bound
+    vortex and the wake's first line on the trailing edge: stiffness order 1.9 (2.0450, 2.0507,
+    2.0522), damping order 1.4 (-0.0447, -0.0476, -0.0487), both to the same limits (2.053,
+    -0.049) (docs/fidelity.md)."""
+    def order(v):
+        return math.log2(abs(v[1] - v[0]) / abs(v[2] - v[1]))
+
+    ns = (16, 32, 64)
+    old = [generalized_aero_force(n, 0.0, "cubic_te").real for n in ns]
+    new = [generalized_aero_force(n, 0.0, "split_te").real for n in ns]
+    damp = [generalized_aero_force(n, 0.23, "split_te").imag for n in ns]
+    assert 0.9 < order(old) < 1.3 and order(new) > 1.7 and order(damp) > 1.2
+    assert abs(new[2] - old[2]) < 0.04 and abs(new[2] - new[1]) < 0.1 * abs(old[2] - old[1])

@@ -322,11 +322,12 @@ def test_wake_bookkeeping_ramped_stream():
 # ----- the linearization for the implicit coupling ---------------------------------------------
 
 
-@pytest.mark.parametrize("pressure", ["bernoulli", "te_zero"])
+@pytest.mark.parametrize("pressure,scheme", [("bernoulli", "cubic_te"), ("te_zero", "cubic_te"),
+                                             ("bernoulli", "split_te")])
 @pytest.mark.parametrize("committed", [0, 2])
-def test_flat_z_jacobian_matches_finite_differences(committed, pressure):
+def test_flat_z_jacobian_matches_finite_differences(committed, pressure, scheme):
     nc, ns, chi, dt, U = 4, 3, 0.8, 0.05, 1.0
-    f = VortexLattice(nc, ns, chi, dt, 5.0, U0=U, pressure=pressure)
+    f = VortexLattice(nc, ns, chi, dt, 5.0, U0=U, pressure=pressure, scheme=scheme)
     r0 = flat_nodes(nc, ns, chi)
     for k in range(1, committed + 1):  # flat committed history: Gamma = 0
         f.commit(f.evaluate(r0, np.zeros_like(r0), k * dt, U), k * dt, U)

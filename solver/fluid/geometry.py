@@ -115,7 +115,7 @@ def distribute_to_nodes(f_panel):
 
 
 #: panel schemes (``VortexLattice(scheme=...)``, ``Case.panel_scheme``)
-SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear")
+SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
 #: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
 TIP_INSET = 0.25
 #: (kinematics, load point, tip inset, interpolation order of the trailing-edge panel) of each
@@ -123,7 +123,19 @@ TIP_INSET = 0.25
 _PARTS = {"cubic_te": ("cubic", "colloc", TIP_INSET, 2),
           "cubic": ("cubic", "colloc", TIP_INSET, None),
           "bound_cubic": ("cubic", "bound", TIP_INSET, None),
-          "bilinear": ("bilinear", "colloc", 0.0, None)}
+          "bilinear": ("bilinear", "colloc", 0.0, None),
+          "split_te": ("cubic", "split", TIP_INSET, 2)}
+#: where the wake's first line (the last ring's trailing segment) sits behind the trailing
+#: edge, in panel lengths h1: the classic lattice's quarter panel, or (split_te) the trailing
+#: edge itself, where the continuum sheds its vorticity (the steady problem is the same: that
+#: line carries no vorticity in steady flow; in unsteady flow the quarter panel is an O(h)
+#: error of the aerodynamic damping, docs/fidelity.md)
+WAKE_OFFSET = {"split_te": 0.0}
+
+
+def wake_offset(scheme: str) -> float:
+    """The first wake line's distance behind the trailing edge, in units of h1."""
+    return WAKE_OFFSET.get(scheme, 0.25)
 
 
 def _lagrange(x, xp, lo, p):
@@ -173,6 +185,16 @@ class Stencil:
     (within 0.4 % at 20 x 40 for every bc and chi), but in the time domain it has a spurious
     short-wave flutter above T0* (FFFF, R1 = 1, 1.25 T0* grows at 8 x 8 and 16 x 16): for the
     linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
+
+    ``"split_te"``: as "cubic_te", with the wake's first line on the trailing edge (not a quarter
+    panel behind it: ``wake_offset``), and the pressure's two parts acting where they live: the
+    unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
+    collocation point) through the transpose of the kinematic interpolation as in "cubic_te",
+    the chordwise convective part (q1 times the bound vortex's strength) on the bound vortex
+    (1/4 line) through the transpose of its linear interpolation (``distribute_bound``). Each of
+    "cubic_te" and "bound_cubic" misplaces one of the two by h/2: the first-order error of the
+    aerodynamic stiffness (cubic_te) or damping (bound_cubic) of smooth modes
+    (docs/fidelity.md).
     """
 
     def __init__(self, nc: int, ns: int, scheme: str):
@@ -203,16 +225,19 @@ class Stencil:
                 self.c_der[-1] = np.r_[d, np.zeros(p - q)]
         # load point: the collocation point (the same interpolation as the kinematics) or the
         # bound vortex (1/4 line, linear between the panel's node rows)
-        if load == "colloc":
+        b_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
+        b_val = np.tile([0.75, 0.25], (nc, 1))
+        self.split = load == "split"
+        if load in ("colloc", "split"):
             self.l_idx, self.l_val = self.c_idx, self.c_val
         else:
-            self.l_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
-            self.l_val = np.tile([0.75, 0.25], (nc, 1))
+            self.l_idx, self.l_val = b_idx, b_val
         # the same stencils as dense (nc, nc+1) row -> panel matrices: one matmul each (a
         # scatter with np.add.at was 6x slower on the Jacobian's (nc, ns, 3, 3 Nn) loads)
         self.C = self._dense(self.c_idx, self.c_val)
         self.D = self._dense(self.c_idx, self.c_der)
         self.L = self._dense(self.l_idx, self.l_val)
+        self.LB = self._dense(b_idx, b_val)  # the bound vortex (split: the convective part)
 
     # chordwise (axis 0) stencils and their transposes
     def _dense(self, idx, w):
@@ -276,23 +301,31 @@ class Stencil:
         middle of the bound-vortex segment)."""
         if self.scheme == "bilinear":
             return distribute_to_nodes(g)
+        return self._distribute(g, self.L)
+
+    def distribute_bound(self, g):
+        """Panel loads acting on the bound vortices (1/4 lines) -> node loads."""
+        return self._distribute(g, self.LB)
+
+    def _distribute(self, g, M):
         h = 0.5 * g
         s = np.zeros((g.shape[0], g.shape[1] + 1) + g.shape[2:])
         s[:, :-1] += h
         s[:, 1:] += h
-        return self.lines_t(self._chord_t(s, self.L))
+        return self.lines_t(self._chord_t(s, M))
 
     def matrix(self, name: str):
         """The linear map ``name`` as a sparse matrix, built once per stencil: ``"colloc"``,
         ``"colloc_d1"``, ``"colloc_d2"`` (nodes -> collocation points, N x Nn) or ``"distribute"``
-        (panel loads -> node loads, Nn x N); nodes i*(ns+1)+j, panels i*ns+j."""
+        (panel loads -> node loads, Nn x N), ``"distribute_bound"`` (the same from the bound
+        vortices); nodes i*(ns+1)+j, panels i*ns+j."""
         if name not in self._matrices:
             import scipy.sparse as sp
 
             nc, ns = self.nc, self.ns
             N, Nn = nc * ns, (nc + 1) * (ns + 1)
-            if name == "distribute":
-                M = self.distribute(np.eye(N).reshape(nc, ns, N)).reshape(Nn, N)
+            if name in ("distribute", "distribute_bound"):
+                M = getattr(self, name)(np.eye(N).reshape(nc, ns, N)).reshape(Nn, N)
             elif name in ("colloc", "colloc_d1", "colloc_d2"):
                 M = getattr(self, name)(np.eye(Nn).reshape(nc + 1, ns + 1, Nn)).reshape(N, Nn)
             else:
@@ -306,7 +339,7 @@ class Stencil:
         rings = np.empty_like(rl)
         rings[:-1] = 0.75 * rl[:-1] + 0.25 * rl[1:]
         rings[-1] = rl[-1]
-        rings[-1, :, 0] += 0.25 * h1
+        rings[-1, :, 0] += wake_offset(self.scheme) * h1
         colloc = self.colloc(r)
         e1 = self.colloc_d1(r)
         e2 = self.colloc_d2(r)

@@ -36,7 +36,12 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     dG = np.linalg.solve(A0, U * G1 + (c_vel / dt) * S).reshape(nc, ns, Nn)
     d1 = dG.copy()
     d1[1:] -= dG[:-1]
-    dp = ((c_gam / dt) * dG + U * d1 / geo.dc[..., None]).reshape(N, Nn)
+    unsteady = (c_gam / dt) * dG
+    conv = U * d1 / geo.dc[..., None]
+    if fl.stencil.split:  # split_te: the convective part on the bound vortex
+        return (fl.stencil.distribute(geo.area[..., None] * unsteady)
+                + fl.stencil.distribute_bound(geo.area[..., None] * conv)).reshape(Nn, Nn)
+    dp = (unsteady + conv).reshape(N, Nn)
     if fl.pressure == "te_zero":
         dp = te_matrix(nc, ns, fl.scheme) @ dp
     dFp = geo.area[..., None] * dp.reshape(nc, ns, Nn)
@@ -128,15 +133,20 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     # chordwise backward difference (row 0: itself) and spanwise central difference (zero pad)
     D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
     D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
-    L = cg * sp.eye(N) + sp.diags(q1 / dc) @ D1 + sp.diags(q2 / db) @ D2
+    split = fl.stencil.split  # split_te: the convective part (q1 D1) on the bound vortex
+    Lc = sp.diags(q1 / dc) @ D1
+    L = cg * sp.eye(N) + sp.diags(q2 / db) @ D2 + (0 if split else Lc)
     E = te_matrix(nc, ns, fl.scheme) if fl.pressure == "te_zero" else sp.eye(N)
     L = E @ L
     g = ev.gamma
     g1 = (D1 @ g.reshape(N))
     g2 = (D2 @ g.reshape(N))
     # (N, N); in the result's precision (single: half the time; the Jacobian is approximate)
-    LAinv = np.asarray(L @ np.linalg.inv(A.astype(dtype)))
+    Ainv = np.linalg.inv(A.astype(dtype))
+    LAinv = np.asarray(L @ Ainv)
+    LcAinv = np.asarray(Lc @ Ainv) if split else None
     P = fl.stencil.matrix("distribute")
+    PB = fl.stencil.matrix("distribute_bound") if split else None
     an = (geo.area[..., None] * geo.normal).reshape(N, 3)
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
     dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)
@@ -151,16 +161,25 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     for k in range(3):
         drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
                 + sp.diags(nrm[:, k] * q2 / db) @ E2)
-        e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
-        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), E @ sp.diags(e) @ S[:, nodes[k]]))
+        e1 = cv * tau1[:, k] * g1 / dc
+        e = cv * tau2[:, k] * g2 / db + (0 if split else e1)
+        eS = E @ sp.diags(e) @ S[:, nodes[k]]
+        eSb = sp.diags(e1) @ S[:, nodes[k]] if split else None
+        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), eS, eSb))
     for m in range(3):
         Pm = P[nodes[m]]
         W = Pm @ (an[:, m:m + 1] * LAinv)  # (rows of component m, N)
+        if split:
+            W = W + PB[nodes[m]] @ (an[:, m:m + 1] * LcAinv)
         WT = np.ascontiguousarray(W.T)
         Pan = Pm @ sp.diags(an[:, m])
+        PBan = PB[nodes[m]] @ sp.diags(an[:, m]) if split else None
         for k in range(3):
-            drhsT, eS = cols[k]
-            J[np.ix_(sel[m], sel[k])] = (drhsT @ WT).T - (Pan @ eS).toarray()
+            drhsT, eS, eSb = cols[k]
+            blk = (drhsT @ WT).T - (Pan @ eS).toarray()
+            if split:
+                blk -= (PBan @ eSb).toarray()
+            J[np.ix_(sel[m], sel[k])] = blk
     Ls = load_stiffness(fl, r, ev.dp)[dofs][:, dofs].tocoo()
     Ls.sum_duplicates()
     J[Ls.row, Ls.col] += Ls.data.astype(dtype)

@@ -65,7 +65,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import biot_savart as bs
-from .geometry import _PARTS, W_LEAD, W_TRAIL, PanelGeometry, Stencil, panel_geometry
+from .geometry import (_PARTS, W_LEAD, W_TRAIL, PanelGeometry, Stencil, panel_geometry,
+                       wake_offset)
 from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
 
 #: iterative-refinement sweeps allowed before a fresh LU of the influence matrix is taken
@@ -174,6 +175,8 @@ class VortexLattice:
             raise ValueError("need wake_coarsening >= 0 and wake_near >= 0")
         if pressure not in PRESSURE_FORMS:
             raise ValueError(f"pressure {pressure!r} is invalid: allowed {PRESSURE_FORMS}")
+        if pressure == "te_zero" and scheme == "split_te":
+            raise ValueError("pressure 'te_zero' is not available with scheme 'split_te'")
         self.pressure = pressure
         self.update = update
         self.wake_coarsening = float(wake_coarsening)
@@ -238,8 +241,9 @@ class VortexLattice:
         return self.sheet.n_rows
 
     def wake(self, D: float | None = None):
-        """Committed wake: (x offsets of its lines behind x_TE + h1/4, newest first, shape
-        (rows+1,); strengths (rows, ns)), at distance D (default: the last commit)."""
+        """Committed wake: (x offsets of its lines behind the first wake line, x_TE + h1/4
+        (split_te: x_TE), newest first, shape (rows+1,); strengths (rows, ns)), at distance D
+        (default: the last commit)."""
         return self.sheet.offsets(self._D_last if D is None else D)
 
     def get_state(self) -> dict:
@@ -289,7 +293,7 @@ class VortexLattice:
 
     def _wake_nodes(self, r, offsets):
         line = self.stencil.lines(r[-1:])[0].copy()
-        line[:, 0] += 0.25 * self.h1
+        line[:, 0] += wake_offset(self.scheme) * self.h1
         nodes = np.repeat(line[None], len(offsets), axis=0)
         nodes[..., 0] += offsets[:, None]
         return nodes
@@ -384,11 +388,17 @@ class VortexLattice:
         d2 = 0.5 * (gpad[:, 2:] - gpad[:, :-2])
         q1 = np.einsum("ijk,ijk->ij", Q, geo.tau1)
         q2 = np.einsum("ijk,ijk->ij", Q, geo.tau2)
-        dp = -(gdot + q1 * d1 / geo.dc + q2 * d2 / geo.db)
+        conv = q1 * d1 / geo.dc  # the chordwise convective part: q1 x the bound vortex
+        dp = -(gdot + conv + q2 * d2 / geo.db)
         if self.pressure == "te_zero":  # the paper's [p](alpha1 = 1) = 0 (Case.pressure)
             w_last, w_prev = te_weights(self.scheme)
             dp = dp - (w_last * dp[-1] + w_prev * (dp[-2] if nc > 1 else dp[-1]))[None, :]
-        force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
+        if self.stencil.split:  # split_te: the convective part on the bound vortex
+            an = geo.area[..., None] * geo.normal
+            force = (self.stencil.distribute(-(dp + conv)[..., None] * an)
+                     + self.stencil.distribute_bound(conv[..., None] * an))
+        else:
+            force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
         lift = float(force[..., 2].sum())
         cl = lift / (0.5 * U * U * 4.0 * self.chi) if U != 0 else math.nan
         t5 = tm()

@@ -105,7 +105,7 @@ $defs:
       wake_coarsening: {$ref: "#/$defs/nonnegative"}
       wake_near: {$ref: "#/$defs/nonnegative"}
       fluid_update: {enum: [per_step, wake_per_step, iterate]}
-      panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear]}
+      panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear, split_te]}
       pressure: {enum: [bernoulli, te_zero]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
