@@ -8,10 +8,10 @@ the compression? Per run: status, t reached, compression record, wall time.
 """
 
 import argparse
-import json
 import time
 
 from solver import Case, simulate
+from jsonl import emit, open_out
 
 # (bc, chi, R1, T0, nu, t at which the bending-free run failed), config/paper_check.yaml
 CASES = [("FFFF", 4.0, 1.0, 10**-0.3, 0.0, 16.75), ("FFFF", 2.0, 1.0, 10**-0.5, 0.0, 2.09),
@@ -25,7 +25,7 @@ def main():
     ap.add_argument("--extra", type=float, default=10.0, help="time units past the failure")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     for D in a.D:
         for k in a.cases:
             bc, chi, R1, T0, nu, t_fail = CASES[k]
@@ -42,10 +42,7 @@ def main():
                    "compressed_min": at.get("compressed_min"),
                    "max_abs_z": float(abs(ds.r.sel(xyz="z")).max()),
                    "reason": at.get("reason", ""), "wall_s": round(time.perf_counter() - t0, 1)}
-            print(json.dumps(res, default=str), flush=True)
-            if out:
-                out.write(json.dumps(res, default=str) + "\n")
-                out.flush()
+            emit(res, out)
 
 
 if __name__ == "__main__":

@@ -8,12 +8,12 @@ Each line: bc, R1, n, the scan, the crossing (critical T0, kind, frequency) and 
 """
 
 import argparse
-import json
 import math
 import time
 
 from solver import Case
 from solver.stability import crossing, point
+from jsonl import emit, open_out
 
 SCAN = [10**-0.75, 10**-0.5, 10**-0.25, 1.0, 10**0.25, 10**0.5]
 
@@ -25,7 +25,7 @@ def main():
     ap.add_argument("--bc", nargs="*", default=["FFFF", "FRFR"])
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     for n in a.n:
         for bc in a.bc:
             for R1 in a.R1:
@@ -49,10 +49,7 @@ def main():
                                    symmetric=x["symmetric"])
                         break
                 res["wall_s"] = round(time.perf_counter() - t0, 1)
-                print(json.dumps(res), flush=True)
-                if out:
-                    out.write(json.dumps(res) + "\n")
-                    out.flush()
+                emit(res, out)
 
 
 if __name__ == "__main__":

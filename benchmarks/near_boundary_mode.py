@@ -7,11 +7,11 @@ leading oscillatory mode of FFFF, chi = 1, nu = 0 at (R1, T0) on n x (span_facto
 """
 
 import argparse
-import json
 import time
 
 from solver import Case
 from solver.stability import modes
+from jsonl import emit, open_out
 
 
 def main():
@@ -25,7 +25,7 @@ def main():
     ap.add_argument("--max-frequency", type=float, default=2.0)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     for n in a.n:
         c = Case(bc=a.bc, R1=a.R1, T0=10**a.log_T0, n_chord=n, n_span=a.n_span or int(round(a.span_factor * n)))
         t0 = time.perf_counter()
@@ -37,10 +37,7 @@ def main():
                                bool(osc.symmetric.iloc[0])] if len(osc) else None,
                "modes": df[["growth_rate", "frequency"]].round(5).values.tolist(),
                "wall_s": round(time.perf_counter() - t0, 1)}
-        print(json.dumps(res), flush=True)
-        if out:
-            out.write(json.dumps(res) + "\n")
-            out.flush()
+        emit(res, out)
 
 
 if __name__ == "__main__":

@@ -14,19 +14,15 @@ extrapolated from the last two load points. Writes JSON lines (stdout, --out).
 """
 
 import argparse
-import json
 import math
 import time
+
+from jsonl import emit, open_out
 
 FORMS = ("bernoulli", "te_zero")
 LONG = [10**-2, 10**-1.5, 10**-1]
 
 
-def emit(res, out):
-    print(json.dumps(res), flush=True)
-    if out:
-        out.write(json.dumps(res) + "\n")
-        out.flush()
 
 
 def steady(a, out):
@@ -106,7 +102,7 @@ def main():
     ap.add_argument("--pressure", default="te_zero", choices=FORMS)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     {"steady": steady, "thresholds": thresholds, "engine": engine, "long": long}[a.what](a, out)
 
 

@@ -11,7 +11,6 @@ and 0.23, n x 16; mode and boundary: the linear engine, FFFF chi = 1 nu = 0, n x
 """
 
 import argparse
-import json
 import math
 import sys
 import time
@@ -19,16 +18,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from jsonl import emit, open_out  # noqa: E402
 from solver import Case  # noqa: E402
 
 SCHEMES = ("cubic_te", "split_te")
 
 
-def emit(res, out):
-    print(json.dumps(res), flush=True)
-    if out:
-        out.write(json.dumps(res) + "\n")
-        out.flush()
 
 
 def main():
@@ -38,7 +33,7 @@ def main():
     ap.add_argument("--R1", type=float, default=1.0)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     if a.what == "thresholds":
         from solver.linear import divergence_threshold
 

@@ -13,12 +13,12 @@ PYTHONPATH pointing at each). Writes one JSON line per point.
 """
 
 import argparse
-import json
 import time
 
 from solver import Case, simulate
 from solver.stability import point
 from solver.study.outcomes import classify
+from jsonl import emit, open_out
 
 POINTS = [  # bc, chi, nu, R1, log10 T0
     ("FFFF", 1.0, 0.0, 1.0, -0.25), ("FFFF", 1.0, 0.0, 1.0, -0.3), ("FFFF", 1.0, 0.0, 10**-1.5, -0.5),
@@ -43,7 +43,7 @@ def main():
     a = ap.parse_args()
     n = a.n_chord
     simulate(Case(R1=1.0, T0=0.3, n_chord=4, n_span=4, ic="symmetric", t_end=0.5))  # JIT
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     points = [POINTS[k] for k in (QUICK if a.quick else range(len(POINTS)))]
     for bc, chi, nu, R1, lt in points + (HEAVY if a.heavy else []):
         c = Case(bc=bc, chi=chi, nu=nu, R1=R1, T0=10.0**lt, n_chord=n, n_span=2 * n, ic="symmetric",
@@ -57,10 +57,7 @@ def main():
                "complete_below_frequency": rec["complete_below_frequency"],
                "n_solves": rec["n_solves"]}
         if a.eigen_only:
-            print(json.dumps(res), flush=True)
-            if out:
-                out.write(json.dumps(res) + "\n")
-                out.flush()
+            emit(res, out)
             continue
         t0 = time.perf_counter()
         ds = simulate(c)
@@ -74,10 +71,7 @@ def main():
                "td_t_reached": float(ds.attrs.get("t_reached", float("nan"))),
                "td_stability": row["stability"], "td_instability": row["instability"],
                "td_growth_rate": row["growth_rate"], "ratio": round(t_eig / t_td, 3)}
-        print(json.dumps(res), flush=True)
-        if out:
-            out.write(json.dumps(res) + "\n")
-            out.flush()
+        emit(res, out)
 
 
 if __name__ == "__main__":

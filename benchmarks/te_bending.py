@@ -10,7 +10,6 @@ quarter chord), and the static divergence threshold T0* (solver.linear) of the s
 """
 
 import argparse
-import json
 import time
 
 import numpy as np
@@ -18,6 +17,7 @@ import numpy as np
 from solver import Case
 from solver.linear import divergence_threshold
 from solver.stability import mode_shapes
+from jsonl import emit, open_out
 
 
 def main():
@@ -30,7 +30,7 @@ def main():
     ap.add_argument("--T0", type=float, default=0.2)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    out = open(a.out, "a") if a.out else None
+    out = open_out(a.out)
     for D in a.D:
         for n in a.n:
             ns = n if a.n_span is None else a.n_span
@@ -46,10 +46,7 @@ def main():
                    "last_quarter_share": float((z[a1 > 0.5] ** 2).sum() / (z**2).sum()),
                    "T0_star": divergence_threshold(c)[0],
                    "wall_s": round(time.perf_counter() - t0, 1)}
-            print(json.dumps(res), flush=True)
-            if out:
-                out.write(json.dumps(res) + "\n")
-                out.flush()
+            emit(res, out)
 
 
 if __name__ == "__main__":

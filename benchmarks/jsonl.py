@@ -1,0 +1,18 @@
+"""JSON-lines output of the benchmark scripts: one result per line, on stdout and appended to
+an optional file (the ``--out FILE`` of each script)."""
+
+import json
+
+
+def open_out(path):
+    """The file to append results to, or None."""
+    return open(path, "a") if path else None
+
+
+def emit(res: dict, out=None) -> None:
+    """Print one result as a JSON line (flushed) and append it to ``out`` if given."""
+    line = json.dumps(res, default=str)
+    print(line, flush=True)
+    if out:
+        out.write(line + "\n")
+        out.flush()
