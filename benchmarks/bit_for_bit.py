@@ -54,7 +54,9 @@ def compare(a, b) -> int:
                 print("DIFF", os.path.basename(pa), v)
         keys = {k for k in set(A.attrs) | set(B.attrs) if "wall" not in k and "timings" not in k}
         for k in sorted(keys):
-            if A.attrs.get(k) != B.attrs.get(k):
+            va, vb = A.attrs.get(k), B.attrs.get(k)
+            if va != vb and not (isinstance(va, float) and isinstance(vb, float)
+                                 and np.isnan(va) and np.isnan(vb)):
                 bad += 1
                 print("ATTR DIFF", os.path.basename(pa), k)
     print("differences:", bad)

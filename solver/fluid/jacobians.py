@@ -135,9 +135,13 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
     split = fl.stencil.split  # split_te: the convective part (q1 D1) on the bound vortex
     Lc = sp.diags(q1 / dc) @ D1
-    L = cg * sp.eye(N) + sp.diags(q2 / db) @ D2 + (0 if split else Lc)
-    E = te_matrix(nc, ns, fl.scheme) if fl.pressure == "te_zero" else sp.eye(N)
-    L = E @ L
+    if split:
+        L = cg * sp.eye(N) + sp.diags(q2 / db) @ D2
+    else:
+        L = cg * sp.eye(N) + Lc + sp.diags(q2 / db) @ D2
+    E = te_matrix(nc, ns, fl.scheme) if fl.pressure == "te_zero" else None
+    if E is not None:
+        L = E @ L
     g = ev.gamma
     g1 = (D1 @ g.reshape(N))
     g2 = (D2 @ g.reshape(N))
@@ -161,9 +165,13 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     for k in range(3):
         drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
                 + sp.diags(nrm[:, k] * q2 / db) @ E2)
-        e1 = cv * tau1[:, k] * g1 / dc
-        e = cv * tau2[:, k] * g2 / db + (0 if split else e1)
-        eS = E @ sp.diags(e) @ S[:, nodes[k]]
+        if split:
+            e, e1 = cv * tau2[:, k] * g2 / db, cv * tau1[:, k] * g1 / dc
+        else:
+            e, e1 = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db), None
+        eS = sp.diags(e) @ S[:, nodes[k]]
+        if E is not None:
+            eS = E @ eS
         eSb = sp.diags(e1) @ S[:, nodes[k]] if split else None
         cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), eS, eSb))
     for m in range(3):
