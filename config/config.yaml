@@ -103,10 +103,12 @@ scenes:
 
   # the same figure type by the linear stability engine (solver.stability; no runs): a reduced
   # version of the appendix's map (config/paper.yaml fig19_eigen), the boundary root-found in T0
+  # the linear scenes use the split_te lattice: its thresholds and the near-boundary flutter
+  # are right on coarse lattices where cubic's are not (docs/fidelity.md, "split_te")
   stability_eigen:
     kind: stability_map
-    description: chi = 1, nu = 0; linear stability engine
-    fixed: {nu: 0.0, chi: 1.0}
+    description: chi = 1, nu = 0; linear stability engine, split_te lattice
+    fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
     axes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1, 0, 1]}
@@ -116,8 +118,8 @@ scenes:
   # T0_crit(R1) by the engine, both BCs: the scan's sign changes, root-found
   stability_boundary:
     kind: stability_boundary
-    description: chi = 1, nu = 0; critical T0 against R1
-    fixed: {nu: 0.0, chi: 1.0}
+    description: chi = 1, nu = 0; critical T0 against R1, split_te lattice
+    fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
     axes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1.5, -0.5, 0.5]}
