@@ -107,18 +107,18 @@ scenes:
   # are right on coarse lattices where cubic's are not (docs/fidelity.md, "split_te")
   stability_eigen:
     kind: stability_map
-    description: chi = 1, nu = 0; linear stability engine, split_te lattice
+    description: chi = 1, nu = 0; engine, split_te
     fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
     axes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1, 0, 1]}
-      T0: {log10: [-0.75, -0.5, -0.25, 0.0]}
+      T0: {log10: [-0.75, -0.5, -0.25, 0.0, 0.25]}
     plot: {method: eigen}
 
   # T0_crit(R1) by the engine, both BCs: the scan's sign changes, root-found
   stability_boundary:
     kind: stability_boundary
-    description: chi = 1, nu = 0; critical T0 against R1, split_te lattice
+    description: chi = 1, nu = 0; critical T0, split_te
     fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
     axes:
       bc: [FFFF, FRFR]
