@@ -13,10 +13,11 @@ isotropic pretension the threshold is
     T0* = largest real eigenvalue lambda of A_s z = lambda L z,   L = L_c + L_s,
 
 the same for every R1 and nu. With a bending rigidity (Case.bending = D) the stiffness is
-T0 L + K_b and T0* is the largest real eigenvalue of (A_s - K_b) z = lambda L z. It is computed here from the same discrete operators the time
-stepper uses, by finite differences of the steady solve (the steady problem is linear in z at
-the flat state), and is an independent check of the time-domain growth/decay (flutter-type
-instabilities, which depend on R1, are not captured by this static criterion).
+T0 L + K_b and T0* is the largest real eigenvalue of (A_s - K_b) z = lambda L z. It is computed
+here from the same discrete operators the time stepper uses, by finite differences of the
+steady solve (the steady problem is linear in z at the flat state), and is an independent check
+of the time-domain growth/decay (flutter-type instabilities, which depend on R1, are not
+captured by this static criterion).
 """
 
 from __future__ import annotations
@@ -64,7 +65,7 @@ def bending_stiffness(case: Case, free: np.ndarray) -> np.ndarray:
 
     if case.bending == 0:
         return np.zeros((free.size, free.size))
-    return Membrane.from_case(case)._Kb[free][:, free].toarray()
+    return Membrane.from_case(case).Kb_z[free][:, free].toarray()
 
 
 def divergence_threshold(case: Case, far: float = 1e5) -> tuple[float, np.ndarray]:

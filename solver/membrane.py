@@ -267,7 +267,8 @@ class Membrane:
     strain)``; e_c, e_s are the pre-strains (``Case.prestrain``), Ks = R3 / (1 - nu^2).
 
     Attributes: ``alpha1`` (n_chord+1,), ``alpha2`` (n_span+1,) node coordinates; ``h1``, ``h2``
-    cell sizes; ``shape`` = (n_chord+1, n_span+1, 3); ``n_dof``; ``lumped_area``
+    cell sizes; ``shape`` = (n_chord+1, n_span+1, 3); ``n_dof``; ``Kb_z`` the bending stiffness
+    on the nodes' z (sparse, nodes i*(n_span+1)+j; None without bending); ``lumped_area``
     (n_chord+1, n_span+1), summing to 4 chi; ``T0c``, ``T0s`` the tensions of the flat state
     implied by (e_c, e_s) and the strain law; ``nnz`` of the stiffness pattern.
     """
@@ -327,7 +328,7 @@ class Membrane:
 
         self._build_pattern()
         self.bending = float(bending)
-        self._Kb, self._Kb_dof = self._bending_operator() if bending > 0 else (None, None)
+        self.Kb_z, self._Kb_dof = self._bending_operator() if bending > 0 else (None, None)
 
     @classmethod
     def from_case(cls, case) -> "Membrane":
@@ -399,9 +400,9 @@ class Membrane:
         """Total discrete elastic energy W(r)."""
         r = self._check(r)
         w = float(_energy_kernel(r, self._D1, self._D2, self._wq, self._mat))
-        if self._Kb is not None:
+        if self.Kb_z is not None:
             z = r[:, :, 2].reshape(-1)
-            w += 0.5 * float(z @ (self._Kb @ z))
+            w += 0.5 * float(z @ (self.Kb_z @ z))
         return w
 
     def force(self, r, out: np.ndarray | None = None) -> np.ndarray:
@@ -418,9 +419,9 @@ class Membrane:
         return f
 
     def _add_bending_force(self, r, f) -> None:
-        if self._Kb is not None:
+        if self.Kb_z is not None:
             z = self._check(r)[:, :, 2].reshape(-1)
-            f[:, :, 2] -= (self._Kb @ z).reshape(f.shape[:2])
+            f[:, :, 2] -= (self.Kb_z @ z).reshape(f.shape[:2])
 
     def _run(self, r, f, data, want_force, want_stiffness) -> None:
         _force_stiffness_kernel(self._check(r), self._Wt, self.h1, self.h2, self._mat, self._pos,

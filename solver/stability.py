@@ -400,25 +400,33 @@ class LinearStep(_MapState):
               + self.wake_w(W))
         return np.concatenate([rm, rf])
 
-    def T(self, sigma=None) -> np.ndarray:
-        """The reduced matrix T(sigma) of (Z0, G0) (see the class doc); ``sigma=None``: the new
-        level's matrix J0 of the plain step (the limit T(sigma)/sigma, sigma -> infinity)."""
+    def _blocks(self, sigma=None):
+        """(Mzz, Mzg, Mgz, Mgg) of T(sigma): the sparse z-z, z-flow and flow-z blocks and the
+        dense flow-flow block (the three flow blocks None in vacuo); ``sigma=None``: those of
+        the plain step's J0 (no wake term)."""
         a, b = self.wa, self.wv
         if sigma is None:
             ck, ca, cb = 1.0, a[0], b[0]
         else:
             ck, ca, cb = self._coefficients(sigma)
         dtype = complex if np.iscomplexobj(sigma) else float
-        Mzz = (ck * self.K).toarray().astype(dtype)
-        Mzz[np.diag_indices_from(Mzz)] += ca * self.m
+        Mzz = (ck * self.K + sp.diags(ca * self.m)).astype(dtype).tocsc()
         if self.fluid is None:
-            return Mzz
-        Mzg = -(cb * self.Pa + ck * (self.Pc @ self.Dc)).toarray()
-        Mgz = (-ck * self.G1 - cb * self.S).toarray()
+            return Mzz, None, None, None
+        Mzg = (-(cb * self.Pa + ck * (self.Pc @ self.Dc))).astype(dtype).tocsr()
+        Mgz = (-ck * self.G1 - cb * self.S).astype(dtype).tocsr()
         Mgg = (ck * self.A0).astype(dtype)
         if sigma is not None:
             Mgg[:, self.te] += self.B(sigma)
-        return np.block([[Mzz, Mzg], [Mgz, Mgg]])
+        return Mzz, Mzg, Mgz, Mgg
+
+    def T(self, sigma=None) -> np.ndarray:
+        """The reduced matrix T(sigma) of (Z0, G0) (see the class doc), dense; ``sigma=None``: the
+        new level's matrix J0 of the plain step (the limit T(sigma)/sigma, sigma -> infinity)."""
+        Mzz, Mzg, Mgz, Mgg = self._blocks(sigma)
+        if Mzg is None:
+            return Mzz.toarray()
+        return np.block([[Mzz.toarray(), Mzg.toarray()], [Mgz.toarray(), Mgg]])
 
     def B(self, sigma) -> np.ndarray:
         """B(sigma) (N, ns): the wake's response to the trailing-edge strengths of a mode mu =
@@ -471,17 +479,11 @@ class LinearStep(_MapState):
         z-z block (stiffness and lumped mass, sparse) is factored sparse and eliminated, which
         leaves the dense N x N Schur complement of the flow (the result equals a dense solve of
         T to round-off; tests)."""
-        dtype = complex if np.iscomplexobj(sigma) else float
-        ck, ca, cb = self._coefficients(sigma)
-        Mzz = (ck * self.K + sp.diags(ca * self.m)).astype(dtype).tocsc()
+        Mzz, Mzg, Mgz, Sg = self._blocks(sigma)
         zz = spla.splu(Mzz)
         if self.fluid is None:
             return zz.solve
         nz = self.nz
-        Mzg = (-(cb * self.Pa + ck * (self.Pc @ self.Dc))).astype(dtype).tocsr()
-        Mgz = (-ck * self.G1 - cb * self.S).astype(dtype).tocsr()
-        Sg = (ck * self.A0).astype(dtype)
-        Sg[:, self.te] += self.B(sigma)
         Sg -= Mgz @ zz.solve(Mzg.toarray())
         lu = sla.lu_factor(Sg, check_finite=False)
 
