@@ -85,17 +85,19 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic_te"`` (default:
-            cubic chordwise interpolation of the nodes to the collocation points for positions,
-            slopes and velocities, quadratic at the trailing-edge panel, the panel load back
-            through its transpose, the two tip lines of the lattice inset by 1/4 panel),
-            ``"cubic"`` (one-sided cubic at the trailing-edge panel: blows up in the paper's
-            skewed start at 20 x 40), ``"bilinear"`` (the first scheme: bilinear panel-average
-            slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
-            vortex: the most accurate static threshold, but a spurious short-wave flutter in the
-            time domain: for linear thresholds only) or ``"split_te"`` (as cubic_te, the
-            pressure's chordwise convective part on the bound vortex and the rest at the
-            collocation point: docs/fidelity.md).
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_te"`` (default
+            since solver 0.2: cubic chordwise interpolation of the nodes to the collocation
+            points for positions, slopes and velocities, quadratic at the trailing-edge panel;
+            the pressure's chordwise convective part applied at the bound vortex, the rest at
+            the collocation point; the wake's first line on the trailing edge; the two tip lines
+            of the lattice inset by 1/4 panel), ``"cubic_te"`` (the default up to solver 0.1: as
+            split_te with the whole panel load at the collocation point through the transpose
+            of the interpolation and the wake's first line 1/4 panel behind the trailing edge;
+            a first-order error of the aerodynamic stiffness), ``"cubic"`` (one-sided cubic at
+            the trailing-edge panel: blows up in the paper's skewed start at 20 x 40),
+            ``"bilinear"`` (the first scheme: bilinear panel-average slopes; the threshold 10 %
+            low at 20 x 40) or ``"bound_cubic"`` (loads at the bound vortex: a spurious
+            short-wave flutter in the time domain; for linear thresholds only).
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the

@@ -43,7 +43,8 @@ def simulate(case: Case, store=None, progress: bool = False, kinematics=None) ->
     stress; < 0 is compression) and per-step ``t_step``, ``dt_step``, ``iterations``,
     ``residual``, ``wall_step`` (s), and the rejected steps ``rejected_t``, ``rejected_dt`` (dim ``rejection``);
     attrs ``case`` (JSON), ``run_id``, ``status``, ``reason``, ``stop_reason``, ``t_reached``,
-    ``wall_time``, ``n_steps``, ``n_iterations``, ``n_rejected``, ``rejection_reasons``,
+    ``wall_time``, ``n_steps``, ``n_iterations``, ``n_rejected``, ``n_fd_jacobians`` (steps
+    refactored by finite differences, solver.stepper.FD_JACOBIAN_AFTER), ``rejection_reasons``,
     ``resumed_from`` (JSON list of the checkpoint times the run resumed from; ``[]`` if none),
     ``compressed_first_t``, ``compressed_time``, ``compressed_min`` (compression episodes),
     ``solver_version``. ``kinematics`` is an optional callable t -> r for membrane="prescribed".
@@ -348,6 +349,7 @@ class _Run:
             n_steps=int(len(s["t_step"])),
             n_iterations=int(np.sum(s["iterations"])) if s["iterations"] else 0,
             n_rejected=len(rej),
+            n_fd_jacobians=int(self.integ.n_fd_jacobians),
             resumed_from=json.dumps(self.resumed_from),
             # compression episodes (NaN / 0 when none): see Case.on_compression
             compressed_first_t=_nan(self.compression["first_t"]),

@@ -59,6 +59,15 @@ JAC_FLAT_BELOW = 1e-3
 JACOBIAN_DTYPE = np.float32
 #: successful reduced steps before dt is grown back (by a factor 2, when aligned)
 GROW_AFTER = 8
+#: a step reduced to dt / 2**FD_JACOBIAN_AFTER or less (after repeated rejections) refactors with
+#: the finite-difference Jacobian of the full residual instead of the approximate one: one
+#: residual evaluation per free DOF (~8 s at 20 x 40), for the rare states where the approximate
+#: fluid linearization misses a strong geometric sensitivity of the load (docs/fidelity.md:
+#: ||J^-1 J_fd - I|| = 24 at the trailing edge of a large-amplitude FRFR state, where
+#: quasi-Newton diverged at every dt)
+FD_JACOBIAN_AFTER = 2
+#: relative step of the finite-difference Jacobian (displacements in half-chords)
+FD_EPS = 1e-7
 
 
 def fd_weights(x0: float, x, m: int) -> np.ndarray:
@@ -180,6 +189,7 @@ class Integrator:
         self.rejections: list[tuple[float, float, str]] = []
         self.last_iters = 0
         self.last_ev = None
+        self.n_fd_jacobians = 0  # finite-difference factorizations (FD_JACOBIAN_AFTER)
 
     @property
     def t(self) -> float:
@@ -254,10 +264,12 @@ class Integrator:
         return g, ev
 
     def _factorize(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> Factor:
+        h = t - self.ts[0]
+        if self.fluid is not None and h <= self.dt / 2**FD_JACOBIAN_AFTER * (1 + 1e-9):
+            return self._factorize_fd(u, U, t, wa)
         K = self.mem.stiffness(self.r_of(u))
         f = self.free
         diag = wa[0] * self.mass[f]
-        h = t - self.ts[0]
         if self.fluid is None:
             import scipy.sparse as sp
 
@@ -285,6 +297,25 @@ class Integrator:
         J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
         J = J.astype(JACOBIAN_DTYPE, copy=False)
         return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
+
+    def fd_jacobian(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> np.ndarray:
+        """The finite-difference Jacobian dG/du of :meth:`residual` on the free DOFs at u
+        (forward differences, step FD_EPS x max(1, |u_k|)): exact up to O(FD_EPS)."""
+        g0 = self.residual(u, t, U, wa)[0][self.free]
+        J = np.empty((self.free.size, self.free.size))
+        for k, d in enumerate(self.free):
+            du = u.copy()
+            eps = FD_EPS * max(1.0, abs(u[d]))
+            du[d] += eps
+            J[:, k] = (self.residual(du, t, U, wa)[0][self.free] - g0) / eps
+        return J
+
+    def _factorize_fd(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> Factor:
+        """LU of :meth:`fd_jacobian`, for steps that the approximate Jacobian could not take."""
+        J = self.fd_jacobian(u, U, t, wa)
+        self.n_fd_jacobians += 1
+        return Factor(sla.lu_factor(J.astype(JACOBIAN_DTYPE), check_finite=False), sparse=False,
+                      U=U, dt=t - self.ts[0])
 
     def step(self) -> StepStats:
         """Advance by one (possibly reduced) step, rejecting and halving dt on failure.
@@ -410,7 +441,7 @@ class Integrator:
     def get_state(self) -> dict:
         st = {"u": np.array(self.u), "ts": np.array(self.ts), "n": self.n,
               "last_iters": self.last_iters, "dt_cur": self.dt_cur, "good_steps": self.good_steps,
-              "rejections": list(self.rejections)}
+              "rejections": list(self.rejections), "n_fd_jacobians": self.n_fd_jacobians}
         if self.fluid is not None:
             st["fluid"] = self.fluid.get_state()
             # the refactored Jacobian at large deflection is built about the last evaluation:
@@ -424,6 +455,7 @@ class Integrator:
         self.n, self.last_iters = int(st["n"]), int(st["last_iters"])
         self.dt_cur, self.good_steps = float(st["dt_cur"]), int(st["good_steps"])
         self.rejections = list(st["rejections"])
+        self.n_fd_jacobians = int(st.get("n_fd_jacobians", 0))
         if self.fluid is not None:
             self.fluid.set_state(st["fluid"])
             self.last_ev = st.get("last_ev")

@@ -285,3 +285,50 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 5.2e-2)
     assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 6e-5
     assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0042
+
+
+def _started(case, t_stop):
+    from solver.simulation import _Run
+
+    I = _Run(case, None).integ
+    I.start()
+    while I.t < t_stop - 1e-9:
+        I.step()
+    return I
+
+
+def test_finite_difference_jacobian_equals_the_exact_flat_state_one():
+    # near the flat state the fluid part of the initial Jacobian is the exact z-z linearization
+    # (solver.fluid.jacobians.flat_z_jacobian): the finite-difference fallback reproduces it
+    # (measured ||J^-1 J_fd - I|| = 1.1e-4: single-precision LU and O(FD_EPS))
+    import scipy.linalg as sla
+
+    from solver.stepper import fd_weights
+
+    I = _started(small("FFFF", R1=0.1, T0=0.45, sigma=1e-5, t_end=5.0), 1.0)
+    t = I.t + I.dt
+    wa = fd_weights(t, [t] + I.ts[:3], 2)
+    u = I.u[0].copy()
+    F = I._factorize(u, I.U(t), t, wa)
+    J_fd = I.fd_jacobian(u, I.U(t), t, wa)
+    err = np.linalg.norm(sla.lu_solve(F.lu, J_fd) - np.eye(I.free.size), 2)
+    print("||J^-1 J_fd - I|| =", err)
+    assert err < 1e-3
+
+
+def test_a_step_the_approximate_jacobian_cannot_take_goes_through_by_finite_differences(monkeypatch):
+    # a fluid Jacobian 30x too large makes quasi-Newton fail at dt and dt/2; the retry at dt/4
+    # refactors by finite differences (FD_JACOBIAN_AFTER = 2) and converges
+    import solver.stepper as stepper
+
+    I = _started(small("FFFF", R1=0.1, T0=0.45, sigma=0.05, t_end=20.0), 2.0)
+    real_flat = stepper.jacobians.flat_z_jacobian
+    real_full = stepper.jacobians.jacobian
+    monkeypatch.setattr(stepper.jacobians, "flat_z_jacobian", lambda *a, **k: 30 * real_flat(*a, **k))
+    monkeypatch.setattr(stepper.jacobians, "jacobian", lambda *a, **k: 30 * real_full(*a, **k))
+    I.force_refactor = True
+    t0 = I.t
+    st = I.step()
+    print("rejections", I.rejections, "fd jacobians", I.n_fd_jacobians, "iterations", st.iterations)
+    assert I.n_fd_jacobians >= 1 and len(I.rejections) == 2
+    assert st.dt == pytest.approx(I.dt / 4) and I.t == pytest.approx(t0 + I.dt / 4)
