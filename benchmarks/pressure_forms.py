@@ -3,7 +3,8 @@
     python benchmarks/pressure_forms.py steady          # flat-plate lift slope against n_chord
     python benchmarks/pressure_forms.py thresholds      # divergence threshold T0*, FFFF / FRFR
     python benchmarks/pressure_forms.py engine          # leading mode (linear engine) vs n
-    python benchmarks/pressure_forms.py long [--t-end 400] [--cases 0 1 2] [--out FILE]
+    python benchmarks/pressure_forms.py long [--t-end 400] [--cases 0 1 2] [--pressure P]
+                                             [--scheme S] [--out FILE]
         # the FRFR, nu = 0.5, chi = 1, T0 = 10^-0.5 cells at R1 = 10^-2, 10^-1.5, 10^-1, skewed
         # start, 20 x 40, with pressure = te_zero: the long-time class (the paper: up-down)
 
@@ -83,15 +84,20 @@ def long(a, out):
 
     for k in a.cases:
         c = Case(bc="FRFR", ic="skewed", R1=LONG[k], T0=10**-0.5, nu=0.5, chi=1.0,
-                 t_end=a.t_end, output_every=10, pressure=a.pressure)
+                 t_end=a.t_end, output_every=10, pressure=a.pressure,
+                 **({"panel_scheme": a.scheme} if a.scheme else {}))
         t0 = time.perf_counter()
-        row = classify(simulate(c))
+        ds = simulate(c)
+        row = classify(ds)
         keep = ("status", "t_reached", "stability", "long_time", "frequency", "symmetry",
                 "sidedness", "z_center_mean", "z_center_amp", "waves", "amplitude",
                 "iterations_per_step")
-        emit({"what": "long", "pressure": a.pressure, "bc": "FRFR", "nu": 0.5,
+        emit({"what": "long", "pressure": a.pressure, "panel_scheme": c.panel_scheme,
+              "bc": "FRFR", "nu": 0.5,
               "log10_R1": round(math.log10(LONG[k]), 2), "log10_T0": -0.5,
-              **{x: row[x] for x in keep}, "wall_s": round(time.perf_counter() - t0, 1)}, out)
+              **{x: row[x] for x in keep}, "reason": ds.attrs["reason"],
+              "n_fd_jacobians": ds.attrs["n_fd_jacobians"],
+              "wall_s": round(time.perf_counter() - t0, 1)}, out)
 
 
 def main():
@@ -100,6 +106,7 @@ def main():
     ap.add_argument("--t-end", type=float, default=400.0)
     ap.add_argument("--cases", nargs="*", type=int, default=[0, 1, 2])
     ap.add_argument("--pressure", default="te_zero", choices=FORMS)
+    ap.add_argument("--scheme", default=None, help="panel_scheme (default: the Case default)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)

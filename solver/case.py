@@ -14,9 +14,7 @@ and through T0c = Ks (e_c + nu e_s) for the linearized law, with Ks = R3 / (1 - 
 
 Run identity. :attr:`Case.run_id` hashes only the fields that differ from their defaults (floats
 rounded to 12 significant digits), so adding a new field, or a sweep axis at its default value,
-keeps every existing id. It also hashes :data:`DEFAULTS_REVISION`, which is raised whenever a
-default changes what a run computes, so that a store computed under older defaults is never
-taken for a current one (a workflow then simply computes the new id).
+keeps every existing id.
 """
 
 from __future__ import annotations
@@ -38,10 +36,6 @@ ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
-
-#: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
-#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md)
-DEFAULTS_REVISION = 2
 
 
 def _sig(x: float) -> float:
@@ -85,19 +79,17 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_te"`` (default
-            since solver 0.2: cubic chordwise interpolation of the nodes to the collocation
-            points for positions, slopes and velocities, quadratic at the trailing-edge panel;
-            the pressure's chordwise convective part applied at the bound vortex, the rest at
-            the collocation point; the wake's first line on the trailing edge; the two tip lines
-            of the lattice inset by 1/4 panel), ``"cubic_te"`` (the default up to solver 0.1: as
-            split_te with the whole panel load at the collocation point through the transpose
-            of the interpolation and the wake's first line 1/4 panel behind the trailing edge;
-            a first-order error of the aerodynamic stiffness), ``"cubic"`` (one-sided cubic at
-            the trailing-edge panel: blows up in the paper's skewed start at 20 x 40),
-            ``"bilinear"`` (the first scheme: bilinear panel-average slopes; the threshold 10 %
-            low at 20 x 40) or ``"bound_cubic"`` (loads at the bound vortex: a spurious
-            short-wave flutter in the time domain; for linear thresholds only).
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic_te"`` (default:
+            cubic chordwise interpolation of the nodes to the collocation points for positions,
+            slopes and velocities, quadratic at the trailing-edge panel, the panel load back
+            through its transpose, the two tip lines of the lattice inset by 1/4 panel),
+            ``"cubic"`` (one-sided cubic at the trailing-edge panel: blows up in the paper's
+            skewed start at 20 x 40), ``"bilinear"`` (the first scheme: bilinear panel-average
+            slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
+            vortex: the most accurate static threshold, but a spurious short-wave flutter in the
+            time domain: for linear thresholds only) or ``"split_te"`` (as cubic_te, the
+            pressure's chordwise convective part on the bound vortex and the rest at the
+            collocation point: docs/fidelity.md).
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
@@ -148,7 +140,7 @@ class Case:
     wake_coarsening: float = 0.1
     wake_near: float = 2.0
     fluid_update: str = "per_step"
-    panel_scheme: str = "split_te"
+    panel_scheme: str = "cubic_te"
     pressure: str = "bernoulli"
     tol: float = 1e-6
     max_iter: int = 40
@@ -237,8 +229,6 @@ class Case:
             for k, v in self.to_dict(drop_defaults=True).items()
         }
         blob = json.dumps(canon, sort_keys=True, separators=(",", ":"))
-        if DEFAULTS_REVISION > 1:  # revision 1 hashed the fields alone
-            blob = f"defaults-{DEFAULTS_REVISION}:{blob}"
         return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 

@@ -1,17 +1,16 @@
 """Hard cases of the paper (short horizons): each computes with finite, bounded energy and no NaN,
 or ends with the status that names its failure; none raises or hangs.
 
-Measured (8 x 8 panels, default panel scheme "split_te", symmetric IC sigma = 0.05, t = 10,
+Measured (8 x 8 panels, default panel scheme "cubic_te", symmetric IC sigma = 0.05, t = 10,
 dt = 0.05): all reach t = 10; two pass through compression (recorded, on_compression="record")
 -- the paper's fig. 5 lower-right family (FFFF, R1 = 10, T0 = 10^-0.75: first compressed at
-t = 7.25, principal tension down to -1.49 T0, 2.8 time units compressed, max|z| 0.77) and
-aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: first at t = 6.25, -1.31 T0, 0.6 time units,
-max|z| 1.23) -- which are where the paper's own runs failed (fig. 5 and the chi = 4 cells at
-R1 >= 1). With on_compression="stop" both end as 'compressed' there. (The former default
-"cubic_te" compressed them at t = 9.00 and 7.65, the one-sided "cubic" scheme at t = 8.4 and
-4.55; the bilinear lattice, 2.5x stiffer than the continuum at 8 x 8, not at all.) The
-near-slack membrane (T0 = 1e-3) fails soon after it is compressed and is reported as
-'compressed'.
+t = 9.00, principal tension down to -1.22 T0, 0.65 time units compressed, max|z| 0.37) and
+aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: first at t = 7.65, -1.03 T0, 0.55 time units,
+max|z| 1.05) -- which are where the paper's own runs failed (fig. 5 and the chi = 4 cells at
+R1 >= 1). With on_compression="stop" both end as 'compressed' there. (The one-sided "cubic"
+scheme compressed them at t = 8.4 and 4.55; the bilinear lattice, 2.5x stiffer than the
+continuum at 8 x 8, not at all.) The near-slack membrane (T0 = 1e-3) fails soon after it is
+compressed and is reported as 'compressed'.
 
 Under dt halving (dt = 0.05, 0.025, 0.0125, max over t <= 10 of the differences of max|z| and
 z_center between successive dt) the families converge at first order -- the paper's start holds
@@ -41,7 +40,7 @@ FAMILIES = {
 
 #: families that pass through compression at 8 x 8: time of the first compressed step (measured;
 #: see the module docstring)
-COMPRESSED = {"fig5_lower_right": 7.25, "aspect_ratio_4": 6.25}
+COMPRESSED = {"fig5_lower_right": 9.00, "aspect_ratio_4": 7.65}
 
 
 @pytest.mark.parametrize("name", sorted(FAMILIES))
@@ -58,7 +57,7 @@ def test_hard_case_computes_with_bounded_energy(name):
     z = ds.r.sel(xyz="z").values
     E = (ds.energy_kinetic + ds.energy_elastic).values
     assert np.all(np.isfinite(z)) and np.all(np.isfinite(E))
-    # energy per unit span (the energies scale with the area 4 chi; measured max 4.6, chi = 4)
+    # energy per unit span (the energies scale with the area 4 chi; measured max 3.0, chi = 4)
     assert np.max(np.abs(z)) < Z_LIMIT and np.max(E) / case.chi < 10.0
 
 
@@ -94,7 +93,7 @@ def test_near_slack_membrane_stops_as_compressed(tmp_path):
 
 
 def test_compression_limit_sets_what_counts_as_compressed():
-    # measured (8 x 8, the fig. 5 lower-right family): tensions down to -1.49 T0 by t = 10; with
+    # measured (8 x 8, the fig. 5 lower-right family): tensions down to -1.22 T0 by t = 10; with
     # the limit raised nothing counts as compressed, and min_tension still shows the compression
     kw = {**BASE, **FAMILIES["fig5_lower_right"]}
     ds = simulate(Case(**kw, compression_limit=1e9, on_compression="stop"))

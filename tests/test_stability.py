@@ -136,17 +136,15 @@ def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
 
 
 @pytest.mark.parametrize("kw, window, wake_mode", [
-    # growing divergence, FFFF (T0* = 0.5387 at 8 x 8; leading 0.16015, next symmetric 0.0015
-    # at 1.78)
-    (dict(bc="FFFF", R1=3.0, T0=0.535), (5.0, 28.0), "lumped"),
-    # growing divergence, FRFR (T0* = 0.8420; 0.10031, next symmetric 0.0018 at 2.93)
-    (dict(bc="FRFR", R1=3.0, T0=0.83), (10.0, 40.0), "lumped"),
-    # an oscillatory mode (light membrane above its flutter boundary: -0.03171 at 2.0626, next
-    # symmetric -0.45). It decays, so the time
-    # domain runs with the far ring truncated: with the lumped far ring, the ring carries the
-    # early, larger history as a near-neutral mode that dominates the decayed signal; the map
-    # holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
-    (dict(bc="FFFF", R1=10**-1.5, T0=10**0.25), (20.0, 45.0), "truncate"),
+    # growing divergence, FFFF (leading 0.16606, next 0.0331 at frequency 2.54)
+    (dict(bc="FFFF", R1=3.0, T0=0.4), (5.0, 28.0), "lumped"),
+    # growing divergence, FRFR (0.09098; next -0.0057 at 3.23)
+    (dict(bc="FRFR", R1=3.0, T0=0.7), (10.0, 40.0), "lumped"),
+    # an oscillatory mode (-0.2179 at 0.4219, light membrane). It decays, so the time domain
+    # runs with the far ring truncated: with the lumped far ring, the ring carries the early,
+    # larger history as a near-neutral mode (DMD: rate -0.012) that dominates the decayed signal;
+    # the map holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
+    (dict(bc="FFFF", R1=10**-1.5, T0=10**-0.25), (20.0, 45.0), "truncate"),
 ])
 def test_leading_mode_equals_the_time_domain_growth(kw, window, wake_mode):
     c = case8(**kw, t_end=window[1])
@@ -163,17 +161,30 @@ def test_leading_mode_equals_the_time_domain_growth(kw, window, wake_mode):
 @pytest.mark.slow
 @pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
 def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
+    # The map has a real eigenvalue mu = 1 (rate 0, frequency 0) exactly at the static threshold
+    # of solver.linear (with the map's finite wake), and that real mode's rate changes sign
+    # there. (The leading rate need not cross there: on split_te's 8 x 8 lattice the smooth
+    # flutter mode grows on both sides of T0*, up to ~2.2 T0*, and turns into a real pair near
+    # T0*.)
     c = case8(bc, R1=1.0, T0=0.5)
-    # max_frequency 0: the real axis' disk only (the crossing sought is the zero-frequency one)
-    b = boundary(c, "T0", bracket=(0.3, 0.9), xtol=1e-7, max_frequency=0.0)
-    assert b["crossing"] == "divergence" and b["type"] == "divergence" and b["symmetric"]
     extent = LinearStep(c).wake_extent
     T_short = divergence_threshold(c, far=extent)[0]
     T_inf = divergence_threshold(c)[0]
-    print(bc, b["critical"], T_short, T_inf)
-    assert abs(b["critical"] / T_short - 1) < 1e-6  # measured 2e-9 (FFFF)
+    rates = []
+    for f in (1 - 1e-3, 1.0, 1 + 1e-3):
+        # max_frequency 0: the real axis' disk only
+        df = modes(c.replace(T0=f * T_short), k=6, max_frequency=0.0)
+        g = df[df.real].growth_rate.values
+        rates.append(g[np.argmin(np.abs(g))])
+    print(bc, T_short, T_inf, rates)
+    # measured at 0.999 / 1 / 1.001 T0* (8 x 8): default cubic_te +0.0023, 2e-11, -0.0023 (FFFF;
+    # FRFR +0.0024, 3e-11, -0.0025): growth below T0*, decay above. With split_te -0.0038, -4e-11,
+    # +0.0040: there this root is s = -K/C of a real pair with a negative aerodynamic damping C
+    # (its partner -C/M = +0.19 is the growing divergence root; both from the flutter pair)
+    assert rates[0] * rates[2] < 0
+    assert abs(rates[1]) < 1e-4 * min(abs(rates[0]), abs(rates[2]))
     # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
-    assert -3e-4 < b["critical"] / T_inf - 1 < 0
+    assert -3e-4 < T_short / T_inf - 1 < 0
 
 
 def test_in_vacuo_eigenvalues_are_the_membrane_modes_through_the_bdf_relation():
@@ -219,9 +230,7 @@ def test_a_failed_point_is_a_row_and_the_line_goes_on(monkeypatch):
     import solver.stability as stab
     from solver.study.stability_scene import compute_line
 
-    # bookkeeping only: the former default scheme, whose 4 x 4 lattice has one crossing in the
-    # line (split_te's 4 x 4 lattice still flutters weakly at T0 = 3)
-    c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0, panel_scheme="cubic_te")
+    c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0)
     pts = [[f"p{i}", {"T0": T0}, c.replace(T0=T0).to_dict(drop_defaults=True)]
            for i, T0 in enumerate((0.1, 0.3, 1.5))]
     line = {"id": "0" * 16, "axis": "T0", "max_frequency": 2.0, "xtol": 1e-4, "points": pts}

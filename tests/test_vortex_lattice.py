@@ -262,11 +262,9 @@ def test_wake_truncation_cost():
     # Steady CL after an impulsive start (t = 60, chi = 4, 4 x 16 panels, dt = 0.2) relative to
     # the steady solution, vs wake_length. Measured (%):
     #   L      2.5      5       10      20
-    #   trunc  -7.88   -3.12   -0.964  -0.264   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
-    #   lumped -0.335  -0.181  -0.112  -0.075   (far ring reaches the true starting vortex)
-    # (default split_te scheme, the wake's first line on the trailing edge; with the classic
-    # line a quarter panel behind it (cubic_te): -7.43 -3.00 -0.943 -0.261 and -0.28 -0.16 -0.11
-    # -0.072; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
+    #   trunc  -7.43   -3.00   -0.943  -0.261   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
+    #   lumped -0.28   -0.16   -0.11   -0.072   (far ring reaches the true starting vortex)
+    # (default cubic scheme; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
     # (midpoint shedding; with the classic end-of-step lines lumped gave -0.17 ... -0.037 %)
     errs = {}
     c0 = Case(membrane="prescribed", chi=4.0, n_chord=4, n_span=16, dt=0.2, t_end=60.0,
@@ -285,7 +283,7 @@ def test_wake_truncation_cost():
         ratio = errs["truncate", L] / errs["truncate", 2 * L]
         assert 2.2 < ratio < 4.2
     print({k: round(100 * v, 3) for k, v in errs.items()})
-    assert abs(errs["lumped", 2.5]) < 0.004 and abs(errs["lumped", 20.0]) < 0.0009
+    assert abs(errs["lumped", 2.5]) < 0.0033 and abs(errs["lumped", 20.0]) < 0.00085
 
 
 def test_wake_bookkeeping_ramped_stream():
@@ -466,3 +464,37 @@ def test_no_fluid_object_for_in_vacuo_cases():
     c = Case(fluid="none", R1=1.0, T0=1.0)
     with pytest.raises(ValueError):
         VortexLattice.from_case(c)
+
+
+# ----- load transfer: energy consistency of every scheme --------------------------------------
+
+
+@pytest.mark.parametrize("scheme", ["split_te", "cubic_te", "bound_cubic", "cubic"])
+def test_load_transfer_is_the_adjoint_of_the_interpolation_to_its_load_point(scheme):
+    """Power of the nodal loads = power of the panel loads at the velocities of the points where
+    they act (collocation point, or bound vortex for split_te's convective part and for
+    bound_cubic): sum F_node . v_node = sum g . v(load point), for any g and v. That point is
+    where it should be: the bound-vortex interpolation is exact for linear data at the 1/4
+    line, the collocation one for cubics at the 3/4 point (quadratics at the TE panel)."""
+    from solver.fluid.geometry import Stencil
+
+    nc, ns = 7, 5
+    st = Stencil(nc, ns, scheme)
+    rng = np.random.default_rng(3)
+    g = rng.normal(size=(nc, ns))
+    v = rng.normal(size=(nc + 1, ns + 1))
+
+    def at(M, f):
+        c = st._chord(st.lines(f), M)
+        return 0.5 * (c[:, :-1] + c[:, 1:])
+
+    assert np.sum(st.distribute(g) * v) == pytest.approx(np.sum(g * at(st.L, v)), rel=1e-13)
+    assert np.sum(st.distribute_bound(g) * v) == pytest.approx(np.sum(g * at(st.LB, v)), rel=1e-13)
+    x = np.linspace(-1.0, 1.0, nc + 1)  # node rows in alpha1; panel i spans x_i .. x_i+1
+    h = x[1] - x[0]
+    lin = np.repeat((0.3 + 0.7 * x)[:, None], ns + 1, axis=1)
+    np.testing.assert_allclose(at(st.LB, lin)[:, 0], 0.3 + 0.7 * (x[:-1] + h / 4), rtol=1e-13)
+    if scheme != "bilinear":
+        quad = np.repeat((1 + x - 2 * x**2)[:, None], ns + 1, axis=1)
+        xc = x[:-1] + 3 * h / 4
+        np.testing.assert_allclose(at(st.C, quad)[:, 0], 1 + xc - 2 * xc**2, rtol=1e-12, atol=1e-14)
