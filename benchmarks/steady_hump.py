@@ -1,0 +1,98 @@
+"""The steady deflected state (the 'hump') of a case solved directly, by Newton's method on
+f_elastic(r) + f_fluid_steady(r) = 0 (issue 10: which hump does each panel scheme have?).
+
+    python benchmarks/steady_hump.py --scheme cubic_te split_te --n 14x14 20x20 28x28 [--out FILE]
+
+Case: the paper's fig. 2 (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5; R1 does not enter a steady
+state). The fluid load is the lattice's steady solution (dGamma/dt = 0, every wake strip one ring
+of the trailing-edge strength: the flat wake of a steady state), with the scheme's load transfer;
+the membrane force and stiffness are the solver's own (solver.membrane). Newton: exact membrane
+stiffness plus the fluid part by forward differences (one steady solve per free DOF), started
+from the hump of a cubic_te time-domain run at 14 x 14 (t = 120) splined onto the lattice, until
+the update is below 1e-10. Prints z_center and max|z| of the solution and the residual history.
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+from jsonl import emit, open_out
+
+BASE = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric")
+
+
+def start_shape(n0=14, t_end=120.0):
+    from scipy.interpolate import RectBivariateSpline
+
+    from solver import Case
+    from solver.simulation import _Run
+
+    c = Case(**BASE, n_chord=n0, n_span=n0, t_end=t_end, panel_scheme="cubic_te")
+    I = _Run(c, None).integ
+    I.start()
+    while I.t < c.t_end - 1e-9:
+        I.step()
+    u = I.u[0].reshape(I.shape)  # displacement from the flat pre-strained state
+    a1 = np.linspace(-1, 1, n0 + 1)
+    a2 = np.linspace(-c.chi, c.chi, n0 + 1)
+    return [RectBivariateSpline(a1, a2, u[..., k], kx=3, ky=3) for k in range(3)]
+
+
+def solve(scheme, nc, ns, spl, max_iter=12, tol=1e-10):
+    from solver import Case
+    from solver.fluid.lattice import VortexLattice
+    from solver.membrane import Membrane
+
+    c = Case(**BASE, n_chord=nc, n_span=ns, panel_scheme=scheme)
+    mem = Membrane.from_case(c)
+    ref = mem.reference()
+    free = np.flatnonzero(mem.free_mask(c.bc, c.inplane).reshape(-1))
+    fl = VortexLattice.from_case(c)
+    u = np.stack([s(mem.alpha1, mem.alpha2) for s in spl], axis=-1).reshape(-1)
+    fixed = np.setdiff1d(np.arange(u.size), free)
+    u[fixed] = 0.0  # the edges stay where the flat state has them
+
+    def res(u):
+        r = ref + u.reshape(ref.shape)
+        return (mem.force(r) + fl.solve_steady(r).force).reshape(-1)[free]
+
+    hist = []
+    for it in range(max_iter):
+        g = res(u)
+        r = ref + u.reshape(ref.shape)
+        J = -mem.stiffness(r)[free][:, free].toarray()  # d f_el / du = -K
+        f0 = fl.solve_steady(r).force.reshape(-1)[free]
+        for k, d in enumerate(free):
+            du = u.copy()
+            du[d] += 1e-7
+            J[:, k] += (fl.solve_steady(ref + du.reshape(ref.shape)).force.reshape(-1)[free] - f0) / 1e-7
+        step = np.linalg.solve(J, -g)
+        u[free] += step
+        hist.append((float(np.max(np.abs(g))), float(np.max(np.abs(step)))))
+        if hist[-1][1] < tol:
+            break
+    z = u.reshape(ref.shape)[..., 2]
+    return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": float(z[nc // 2, ns // 2]),
+            "zmax": float(np.abs(z).max()), "iterations": len(hist),
+            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in hist]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
+    ap.add_argument("--n", nargs="*", default=["14x14", "20x20", "28x28"])
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    out = open_out(a.out)
+    spl = start_shape()
+    for n in a.n:
+        nc, ns = (int(x) for x in n.split("x"))
+        for scheme in a.scheme:
+            t0 = time.perf_counter()
+            emit({"what": "steady_hump", **solve(scheme, nc, ns, spl),
+                  "wall_s": round(time.perf_counter() - t0, 1)}, out)
+
+
+if __name__ == "__main__":
+    main()
