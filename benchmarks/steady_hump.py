@@ -2,6 +2,7 @@
 f_elastic(r) + f_fluid_steady(r) = 0 (issue 10: which hump does each panel scheme have?).
 
     python benchmarks/steady_hump.py --scheme cubic_te split_te --n 14x14 20x20 28x28 [--out FILE]
+    python benchmarks/steady_hump.py --bc FRFR --nu 0.5 --n 14x14 20x20   # issue 10 item 3's cells
 
 Case: the paper's fig. 2 (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5; R1 does not enter a steady
 state). The fluid load is the lattice's steady solution (dGamma/dt = 0, every wake strip one ring
@@ -22,13 +23,13 @@ from jsonl import emit, open_out
 BASE = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric")
 
 
-def start_shape(n0=14, t_end=120.0):
+def start_shape(base, n0=14, t_end=120.0):
     from scipy.interpolate import RectBivariateSpline
 
     from solver import Case
     from solver.simulation import _Run
 
-    c = Case(**BASE, n_chord=n0, n_span=n0, t_end=t_end, panel_scheme="cubic_te")
+    c = Case(**base, n_chord=n0, n_span=n0, t_end=t_end, panel_scheme="cubic_te")
     I = _Run(c, None).integ
     I.start()
     while I.t < c.t_end - 1e-9:
@@ -39,12 +40,12 @@ def start_shape(n0=14, t_end=120.0):
     return [RectBivariateSpline(a1, a2, u[..., k], kx=3, ky=3) for k in range(3)]
 
 
-def solve(scheme, nc, ns, spl, max_iter=12, tol=1e-10):
+def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
     from solver import Case
     from solver.fluid.lattice import VortexLattice
     from solver.membrane import Membrane
 
-    c = Case(**BASE, n_chord=nc, n_span=ns, panel_scheme=scheme)
+    c = Case(**base, n_chord=nc, n_span=ns, panel_scheme=scheme)
     mem = Membrane.from_case(c)
     ref = mem.reference()
     free = np.flatnonzero(mem.free_mask(c.bc, c.inplane).reshape(-1))
@@ -82,15 +83,18 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
     ap.add_argument("--n", nargs="*", default=["14x14", "20x20", "28x28"])
+    ap.add_argument("--bc", default=BASE["bc"])
+    ap.add_argument("--nu", type=float, default=BASE["nu"])
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
-    spl = start_shape()
+    base = {**BASE, "bc": a.bc, "nu": a.nu}
+    spl = start_shape(base)
     for n in a.n:
         nc, ns = (int(x) for x in n.split("x"))
         for scheme in a.scheme:
             t0 = time.perf_counter()
-            emit({"what": "steady_hump", **solve(scheme, nc, ns, spl),
+            emit({"what": "steady_hump", "bc": a.bc, "nu": a.nu, **solve(base, scheme, nc, ns, spl),
                   "wall_s": round(time.perf_counter() - t0, 1)}, out)
 
 
