@@ -82,7 +82,7 @@ def switch(a, out):
     from solver.simulation import _Run
 
     nc, ns = _n(a.n[0])
-    _, Ia = _hump(nc, ns)
+    _, Ia = hump(nc, ns)
     state = Ia.get_state()
 
     def zc(I):
@@ -104,12 +104,13 @@ def switch(a, out):
               "z_center_at_switch": round(zc(Ia), 4), "status": status, "z_center": series}, out)
 
 
-def _hump(nc, ns, t_end=120.0):
-    """cubic_te's steady hump (node positions) and its integrator."""
+def hump(nc, ns, t_end=120.0, base=BASE):
+    """cubic_te's steady hump of the case ``base`` (node positions) and its integrator, from a
+    time-domain run to t_end."""
     from solver import Case
     from solver.simulation import _Run
 
-    ca = Case(**BASE, n_chord=nc, n_span=ns, t_end=t_end, panel_scheme="cubic_te")
+    ca = Case(**base, n_chord=nc, n_span=ns, t_end=t_end, panel_scheme="cubic_te")
     I = _Run(ca, None).integ
     I.start()
     while I.t < ca.t_end - 1e-9:
@@ -124,7 +125,7 @@ def steady(a, out):
     from solver.fluid.lattice import VortexLattice
 
     nc0, ns0 = 14, 14
-    r, _ = _hump(nc0, ns0)
+    r, _ = hump(nc0, ns0)
     chi = BASE["chi"]
     spl = [RectBivariateSpline(np.linspace(-1, 1, nc0 + 1), np.linspace(-chi, chi, ns0 + 1),
                                r[..., k], kx=3, ky=3) for k in range(3)]

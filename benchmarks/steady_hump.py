@@ -18,25 +18,18 @@ import time
 
 import numpy as np
 
+from fig2_schemes import BASE, hump
 from jsonl import emit, open_out
-
-BASE = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric")
 
 
 def start_shape(base, n0=14, t_end=120.0):
+    """Bicubic splines (x, y, z) of the displacement of cubic_te's n0 x n0 time-domain hump."""
     from scipy.interpolate import RectBivariateSpline
 
-    from solver import Case
-    from solver.simulation import _Run
-
-    c = Case(**base, n_chord=n0, n_span=n0, t_end=t_end, panel_scheme="cubic_te")
-    I = _Run(c, None).integ
-    I.start()
-    while I.t < c.t_end - 1e-9:
-        I.step()
+    _, I = hump(n0, n0, t_end, base)
     u = I.u[0].reshape(I.shape)  # displacement from the flat pre-strained state
     a1 = np.linspace(-1, 1, n0 + 1)
-    a2 = np.linspace(-c.chi, c.chi, n0 + 1)
+    a2 = np.linspace(-base["chi"], base["chi"], n0 + 1)
     return [RectBivariateSpline(a1, a2, u[..., k], kx=3, ky=3) for k in range(3)]
 
 
