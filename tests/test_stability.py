@@ -183,6 +183,11 @@ def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
     # (its partner -C/M = +0.19 is the growing divergence root; both from the flutter pair)
     assert rates[0] * rates[2] < 0
     assert abs(rates[1]) < 1e-4 * min(abs(rates[0]), abs(rates[2]))
+    # the root-found boundary (default scheme: there the leading rate crosses at T0*);
+    # max_frequency 0: the real axis' disk only
+    b = boundary(c, "T0", bracket=(0.3, 0.9), xtol=1e-7, max_frequency=0.0)
+    assert b["crossing"] == "divergence" and b["type"] == "divergence" and b["symmetric"]
+    assert abs(b["critical"] / T_short - 1) < 1e-6  # measured 2e-9 (FFFF)
     # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
     assert -3e-4 < T_short / T_inf - 1 < 0
 
