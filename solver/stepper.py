@@ -16,13 +16,17 @@ doubled back when t lies on the coarser grid, so output stays on the requested c
 unequal steps the same formulas are used with Fornberg finite-difference weights over the actual
 times (second order for r_tt from four states, BDF2 for v). Rejections are recorded.
 
-Nonlinear solve: quasi-Newton (Broyden's "good" update in inverse form, Sherman-Morrison on top of
+Nonlinear solve: quasi-Newton (Broyden's "bad" update in inverse form, rank-one terms on top of
 an LU factorization of the initial Jacobian J0 = 2M/dt^2 + K_el(u_pred) - J_fl), started from the
 cubic predictor u = 3u_{n-1} - 3u_{n-2} + u_{n-3}. J_fl is the fluid's exact z-z linearization at
-the flat state (added mass and aerodynamic stiffness; dominant for light membranes). The LU is
-reused across steps and refactored when a step needed many iterations, when U changed, after a
-checkpoint (so that a resumed run retraces the uninterrupted one bit for bit), or when the
-iteration diverges. ``solver="newton"`` refactors at every iteration instead (no Broyden).
+the flat state (added mass and aerodynamic stiffness; dominant for light membranes), or at large
+deflection its linearization about the last evaluated surface (:mod:`solver.fluid.jacobians`).
+The LU is reused across steps and refactored when a step needed many iterations, when U changed,
+after a checkpoint (so that a resumed run retraces the uninterrupted one bit for bit), or when the
+iteration diverges; a step that reuses it puts the membrane's current elastic stiffness into H0 by
+one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`, :meth:`Factor.refresh`), since the
+elastic part is what makes the Jacobian age. ``solver="newton"`` refactors at every iteration
+instead (no Broyden).
 
 Convergence: max over free DOFs of |G| / (nodal area) <= tol * T_ref * max(max|z|, 1e-8), with
 T_ref = max(T0c, T0s): a residual small relative to the elastic force scale of the current
@@ -57,6 +61,18 @@ JAC_FLAT_BELOW = 1e-3
 #: its condition number) costs no iterations (benchmarks/RESULTS.md) and halves the time of the
 #: two LU solves per iteration and of the factorization; the residual stays double precision.
 JACOBIAN_DTYPE = np.float32
+#: Richardson sweeps with which a step that does not refactor puts the membrane's elastic
+#: stiffness at its predictor into the quasi-Newton start H0 (:meth:`Factor.refresh`; 0 = off).
+#: The elastic part is what ages the Jacobian (measured at 20 x 40, up-down case, t = 40:
+#: ||J0^-1 J_fd - I||_2 = 0.092 five steps after a factorization, 0.018 with the current
+#: stiffness, 0.003 for a fresh factorization). One sweep costs one LU solve per application
+#: of H0; with it the up-down case takes 4.0 instead of 5.0 iterations a step at t = 40 and a
+#: third of the refactorizations for t <= 20 (benchmarks/RESULTS.md)
+ELASTIC_REFRESH = 1
+#: the Broyden update: ``"bad"`` (b = y: no transposed solve, so one H0 application per
+#: iteration) or ``"good"`` (b = H^T s, the classic choice; two applications). Same iteration
+#: counts in the up-down case (4.0 a step at t = 40 with ELASTIC_REFRESH = 1)
+BROYDEN = "bad"
 #: successful reduced steps before dt is grown back (by a factor 2, when aligned)
 GROW_AFTER = 8
 #: a step reduced to dt / 2**FD_JACOBIAN_AFTER or less (after repeated rejections) refactors with
@@ -116,12 +132,22 @@ class StepStats:
 
 @dataclass
 class Factor:
-    """Initial inverse Jacobian H0 = J0^{-1} (dense LU or sparse LU) and its Broyden updates."""
+    """Initial inverse Jacobian H0 and its Broyden updates.
+
+    H0 is J0^{-1} (dense LU or sparse LU of the Jacobian J0 built at the factorization) or, once
+    :meth:`refresh` has set the change dK of the elastic stiffness since then, the fixed linear
+    operator of ``inner`` Richardson sweeps for (J0 + dK) x = v preconditioned by J0's LU,
+    x_0 = J0^{-1} v, x_{i+1} = J0^{-1} (v - dK x_i): the membrane's exact current stiffness
+    (sparse, cheap) without refactoring the dense fluid part. ``K`` is the free-DOF elastic
+    stiffness inside J0."""
 
     lu: object
     sparse: bool
     U: float
     dt: float
+    K: object = None
+    dK: object = None
+    inner: int = 0
     a: list = field(default_factory=list)
     b: list = field(default_factory=list)
 
@@ -132,27 +158,54 @@ class Factor:
                            check_finite=False)
         return out.astype(np.float64)
 
+    def refresh(self, K_now, inner: int) -> None:
+        """Use the elastic stiffness K_now (free DOFs, sparse) in H0 from now on."""
+        if self.K is None or inner < 1:
+            return
+        self.dK = (K_now - self.K).tocsr()
+        self.inner = inner
+
+    def base(self, v: np.ndarray) -> np.ndarray:
+        x = self.solve(v)
+        if self.dK is not None:
+            for _ in range(self.inner):
+                x = self.solve(v - self.dK @ x)
+        return x
+
+    def base_T(self, v: np.ndarray) -> np.ndarray:
+        # transpose of base: J0^{-T} w with w = v - dK^T J0^{-T} w iterated ``inner`` times
+        w = v
+        if self.dK is not None:
+            for _ in range(self.inner):
+                w = v - self.dK.T @ self.solve(w, trans=True)
+        return self.solve(w, trans=True)
+
     def H(self, v: np.ndarray) -> np.ndarray:
-        out = self.solve(v)
+        out = self.base(v)
         for a, b in zip(self.a, self.b):
             out += a * (b @ v)
         return out
 
     def HT(self, v: np.ndarray) -> np.ndarray:
-        out = self.solve(v, trans=True)
+        out = self.base_T(v)
         for a, b in zip(self.a, self.b):
             out += b * (a @ v)
         return out
 
     def update(self, s: np.ndarray, y: np.ndarray, Hy: np.ndarray | None = None) -> bool:
-        """Good Broyden: H+ = H + (s - H y)(H^T s)^T / (s^T H y). ``Hy`` = H y when the caller
-        has it already (saves a solve). Returns whether a rank-one term was added."""
+        """Broyden update H+ = H + (s - H y) b^T / (b^T y), which keeps the secant condition
+        H+ y = s for any b: b = H^T s is the "good" update (one more solve, H^T), b = y the
+        "bad" one (:data:`BROYDEN`). ``Hy`` = H y when the caller has it already (saves a
+        solve). Returns whether a rank-one term was added."""
         if Hy is None:
             Hy = self.H(y)
-        den = s @ Hy
+        if BROYDEN == "good":
+            b, den = None, s @ Hy
+        else:
+            b, den = y.copy(), y @ y
         if abs(den) <= 1e-300 or not np.isfinite(den):
             return False
-        self.b.append(self.HT(s))
+        self.b.append(self.HT(s) if b is None else b)
         self.a.append((s - Hy) / den)
         return True
 
@@ -288,7 +341,8 @@ class Integrator:
             Kf.sum_duplicates()
             J[Kf.row, Kf.col] += Kf.data.astype(J.dtype)
             J[np.diag_indices_from(J)] += diag.astype(J.dtype)
-            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
+            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h,
+                          K=K[f][:, f])
         # near the flat state: the exact flat-state z-z fluid Jacobian
         J = K[f][:, f].toarray()
         J[np.diag_indices_from(J)] += diag
@@ -296,7 +350,8 @@ class Integrator:
         pos = np.searchsorted(f, self.z_dofs[self.free_z])  # free z DOFs within the free DOFs
         J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
         J = J.astype(JACOBIAN_DTYPE, copy=False)
-        return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h)
+        return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h,
+                      K=K[f][:, f])
 
     def fd_jacobian(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> np.ndarray:
         """The finite-difference Jacobian dG/du of :meth:`residual` on the free DOFs at u
@@ -371,6 +426,8 @@ class Integrator:
             self.factor = F = self._factorize(u, U, t, wa)
             self.force_refactor = False
             refactored = True
+        elif ELASTIC_REFRESH:
+            F.refresh(self.mem.stiffness(self.r_of(u))[self.free][:, self.free], ELASTIC_REFRESH)
         F.reset()  # Broyden memory per step (carrying it over mixes round-off asymmetrically)
         g, ev = self.residual(u, t, U, wa)
         gf = g[self.free]

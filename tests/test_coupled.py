@@ -312,15 +312,16 @@ def test_finite_difference_jacobian_equals_the_exact_flat_state_one():
 
 
 def test_a_step_the_approximate_jacobian_cannot_take_goes_through_by_finite_differences(monkeypatch):
-    # a fluid Jacobian 30x too large makes quasi-Newton fail at dt and dt/2; the retry at dt/4
-    # refactors by finite differences (FD_JACOBIAN_AFTER = 2) and converges
+    # a fluid Jacobian 100x too large makes quasi-Newton fail at dt and dt/2; the retry at dt/4
+    # refactors by finite differences (FD_JACOBIAN_AFTER = 2) and converges (30x too large
+    # fails at dt but converges at dt/2 in 40 iterations with the "bad" Broyden update)
     import solver.stepper as stepper
 
     I = _started(small("FFFF", R1=0.1, T0=0.45, sigma=0.05, t_end=20.0), 2.0)
     real_flat = stepper.jacobians.flat_z_jacobian
     real_full = stepper.jacobians.jacobian
-    monkeypatch.setattr(stepper.jacobians, "flat_z_jacobian", lambda *a, **k: 30 * real_flat(*a, **k))
-    monkeypatch.setattr(stepper.jacobians, "jacobian", lambda *a, **k: 30 * real_full(*a, **k))
+    monkeypatch.setattr(stepper.jacobians, "flat_z_jacobian", lambda *a, **k: 100 * real_flat(*a, **k))
+    monkeypatch.setattr(stepper.jacobians, "jacobian", lambda *a, **k: 100 * real_full(*a, **k))
     I.force_refactor = True
     t0 = I.t
     st = I.step()

@@ -74,7 +74,8 @@ MAX_REFINE = 8
 #: relative residual at which the refined ring strengths count as the direct solution
 REFINE_TOL = 1e-13
 #: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
-STALE_SWEEPS = 4
+#: (a step's first evaluate takes ~6 from its extrapolated guess; see ``_strengths``)
+STALE_SWEEPS = 6
 
 #: what ``update="..."`` recomputes at every evaluate of a step (see VortexLattice)
 UPDATES = ("iterate", "wake_per_step", "per_step")
@@ -376,7 +377,14 @@ class VortexLattice:
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
-        gamma = self._strengths(A, rhs, cache is not None)
+        guess = None
+        if cache is not None:
+            guess = cache.get("gamma")
+            if guess is None:
+                guess = self._gamma_guess()
+        gamma = self._strengths(A, rhs, cache is not None, guess)
+        if cache is not None:
+            cache["gamma"] = gamma
         u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
         t4 = tm()
         gamma = gamma.reshape(nc, ns)
@@ -407,17 +415,30 @@ class VortexLattice:
         self.n_evaluations += 1
         return gamma, dp, force, lift, cl, gdot, geo, np.stack([q1, q2])
 
-    def _strengths(self, A, rhs, reuse: bool):
+    def _gamma_guess(self):
+        """Linear extrapolation of the committed ring strengths to the next step (N,), the
+        starting guess of the refined solve at a step's first evaluate."""
+        g = self._hist_g
+        return (2.0 * g[0] - g[1] if len(g) > 1 else g[0]).reshape(-1)
+
+    def _strengths(self, A, rhs, reuse: bool, guess=None):
         """Solve A gamma = rhs. With ``reuse`` (update != "iterate") the LU of an earlier influence
         matrix is kept across evaluates AND steps (the surface moves little per step) and the
         solution is refined to a relative residual of REFINE_TOL, i.e. the direct solution to
-        round-off. A fresh LU is taken when refinement fails in MAX_REFINE sweeps, and the LU is
-        dropped (refactored at the next evaluate) once it needs more than STALE_SWEEPS sweeps.
-        Measured at 20 x 40 (early transient): 2 sweeps with the step's own LU and with the
-        previous step's alike. ``drop_factorization`` makes restarts reproducible."""
+        round-off. The refinement starts from ``guess`` (the step's last strengths, or at its
+        first evaluate the committed ones extrapolated: :meth:`_gamma_guess`). A fresh LU is
+        taken when refinement fails in MAX_REFINE sweeps, and the LU is dropped (refactored at
+        the next evaluate) once it needs more than STALE_SWEEPS sweeps. Measured at 20 x 40
+        (up-down case, t = 40): an LU some steps old contracts the residual by ~3e-3 a sweep;
+        a step's first evaluate needs 6 sweeps from its guess (relative residual ~1e-2), the
+        later ones 2-4 (with STALE_SWEEPS = 4 the LU was refactored, 12 ms, at every step).
+        ``drop_factorization`` makes restarts reproducible."""
         lu = self._lu if reuse else None
         if lu is not None:
-            gamma = sla.lu_solve(lu, rhs, check_finite=False)
+            if guess is None:
+                gamma = sla.lu_solve(lu, rhs, check_finite=False)
+            else:
+                gamma = guess.copy()
             scale = np.linalg.norm(rhs)
             for sweep in range(MAX_REFINE):
                 res = rhs - A @ gamma
