@@ -15,6 +15,9 @@ Case defaults otherwise), each run from t = 0 to ``--t-end``:
 - ``frfr``: FRFR, chi = 1, R1 = 1, T0 = 10^-0.375 -- the spanwise travelling waves of the FRFR
   detail figure (panel (e)).
 
+``--cases f5 --t-end 1000`` runs six cells of the fig. 5 mosaic (:data:`FIG5`) to the paper's
+t = 1000 instead, the measured side of the cost model's fig. 5 estimate.
+
 Per run it records wall time, ms/step (mean and max of each time window), iterations and
 Jacobian refactorizations per step, and the split of the time by part, measured by wrapping the
 stepper's and the fluid's methods with timers (a few microseconds per call; the wrapped names
@@ -40,6 +43,13 @@ CASES = {
     "heavy": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5),
     "frfr": dict(bc="FRFR", chi=1.0, R1=1.0, T0=10**-0.375),
 }
+#: six cells of the paper's fig. 5 mosaic (FFFF, chi = 1, nu = 0, skewed IC; config/paper.yaml
+#: scene fig05_mosaic), for whole runs to the paper's t = 1000 (``--cases f5 --t-end 1000``):
+#: "f5_T<log10 T0>_R<log10 R1>"
+FIG5 = {f"f5_T{t:g}_R{r:g}": dict(bc="FFFF", chi=1.0, nu=0.0, R1=10.0**r, T0=10.0**t)
+        for t, r in ((-0.3, -1.0), (-0.3, 1.0), (-0.5, -1.5), (-0.5, 0.5), (-0.75, -1.0),
+                     (-0.75, 0.5))}
+CASES.update(FIG5)
 WINDOWS = (0.0, 2.0, 5.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)
 
 # (module, class, method, part): what is timed; the time of a part includes what it calls, the
@@ -193,7 +203,8 @@ def table(path: Path, labels: list[str]) -> str:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="*", default=list(CASES))
+    ap.add_argument("--cases", nargs="*", default=["hump", "updown", "heavy", "frfr"],
+                    help=f"cases to run; 'f5' = the six fig. 5 cells; all: {', '.join(CASES)}")
     ap.add_argument("--t-end", type=float, default=200.0)
     ap.add_argument("--n-chord", type=int, default=20)
     ap.add_argument("--n-span", type=int, default=40)
@@ -217,11 +228,15 @@ def main():
         if not hasattr(stepper, k):
             raise SystemExit(f"solver.stepper has no constant {k!r}")
         setattr(stepper, k, v)
+    cases = [c for name in a.cases for c in (FIG5 if name == "f5" else [name])]
+    unknown = sorted(set(cases) - set(CASES))
+    if unknown:
+        raise SystemExit(f"unknown cases {unknown}; known: {', '.join(CASES)}")
     with threadpool_limits(1):
         from solver.warmup import warm_up
 
         warm_up()  # JIT outside the timings
-        for name in a.cases:
+        for name in cases:
             r = run_case(name, a.t_end, a.n_chord, a.n_span, json.loads(a.case_kw))
             r.update(label=a.label, commit=commit, date=time.strftime("%Y-%m-%d %H:%M"),
                      stepper_kw=json.loads(a.stepper_kw))

@@ -171,3 +171,52 @@ def test_coupled_resume_at_large_deflection_is_bit_for_bit(tmp_path, monkeypatch
     np.testing.assert_array_equal(resumed.residual.values, clean.residual.values)
     assert json.loads(clean.attrs["resumed_from"]) == []
     assert json.loads(resumed.attrs["resumed_from"]) == [pytest.approx(1.5)]  # checkpoint_every=30
+
+
+def _dense_factor(n=40, seed=0):
+    import scipy.linalg as sla
+    import scipy.sparse as sp
+
+    from solver.stepper import Factor
+
+    rng = np.random.default_rng(seed)
+    J0 = np.eye(n) * 4 + 0.3 * rng.standard_normal((n, n)) / np.sqrt(n)
+    K = sp.random(n, n, density=0.1, random_state=seed, format="csr")
+    return Factor(sla.lu_factor(J0), sparse=False, U=1.0, dt=0.05, K=K), J0, K, rng
+
+
+def test_refreshed_start_is_the_richardson_operator_and_its_transpose():
+    # Factor.refresh: H0 = the fixed operator of `inner` Richardson sweeps for (J0 + dK) x = v
+    # preconditioned by J0; base_T must be its exact transpose (Broyden's "good" update and the
+    # quasi-Newton theory use one fixed linear H0), and more sweeps converge to (J0 + dK)^-1
+    import scipy.sparse as sp
+
+    F, J0, K, rng = _dense_factor()
+    n = J0.shape[0]
+    dK = 0.2 * sp.random(n, n, density=0.1, random_state=1, format="csr")
+    errs = []
+    for inner in (1, 2, 4):
+        F.refresh(K + dK, inner)
+        B = np.column_stack([F.base(e) for e in np.eye(n)])
+        BT = np.column_stack([F.base_T(e) for e in np.eye(n)])
+        assert np.abs(BT - B.T).max() < 1e-13
+        errs.append(np.abs(B - np.linalg.inv(J0 + dK.toarray())).max())
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[2] < 1e-3 * errs[0]
+
+
+def test_bad_broyden_update_keeps_the_secant_condition():
+    import solver.stepper as stepper
+
+    F, J0, K, rng = _dense_factor()
+    for mode in ("bad", "good"):
+        F.reset()
+        for _ in range(3):  # several rank-one terms on top of each other
+            s, y = rng.standard_normal(J0.shape[0]), rng.standard_normal(J0.shape[0])
+            old = stepper.BROYDEN
+            stepper.BROYDEN = mode
+            try:
+                assert F.update(s, y)
+            finally:
+                stepper.BROYDEN = old
+            assert np.abs(F.H(y) - s).max() < 1e-10 * np.abs(s).max()
