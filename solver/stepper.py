@@ -69,6 +69,10 @@ JACOBIAN_DTYPE = np.float32
 #: of H0; with it the up-down case takes 4.0 instead of 5.0 iterations a step at t = 40 and a
 #: third of the refactorizations for t <= 20 (benchmarks/RESULTS.md)
 ELASTIC_REFRESH = 1
+#: ... applied only when the previous step took at least this many iterations: a settled run
+#: (1-2 iterations a step) gains nothing from it and would pay one LU solve per iteration
+#: (measured at 20 x 40: FRFR steady state +10 % per step, up-down case at t = 120 -9 %)
+REFRESH_FROM_ITERS = 3
 #: the Broyden update: ``"bad"`` (b = y: no transposed solve, so one H0 application per
 #: iteration) or ``"good"`` (b = H^T s, the classic choice; two applications). Same iteration
 #: counts in the up-down case (4.0 a step at t = 40 with ELASTIC_REFRESH = 1)
@@ -159,8 +163,10 @@ class Factor:
         return out.astype(np.float64)
 
     def refresh(self, K_now, inner: int) -> None:
-        """Use the elastic stiffness K_now (free DOFs, sparse) in H0 from now on."""
-        if self.K is None or inner < 1:
+        """Use the elastic stiffness K_now (free DOFs, sparse) in H0 from now on; ``inner`` = 0
+        (or K_now None) goes back to the plain J0^{-1}."""
+        if self.K is None or K_now is None or inner < 1:
+            self.dK, self.inner = None, 0
             return
         self.dK = (K_now - self.K).tocsr()
         self.inner = inner
@@ -426,8 +432,10 @@ class Integrator:
             self.factor = F = self._factorize(u, U, t, wa)
             self.force_refactor = False
             refactored = True
-        elif ELASTIC_REFRESH:
+        elif ELASTIC_REFRESH and self.last_iters >= REFRESH_FROM_ITERS:
             F.refresh(self.mem.stiffness(self.r_of(u))[self.free][:, self.free], ELASTIC_REFRESH)
+        else:
+            F.refresh(None, 0)
         F.reset()  # Broyden memory per step (carrying it over mixes round-off asymmetrically)
         g, ev = self.residual(u, t, U, wa)
         gf = g[self.free]

@@ -74,8 +74,16 @@ MAX_REFINE = 8
 #: relative residual at which the refined ring strengths count as the direct solution
 REFINE_TOL = 1e-13
 #: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
-#: (a step's first evaluate takes ~6 from its extrapolated guess; see ``_strengths``)
-STALE_SWEEPS = 6
+STALE_SWEEPS = 4
+
+#: refinement sweeps allowed with the carried LU at a step's first evaluate before the step's
+#: influence matrix is factored afresh (~12 ms at 20 x 40, compute-bound), so that the later
+#: evaluates of the step need one sweep each. An LU carried from earlier steps of a moving
+#: membrane needs ~6 sweeps there and 2-4 at every later evaluate: fewer flops, but ~3x the
+#: memory traffic, which is what a step is bound by when two runs share the memory bus
+#: (benchmarks/RESULTS.md). At a fixed geometry (the stability engine's flat state) the carried
+#: LU is exact and is kept.
+FIRST_SWEEPS = 2
 
 #: what ``update="..."`` recomputes at every evaluate of a step (see VortexLattice)
 UPDATES = ("iterate", "wake_per_step", "per_step")
@@ -382,7 +390,9 @@ class VortexLattice:
             guess = cache.get("gamma")
             if guess is None:
                 guess = self._gamma_guess()
-        gamma = self._strengths(A, rhs, cache is not None, guess)
+        first = cache is not None and "gamma" not in cache  # the step's first evaluate
+        gamma = self._strengths(A, rhs, cache is not None, guess,
+                                FIRST_SWEEPS if first else MAX_REFINE)
         if cache is not None:
             cache["gamma"] = gamma
         u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
@@ -421,18 +431,18 @@ class VortexLattice:
         g = self._hist_g
         return (2.0 * g[0] - g[1] if len(g) > 1 else g[0]).reshape(-1)
 
-    def _strengths(self, A, rhs, reuse: bool, guess=None):
+    def _strengths(self, A, rhs, reuse: bool, guess=None, max_sweeps: int = MAX_REFINE):
         """Solve A gamma = rhs. With ``reuse`` (update != "iterate") the LU of an earlier influence
         matrix is kept across evaluates AND steps (the surface moves little per step) and the
         solution is refined to a relative residual of REFINE_TOL, i.e. the direct solution to
         round-off. The refinement starts from ``guess`` (the step's last strengths, or at its
         first evaluate the committed ones extrapolated: :meth:`_gamma_guess`). A fresh LU is
-        taken when refinement fails in MAX_REFINE sweeps, and the LU is dropped (refactored at
-        the next evaluate) once it needs more than STALE_SWEEPS sweeps. Measured at 20 x 40
-        (up-down case, t = 40): an LU some steps old contracts the residual by ~3e-3 a sweep;
-        a step's first evaluate needs 6 sweeps from its guess (relative residual ~1e-2), the
-        later ones 2-4 (with STALE_SWEEPS = 4 the LU was refactored, 12 ms, at every step).
-        ``drop_factorization`` makes restarts reproducible."""
+        taken when refinement has not converged after ``max_sweeps`` sweeps (FIRST_SWEEPS at a
+        step's first evaluate, MAX_REFINE at the later ones), and the LU is dropped (refactored
+        at the next evaluate) once it needs more than STALE_SWEEPS sweeps. Measured at 20 x 40
+        (up-down case, t = 40): an LU some steps old contracts the residual by ~3e-3 a sweep
+        (6 sweeps from the first evaluate's guess, relative residual ~1e-2), the step's own LU
+        by ~1e-9 (one sweep). ``drop_factorization`` makes restarts reproducible."""
         lu = self._lu if reuse else None
         if lu is not None:
             if guess is None:
@@ -440,12 +450,14 @@ class VortexLattice:
             else:
                 gamma = guess.copy()
             scale = np.linalg.norm(rhs)
-            for sweep in range(MAX_REFINE):
+            for sweep in range(max_sweeps + 1):
                 res = rhs - A @ gamma
                 if np.linalg.norm(res) <= REFINE_TOL * scale:
                     if sweep > STALE_SWEEPS:
                         self._lu = None
                     return gamma
+                if sweep == max_sweeps:
+                    break
                 gamma += sla.lu_solve(lu, res, check_finite=False)
         lu = sla.lu_factor(A, check_finite=False)
         if reuse:
