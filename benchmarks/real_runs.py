@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import subprocess
 import time
 from collections import defaultdict
@@ -157,6 +158,8 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
         "windows": windows, "split_s": split,
         "predicted_s": 60.0 * estimate_runtime_minutes(case),
         "z_center_end": float(zc[-1]), "z_center_rms_last": float(np.sqrt(np.mean(zc[-200:] ** 2))),
+        # the process's peak resident memory so far (Linux: ru_maxrss in kB)
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
 
 
@@ -176,14 +179,15 @@ def table(path: Path, labels: list[str]) -> str:
     for r in rows:  # the cost model as it is now (the stored predicted_s: as it was then)
         r["predicted_s"] = predicted_seconds(r)
     out = ["| case | label | commit | status, t reached | wall (min) | mean ms/step | max window "
-           "mean / run mean | iterations / step | refactor / step | predicted / measured |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "mean / run mean | iterations / step | refactor / step | predicted / measured | peak RSS (MB) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         worst = max(wd["mean_ms"] for wd in r["windows"]) / r["mean_ms"]
         ratio = f"{r['predicted_s'] / r['wall_s']:.2f}" if r["status"] == "ok" else "-"
         out.append(f"| {r['case']} | {r['label']} | {r['commit']} | {r['status']}, {r['t_reached']:.0f} "
                    f"| {r['wall_s'] / 60:.1f} | {r['mean_ms']:.1f} | {worst:.2f} | "
-                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | {ratio} |")
+                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | {ratio} | "
+                   + (f"{r['peak_rss_mb']:.0f} |" if "peak_rss_mb" in r else "- |"))
     out += ["", "| case | label | " + " | ".join(f"({a:g}, {b:g}]" for a, b in zip(WINDOWS[:-1], WINDOWS[1:]))
             + " |", "|---|---|" + "---|" * (len(WINDOWS) - 1)]
     for r in rows:
@@ -201,6 +205,41 @@ def table(path: Path, labels: list[str]) -> str:
     return "\n".join(out)
 
 
+def fit(path: Path, labels: list[str]) -> str:
+    """Least-squares fit of the window means of the runs of ``labels`` (windows after t = 2):
+    ms/step = fixed + per_iteration x iterations + per_refactorization x refactorizations, and
+    the cost-model constants (solver.study.cost.COST) it implies at these runs' panel counts."""
+    from solver import Case
+    from solver.study.cost import COST, work_estimate
+
+    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    rows = [r for r in rows if r["label"] in labels]
+    X, y = [], []
+    for r in rows:
+        for wd in r["windows"]:
+            if wd["t"][0] >= 2.0:
+                X.append([1.0, wd["iterations"], wd["refactor"]])
+                y.append(wd["mean_ms"] * 1e-3)
+    (fixed, per_it, per_lu), *_ = np.linalg.lstsq(np.array(X), np.array(y), rcond=None)
+    r0 = rows[0]
+    case = Case(ic="skewed", n_chord=r0["n_chord"], n_span=r0["n_span"], t_end=r0["t_end"],
+                **r0["params"])
+    w = work_estimate(case)
+    rel = np.array(X) @ [fixed, per_it, per_lu] / np.array(y) - 1
+    pts = w["points"]
+    return "\n".join([
+        f"{len(y)} windows of {len(rows)} runs; fit residuals {100 * rel.min():+.0f} % .. "
+        f"{100 * rel.max():+.0f} %",
+        f"fixed {1e3 * fixed:.1f} ms/step, per iteration {1e3 * per_it:.2f} ms, per "
+        f"refactorization {1e3 * per_lu:.0f} ms",
+        f"-> seconds_per_interaction {fixed / (pts * (w['body_segments'] + w['wake_segments'])):.3g}, "
+        f"seconds_per_point2 {(per_it - COST['seconds_per_iteration']) / pts**2:.3g}, "
+        f"seconds_per_point3 {per_lu / pts**3:.3g}",
+        f"mean iterations/step {np.mean([r['iterations'] for r in rows]):.2f}, refactorizations "
+        f"per run {np.mean([r['refactor_per_step'] * r['steps'] for r in rows]):.0f}",
+    ])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", nargs="*", default=["hump", "updown", "heavy", "frfr"],
@@ -214,9 +253,14 @@ def main():
                     help='solver.stepper module constants to set, as JSON (e.g. {"REFACTOR_ITERS": 4})')
     ap.add_argument("--out", default=str(Path(__file__).with_name("real_runs.jsonl")))
     ap.add_argument("--table", nargs="*", default=None, help="print the tables for these labels")
+    ap.add_argument("--fit", nargs="*", default=None,
+                    help="fit the cost model's per-step constants to the runs of these labels")
     a = ap.parse_args()
     if a.table is not None:
         print(table(Path(a.out), a.table))
+        return
+    if a.fit is not None:
+        print(fit(Path(a.out), a.fit))
         return
     from threadpoolctl import threadpool_limits
 

@@ -21,25 +21,26 @@ __all__ = ["COST", "wake_rows", "work_estimate", "estimate_runtime_minutes", "es
 COST = {
     # per time step: seconds per (body point x vortex segment) interaction -- the body influence
     # and the wake velocity are summed once per step (fluid_update="per_step") -- plus, per
-    # nonlinear iteration, seconds per point^2 (dense fluid solve and quasi-Newton LU solves) and
-    # a fixed seconds per iteration (Python overhead). Fitted by benchmarks/fit_cost.py (full
-    # wake, dt = 0.05, wake_length = 20, one thread, this project's 2-core machine): see
-    # benchmarks/RESULTS.md for the fit (3.79e-9, 8.01e-9, 0.99e-3; every size from 8 x 8 to
-    # 20 x 40 within +-13 %).
-    "seconds_per_interaction": 3.8e-9,
-    # per iteration: refitted on whole real runs (benchmarks/real_runs.py, 20 x 40 to t = 200:
-    # 10.5 ms per iteration in the late windows, i.e. the fluid evaluate and the two
-    # quasi-Newton solves on ~2,200 free DOFs; the synthetic-step fit gave 8.0e-9, 60 % of it)
-    "seconds_per_point2": 1.28e-8,
+    # nonlinear iteration, seconds per point^2 (the fluid evaluate's dense products and solves
+    # and the quasi-Newton LU solves on ~3 x points DOFs) and a fixed seconds per iteration
+    # (Python overhead), plus the refactorizations. Refitted on whole real runs measured two at a
+    # time on this project's 2-core machine, i.e. as ``snakemake --cores 2`` runs them (the
+    # memory bus shared: an iteration costs ~3x its single-process time):
+    # ``python benchmarks/real_runs.py --fit after-s22b`` over the time windows of the four runs
+    # of benchmarks/RESULTS.md (20 x 40 to t = 200): 14.7 ms per step, 17.2 ms per iteration,
+    # 0.38 s per refactorization, window means within -23 % .. +14 %. (The synthetic-step fit
+    # of benchmarks/fit_cost.py, one process alone: 3.79e-9, 8.0e-9, 0.99e-3.)
+    "seconds_per_interaction": 2.5e-9,
+    "seconds_per_point2": 2.19e-8,
     "seconds_per_iteration": 1.0e-3,
     # nonlinear (quasi-Newton) iterations per time step, a run's mean: 1-2 at steady states,
-    # 5-6 in transients and oscillations; the four real runs to t = 200: 3.4-5.6 (mean 4.5)
+    # 5-6 in transients and oscillations; the four real runs to t = 200: 3.8-5.2 (mean 4.5)
     "iterations_per_step": 4.5,
     # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
-    # ~ points^3): ~100 in the start-up of a skewed run at 20 x 40 (0.16 per step for t <= 30),
-    # a few afterwards; 0.3 s each at 20 x 40 = 4.7e-10 s x points^3
-    "refactorizations": 100,
-    "seconds_per_point3": 4.7e-10,
+    # ~ points^3): 20-70 in the start-up of a skewed run at 20 x 40 (most for t <= 5), a few
+    # afterwards; 0.38 s each at 20 x 40 with two runs on the machine = 5.9e-10 s x points^3
+    "refactorizations": 40,
+    "seconds_per_point3": 5.9e-10,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
     # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
