@@ -6,14 +6,14 @@
 #   snakemake --executor slurm --profile workflow/profiles/slurm --configfile config/paper.yaml
 #
 # Expected cost (solver.study.cost.estimate_runtime_minutes with the constants of solver.study.cost.COST,
-# fitted from 8 x 8 to 20 x 40 panels by benchmarks/fit_cost.py; results/tables/runs.csv, column
-# est_runtime_min, has every run's estimate):
-#   1,781 distinct runs;
-#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~15 CPU minutes each, ~83 CPU hours (a
-#   measured 20 x 40 run to t = 1000 took 13 min, benchmarks/RESULTS.md);
-#   1,404 stability runs costed at their cap t_end = 300: <= 104 CPU hours (they stop once
-#   growth or decay by 100x is measured, typically far earlier);
-#   the two accuracy scenes (t = 200): ~4 CPU hours.
+# refitted on whole 20 x 40 runs measured two at a time, benchmarks/real_runs.py --fit;
+# results/tables/runs.csv, column est_runtime_min, has every run's estimate):
+#   377 distinct runs, ~184 CPU hours;
+#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~31 CPU minutes each, ~178 CPU hours (six
+#   fig. 5 cells measured to t = 1000: benchmarks/RESULTS.md);
+#   the two accuracy scenes (34 runs to t = 200): ~6 CPU hours;
+#   the stability map (fig. 19) and its boundary come from the linear stability engine, no runs
+#   (method: time_domain would add the paper's 1,404 stability runs).
 #   On SLURM each run asks for 2x its estimate, capped at cost.max_runtime_minutes (48 h); a run
 #   killed at the limit resumes from its checkpoint on the retry.
 #
