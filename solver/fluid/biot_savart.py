@@ -161,6 +161,16 @@ def _seg_rows(dA, eA, jA, dB, eB, jB, core2):
                     dB[0, jB], dB[1, jB], dB[2, jB], eB[0, jB], eB[1, jB], eB[2, jB], core2)
 
 
+@njit(inline="always", **_JIT)
+def _span_row(d, e, core2, out):
+    """out[:, j] = 4 pi x velocity of the spanwise segment node j -> j+1 of one node row."""
+    for j in range(out.shape[1]):
+        vx, vy, vz = _seg_rows(d, e, j, d, e, j + 1, core2)
+        out[0, j] = vx
+        out[1, j] = vy
+        out[2, j] = vz
+
+
 def _make_lattice_influence(parallel):
     def kernel(points, nodes, core, out):
         # out[p, i, j, :] = velocity at point p per unit strength of ring (i, j). Per point the
@@ -182,11 +192,7 @@ def _make_lattice_influence(parallel):
             vs_next = np.empty((3, n))  # ... of line k + 1
             vc = np.empty((3, n + 1))  # chordwise segments k -> k + 1
             _node_row(px, py, pz, nodes, 0, d0, e0)
-            for j in range(n):
-                vx, vy, vz = _seg_rows(d0, e0, j, d0, e0, j + 1, core2)
-                vs[0, j] = vx
-                vs[1, j] = vy
-                vs[2, j] = vz
+            _span_row(d0, e0, core2, vs)
             for k in range(m):
                 _node_row(px, py, pz, nodes, k + 1, d1, e1)
                 for j in range(n + 1):
@@ -194,11 +200,7 @@ def _make_lattice_influence(parallel):
                     vc[0, j] = vx
                     vc[1, j] = vy
                     vc[2, j] = vz
-                for j in range(n):
-                    vx, vy, vz = _seg_rows(d1, e1, j, d1, e1, j + 1, core2)
-                    vs_next[0, j] = vx
-                    vs_next[1, j] = vy
-                    vs_next[2, j] = vz
+                _span_row(d1, e1, core2, vs_next)
                 for j in range(n):
                     for q in range(3):
                         out[p, k, j, q] = (((vs[q, j] - vc[q, j]) + vc[q, j + 1])
