@@ -15,14 +15,11 @@ from __future__ import annotations
 import json
 import sys
 import time
+from pathlib import Path
 
-import numpy as np
 
-
-def rate(ds, t0=5.0, t1=30.0):
-    t, A = ds.t.values, ds.zmax.values
-    sel = (t > t0) & (A > 0) & (t < t1)
-    return float(np.polyfit(t[sel], np.log(A[sel]), 1)[0])
+sys.path.insert(0, str(Path(__file__).parent))
+from coupled_options import fit_rate as rate  # noqa: E402  the growth-rate fit of that script
 
 
 def cases():

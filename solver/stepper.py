@@ -73,6 +73,9 @@ ELASTIC_REFRESH = 1
 #: (1-2 iterations a step) gains nothing from it and would pay one LU solve per iteration
 #: (measured at 20 x 40: FRFR steady state +10 % per step, up-down case at t = 120 -9 %)
 REFRESH_FROM_ITERS = 3
+#: ... and only when the stiffness changed by more than this relative to its largest entry
+#: (about the float32 LU's precision)
+REFRESH_NEGLIGIBLE = 1e-7
 #: the Broyden update: ``"bad"`` (b = y: no transposed solve, so one H0 application per
 #: iteration) or ``"good"`` (b = H^T s, the classic choice; two applications). Same iteration
 #: counts in the up-down case (4.0 a step at t = 40 with ELASTIC_REFRESH = 1)
@@ -168,8 +171,13 @@ class Factor:
         if self.K is None or K_now is None or inner < 1:
             self.dK, self.inner = None, 0
             return
-        self.dK = (K_now - self.K).tocsr()
-        self.inner = inner
+        dK = (K_now - self.K).tocsr()
+        if dK.nnz == 0 or abs(dK).max() <= REFRESH_NEGLIGIBLE * abs(self.K).max():
+            # below the single-precision LU's own error: a sweep would buy nothing (e.g. the
+            # stability engine's perturbations of the flat state)
+            self.dK, self.inner = None, 0
+            return
+        self.dK, self.inner = dK, inner
 
     def base(self, v: np.ndarray) -> np.ndarray:
         x = self.solve(v)
@@ -343,21 +351,21 @@ class Integrator:
             J = jacobians.jacobian(self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv,
                                    c_gam=cv, dofs=f, dtype=JACOBIAN_DTYPE)
             J *= -1.0
-            Kf = K[f][:, f].tocoo()
-            Kf.sum_duplicates()
-            J[Kf.row, Kf.col] += Kf.data.astype(J.dtype)
+            Kf = K[f][:, f]
+            Kc = Kf.tocoo()
+            Kc.sum_duplicates()
+            J[Kc.row, Kc.col] += Kc.data.astype(J.dtype)
             J[np.diag_indices_from(J)] += diag.astype(J.dtype)
-            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h,
-                          K=K[f][:, f])
+            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h, K=Kf)
         # near the flat state: the exact flat-state z-z fluid Jacobian
-        J = K[f][:, f].toarray()
+        Kf = K[f][:, f]
+        J = Kf.toarray()
         J[np.diag_indices_from(J)] += diag
         Jfl = jacobians.flat_z_jacobian(self.fluid, h, U, c_vel=cv, c_gam=cv)
         pos = np.searchsorted(f, self.z_dofs[self.free_z])  # free z DOFs within the free DOFs
         J[np.ix_(pos, pos)] -= Jfl[np.ix_(self.free_z, self.free_z)]
         J = J.astype(JACOBIAN_DTYPE, copy=False)
-        return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h,
-                      K=K[f][:, f])
+        return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h, K=Kf)
 
     def fd_jacobian(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> np.ndarray:
         """The finite-difference Jacobian dG/du of :meth:`residual` on the free DOFs at u

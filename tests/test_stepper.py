@@ -203,6 +203,8 @@ def test_refreshed_start_is_the_richardson_operator_and_its_transpose():
         errs.append(np.abs(B - np.linalg.inv(J0 + dK.toarray())).max())
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 1e-3 * errs[0]
+    F.refresh(K + 1e-12 * dK, 1)  # below the float32 LU's precision: no sweep
+    assert F.dK is None
 
 
 def test_bad_broyden_update_keeps_the_secant_condition():

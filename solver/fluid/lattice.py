@@ -385,14 +385,13 @@ class VortexLattice:
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
-        guess = None
+        guess, sweeps = None, MAX_REFINE
         if cache is not None:
-            guess = cache.get("gamma")
-            if guess is None:
-                guess = self._gamma_guess()
-        first = cache is not None and "gamma" not in cache  # the step's first evaluate
-        gamma = self._strengths(A, rhs, cache is not None, guess,
-                                FIRST_SWEEPS if first else MAX_REFINE)
+            if "gamma" in cache:
+                guess = cache["gamma"]
+            else:  # the step's first evaluate
+                guess, sweeps = self._gamma_guess(), FIRST_SWEEPS
+        gamma = self._strengths(A, rhs, cache is not None, guess, sweeps)
         if cache is not None:
             cache["gamma"] = gamma
         u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
