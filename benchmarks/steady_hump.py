@@ -47,26 +47,35 @@ def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
     fixed = np.setdiff1d(np.arange(u.size), free)
     u[fixed] = 0.0  # the edges stay where the flat state has them
 
+    import os
+    keep = [int(k) for k in os.environ.get("LOAD_COMPONENTS", "012")]
+
+    def fluid(r):
+        f = fl.solve_steady(r).force
+        f[..., [k for k in range(3) if k not in keep]] = 0.0
+        return f
+
     def res(u):
         r = ref + u.reshape(ref.shape)
-        return (mem.force(r) + fl.solve_steady(r).force).reshape(-1)[free]
+        return (mem.force(r) + fluid(r)).reshape(-1)[free]
 
     hist = []
     for it in range(max_iter):
         g = res(u)
         r = ref + u.reshape(ref.shape)
         J = -mem.stiffness(r)[free][:, free].toarray()  # d f_el / du = -K
-        f0 = fl.solve_steady(r).force.reshape(-1)[free]
+        f0 = fluid(r).reshape(-1)[free]
         for k, d in enumerate(free):
             du = u.copy()
             du[d] += 1e-7
-            J[:, k] += (fl.solve_steady(ref + du.reshape(ref.shape)).force.reshape(-1)[free] - f0) / 1e-7
+            J[:, k] += (fluid(ref + du.reshape(ref.shape)).reshape(-1)[free] - f0) / 1e-7
         step = np.linalg.solve(J, -g)
         u[free] += step
         hist.append((float(np.max(np.abs(g))), float(np.max(np.abs(step)))))
         if hist[-1][1] < tol:
             break
     z = u.reshape(ref.shape)[..., 2]
+    solve.u = u  # the solution (displacements from the flat state, all DOFs), for hump_stability
     return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": float(z[nc // 2, ns // 2]),
             "zmax": float(np.abs(z).max()), "iterations": len(hist),
             "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in hist]}

@@ -498,3 +498,43 @@ def test_load_transfer_is_the_adjoint_of_the_interpolation_to_its_load_point(sch
         quad = np.repeat((1 + x - 2 * x**2)[:, None], ns + 1, axis=1)
         xc = x[:-1] + 3 * h / 4
         np.testing.assert_allclose(at(st.C, quad)[:, 0], 1 + xc - 2 * xc**2, rtol=1e-12, atol=1e-14)
+
+
+def test_split_te_bound_vortex_sits_on_the_cubic_surface_and_sees_the_flow_there():
+    """split_te evaluates its convective load where the bound vortex is (docs/fidelity.md, "The
+    bound vortex where it is"): the bound lines (ring corners) on the cubic surface through the
+    node rows, the normal of that surface there, and the flow's tangential velocity taken from
+    the collocation points either side. Each is exact for the polynomials it should be (cubic
+    surface at the interior 1/4 lines, quadratic at the trailing-edge panel, linear velocity),
+    and on the flat state nothing changes: the linearization about it (thresholds, the engine)
+    is the same as before."""
+    from solver.fluid.geometry import Stencil, flat_nodes, panel_geometry
+
+    nc, ns, chi = 8, 4, 1.0
+    st = Stencil(nc, ns, "split_te")
+    r = flat_nodes(nc, ns, chi)
+    h1 = 2.0 / nc
+    flat = panel_geometry(r, h1, 2 * chi / ns, st)
+    np.testing.assert_allclose(flat.bound_an[..., 2], flat.area, rtol=1e-13)
+    np.testing.assert_allclose(flat.bound_an[..., :2], 0.0, atol=1e-15)
+    np.testing.assert_allclose(flat.rings[:-1, 0, 0], r[:-1, 0, 0] + h1 / 4, rtol=1e-13)
+    # a curved surface z = f(x): the bound lines on it (cubic exactly at interior panels,
+    # quadratic at the trailing-edge one), and their normal that of the surface there
+    x = r[..., 0]
+    for f, df, panels in ((lambda x: 0.3 * x**3 - x**2 + 0.2, lambda x: 0.9 * x**2 - 2 * x,
+                           slice(0, nc - 1)),
+                          (lambda x: 0.5 - x**2, lambda x: -2 * x, slice(0, nc))):
+        rc = r.copy()
+        rc[..., 2] = f(x)
+        geo = panel_geometry(rc, h1, 2 * chi / ns, st)
+        xb = x[:-1, 0] + h1 / 4
+        np.testing.assert_allclose(geo.rings[:-1, 0, 2][panels], f(xb)[panels], atol=1e-13)
+        n = geo.bound_an / np.linalg.norm(geo.bound_an, axis=-1, keepdims=True)
+        slope = -n[:, 0, 0] / n[:, 0, 2]
+        np.testing.assert_allclose(slope[panels], df(xb)[panels], atol=1e-12)
+    # the velocity at the bound vortex: midway between collocation points, extrapolated at LE
+    q = np.repeat((0.3 + 0.7 * (x[:-1, :1] + 3 * h1 / 4)), ns, axis=1)
+    np.testing.assert_allclose(st.to_bound(q), 0.3 + 0.7 * (x[:-1, :1] + h1 / 4) + 0 * q,
+                               rtol=1e-13)
+    M = st.matrix("to_bound")
+    np.testing.assert_allclose(M @ q.reshape(-1), st.to_bound(q).reshape(-1), rtol=1e-14)

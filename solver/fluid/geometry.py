@@ -37,6 +37,9 @@ class PanelGeometry:
     dc: np.ndarray  # (nc, ns) chordwise panel length |d1 r| h1
     db: np.ndarray  # (nc, ns) spanwise panel length |d2 r| h2
     area: np.ndarray  # (nc, ns)
+    #: split_te: area x unit normal at the bound vortex (1/4 line, on the cubic surface), where
+    #: the convective part of the load acts; None for the other schemes
+    bound_an: "np.ndarray | None" = None  # (nc, ns, 3)
 
 
 def _unit(v):
@@ -150,6 +153,28 @@ def _lagrange(x, xp, lo, p):
     return val, der
 
 
+def _surface_stencil(x, offset: float, te_order):
+    """(idx, val, der) (nc, p+1) of the cubic Lagrange interpolant in alpha1 at i + offset (units
+    of h1) of each panel i, through the 4 nearest node rows (i-1 .. i+2, shifted inside at the
+    edges); the trailing-edge panel of order ``te_order`` on its last rows (None: the cubic)."""
+    nc = x.size - 1
+    p = min(3, nc)
+    lo = np.clip(np.arange(nc) - 1, 0, nc - p)
+    idx = lo[:, None] + np.arange(p + 1)
+    vd = [_lagrange(x, i + offset, lo[i], p) for i in range(nc)]
+    val = np.array([v for v, _ in vd])
+    der = np.array([d for _, d in vd])
+    if te_order is not None and te_order < p:
+        # order te_order on the last te_order + 1 node rows (the stencil's other entries point
+        # at node nc with weight 0)
+        q = te_order
+        v, d = _lagrange(x, nc - 1 + offset, nc - q, q)
+        idx[-1] = np.r_[np.arange(nc - q, nc + 1), np.full(p - q, nc)]
+        val[-1] = np.r_[v, np.zeros(p - q)]
+        der[-1] = np.r_[d, np.zeros(p - q)]
+    return idx, val, der
+
+
 class Stencil:
     """Node -> lattice interpolation of one panel scheme (nodes uniform in alpha1, alpha2).
 
@@ -191,7 +216,13 @@ class Stencil:
     unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
     collocation point) through the transpose of the kinematic interpolation as in "cubic_te",
     the chordwise convective part (q1 times the bound vortex's strength) on the bound vortex
-    (1/4 line) through the transpose of its linear interpolation (``distribute_bound``). Each of
+    (1/4 line) through the transpose of its linear interpolation (``distribute_bound``), with
+    what the bound vortex sees where it is: its line (the ring corners) on the cubic surface at
+    the 1/4 line, not on the chord between node rows; the normal of that surface there
+    (``PanelGeometry.bound_an``); the flow's tangential velocity midway between the collocation
+    points either side (``to_bound``). About the flat state these are the same as at the
+    collocation point; at large deflection each was an O(h) error of the load (the steady hump
+    of fig. 2: +7.5 % at 20 x 20 with all three at the collocation point, docs/fidelity.md). Each of
     "cubic_te" and "bound_cubic" misplaces one of the two by h/2: the first-order error of the
     aerodynamic stiffness (cubic_te) or damping (bound_cubic) of smooth modes
     (docs/fidelity.md).
@@ -209,20 +240,8 @@ class Stencil:
             self.c_idx, self.c_val = idx, np.tile([0.25, 0.75], (nc, 1))
             self.c_der = np.tile([-1.0, 1.0], (nc, 1))
         else:
-            p = min(3, nc)
-            lo = np.clip(np.arange(nc) - 1, 0, nc - p)
-            self.c_idx = lo[:, None] + np.arange(p + 1)
-            vd = [_lagrange(x, i + 0.75, lo[i], p) for i in range(nc)]
-            self.c_val = np.array([v for v, _ in vd])
-            self.c_der = np.array([d for _, d in vd])  # per unit alpha1 / h1, i.e. h1 d/dalpha1
-            if te_order is not None and te_order < p:
-                # the trailing-edge panel: order te_order on the last te_order + 1 node rows
-                # (the stencil's other entries point at node nc with weight 0)
-                q = te_order
-                v, d = _lagrange(x, nc - 0.25, nc - q, q)
-                self.c_idx[-1] = np.r_[np.arange(nc - q, nc + 1), np.full(p - q, nc)]
-                self.c_val[-1] = np.r_[v, np.zeros(p - q)]
-                self.c_der[-1] = np.r_[d, np.zeros(p - q)]
+            # per unit alpha1 / h1 derivatives, i.e. h1 d/dalpha1
+            self.c_idx, self.c_val, self.c_der = _surface_stencil(x, 0.75, te_order)
         # load point: the collocation point (the same interpolation as the kinematics) or the
         # bound vortex (1/4 line, linear between the panel's node rows)
         b_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
@@ -238,6 +257,11 @@ class Stencil:
         self.D = self._dense(self.c_idx, self.c_der)
         self.L = self._dense(self.l_idx, self.l_val)
         self.LB = self._dense(b_idx, b_val)  # the bound vortex (split: the convective part)
+        if self.split:
+            # the bound vortex's line on the cubic surface (its position and tangent): the
+            # kinematic stencil at the 1/4 line
+            bi, bv, bd = _surface_stencil(x, 0.25, te_order)
+            self.VB, self.DB = self._dense(bi, bv), self._dense(bi, bd)
 
     # chordwise (axis 0) stencils and their transposes
     def _dense(self, idx, w):
@@ -295,6 +319,16 @@ class Stencil:
         c = self._chord(self.lines(f), self.C)
         return c[:, 1:] - c[:, :-1]
 
+    def to_bound(self, q):
+        """Panel values at the collocation points (nc, ns, ...) -> at the bound vortices: the bound
+        vortex of panel i (1/4 line) lies midway between the collocation points of panels i-1
+        and i (3/4 lines), linear extrapolation at the leading edge."""
+        q = np.asarray(q, dtype=float)
+        out = np.empty_like(q)
+        out[1:] = 0.5 * (q[1:] + q[:-1])
+        out[0] = 1.5 * q[0] - 0.5 * q[1] if q.shape[0] > 1 else q[0]
+        return out
+
     def distribute(self, g):
         """Panel loads (nc, ns, ...) -> node loads (nc+1, ns+1, ...): the transpose of the
         interpolation to the load point (bilinear: the collocation point; bound_cubic: the
@@ -326,6 +360,8 @@ class Stencil:
             N, Nn = nc * ns, (nc + 1) * (ns + 1)
             if name in ("distribute", "distribute_bound"):
                 M = getattr(self, name)(np.eye(N).reshape(nc, ns, N)).reshape(Nn, N)
+            elif name == "to_bound":
+                M = self.to_bound(np.eye(N).reshape(nc, ns, N)).reshape(N, N)
             elif name in ("colloc", "colloc_d1", "colloc_d2"):
                 M = getattr(self, name)(np.eye(Nn).reshape(nc + 1, ns + 1, Nn)).reshape(N, Nn)
             else:
@@ -337,7 +373,16 @@ class Stencil:
     def geometry(self, r, h1: float) -> "PanelGeometry":
         rl = self.lines(r)
         rings = np.empty_like(rl)
-        rings[:-1] = 0.75 * rl[:-1] + 0.25 * rl[1:]
+        bound_an = None
+        if self.split:
+            # the bound lines on the cubic surface: linear interpolation between node rows puts
+            # them O(h^2 curvature) off it, an O(h) error of the normal velocity they induce
+            # at the collocation points h/2 away (invisible about the flat state)
+            rings[:-1] = self._chord(rl, self.VB)
+            t1 = self._chord(rl, self.DB)
+            bound_an = np.cross(0.5 * (t1[:, :-1] + t1[:, 1:]), rings[:-1, 1:] - rings[:-1, :-1])
+        else:
+            rings[:-1] = 0.75 * rl[:-1] + 0.25 * rl[1:]
         rings[-1] = rl[-1]
         rings[-1, :, 0] += wake_offset(self.scheme) * h1
         colloc = self.colloc(r)
@@ -348,4 +393,4 @@ class Stencil:
         db = np.linalg.norm(e2, axis=-1)
         return PanelGeometry(rings=rings, collocation=colloc, normal=_unit(cross),
                              tau1=e1 / dc[..., None], tau2=e2 / db[..., None], dc=dc, db=db,
-                             area=np.linalg.norm(cross, axis=-1))
+                             area=np.linalg.norm(cross, axis=-1), bound_an=bound_an)

@@ -134,7 +134,11 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
     D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
     split = fl.stencil.split  # split_te: the convective part (q1 D1) on the bound vortex
-    Lc = sp.diags(q1 / dc) @ D1
+    if split:  # with the flow's tangential velocity there (Stencil.to_bound)
+        Mb = fl.stencil.matrix("to_bound")
+        Lc = sp.diags(Mb @ q1 / dc) @ D1
+    else:
+        Lc = sp.diags(q1 / dc) @ D1
     if split:
         L = cg * sp.eye(N) + sp.diags(q2 / db) @ D2
     else:
@@ -152,6 +156,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     P = fl.stencil.matrix("distribute")
     PB = fl.stencil.matrix("distribute_bound") if split else None
     an = (geo.area[..., None] * geo.normal).reshape(N, 3)
+    anb = geo.bound_an.reshape(N, 3) if split else None
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
     dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)
     comp, node = dofs % 3, dofs // 3
@@ -166,22 +171,24 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
         drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
                 + sp.diags(nrm[:, k] * q2 / db) @ E2)
         if split:
-            e, e1 = cv * tau2[:, k] * g2 / db, cv * tau1[:, k] * g1 / dc
+            e = cv * tau2[:, k] * g2 / db
         else:
-            e, e1 = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db), None
+            e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
         eS = sp.diags(e) @ S[:, nodes[k]]
         if E is not None:
             eS = E @ eS
-        eSb = sp.diags(e1) @ S[:, nodes[k]] if split else None
+        # split: the membrane's tangential velocity in q1, taken to the bound vortex
+        eSb = (sp.diags(g1 / dc) @ Mb @ sp.diags(cv * tau1[:, k]) @ S[:, nodes[k]]
+               if split else None)
         cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), eS, eSb))
     for m in range(3):
         Pm = P[nodes[m]]
         W = Pm @ (an[:, m:m + 1] * LAinv)  # (rows of component m, N)
         if split:
-            W = W + PB[nodes[m]] @ (an[:, m:m + 1] * LcAinv)
+            W = W + PB[nodes[m]] @ (anb[:, m:m + 1] * LcAinv)
         WT = np.ascontiguousarray(W.T)
         Pan = Pm @ sp.diags(an[:, m])
-        PBan = PB[nodes[m]] @ sp.diags(an[:, m]) if split else None
+        PBan = PB[nodes[m]] @ sp.diags(anb[:, m]) if split else None
         for k in range(3):
             drhsT, eS, eSb = cols[k]
             blk = (drhsT @ WT).T - (Pan @ eS).toarray()

@@ -405,7 +405,9 @@ class VortexLattice:
         d2 = 0.5 * (gpad[:, 2:] - gpad[:, :-2])
         q1 = np.einsum("ijk,ijk->ij", Q, geo.tau1)
         q2 = np.einsum("ijk,ijk->ij", Q, geo.tau2)
-        conv = q1 * d1 / geo.dc  # the chordwise convective part: q1 x the bound vortex
+        # the chordwise convective part: q1 x the bound vortex (split_te: the flow's tangential
+        # velocity at the bound vortex, not h/2 downstream of it at the collocation point)
+        conv = (self.stencil.to_bound(q1) if self.stencil.split else q1) * d1 / geo.dc
         dp = -(gdot + conv + q2 * d2 / geo.db)
         if self.pressure == "te_zero":  # the paper's [p](alpha1 = 1) = 0 (Case.pressure)
             w_last, w_prev = te_weights(self.scheme)
@@ -413,7 +415,7 @@ class VortexLattice:
         if self.stencil.split:  # split_te: the convective part on the bound vortex
             an = geo.area[..., None] * geo.normal
             force = (self.stencil.distribute(-(dp + conv)[..., None] * an)
-                     + self.stencil.distribute_bound(conv[..., None] * an))
+                     + self.stencil.distribute_bound(conv[..., None] * geo.bound_an))
         else:
             force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
         lift = float(force[..., 2].sum())
