@@ -1,13 +1,14 @@
 """Is the steady hump of a panel scheme a stable state of that scheme's time stepper? (issue 10)
 
-    python benchmarks/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 60] [--out F]
+    python benchmarks/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 96] [--out F]
+    python benchmarks/hump_stability.py --scheme split_te --n 14x14 --amp 0.01 0.03 0.1  # the basin
 
 The paper's fig. 2 case (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5). The hump is solved by
 Newton's method on the steady problem (steady_hump.py); the time stepper is then put on it: the
 membrane at rest on the hump at every history level, the lattice's ring strengths at their
 steady values, and the wake saturated by committing the steady flow past the fixed hump
 (wake_length / dt + 4 commits, so that the wake rows, the lumped far ring and its coarsening
-are the time stepper's own). A spanwise-symmetric random perturbation of z (max 1e-5) is added
+are the time stepper's own). A spanwise-symmetric random perturbation of z (max --amp, default 1e-5) is added
 and the run goes on for --t time units. Prints the deviation max|z - z_hump| every time unit and
 its growth rate fitted over the second half: a growing deviation means the hump is unstable in
 that scheme (the drift to the time stepper's own steady state, whose finite wake differs from
@@ -84,6 +85,8 @@ def main():
     ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
     ap.add_argument("--n", nargs="*", default=["14x14", "20x20"])
     ap.add_argument("--t", type=float, default=96.0)
+    ap.add_argument("--amp", nargs="*", type=float, default=[1e-5],
+                    help="max|dz| of the perturbation (several: the basin of the hump)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
@@ -93,11 +96,12 @@ def main():
         for scheme in a.scheme:
             t0 = time.perf_counter()
             rec = solve(BASE, scheme, nc, ns, spl)
-            rate, series = on_hump(BASE, scheme, nc, ns, solve.u, a.t)
-            emit({"what": "hump_stability", "scheme": scheme, "n": n, "z_center": rec["z_center"],
-                  "deviation_rate": rate, "deviation": [(a_, f"{b:.3e}", round(c_, 4))
-                                                       for a_, b, c_ in series[::5]],
-                  "wall_s": round(time.perf_counter() - t0, 1)}, out)
+            for amp in a.amp:
+                rate, series = on_hump(BASE, scheme, nc, ns, solve.u, a.t, amp=amp)
+                emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
+                      "z_center": rec["z_center"], "deviation_rate": rate,
+                      "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series[::5]],
+                      "wall_s": round(time.perf_counter() - t0, 1)}, out)
 
 
 if __name__ == "__main__":
