@@ -34,51 +34,34 @@ def start_shape(base, n0=14, t_end=120.0):
 
 
 def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
+    """Newton's steady hump of the scheme on an nc x ns lattice from the splined start
+    (solver.steady); LOAD_COMPONENTS (e.g. "2": z only) keeps only those components of the
+    lattice load (a diagnostic, not the model)."""
+    import os
+
     from solver import Case
     from solver.fluid.lattice import VortexLattice
     from solver.membrane import Membrane
+    from solver.steady import steady_state
 
     c = Case(**base, n_chord=nc, n_span=ns, panel_scheme=scheme)
     mem = Membrane.from_case(c)
-    ref = mem.reference()
-    free = np.flatnonzero(mem.free_mask(c.bc, c.inplane).reshape(-1))
-    fl = VortexLattice.from_case(c)
-    u = np.stack([s(mem.alpha1, mem.alpha2) for s in spl], axis=-1).reshape(-1)
-    fixed = np.setdiff1d(np.arange(u.size), free)
-    u[fixed] = 0.0  # the edges stay where the flat state has them
-
-    import os
+    u0 = np.stack([s(mem.alpha1, mem.alpha2) for s in spl], axis=-1)
     keep = [int(k) for k in os.environ.get("LOAD_COMPONENTS", "012")]
+    force = None
+    if keep != [0, 1, 2]:
+        fl = VortexLattice.from_case(c)
 
-    def fluid(r):
-        f = fl.solve_steady(r).force
-        f[..., [k for k in range(3) if k not in keep]] = 0.0
-        return f
+        def force(r):
+            f = fl.solve_steady(r).force
+            f[..., [k for k in range(3) if k not in keep]] = 0.0
+            return f
 
-    def res(u):
-        r = ref + u.reshape(ref.shape)
-        return (mem.force(r) + fluid(r)).reshape(-1)[free]
-
-    hist = []
-    for it in range(max_iter):
-        g = res(u)
-        r = ref + u.reshape(ref.shape)
-        J = -mem.stiffness(r)[free][:, free].toarray()  # d f_el / du = -K
-        f0 = fluid(r).reshape(-1)[free]
-        for k, d in enumerate(free):
-            du = u.copy()
-            du[d] += 1e-7
-            J[:, k] += (fluid(ref + du.reshape(ref.shape)).reshape(-1)[free] - f0) / 1e-7
-        step = np.linalg.solve(J, -g)
-        u[free] += step
-        hist.append((float(np.max(np.abs(g))), float(np.max(np.abs(step)))))
-        if hist[-1][1] < tol:
-            break
-    z = u.reshape(ref.shape)[..., 2]
-    solve.u = u  # the solution (displacements from the flat state, all DOFs), for hump_stability
-    return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": float(z[nc // 2, ns // 2]),
-            "zmax": float(np.abs(z).max()), "iterations": len(hist),
-            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in hist]}
+    st = steady_state(c, u0, tol=tol, max_iter=max_iter, fluid_force=force)
+    solve.u = st.u.reshape(-1)  # the solution (displacements from the flat state), for hump_stability
+    return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": st.z_center,
+            "zmax": float(np.abs(st.u[..., 2]).max()), "iterations": st.iterations,
+            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in st.history]}
 
 
 def main():

@@ -1,0 +1,131 @@
+"""Steady deflected states by Newton's method: the membrane at rest in the steady flow it shapes.
+
+The steady problem of a case: node positions r (nc+1, ns+1, 3) with
+
+    f_elastic(r) + f_fluid(r) = 0   on the free DOFs (Membrane.free_mask; the rest stay flat),
+
+f_elastic = -dW/dr (solver.membrane, pre-strain included) and f_fluid the lattice's steady load
+(:meth:`~solver.fluid.lattice.VortexLattice.solve_steady`: dGamma/dt = 0, node velocities 0,
+every wake strip one ring of its trailing-edge strength, ``far`` half-chords long; the case's
+panel scheme and pressure form), in the units of solver.case (U = 1). Newton's method with the
+exact membrane stiffness and the fluid part of the Jacobian by forward differences (one steady
+solve per free DOF: the quasi-Newton start of the time stepper is only approximate at large
+deflection). The flat state is always a solution; which solution Newton finds depends on the
+start ``u0`` (displacements from the flat pre-strained state).
+
+A time-domain run that settles reaches the same state up to its finite wake (fig. 2's hump at
+14 x 14: 3e-5 in z_center; tests/test_steady.py). Cost: (free DOFs) steady solves per iteration,
+e.g. ~10 s per iteration at 20 x 20 on one core.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .case import Case
+
+#: forward-difference step of the fluid Jacobian (displacement, half-chords)
+FD_STEP = 1e-7
+#: step halvings of the backtracking line search per Newton iteration
+MAX_HALVINGS = 8
+
+
+@dataclass
+class SteadyState:
+    """A solution of the steady problem: u the displacements from the flat pre-strained state
+    (nc+1, ns+1, 3), r the node positions, ``history`` (rms residual before, max |update|) per
+    Newton iteration, ``converged`` whether the last update was below the tolerance."""
+
+    u: np.ndarray
+    r: np.ndarray
+    iterations: int
+    converged: bool
+    history: list = field(default_factory=list)
+
+    @property
+    def z_center(self) -> float:
+        """z at the centre node (the sign convention of the run stores: +z the normal side)."""
+        nc, ns = self.u.shape[0] - 1, self.u.shape[1] - 1
+        return float(self.u[nc // 2, ns // 2, 2])
+
+
+def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: float = 1e5,
+                 fluid_force=None) -> SteadyState:
+    """Newton's method on the steady problem of ``case`` from the displacements ``u0``
+    ((nc+1, ns+1, 3); the fixed DOFs are set to 0) until a full Newton step is below tol (max
+    |update|), with a backtracking line search on the residual norm for starts far from the
+    solution. ``fluid_force(r)``
+    replaces the lattice's steady load (nodal forces (nc+1, ns+1, 3); for diagnostics)."""
+    from .fluid.lattice import VortexLattice
+    from .membrane import Membrane
+
+    if case.fluid == "none":
+        raise ValueError("the steady problem needs the flow (fluid='none' has only the flat state)")
+    mem = Membrane.from_case(case)
+    ref = mem.reference()
+    u = np.array(u0, dtype=float).reshape(-1).copy()
+    if u.size != ref.size:
+        raise ValueError(f"u0 has {u.size} values, the lattice {ref.size} (shape {ref.shape})")
+    free = np.flatnonzero(mem.free_mask(case.bc, case.inplane).reshape(-1))
+    u[np.setdiff1d(np.arange(u.size), free)] = 0.0
+    if fluid_force is None:
+        fl = VortexLattice.from_case(case)
+
+        def fluid_force(r):
+            return fl.solve_steady(r, far=far).force
+
+    def position(u):
+        return ref + u.reshape(ref.shape)
+
+    def residual(u):
+        r = position(u)
+        f_fl = fluid_force(r).reshape(-1)[free]
+        return mem.force(r).reshape(-1)[free] + f_fl, f_fl
+
+    history, converged = [], False
+    g, f_fl = residual(u)
+    for _ in range(max_iter):
+        r = position(u)
+        J = -mem.stiffness(r)[free][:, free].toarray()  # d f_elastic / du = -K
+        for k, d in enumerate(free):
+            du = u.copy()
+            du[d] += FD_STEP
+            J[:, k] += (fluid_force(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
+        step = np.linalg.solve(J, -g)
+        # backtracking: the full step unless it raises the residual (a start far from the
+        # solution); at most MAX_HALVINGS halvings, then the smallest step is taken anyway
+        alpha, norm = 1.0, np.linalg.norm(g)
+        for _ in range(MAX_HALVINGS):
+            trial = u.copy()
+            trial[free] += alpha * step
+            g_t, f_t = residual(trial)
+            if np.all(np.isfinite(g_t)) and np.linalg.norm(g_t) < norm:
+                break
+            alpha *= 0.5
+        u, g, f_fl = trial, g_t, f_t
+        history.append((float(norm / np.sqrt(g.size)), float(alpha * np.max(np.abs(step)))))
+        if not np.all(np.isfinite(u)):
+            break
+        if alpha == 1.0 and np.max(np.abs(step)) < tol:
+            converged = True
+            break
+    return SteadyState(u=u.reshape(ref.shape), r=position(u), iterations=len(history),
+                       converged=converged, history=history)
+
+
+def resample(u, chi: float, n_chord: int, n_span: int) -> np.ndarray:
+    """Displacements u (nc+1, ns+1, 3) of a uniform lattice on [-1, 1] x [-chi, chi] on another
+    lattice (n_chord+1, n_span+1, 3), by bicubic splines (lower order on lattices of fewer than
+    4 panels): the start of a refined steady solve from a coarser solution."""
+    from scipy.interpolate import RectBivariateSpline
+
+    u = np.asarray(u, dtype=float)
+    a1 = np.linspace(-1.0, 1.0, u.shape[0])
+    a2 = np.linspace(-chi, chi, u.shape[1])
+    b1 = np.linspace(-1.0, 1.0, n_chord + 1)
+    b2 = np.linspace(-chi, chi, n_span + 1)
+    kx, ky = min(3, u.shape[0] - 1), min(3, u.shape[1] - 1)
+    return np.stack([RectBivariateSpline(a1, a2, u[..., k], kx=kx, ky=ky)(b1, b2)
+                     for k in range(3)], axis=-1)

@@ -1,0 +1,74 @@
+"""Steady deflected states by Newton (solver.steady): against the time domain, under refinement."""
+
+import numpy as np
+import pytest
+
+from solver import Case, simulate
+from solver.membrane import Membrane
+from solver.steady import resample, steady_state
+
+# the paper's fig. 2 case (its steady single hump)
+FIG2 = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric")
+
+
+def _cosine_start(case, amplitude=0.35):
+    mem = Membrane.from_case(case)
+    a1, a2 = np.meshgrid(mem.alpha1, mem.alpha2, indexing="ij")
+    u0 = np.zeros(mem.reference().shape)
+    u0[..., 2] = amplitude * np.cos(np.pi * a1 / 2) * np.cos(np.pi * a2 / (2 * case.chi))
+    return u0
+
+
+def test_newton_hump_is_where_the_time_domain_settles():
+    # cubic_te, 8 x 8: Newton from a cosine hump, and the time stepper from the flat start
+    # (symmetric IC) to t = 150. Measured z_center 0.188744 (Newton, 7 iterations) vs 0.188700
+    # (time domain, still creeping up by 4e-7 per 20 time units): 4.4e-5 apart, the time domain's
+    # finite wake (20 half-chords and a lumped far ring) against the steady solve's 1e5
+    c = Case(**FIG2, n_chord=8, n_span=8, t_end=150.0, output_every=20)
+    st = steady_state(c, _cosine_start(c))
+    assert st.converged and st.iterations <= 10
+    ds = simulate(c)
+    assert ds.attrs["status"] == "ok"
+    print("Newton", st.z_center, "time domain", float(ds.z_center.values[-1]))
+    assert abs(st.z_center - float(ds.z_center.values[-1])) < 1e-4
+    assert st.z_center > 0.15  # the hump, not the (unstable) flat state
+    # the residual at the solution is at round-off, the fixed edges stay put
+    assert st.history[-1][0] < 1e-8
+    assert np.all(st.u[0] == 0) and np.all(st.u[-1] == 0)
+
+
+def test_newton_rejects_in_vacuo_and_a_wrong_shape():
+    c = Case(**FIG2, n_chord=4, n_span=4)
+    with pytest.raises(ValueError, match="u0 has"):
+        steady_state(c, np.zeros((3, 3, 3)))
+    with pytest.raises(ValueError, match="needs the flow"):
+        steady_state(c.replace(fluid="none"), np.zeros((5, 5, 3)))
+
+
+@pytest.mark.slow
+def test_split_te_hump_converges_at_second_order_to_the_common_limit():
+    # split_te's steady hump under refinement, each lattice started from the previous solution
+    # (8 x 8 from a cosine). Measured z_center 0.38033, 0.37393, 0.36723, 0.36298 at n = 8, 10,
+    # 14, 20 (and 0.36073 at 28: order 1.66 from 14/20/28, limit 0.3577, benchmarks/steady_hump.py)
+    # -- the limit both older schemes tended to from opposite sides at first order (docs/fidelity.md,
+    # "The bound vortex where it is"); before the bound vortex's line, normal and velocity were
+    # taken at it, 0.3963, 0.3838, 0.3756 at 14, 20, 28 (order ~1, +7.3 % at 20).
+    u, zs = None, []
+    ns = (8, 10, 14, 20)
+    for n in ns:
+        c = Case(**FIG2, n_chord=n, n_span=n, panel_scheme="split_te")
+        u0 = _cosine_start(c) if u is None else resample(u, c.chi, n, n)
+        st = steady_state(c, u0)
+        assert st.converged
+        u = st.u
+        zs.append(st.z_center)
+    print("split_te humps", zs)
+    d = -np.diff(zs)
+    assert np.all(d > 0)  # monotone, from above
+    from scipy.optimize import brentq
+
+    f = lambda p: (10.0**-p - 14.0**-p) / (14.0**-p - 20.0**-p) - d[1] / d[2]
+    order = brentq(f, 0.2, 5.0)
+    print("order (10, 14, 20)", order)
+    assert 1.3 < order < 2.5  # measured 1.5 (1.66 from 14, 20, 28)
+    assert 0 < zs[-1] / 0.3577 - 1 < 0.02  # measured +1.5 %
