@@ -95,13 +95,15 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
             J[:, k] += (fluid_force(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
         step = np.linalg.solve(J, -g)
         # backtracking: the full step unless it raises the residual (a start far from the
-        # solution); at most MAX_HALVINGS halvings, then the smallest step is taken anyway
+        # solution); at most MAX_HALVINGS halvings, then the smallest step is taken anyway; a
+        # step below tol is taken in full (the residual is at round-off there)
         alpha, norm = 1.0, np.linalg.norm(g)
-        for _ in range(MAX_HALVINGS):
+        for _ in range(MAX_HALVINGS if np.max(np.abs(step)) >= tol else 1):
             trial = u.copy()
             trial[free] += alpha * step
             g_t, f_t = residual(trial)
-            if np.all(np.isfinite(g_t)) and np.linalg.norm(g_t) < norm:
+            if np.all(np.isfinite(g_t)) and (np.linalg.norm(g_t) < norm
+                                             or np.max(np.abs(step)) < tol):
                 break
             alpha *= 0.5
         u, g, f_fl = trial, g_t, f_t
