@@ -538,3 +538,21 @@ def test_split_te_bound_vortex_sits_on_the_cubic_surface_and_sees_the_flow_there
                                rtol=1e-13)
     M = st.matrix("to_bound")
     np.testing.assert_allclose(M @ q.reshape(-1), st.to_bound(q).reshape(-1), rtol=1e-14)
+
+
+def test_split_te_jacobian_rebuilds_a_geometry_without_the_bound_normal():
+    # an evaluation kept in a checkpoint of an older version (or from another scheme) has no
+    # bound_an: the Jacobian rebuilds split_te's geometry at r, the same as the evaluation's
+    import dataclasses
+
+    from solver.fluid.jacobians import jacobian
+
+    c = Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=6, n_span=6, panel_scheme="split_te")
+    fl = VortexLattice.from_case(c)
+    r = flat_nodes(6, 6, c.chi)
+    a1 = r[..., 0]
+    r[..., 2] = 0.2 * (1 - a1**2) * np.cos(np.pi * r[..., 1] / 2)
+    ev = fl.evaluate(r, np.zeros_like(r), 0.05, 1.0)
+    old = dataclasses.replace(ev, geometry=dataclasses.replace(ev.geometry, bound_an=None))
+    J = jacobian(fl, r, ev, 0.05, 1.0)
+    np.testing.assert_array_equal(jacobian(fl, r, old, 0.05, 1.0), J)

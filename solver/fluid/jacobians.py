@@ -123,6 +123,9 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
     geo = ev.geometry
+    if fl.stencil.split and geo.bound_an is None:
+        # an evaluation from another scheme or an older checkpoint: split_te's geometry at r
+        geo = panel_geometry(np.asarray(r, dtype=float), fl.h1, fl.h2, fl.stencil)
     q1, q2 = (q.reshape(N) for q in ev.q)
     cv, cg = c_vel / dt, c_gam / dt
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
