@@ -5,6 +5,8 @@ symmetric. Writes JSON lines (stdout, --out).
     python benchmarks/fig2_schemes.py run --scheme cubic_te split_te --n 14x14 20x40 32x32 64x16 [--t-end 50]
     python benchmarks/fig2_schemes.py wake --n 14x14      # which part of split_te: its load or its wake line
     python benchmarks/fig2_schemes.py switch --n 14x14    # continue cubic_te's steady hump with each scheme
+    python benchmarks/fig2_schemes.py switch --n 14x14 --from-scheme split_te --switch-at 200 --switch-for 200
+        # continue split_te's up-down oscillation with each scheme
     python benchmarks/fig2_schemes.py steady --n 14x14 20x20 28x28 40x40 56x56
         # the steady lattice load of each scheme on cubic_te's 14 x 14 hump (splined) vs panels
 
@@ -82,7 +84,7 @@ def switch(a, out):
     from solver.simulation import _Run
 
     nc, ns = _n(a.n[0])
-    _, Ia = hump(nc, ns)
+    _, Ia = hump(nc, ns, scheme=a.from_scheme, t_end=a.switch_at)
     state = Ia.get_state()
 
     def zc(I):
@@ -94,23 +96,23 @@ def switch(a, out):
         I.force_refactor = True
         series, status = [], "ok"
         try:
-            while I.t < Ia.t + 100.0 - 1e-9:
+            while I.t < Ia.t + a.switch_for - 1e-9:
                 I.step()
                 if abs(I.t / 2.0 - round(I.t / 2.0)) < 1e-6:
                     series.append((round(I.t, 1), round(zc(I), 4)))
         except Exception as e:  # a failed step ends the record
             status = f"failed: {e}"
-        emit({"what": "switch", "from": "cubic_te", "to": scheme, "n": a.n[0],
+        emit({"what": "switch", "from": a.from_scheme, "at": a.switch_at, "to": scheme, "n": a.n[0],
               "z_center_at_switch": round(zc(Ia), 4), "status": status, "z_center": series}, out)
 
 
-def hump(nc, ns, t_end=120.0, base=BASE):
-    """cubic_te's steady hump of the case ``base`` (node positions) and its integrator, from a
-    time-domain run to t_end."""
+def hump(nc, ns, t_end=120.0, base=BASE, scheme="cubic_te"):
+    """The state of a time-domain run of the case ``base`` with ``scheme`` at t_end (node
+    positions and the integrator; cubic_te at t = 120: its steady hump)."""
     from solver import Case
     from solver.simulation import _Run
 
-    ca = Case(**base, n_chord=nc, n_span=ns, t_end=t_end, panel_scheme="cubic_te")
+    ca = Case(**base, n_chord=nc, n_span=ns, t_end=t_end, panel_scheme=scheme)
     I = _Run(ca, None).integ
     I.start()
     while I.t < ca.t_end - 1e-9:
@@ -151,6 +153,9 @@ def main():
     ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
     ap.add_argument("--n", nargs="*", default=["14x14"])
     ap.add_argument("--t-end", type=float, default=50.0)
+    ap.add_argument("--from-scheme", default="cubic_te", help="switch: whose state to continue")
+    ap.add_argument("--switch-at", type=float, default=120.0, help="switch: t of that state")
+    ap.add_argument("--switch-for", type=float, default=100.0, help="switch: time units after")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     {"run": run, "wake": wake, "switch": switch, "steady": steady}[a.what](a, open_out(a.out))
