@@ -69,8 +69,8 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0):
                            float(z[nc // 2, ns // 2])))
     tt = np.array([s[0] for s in series])
     dev = np.array([s[1] for s in series])
-    # the envelope: the deviation's maximum over windows of WINDOW time units (the hump's least
-    # stable modes oscillate with periods of ~10), fitted over the second half of the run
+    # the envelope: the deviation's maximum over windows of WINDOW time units (longer than the
+    # periods of the hump's least stable modes, ~10 or less), fitted over the second half
     k = int(round(WINDOW))
     env_t = [tt[i:i + k].mean() for i in range(0, tt.size - k + 1, k)]
     env = [dev[i:i + k].max() for i in range(0, tt.size - k + 1, k)]
@@ -100,7 +100,7 @@ def main():
                 rate, series = on_hump(BASE, scheme, nc, ns, solve.u, a.t, amp=amp)
                 emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
                       "z_center": rec["z_center"], "deviation_rate": rate,
-                      "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series[::5]],
+                      "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series],
                       "wall_s": round(time.perf_counter() - t0, 1)}, out)
 
 
