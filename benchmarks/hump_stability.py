@@ -54,10 +54,8 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0):
     pert = np.zeros(I.shape)
     pert[..., 2] = amp * dz / np.abs(dz).max()
     pert = pert.reshape(-1) * I.mask  # free DOFs only
-    I.u = [u0 + pert] + [u0.copy() for _ in range(len(I.u) - 1)]
-    I.ts = [t - k * c.dt for k in range(len(I.ts))]
-    I.n = len(I.ts) + 1
-    I.last_iters, I.dt_cur = 0, c.dt
+    I.at_rest(u0, t)
+    I.u[0] = u0 + pert
     z_h = u_hump.reshape(ref.shape)[..., 2]
     series = []
     t_stop = t + t_run
@@ -95,9 +93,9 @@ def main():
         nc, ns = (int(x) for x in n.split("x"))
         for scheme in a.scheme:
             t0 = time.perf_counter()
-            rec = solve(BASE, scheme, nc, ns, spl)
+            rec, u_hump = solve(BASE, scheme, nc, ns, spl)
             for amp in a.amp:
-                rate, series = on_hump(BASE, scheme, nc, ns, solve.u, a.t, amp=amp)
+                rate, series = on_hump(BASE, scheme, nc, ns, u_hump, a.t, amp=amp)
                 emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
                       "z_center": rec["z_center"], "deviation_rate": rate,
                       "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series],

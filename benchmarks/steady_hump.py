@@ -34,8 +34,8 @@ def start_shape(base, n0=14, t_end=120.0):
 
 
 def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
-    """Newton's steady hump of the scheme on an nc x ns lattice from the splined start
-    (solver.steady); LOAD_COMPONENTS (e.g. "2": z only) keeps only those components of the
+    """(record, u): Newton's steady hump of the scheme on an nc x ns lattice from the splined
+    start (solver.steady), u its displacements from the flat state; LOAD_COMPONENTS (e.g. "2": z only) keeps only those components of the
     lattice load (a diagnostic, not the model)."""
     import os
 
@@ -58,10 +58,9 @@ def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
             return f
 
     st = steady_state(c, u0, tol=tol, max_iter=max_iter, fluid_force=force)
-    solve.u = st.u.reshape(-1)  # the solution (displacements from the flat state), for hump_stability
     return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": st.z_center,
             "zmax": float(np.abs(st.u[..., 2]).max()), "iterations": st.iterations,
-            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in st.history]}
+            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in st.history]}, st.u.reshape(-1)
 
 
 def main():
@@ -79,7 +78,7 @@ def main():
         nc, ns = (int(x) for x in n.split("x"))
         for scheme in a.scheme:
             t0 = time.perf_counter()
-            emit({"what": "steady_hump", "bc": a.bc, "nu": a.nu, **solve(base, scheme, nc, ns, spl),
+            emit({"what": "steady_hump", "bc": a.bc, "nu": a.nu, **solve(base, scheme, nc, ns, spl)[0],
                   "wall_s": round(time.perf_counter() - t0, 1)}, out)
 
 

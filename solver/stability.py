@@ -183,11 +183,7 @@ class StepMap(_MapState):
                 rows.append(fluid.n_wake_rows)
             if rows[-1] != rows[-2]:
                 raise RuntimeError("wake did not saturate")
-        I.u = [np.zeros(I.mask.size) for _ in range(len(I.u))]
-        I.ts = [t - k * c.dt for k in range(len(I.ts))]
-        I.n = max(n_sat, len(I.ts) + 1)
-        I.last_iters = 0
-        I.dt_cur = c.dt
+        I.at_rest(np.zeros(I.mask.size), t, n=max(n_sat, len(I.ts) + 1))
         self.template = I.get_state()
         st = self.template
         self.n_u = len(st["u"])

@@ -56,8 +56,8 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
     """Newton's method on the steady problem of ``case`` from the displacements ``u0``
     ((nc+1, ns+1, 3); the fixed DOFs are set to 0) until a full Newton step is below tol (max
     |update|), with a backtracking line search on the residual norm for starts far from the
-    solution. ``fluid_force(r)``
-    replaces the lattice's steady load (nodal forces (nc+1, ns+1, 3); for diagnostics)."""
+    solution. ``fluid_force(r)`` replaces the lattice's steady load (nodal forces
+    (nc+1, ns+1, 3); for diagnostics)."""
     from .fluid.lattice import VortexLattice
     from .membrane import Membrane
 
@@ -94,24 +94,22 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
             du[d] += FD_STEP
             J[:, k] += (fluid_force(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
         step = np.linalg.solve(J, -g)
+        small = np.max(np.abs(step)) < tol
         # backtracking: the full step unless it raises the residual (a start far from the
-        # solution); at most MAX_HALVINGS halvings, then the smallest step is taken anyway; a
-        # step below tol is taken in full (the residual is at round-off there)
+        # solution), at most MAX_HALVINGS halvings (then the smallest step anyway); a step below
+        # tol is taken in full (the residual is at round-off there and need not fall)
         alpha, norm = 1.0, np.linalg.norm(g)
-        for _ in range(MAX_HALVINGS if np.max(np.abs(step)) >= tol else 1):
+        for _ in range(MAX_HALVINGS):
             trial = u.copy()
             trial[free] += alpha * step
             g_t, f_t = residual(trial)
-            if np.all(np.isfinite(g_t)) and (np.linalg.norm(g_t) < norm
-                                             or np.max(np.abs(step)) < tol):
+            if small or (np.all(np.isfinite(g_t)) and np.linalg.norm(g_t) < norm):
                 break
             alpha *= 0.5
         u, g, f_fl = trial, g_t, f_t
         history.append((float(norm / np.sqrt(g.size)), float(alpha * np.max(np.abs(step)))))
-        if not np.all(np.isfinite(u)):
-            break
-        if alpha == 1.0 and np.max(np.abs(step)) < tol:
-            converged = True
+        if small or not np.all(np.isfinite(u)):
+            converged = bool(small)
             break
     return SteadyState(u=u.reshape(ref.shape), r=position(u), iterations=len(history),
                        converged=converged, history=history)

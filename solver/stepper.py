@@ -510,6 +510,17 @@ class Integrator:
         self.last_iters = it
         return StepStats(it, float(res), refactored, h)
 
+    def at_rest(self, u: np.ndarray, t: float, n: int | None = None) -> None:
+        """Put the membrane at rest at the displacements u (flat DOF vector) at time t: every
+        history level u, at equal nominal steps behind t (so the next step is a full BDF2 step).
+        ``n`` the step count (default: just past the start). The fluid's state is the caller's
+        (e.g. a wake saturated by committing the flow past the fixed surface)."""
+        u = np.asarray(u, dtype=float).reshape(-1)
+        self.u = [u.copy() for _ in range(len(self.u))]
+        self.ts = [t - k * self.dt for k in range(len(self.ts))]
+        self.n = len(self.ts) + 1 if n is None else int(n)
+        self.last_iters, self.dt_cur = 0, self.dt
+
     # ----- state for checkpoints -------------------------------------------------------------
     def get_state(self) -> dict:
         st = {"u": np.array(self.u), "ts": np.array(self.ts), "n": self.n,

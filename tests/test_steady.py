@@ -32,8 +32,10 @@ def test_newton_hump_is_where_the_time_domain_settles():
     print("Newton", st.z_center, "time domain", float(ds.z_center.values[-1]))
     assert abs(st.z_center - float(ds.z_center.values[-1])) < 1e-4
     assert st.z_center > 0.15  # the hump, not the (unstable) flat state
-    # the residual at the solution is at round-off, the fixed edges stay put
-    assert st.history[-1][0] < 1e-8
+    # quadratic convergence: rms residual 1.9e-7, then 3.9e-12 before the last (5e-11) step
+    # (measured); a linearly converging Newton (a wrong Jacobian) would stall far above 1e-9
+    assert st.history[-1][0] < 1e-9 and st.history[-2][0] < 1e-5
+    # the fixed edges stay put
     assert np.all(st.u[0] == 0) and np.all(st.u[-1] == 0)
 
 

@@ -137,14 +137,12 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     D1 = sp.kron(sp.eye(nc) - sp.eye(nc, k=-1), sp.eye(ns))
     D2 = sp.kron(sp.eye(nc), 0.5 * (sp.eye(ns, k=1) - sp.eye(ns, k=-1)))
     split = fl.stencil.split  # split_te: the convective part (q1 D1) on the bound vortex
-    if split:  # with the flow's tangential velocity there (Stencil.to_bound)
+    if split:  # with the flow's tangential velocity there (Stencil.to_bound); Lc apart from L
         Mb = fl.stencil.matrix("to_bound")
         Lc = sp.diags(Mb @ q1 / dc) @ D1
-    else:
-        Lc = sp.diags(q1 / dc) @ D1
-    if split:
         L = cg * sp.eye(N) + sp.diags(q2 / db) @ D2
     else:
+        Lc = sp.diags(q1 / dc) @ D1
         L = cg * sp.eye(N) + Lc + sp.diags(q2 / db) @ D2
     E = te_matrix(nc, ns, fl.scheme) if fl.pressure == "te_zero" else None
     if E is not None:
