@@ -14,7 +14,9 @@ and through T0c = Ks (e_c + nu e_s) for the linearized law, with Ks = R3 / (1 - 
 
 Run identity. :attr:`Case.run_id` hashes only the fields that differ from their defaults (floats
 rounded to 12 significant digits), so adding a new field, or a sweep axis at its default value,
-keeps every existing id.
+keeps every existing id. It also hashes :data:`DEFAULTS_REVISION`, which is raised whenever a
+default changes what a run computes, so that a store computed under older defaults is never
+taken for a current one (a workflow then simply computes the new id).
 """
 
 from __future__ import annotations
@@ -36,6 +38,10 @@ ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
+
+#: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
+#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md)
+DEFAULTS_REVISION = 2
 
 
 def _sig(x: float) -> float:
@@ -140,7 +146,7 @@ class Case:
     wake_coarsening: float = 0.1
     wake_near: float = 2.0
     fluid_update: str = "per_step"
-    panel_scheme: str = "cubic_te"
+    panel_scheme: str = "split_te"
     pressure: str = "bernoulli"
     tol: float = 1e-6
     max_iter: int = 40
@@ -229,6 +235,8 @@ class Case:
             for k, v in self.to_dict(drop_defaults=True).items()
         }
         blob = json.dumps(canon, sort_keys=True, separators=(",", ":"))
+        if DEFAULTS_REVISION > 1:  # revision 1 hashed the fields alone
+            blob = f"defaults-{DEFAULTS_REVISION}:{blob}"
         return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 

@@ -1,20 +1,21 @@
 """The coupled fluid-membrane solver: linear stability, nonlinear states, robustness of the solve.
 
 Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` prints them):
-  * divergence threshold T0* from linear theory (solver.linear), default panel scheme "cubic":
-    FFFF 0.49927, FRFR 0.76150 at 8 x 8 (the former "bilinear" scheme: 0.1981, 0.6172);
-    refinement in benchmarks/FIDELITY.md (FFFF -0.66 %, FRFR -2.5 % at 20 x 40 against the
-    converged 0.5256 and 0.8417);
-  * time domain at 0.8 T0*: growth for R1 = 0.1 and 1 (rates 0.04-0.08); at 1.25 T0*: decay
-    (rates -0.04 .. -0.8). With the former equal-quarter load transfer FFFF at R1 = 1 grew above
-    T0* in a chordwise node-to-node sawtooth (a spurious grid-scale flutter); the test below
-    guards against it;
-  * growth rate (FFFF, R1 = 0.1, T0 = 0.45 = 0.9 T0*, sigma = 1e-8, fit on t in [10, 25]) vs
-    dt = 0.1/0.05/0.025: 0.378332, 0.375452, 0.374685 -> observed order 1.91 (1.7-2.3 asserted;
-    with the defaults fluid_update="per_step" and wake_coarsening=0.1); the same with nu = 0.5
-    or R3 = 4 to 1e-8;
-  * iterations per step (T0 ~ T0*): R1 = 0.01: 1.85 (max 3); R1 = 100: 2.0 (max 2); |z| ~ 0.2
-    (T0 = 0.45, sigma = 0.05): 5.5 (max 6).
+  * divergence threshold T0* from linear theory (solver.linear), default panel scheme "split_te":
+    FFFF 0.53870, FRFR 0.84202 at 8 x 8 (the former default "cubic_te": 0.45562, 0.74477; the
+    first "bilinear" scheme: 0.1981, 0.6172); refinement in docs/fidelity.md (split_te within
+    +0.14 .. +0.53 % at 20 x 40 of the converged 0.5256 and 0.8417);
+  * time domain at 0.8 T0*: growth for R1 = 0.1 and 1; at 4 T0* (above the smooth flutter that
+    follows the divergence threshold): decay. With the former equal-quarter load transfer FFFF
+    at R1 = 1 grew above T0* in a chordwise node-to-node sawtooth (a spurious grid-scale
+    flutter); the decay test guards against it;
+  * growth rate (FFFF, R1 = 0.1, T0 = 0.485 = 0.9 T0*, sigma = 1e-8, fit on t in [12, 22]) vs
+    dt = 0.1/0.05/0.025/0.0125: 0.495092, 0.488153, 0.486055, 0.485493 -> observed order 1.73,
+    1.90 (1.7-2.3 asserted on the last three; with the defaults fluid_update="per_step" and
+    wake_coarsening=0.1); the same with nu = 0.5 or R3 = 4 to 1.4e-8 (fit on [8, 18]: the
+    in-plane coupling enters at second order in the amplitude, 2.8e-6 on [10, 25]);
+  * iterations per step (T0 ~ T0*): R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.31):
+    4.5 (max 8); R1 = 100: 1.6 (max 2); |z| ~ 0.57 (T0 = 0.45, sigma = 0.05): 5.1 (max 7).
 """
 
 import numpy as np
@@ -39,10 +40,10 @@ def small(bc, **kw):
 
 
 def linear_phase(**kw):
-    """FFFF, R1 = 0.1, T0 = 0.45 = 0.9 T0* (8 x 8) from sigma = 1e-8: a long linear phase (the
-    run stops once max|z| has grown by 1e5, at t ~ 30, max|z| ~ 1e-3); rates fitted on [10, 25]
-    where the leading mode dominates."""
-    return small("FFFF", **{"R1": 0.1, "T0": 0.45, "sigma": 1e-8, "stop_growth": 1e5, **kw})
+    """FFFF, R1 = 0.1, T0 = 0.485 = 0.9 T0* (8 x 8) from sigma = 1e-8: a long linear phase (the
+    run stops once max|z| has grown by 1e5, at t ~ 24, max|z| ~ 1e-3); rates fitted where the
+    leading mode dominates."""
+    return small("FFFF", **{"R1": 0.1, "T0": 0.485, "sigma": 1e-8, "stop_growth": 1e5, **kw})
 
 
 @pytest.fixture(scope="module")
@@ -52,10 +53,11 @@ def thresholds():
 
 def test_divergence_threshold_values(thresholds):
     print("T0* at 8 x 8:", thresholds)
-    # regression values of the default scheme "cubic_te" at 8 x 8 (one-sided "cubic": 0.49927,
-    # 0.76150; converged: 0.5256, 0.8417, docs/fidelity.md)
-    assert thresholds["FFFF"] == pytest.approx(0.45562, rel=2e-4)
-    assert thresholds["FRFR"] == pytest.approx(0.74477, rel=2e-4)
+    # regression values of the default scheme "split_te" at 8 x 8, +2.5 % and +0.04 % off the
+    # converged 0.5256, 0.8417 (docs/fidelity.md); the former default "cubic_te": 0.45562,
+    # 0.74477; one-sided "cubic": 0.49927, 0.76150
+    assert thresholds["FFFF"] == pytest.approx(0.53870, rel=2e-4)
+    assert thresholds["FRFR"] == pytest.approx(0.84202, rel=2e-4)
     assert thresholds["FRFR"] > thresholds["FFFF"]  # free side edges destabilize
 
 
@@ -70,10 +72,13 @@ def test_growth_below_threshold(thresholds, bc, R1):
 
 @pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
 @pytest.mark.parametrize("R1", [0.1, 1.0])
-def test_decay_above_threshold(thresholds, bc, R1):
+def test_decay_above_the_flutter_boundary(thresholds, bc, R1):
+    # Above the divergence threshold the model first flutters in a smooth mode (the converged
+    # model too: docs/fidelity.md); at 8 x 8 that flutter reaches up to ~2.2 T0* (engine, FFFF:
+    # +0.006 at R1 = 1, 2 T0*). At 4 T0* the engine's leading symmetric rates are -0.01 .. -0.05.
     # FFFF, R1 = 1 is the case that showed spurious grid-scale flutter before the load transfer
     # was made the transpose of the collocation interpolation
-    ds = simulate(small(bc, R1=R1, T0=1.25 * thresholds[bc]))
+    ds = simulate(small(bc, R1=R1, T0=4.0 * thresholds[bc]))
     assert ds.attrs["status"] == "ok" and ds.attrs["stop_reason"] in ("decayed", "t_end")
     row = classify(ds)
     assert row["stability"] == "stable" and row["growth_rate"] < 0
@@ -81,7 +86,7 @@ def test_decay_above_threshold(thresholds, bc, R1):
 
 def test_growth_rate_independent_of_nu_and_R3():
     # linear theory: the flat-state z problem involves only T0 (not nu, not R3)
-    rates = [fit_rate(simulate(linear_phase(nu=nu, R3=R3)), 10.0, 25.0)
+    rates = [fit_rate(simulate(linear_phase(nu=nu, R3=R3)), 8.0, 18.0)
              for nu, R3 in ((0.0, 1.0), (0.5, 1.0), (0.0, 4.0))]
     print("rates", rates)
     # measured agreement 1e-8: the in-plane coupling enters at second order in the amplitude
@@ -89,10 +94,12 @@ def test_growth_rate_independent_of_nu_and_R3():
 
 
 def test_growth_rate_dt_order_two():
+    # fitted on [12, 22], where the subdominant modes (whose start-up content is O(dt)) have
+    # faded: dt = 0.1 is not yet asymptotic (order 1.73 from 0.1 / 0.05 / 0.025)
     rates = []
-    for dt in (0.1, 0.05, 0.025):
+    for dt in (0.05, 0.025, 0.0125):
         c = linear_phase(dt=dt, output_every=int(round(0.2 / dt)))
-        rates.append(fit_rate(simulate(c), 10.0, 25.0))
+        rates.append(fit_rate(simulate(c), 12.0, 22.0))
     e = np.abs(np.diff(rates))
     order = np.log2(e[0] / e[1])
     print("rates", rates, "order", order)
@@ -214,20 +221,19 @@ def test_growth_rate_converges_under_panel_refinement():
 # measured ||J^-1 J_fd - I||: bernoulli 0.0076, te_zero 0.20 (the "te_zero" form moves the last two
 # panels' pressure into every panel of the strip, so the terms the Jacobian leaves out there -
 # the change of the flow's tangential velocity times the bound vorticity - weigh on all panels;
-# quasi-Newton then takes 6 instead of 4 iterations at this state); split_te 0.036 (the
-# follower-load term keeps the collocation point's corner weights for both parts of the load);
-# bounds twice the measured
+# quasi-Newton then takes 6 instead of 4 iterations at this state); split_te 0.030 (0.036 before
+# the convective load moved to the bound vortex's own line, normal and q1); bounds twice the
+# measured
 @pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.016),
                                                    ("te_zero", "cubic_te", 0.4),
-                                                   ("bernoulli", "split_te", 0.072)])
+                                                   ("bernoulli", "split_te", 0.06)])
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme,
                                                                               bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load and the turning of the normal in n . Q) against a finite-difference
     # Jacobian of the full coupled residual at a large-deflection state (max|z| = 0.17, t <= 15;
-    # T0 = 0.41 = 0.9 T0* at 8 x 8). Measured ||J^-1 J_fd - I||_2 = 0.0076 with the default
-    # scheme (one-sided "cubic" at T0 = 0.45 = 0.9 T0*: 0.0151, and 0.083 before the n . Q term
-    # replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then needed 14
+    # T0 = 0.41). Measured values and bounds above (one-sided "cubic" at T0 = 0.45: 0.0151, and
+    # 0.083 before the n . Q term replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then needed 14
     # iterations per step instead of 5). The bound is twice the measured value.
     import scipy.linalg as sla
 
@@ -262,9 +268,10 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     """fluid_update="per_step" (wake velocity and body influence at the predictor) and the
     default far-wake coarsening change the answer far less than halving dt does.
 
-    Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.45 = 0.9 T0*, sigma = 1e-3, z_center at t = 12 in
-    the growth to large amplitude, relative to the exact implicit run): per_step 4.9e-7,
-    coarsening 0.1 / 2 3.9e-4, dt -> dt/2 5.2e-2 (bilinear scheme, T0 = 0.1, t = 30: 4.1e-8,
+    Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.45 = 0.84 T0*, sigma = 1e-3, z_center at t = 12 in
+    the growth to large amplitude, relative to the exact implicit run): per_step 1.4e-6,
+    coarsening 0.1 / 2 2.3e-4, dt -> dt/2 5.7e-2 (the former default cubic_te: 4.9e-7, 3.9e-4,
+    5.2e-2; bilinear scheme, T0 = 0.1, t = 30: 4.1e-8,
     7.6e-4, 1.8e-2)."""
     base = dict(R1=0.3, T0=0.45, sigma=1e-3, stop="t_end", t_end=12.0)
     exact = dict(fluid_update="iterate", wake_coarsening=0.0)
@@ -277,9 +284,9 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
         zc[name] = float(ds.z_center[-1])
     rel = {k: abs(v / zc["exact"] - 1) for k, v in zc.items()}
     print(rel)
-    assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 5.2e-2)
-    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 9e-6
-    assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0075
+    assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 5.7e-2)
+    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # O(dt^4) per step: measured ratio 2.5e-5
+    assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0041
 
 
 def _started(case, t_stop):

@@ -1,23 +1,26 @@
 """Hard cases of the paper (short horizons): each computes with finite, bounded energy and no NaN,
 or ends with the status that names its failure; none raises or hangs.
 
-Measured (8 x 8 panels, default panel scheme "cubic_te", symmetric IC sigma = 0.05, t = 10,
-dt = 0.05): all reach t = 10; two pass through compression (recorded, on_compression="record")
--- the paper's fig. 5 lower-right family (FFFF, R1 = 10, T0 = 10^-0.75: first compressed at
-t = 9.00, principal tension down to -1.22 T0, 0.65 time units compressed, max|z| 0.37) and
-aspect ratio 4 (FFFF, R1 = 1, T0 = 10^-0.5: first at t = 7.65, -1.03 T0, 0.55 time units,
-max|z| 1.05) -- which are where the paper's own runs failed (fig. 5 and the chi = 4 cells at
-R1 >= 1). With on_compression="stop" both end as 'compressed' there. (The one-sided "cubic"
-scheme compressed them at t = 8.4 and 4.55; the bilinear lattice, 2.5x stiffer than the
-continuum at 8 x 8, not at all.) The near-slack membrane (T0 = 1e-3) fails soon after it is
-compressed and is reported as 'compressed'.
+Measured (8 x 8 panels, symmetric IC sigma = 0.05, t = 10, dt = 0.05): with the default panel
+scheme "split_te" every family reaches t = 10 without compression (the smallest principal
+tensions: -0.88 T0 in the paper's fig. 5 lower-right family, FFFF, R1 = 10, T0 = 10^-0.75, max|z|
+0.52; -0.70 T0 at aspect ratio 4, FFFF, R1 = 1, T0 = 10^-0.5, max|z| 1.12, energy per unit span
+3.0; the same to t = 20). These two are where the paper's own runs failed (fig. 5 and the chi = 4
+cells at R1 >= 1), and where the former default "cubic_te" passes through compression (recorded,
+on_compression="record"): first compressed at t = 9.00 (principal tension down to -1.22 T0, 0.65
+time units compressed, max|z| 0.37) and t = 7.65 (-1.03 T0, 0.55 time units, max|z| 1.05); the
+compression tests below use it. (Before split_te's convective load took the bound vortex's own
+line, normal and velocity, split_te compressed them at t = 7.25 and 6.25; the one-sided "cubic"
+scheme at t = 8.4 and 4.55; the bilinear lattice, 2.5x stiffer than the continuum at 8 x 8, not at
+all.) The near-slack membrane (T0 = 1e-3) fails soon after it is compressed and is reported as
+'compressed'.
 
 Under dt halving (dt = 0.05, 0.025, 0.0125, max over t <= 10 of the differences of max|z| and
 z_center between successive dt) the families converge at first order -- the paper's start holds
 the initial shape for three steps, an O(dt) perturbation of the early transient: fig. 9 lower
-right (FRFR, R1 = 10^0.5, T0 = 10^-0.5) ratios 0.51 (max|z|) and 0.52 (z_center), order
-0.96 / 0.94, the dt/2-dt/4 difference 2.2 % of max|z| (bilinear scheme: ratios 0.39-0.63 over
-all families). (`python -m pytest -m slow tests/test_hard_cases.py -s` prints them.)
+right (FRFR, R1 = 10^0.5, T0 = 10^-0.5) ratios 0.61 (max|z|) and 0.56 (z_center), order
+0.71 / 0.84, the dt/2-dt/4 difference 2.0 % of max|z| (cubic_te: 0.51 / 0.52, 2.2 %; bilinear
+scheme: ratios 0.39-0.63 over all families). (`python -m pytest -m slow tests/test_hard_cases.py -s` prints them.)
 """
 
 import numpy as np
@@ -38,22 +41,15 @@ FAMILIES = {
 }
 
 
-#: families that pass through compression at 8 x 8: time of the first compressed step (measured;
-#: see the module docstring)
+#: families that pass through compression at 8 x 8 with COMPRESSING_SCHEME: time of the first
+#: compressed step (measured; see the module docstring)
 COMPRESSED = {"fig5_lower_right": 9.00, "aspect_ratio_4": 7.65}
+COMPRESSING_SCHEME = "cubic_te"
 
 
-@pytest.mark.parametrize("name", sorted(FAMILIES))
-def test_hard_case_computes_with_bounded_energy(name):
-    case = Case(**{**BASE, **FAMILIES[name]})
-    ds = simulate(case)
+def _bounded(ds, case):
     assert ds.attrs["status"] == "ok", ds.attrs["reason"]
     assert ds.attrs["t_reached"] == pytest.approx(10.0)
-    if name in COMPRESSED:  # the compression is recorded, not hidden
-        assert ds.attrs["compressed_first_t"] == pytest.approx(COMPRESSED[name], abs=0.2)
-        assert ds.attrs["compressed_min"] < -max(case.tensions) and ds.attrs["compressed_time"] > 0
-    else:
-        assert np.isnan(ds.attrs["compressed_first_t"]) and ds.attrs["compressed_time"] == 0.0
     z = ds.r.sel(xyz="z").values
     E = (ds.energy_kinetic + ds.energy_elastic).values
     assert np.all(np.isfinite(z)) and np.all(np.isfinite(E))
@@ -61,16 +57,34 @@ def test_hard_case_computes_with_bounded_energy(name):
     assert np.max(np.abs(z)) < Z_LIMIT and np.max(E) / case.chi < 10.0
 
 
+@pytest.mark.parametrize("name", sorted(FAMILIES))
+def test_hard_case_computes_with_bounded_energy(name):
+    case = Case(**{**BASE, **FAMILIES[name]})
+    ds = simulate(case)
+    _bounded(ds, case)
+    assert np.isnan(ds.attrs["compressed_first_t"]) and ds.attrs["compressed_time"] == 0.0
+
+
+@pytest.mark.parametrize("name", sorted(COMPRESSED))
+def test_a_compression_is_recorded_and_the_run_goes_on(name):
+    case = Case(**{**BASE, **FAMILIES[name]}, panel_scheme=COMPRESSING_SCHEME)
+    ds = simulate(case)
+    _bounded(ds, case)
+    assert ds.attrs["compressed_first_t"] == pytest.approx(COMPRESSED[name], abs=0.2)
+    assert ds.attrs["compressed_min"] < -max(case.tensions) and ds.attrs["compressed_time"] > 0
+
+
 @pytest.mark.parametrize("name", sorted(COMPRESSED))
 def test_on_compression_stop_ends_the_run_at_the_first_compressed_step(name):
-    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, on_compression="stop"))
+    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, panel_scheme=COMPRESSING_SCHEME,
+                       on_compression="stop"))
     assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
     assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
 
 
 @pytest.mark.parametrize("name", [
     pytest.param(n, marks=() if n == "fig9_lower_right" else pytest.mark.slow)
-    for n in sorted(FAMILIES) if n not in COMPRESSED])
+    for n in sorted(FAMILIES)])
 def test_hard_case_converges_under_dt_halving(name):
     runs = []
     for k, dt in enumerate((0.05, 0.025, 0.0125)):
@@ -93,9 +107,9 @@ def test_near_slack_membrane_stops_as_compressed(tmp_path):
 
 
 def test_compression_limit_sets_what_counts_as_compressed():
-    # measured (8 x 8, the fig. 5 lower-right family): tensions down to -1.22 T0 by t = 10; with
-    # the limit raised nothing counts as compressed, and min_tension still shows the compression
-    kw = {**BASE, **FAMILIES["fig5_lower_right"]}
+    # measured (8 x 8, the fig. 5 lower-right family, cubic_te): tensions down to -1.22 T0 by
+    # t = 10; with the limit raised nothing counts as compressed, and min_tension still shows it
+    kw = {**BASE, **FAMILIES["fig5_lower_right"], "panel_scheme": COMPRESSING_SCHEME}
     ds = simulate(Case(**kw, compression_limit=1e9, on_compression="stop"))
     assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(10.0)
     assert ds.attrs["compressed_time"] == 0.0

@@ -136,15 +136,17 @@ def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
 
 
 @pytest.mark.parametrize("kw, window, wake_mode", [
-    # growing divergence, FFFF (leading 0.16606, next 0.0331 at frequency 2.54)
-    (dict(bc="FFFF", R1=3.0, T0=0.4), (5.0, 28.0), "lumped"),
-    # growing divergence, FRFR (0.09098; next -0.0057 at 3.23)
-    (dict(bc="FRFR", R1=3.0, T0=0.7), (10.0, 40.0), "lumped"),
-    # an oscillatory mode (-0.2179 at 0.4219, light membrane). It decays, so the time domain
-    # runs with the far ring truncated: with the lumped far ring, the ring carries the early,
-    # larger history as a near-neutral mode (DMD: rate -0.012) that dominates the decayed signal;
-    # the map holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
-    (dict(bc="FFFF", R1=10**-1.5, T0=10**-0.25), (20.0, 45.0), "truncate"),
+    # growing divergence, FFFF (T0* = 0.5387 at 8 x 8; leading 0.16015, next symmetric 0.0015
+    # at 1.78)
+    (dict(bc="FFFF", R1=3.0, T0=0.535), (5.0, 28.0), "lumped"),
+    # growing divergence, FRFR (T0* = 0.8420; 0.10031, next symmetric 0.0018 at 2.93)
+    (dict(bc="FRFR", R1=3.0, T0=0.83), (10.0, 40.0), "lumped"),
+    # an oscillatory mode (light membrane above its flutter boundary: -0.03171 at 2.0626, next
+    # symmetric -0.45). It decays, so the time
+    # domain runs with the far ring truncated: with the lumped far ring, the ring carries the
+    # early, larger history as a near-neutral mode that dominates the decayed signal; the map
+    # holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
+    (dict(bc="FFFF", R1=10**-1.5, T0=10**0.25), (20.0, 45.0), "truncate"),
 ])
 def test_leading_mode_equals_the_time_domain_growth(kw, window, wake_mode):
     c = case8(**kw, t_end=window[1])
@@ -235,7 +237,9 @@ def test_a_failed_point_is_a_row_and_the_line_goes_on(monkeypatch):
     import solver.stability as stab
     from solver.study.stability_scene import compute_line
 
-    c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0)
+    # bookkeeping only: the former default scheme, whose 4 x 4 lattice has one crossing in the
+    # line (split_te's 4 x 4 lattice still flutters weakly at T0 = 3)
+    c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0, panel_scheme="cubic_te")
     pts = [[f"p{i}", {"T0": T0}, c.replace(T0=T0).to_dict(drop_defaults=True)]
            for i, T0 in enumerate((0.1, 0.3, 1.5))]
     line = {"id": "0" * 16, "axis": "T0", "max_frequency": 2.0, "xtol": 1e-4, "points": pts}

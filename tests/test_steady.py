@@ -20,11 +20,12 @@ def _cosine_start(case, amplitude=0.35):
 
 
 def test_newton_hump_is_where_the_time_domain_settles():
-    # cubic_te, 8 x 8: Newton from a cosine hump, and the time stepper from the flat start
+    # cubic_te (whose 8 x 8 time domain settles on its hump; split_te's swings up-down, as at fig. 2,
+    # docs/fidelity.md), 8 x 8: Newton from a cosine hump, and the time stepper from the flat start
     # (symmetric IC) to t = 150. Measured z_center 0.188744 (Newton, 7 iterations) vs 0.188700
     # (time domain, still creeping up by 4e-7 per 20 time units): 4.4e-5 apart, the time domain's
     # finite wake (20 half-chords and a lumped far ring) against the steady solve's 1e5
-    c = Case(**FIG2, n_chord=8, n_span=8, t_end=150.0, output_every=20)
+    c = Case(**FIG2, n_chord=8, n_span=8, t_end=150.0, output_every=20, panel_scheme="cubic_te")
     st = steady_state(c, _cosine_start(c))
     assert st.converged and st.iterations <= 10
     ds = simulate(c)

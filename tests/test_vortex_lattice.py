@@ -262,9 +262,11 @@ def test_wake_truncation_cost():
     # Steady CL after an impulsive start (t = 60, chi = 4, 4 x 16 panels, dt = 0.2) relative to
     # the steady solution, vs wake_length. Measured (%):
     #   L      2.5      5       10      20
-    #   trunc  -7.43   -3.00   -0.943  -0.261   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
-    #   lumped -0.28   -0.16   -0.11   -0.072   (far ring reaches the true starting vortex)
-    # (default cubic scheme; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
+    #   trunc  -7.88   -3.12   -0.964  -0.264   (starting vortex frozen at ~L: decays ~L^-1.3..-1.8)
+    #   lumped -0.335  -0.181  -0.112  -0.075   (far ring reaches the true starting vortex)
+    # (default split_te scheme, the wake's first line on the trailing edge; with the classic
+    # line a quarter panel behind it (cubic_te): -7.43 -3.00 -0.943 -0.261 and -0.28 -0.16 -0.11
+    # -0.072; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
     # (midpoint shedding; with the classic end-of-step lines lumped gave -0.17 ... -0.037 %)
     errs = {}
     c0 = Case(membrane="prescribed", chi=4.0, n_chord=4, n_span=16, dt=0.2, t_end=60.0,
@@ -283,7 +285,7 @@ def test_wake_truncation_cost():
         ratio = errs["truncate", L] / errs["truncate", 2 * L]
         assert 2.2 < ratio < 4.2
     print({k: round(100 * v, 3) for k, v in errs.items()})
-    assert abs(errs["lumped", 2.5]) < 0.0033 and abs(errs["lumped", 20.0]) < 0.00085
+    assert abs(errs["lumped", 2.5]) < 0.004 and abs(errs["lumped", 20.0]) < 0.0009
 
 
 def test_wake_bookkeeping_ramped_stream():

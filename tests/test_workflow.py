@@ -312,7 +312,7 @@ def test_real_solver_end_to_end(tmp_path):
 def test_eigen_scenes_end_to_end(tmp_path):
     """stability_map (method eigen) and stability_boundary by the real engine on a 6 x 6 lattice
     with a short wake: tables, crossings and figures, and no run store."""
-    axes = {"bc": ["FFFF", "FRFR"], "R1": [0.3, 3.0], "T0": [0.2, 0.5, 1.2]}
+    axes = {"bc": ["FFFF", "FRFR"], "R1": [0.3, 3.0], "T0": [0.2, 0.5, 6.0]}
     cfg = {
         "defaults": {"n_chord": 6, "n_span": 6, "wake_length": 4.0},
         "scenes": {"map": {"kind": "stability_map", "axes": axes},
@@ -324,7 +324,9 @@ def test_eigen_scenes_end_to_end(tmp_path):
     assert len(pts) == 12 and (pts.status == "ok").all()
     assert set(pts.type) <= {"stable", "divergence", "flutter", "flutter_divergence"}
     assert ((pts.growth_rate > 0) == (pts.stability == "unstable")).all()
-    # stable at the largest pretension, unstable (divergence) at the smallest, for each line
+    # stable at the largest pretension, unstable (divergence) at the smallest, for each line (the
+    # 6 x 6 split_te lattice still flutters weakly at T0 = 2, R1 = 3, at frequency 3.7: a
+    # coarse-lattice mode; measured -0.002 at T0 = 4 and -0.004 .. -0.063 at 6)
     for _, g in pts.groupby(["bc", "R1"]):
         g = g.sort_values("T0")
         assert g.stability.iloc[0] == "unstable" and g.stability.iloc[-1] == "stable"
