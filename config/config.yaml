@@ -1,15 +1,14 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
-# Panel scheme: this coarse config uses `panel_scheme: cubic` (one-sided cubic also at the
-# trailing-edge panel), not the Case default `cubic_te`: at 10 x 10 its FFFF divergence threshold
-# is 0.509 = 10^-0.293, within 3 % of the converged 0.526 = 10^-0.279 (cubic_te: 0.485 =
-# 10^-0.314, so the paper's unstable T0 = 10^-0.3 would come out stable; the first bilinear
-# lattice: 0.32), and its trailing-edge sawtooth, which ends skewed runs at 20 x 40, was not seen
-# in this config's runs (docs/fidelity.md). So the mosaics use the paper's T0 = 10^-0.3 and
-# 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels, with cubic_te). The paper's
-# third value, 10^-0.75, is left out: there every FFFF run of this config (R1 = 0.1, 1, 10; 8 to
-# 16 panels, and R1 = 1 at 20 x 40) was compressed within t < 15 (principal tension below -T0),
+# Panel scheme: the Case default `split_te` (docs/fidelity.md): at 10 x 10 its divergence
+# thresholds are FFFF 0.535 = 10^-0.272 and FRFR 0.842, +1.8 % and +0.02 % off the converged
+# 0.526 = 10^-0.279 and 0.842 (the former `cubic` of this config: 0.509 and 0.784, -3.2 % and
+# -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's unstable T0 = 10^-0.3 came out stable), and
+# its near-boundary flutter is the converged model's. So the mosaics use the paper's T0 = 10^-0.3
+# and 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels). The paper's third value,
+# 10^-0.75, is left out: there every FFFF run of this config with the former `cubic` (R1 = 0.1,
+# 1, 10; 8 to 16 panels, and R1 = 1 at 20 x 40) was compressed within t < 15 (principal tension below -T0),
 # and computing through it fails a few time units later (wrinkling of the bending-free
 # membrane); see docs/fidelity.md. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
@@ -25,7 +24,6 @@
 defaults:
   n_chord: 10
   n_span: 10
-  panel_scheme: cubic
   dt: 0.05
   t_end: 80.0
   tol: 1.0e-4
@@ -103,12 +101,10 @@ scenes:
 
   # the same figure type by the linear stability engine (solver.stability; no runs): a reduced
   # version of the appendix's map (config/paper.yaml fig19_eigen), the boundary root-found in T0
-  # the linear scenes use the split_te lattice: its thresholds and the near-boundary flutter
-  # are right on coarse lattices where cubic's are not (docs/fidelity.md, "split_te")
   stability_eigen:
     kind: stability_map
-    description: chi = 1, nu = 0; engine, split_te
-    fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
+    description: chi = 1, nu = 0; engine
+    fixed: {nu: 0.0, chi: 1.0}
     axes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1, 0, 1]}
@@ -118,8 +114,8 @@ scenes:
   # T0_crit(R1) by the engine, both BCs: the scan's sign changes, root-found
   stability_boundary:
     kind: stability_boundary
-    description: chi = 1, nu = 0; critical T0, split_te
-    fixed: {nu: 0.0, chi: 1.0, panel_scheme: split_te}
+    description: chi = 1, nu = 0; critical T0
+    fixed: {nu: 0.0, chi: 1.0}
     axes:
       bc: [FFFF, FRFR]
       R1: {log10: [-1.5, -0.5, 0.5]}
