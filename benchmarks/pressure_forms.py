@@ -21,6 +21,9 @@ import time
 from jsonl import emit, open_out
 
 FORMS = ("bernoulli", "te_zero")
+#: the scheme both forms are compared on: "te_zero" needs one that applies the whole pressure at
+#: one point (the Case default "split_te" splits it; its tables here were measured on cubic_te)
+SCHEME = "cubic_te"
 LONG = [10**-2, 10**-1.5, 10**-1]
 
 
@@ -54,7 +57,8 @@ def thresholds(a, out):
         for n in (8, 12, 16, 20):
             res = {"what": "T0_star", "bc": bc, "n": f"{n} x {2 * n}"}
             for pr in FORMS:
-                c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, pressure=pr)
+                c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, pressure=pr,
+                         panel_scheme=SCHEME)
                 res[pr] = divergence_threshold(c)[0]
                 A, free = steady_aero_stiffness(c)
                 w = sla.eigvals(A, laplacian_stiffness(c, free))
@@ -71,7 +75,8 @@ def engine(a, out):
     for pr in FORMS:
         for T0 in (1.0, 0.6):
             for n in (8, 12, 16, 20, 28):
-                c = Case(bc="FFFF", R1=1.0, T0=T0, n_chord=n, n_span=2 * n, pressure=pr)
+                c = Case(bc="FFFF", R1=1.0, T0=T0, n_chord=n, n_span=2 * n, pressure=pr,
+                         panel_scheme=SCHEME)
                 rec, _ = point(c)
                 emit({"what": "leading_mode", "pressure": pr, "bc": "FFFF", "R1": 1.0, "T0": T0,
                       "n": f"{n} x {2 * n}", "type": rec["type"],
@@ -84,8 +89,7 @@ def long(a, out):
 
     for k in a.cases:
         c = Case(bc="FRFR", ic="skewed", R1=LONG[k], T0=10**-0.5, nu=0.5, chi=1.0,
-                 t_end=a.t_end, output_every=10, pressure=a.pressure,
-                 **({"panel_scheme": a.scheme} if a.scheme else {}))
+                 t_end=a.t_end, output_every=10, pressure=a.pressure, panel_scheme=a.scheme)
         t0 = time.perf_counter()
         ds = simulate(c)
         row = classify(ds)
@@ -106,7 +110,8 @@ def main():
     ap.add_argument("--t-end", type=float, default=400.0)
     ap.add_argument("--cases", nargs="*", type=int, default=[0, 1, 2])
     ap.add_argument("--pressure", default="te_zero", choices=FORMS)
-    ap.add_argument("--scheme", default=None, help="panel_scheme (default: the Case default)")
+    ap.add_argument("--scheme", default=SCHEME,
+                    help="panel_scheme (split_te only with --pressure bernoulli)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)

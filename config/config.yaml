@@ -125,16 +125,19 @@ scenes:
   # against the finest run (variant 0) -> results/tables/accuracy_errors.csv and the figure. The
   # time-step, wake, tolerance, strain-law and coupling variants are compared at the default
   # resolution (accuracy); the panel counts separately (accuracy_panels), because at these coarse
-  # lattices a refinement can change the type of the long-time state.
+  # lattices a refinement can change the type of the long-time state. Both run to t = 60 and the
+  # reference keeps the default far-wake coarsening (its own effect, 250x below the dt error, is
+  # the wake_coarsening variants'): with split_te both cells oscillate (5 iterations a step), and
+  # an uncoarsened 40 half-chord wake at dt = 0.0125 made each reference cost 6 minutes.
   accuracy:
     kind: accuracy
-    description: FFFF, chi = 1, nu = 0, symmetric IC, 10 x 10 panels; numerics one at a time at two cells of the mosaics
-    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
+    description: FFFF, chi = 1, nu = 0, symmetric IC, 10 x 10 panels, t = 60; numerics one at a time at two cells of the mosaics
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric, t_end: 60.0}
     points:
       - {R1: {log10: 1}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}
     variants:
-      - {dt: 0.0125, wake_length: 40.0, wake_coarsening: 0.0, tol: 1.0e-8}
+      - {dt: 0.0125, wake_length: 40.0, tol: 1.0e-8}
       - {}
       - {dt: 0.1}
       - {dt: 0.025}
@@ -150,8 +153,8 @@ scenes:
 
   accuracy_panels:
     kind: accuracy
-    description: FFFF, chi = 1, nu = 0, symmetric IC; panel counts against 16 x 16
-    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric}
+    description: FFFF, chi = 1, nu = 0, symmetric IC, t = 60; panel counts against 16 x 16
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, ic: symmetric, t_end: 60.0}
     points:
       - {R1: {log10: 1}, T0: {log10: -0.5}}
       - {R1: {log10: 0.5}, T0: {log10: -0.6}}

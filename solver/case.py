@@ -85,22 +85,25 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"cubic_te"`` (default:
-            cubic chordwise interpolation of the nodes to the collocation points for positions,
-            slopes and velocities, quadratic at the trailing-edge panel, the panel load back
-            through its transpose, the two tip lines of the lattice inset by 1/4 panel),
-            ``"cubic"`` (one-sided cubic at the trailing-edge panel: blows up in the paper's
-            skewed start at 20 x 40), ``"bilinear"`` (the first scheme: bilinear panel-average
-            slopes; the threshold 10 % low at 20 x 40) or ``"bound_cubic"`` (loads at the bound
-            vortex: the most accurate static threshold, but a spurious short-wave flutter in the
-            time domain: for linear thresholds only) or ``"split_te"`` (as cubic_te, the
-            pressure's chordwise convective part on the bound vortex and the rest at the
-            collocation point: docs/fidelity.md).
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_te"``
+            (default: cubic chordwise interpolation of the nodes to the collocation points for
+            positions, slopes and velocities, quadratic at the trailing-edge panel, the two tip
+            lines inset by 1/4 panel; the pressure's unsteady part at the collocation point, back
+            through the transpose of that interpolation, its chordwise convective part on the
+            bound vortex, and the wake's first line on the trailing edge: thresholds within
+            0.5 % at 20 x 40, steady humps at order 1.7), ``"cubic_te"`` (the default up to
+            solver 0.1: both parts of the pressure at the collocation point, a first-order
+            error of the aerodynamic stiffness), ``"cubic"`` (one-sided cubic at the
+            trailing-edge panel: blows up in the paper's skewed start at 20 x 40),
+            ``"bilinear"`` (the first scheme: bilinear panel-average slopes; the threshold 10 %
+            low at 20 x 40) or ``"bound_cubic"`` (all loads at the bound vortex: a spurious
+            short-wave flutter in the time domain; for linear thresholds only).
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
             trailing edge with [p] = 0 there; on the lattice the Bernoulli expression minus its
-            value at the trailing edge, extrapolated linearly from the last two load points).
+            value at the trailing edge, extrapolated linearly from the last two load points;
+            needs a scheme that applies the whole pressure at one point, e.g. ``"cubic_te"``).
         tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
             max_halvings: a failed step is retried with dt/2, at most this many times.
         compression_limit, on_compression: the membrane counts as compressed while its smallest
@@ -300,7 +303,8 @@ def _validate(c: Case) -> None:
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     _choice(c, "pressure", PRESSURE_FORMS)
     if c.pressure == "te_zero" and c.panel_scheme == "split_te":
-        _fail("pressure", c.pressure, "'bernoulli' with panel_scheme 'split_te'")
+        _fail("pressure", c.pressure, "'bernoulli' with panel_scheme 'split_te' (which applies the "
+              "pressure's two parts at two points; use e.g. panel_scheme='cubic_te' for 'te_zero')")
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":

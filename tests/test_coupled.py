@@ -108,11 +108,14 @@ def test_growth_rate_dt_order_two():
 
 @pytest.mark.slow
 def test_steady_symmetric_single_hump_ffff():
-    # paper fig. 2(a,b) parameters; symmetric IC reaches a steady, symmetric single hump
-    # (14 x 14 panels: chosen when the bilinear lattice put this T0 too close to its threshold at
-    # coarser resolution; holds with the default cubic scheme as well)
+    # paper fig. 2(a,b) parameters; symmetric IC reaches a steady, symmetric single hump, as in
+    # the paper, with the cubic_te lattice (14 x 14 panels: chosen when the bilinear lattice put
+    # this T0 too close to its threshold at coarser resolution). The default split_te swings
+    # up-down from this start at every resolution tried, to a periodic state, although its own
+    # (more accurate) hump is a stable state: an open disagreement with the paper
+    # (docs/fidelity.md, "The bound vortex where it is"; benchmarks/fig2_schemes.py)
     c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric",
-             n_chord=14, n_span=14, t_end=90.0, output_every=10)
+             n_chord=14, n_span=14, t_end=90.0, output_every=10, panel_scheme="cubic_te")
     ds = simulate(c)
     assert ds.attrs["status"] == "ok"
     late = ds.sel(t=slice(75, None))
@@ -161,11 +164,12 @@ def test_prescribed_kinematics_through_simulate(tmp_path):
 @pytest.mark.slow
 def test_skewed_ic_reaches_the_same_steady_state():
     # the skewed perturbation is antisymmetric and decays here; the symmetric instability is
-    # seeded by round-off and takes over after ~200 time units (14 x 14 panels)
+    # seeded by round-off and takes over after ~200 time units (14 x 14 panels; the cubic_te
+    # lattice, whose symmetric start settles on the hump, previous test)
     out = {}
     for ic in ("symmetric", "skewed"):
         c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, ic=ic, n_chord=14, n_span=14,
-                 t_end=400.0, output_every=20)
+                 t_end=400.0, output_every=20, panel_scheme="cubic_te")
         out[ic] = simulate(c)
     a, b = (out[k].z_center.values[-1] for k in ("symmetric", "skewed"))
     # the same state up to the reflection z -> -z (a symmetry of the problem); measured
