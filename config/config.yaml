@@ -16,11 +16,15 @@
 # (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
 
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
-# against dt = 0.0125, a 40 half-chord exact wake and tol = 1e-8 at the same 10 x 10 panels):
-# the wake of 20 half-chords with the default far-wake coarsening costs what 8 half-chords cost
-# and cuts the steady z_center error from 3.1 % (wake_length 8) to 0.44 %; tol = 1e-4 changes
-# max|z|(t) by <= 3e-5 relative (dt halving: 0.6-16 %) with 25-57 % fewer iterations.
-# The panel counts dominate every other error (accuracy_panels: z_center 80 % off 16 x 16).
+# against dt = 0.0125, a 40 half-chord wake and tol = 1e-8 at the same 10 x 10 panels, t = 60;
+# both cells oscillate, nonperiodically, with split_te): the dt = 0.05 default is 0.04-0.18 % off
+# in amplitude and 0.06-0.24 % in growth rate (dt = 0.1: 0.5-2.6 % and 0.6-3.9 %); a wake of 4
+# half-chords raises the amplitude error to 0.44 % at the second cell, 20 half-chords with the
+# default far-wake coarsening cost what 8 cost; tol = 1e-4 changes amplitude and rate by < 1e-5
+# with 9-46 % fewer iterations than 1e-8. The dominant frequency of these nonperiodic signals
+# (a periodogram peak) moves by 2-6 % between any two variants without order in dt. The panel
+# counts dominate (accuracy_panels, against 16 x 16: at 10 x 10 amplitude 0.1-3.1 %, growth rate
+# 0.8-5.2 %, frequency 14-38 %).
 defaults:
   n_chord: 10
   n_span: 10
