@@ -204,12 +204,13 @@ def test_threshold_converges_under_refinement(scheme, max_err, side):
 @pytest.mark.slow
 def test_growth_rate_converges_under_panel_refinement():
     # FRFR, R1 = 0.1, T0 = 0.6: a smooth divergence mode (peak at ~3/4 chord). Measured rates
-    # with the default cubic_te scheme 0.3624, 0.4054, 0.4266, 0.4394 at n = 12, 16, 20, 24:
-    # monotone, increments shrinking (0.043, 0.021, 0.013: ratio 0.30 over two steps), 17.5 %
-    # change from n = 12 to 24 -- from below towards the one-sided cubic's 0.4172, 0.4327,
-    # 0.4417, 0.4486 (and 0.4579, 0.4639 at n = 32, 40, benchmarks/TIME_DOMAIN.md; 7.5 % change),
-    # whose coarse lattices are closer. The bilinear scheme: 0.179, 0.259, 0.308, 0.341 (order ~1,
-    # 90 % change, extrapolated ~0.5). The target of order >= 1.5 is not met.
+    # with the default split_te scheme 0.5226, 0.5111, 0.5056, 0.5019 at n = 12, 16, 20, 24:
+    # monotone from above, increments shrinking (-0.0115, -0.0055, -0.0037: ratio 0.32 over two
+    # steps), 4.1 % change from n = 12 to 24, towards the ~0.48 of the n x 2n study
+    # (docs/fidelity.md). The former default cubic_te: 0.3624, 0.4054, 0.4266, 0.4394 (from
+    # below, 17.5 % change); one-sided cubic 0.4172, 0.4327, 0.4417, 0.4486 (7.5 %); bilinear
+    # 0.179, 0.259, 0.308, 0.341 (order ~1, 90 % change). The target of order >= 1.5 is
+    # not met (split_te: order ~1.1-1.3 in the chordwise panel count).
     ns = (12, 16, 20, 24)
     rates = []
     for n in ns:
@@ -218,8 +219,8 @@ def test_growth_rate_converges_under_panel_refinement():
         rates.append(classify(simulate(c))["growth_rate"])
     d = np.diff(rates)
     print("rates", rates)
-    assert np.all(d > 0) and d[2] < 0.6 * d[0]  # monotone, increments shrinking (0.30 measured)
-    assert (rates[-1] - rates[0]) / rates[-1] < 0.2  # measured 0.175 (cubic: 0.070)
+    assert np.all(d < 0) and d[2] > 0.6 * d[0]  # monotone, increments shrinking (0.32 measured)
+    assert (rates[0] - rates[-1]) / rates[-1] < 0.06  # measured 0.041 (cubic_te: 0.175)
 
 
 # measured ||J^-1 J_fd - I||: bernoulli 0.0076, te_zero 0.20 (the "te_zero" form moves the last two

@@ -86,9 +86,15 @@ def test_on_compression_stop_ends_the_run_at_the_first_compressed_step(name):
     pytest.param(n, marks=() if n == "fig9_lower_right" else pytest.mark.slow)
     for n in sorted(FAMILIES)])
 def test_hard_case_converges_under_dt_halving(name):
+    # the light membrane (R1 = 1e-2) with split_te is asymptotic only from dt = 0.025: measured
+    # zmax differences 0.0172, 0.0138, 0.0081 (ratios 0.80, 0.59) and z_center 0.032, 0.020, 0.013
+    # (0.62, 0.63) over dt = 0.05 ... 0.00625 (cubic_te: ratios 0.65, 0.64 and 0.60, 0.44)
+    dt0 = 0.025 if name == "R1_1e-2" else 0.05
     runs = []
-    for k, dt in enumerate((0.05, 0.025, 0.0125)):
-        ds = simulate(Case(**{**BASE, **FAMILIES[name], "dt": dt, "output_every": 5 * 2**k}))
+    for k in range(3):
+        dt = dt0 / 2**k
+        ds = simulate(Case(**{**BASE, **FAMILIES[name], "dt": dt,
+                              "output_every": int(round(0.25 / dt))}))
         assert ds.attrs["status"] == "ok", ds.attrs["reason"]
         runs.append(ds)
     np.testing.assert_allclose(runs[2].t.values, runs[0].t.values)

@@ -179,19 +179,22 @@ def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
         g = df[df.real].growth_rate.values
         rates.append(g[np.argmin(np.abs(g))])
     print(bc, T_short, T_inf, rates)
-    # measured at 0.999 / 1 / 1.001 T0* (8 x 8): default cubic_te +0.0023, 2e-11, -0.0023 (FFFF;
-    # FRFR +0.0024, 3e-11, -0.0025): growth below T0*, decay above. With split_te -0.0038, -4e-11,
-    # +0.0040: there this root is s = -K/C of a real pair with a negative aerodynamic damping C
+    # measured at 0.999 / 1 / 1.001 T0* (8 x 8): cubic_te +0.0023, 2e-11, -0.0023 (FFFF;
+    # FRFR +0.0024, 3e-11, -0.0025): growth below T0*, decay above. With the default split_te
+    # -0.0038, -4e-11, +0.0040: there this root is s = -K/C of a real pair with a negative aerodynamic damping C
     # (its partner -C/M = +0.19 is the growing divergence root; both from the flutter pair)
     assert rates[0] * rates[2] < 0
     assert abs(rates[1]) < 1e-4 * min(abs(rates[0]), abs(rates[2]))
-    # the root-found boundary (default scheme: there the leading rate crosses at T0*);
-    # max_frequency 0: the real axis' disk only
+    # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
+    assert -3e-4 < T_short / T_inf - 1 < 0
+    # the root-found boundary of the cubic_te lattice, whose leading real rate crosses at T0*
+    # (split_te's stays positive through T0*: the growing partner +0.19 of the real pair, still
+    # +0.017 at T0 = 0.9 on 8 x 8); max_frequency 0: the real axis' disk only
+    c = c.replace(panel_scheme="cubic_te")
+    T_short = divergence_threshold(c, far=LinearStep(c).wake_extent)[0]
     b = boundary(c, "T0", bracket=(0.3, 0.9), xtol=1e-7, max_frequency=0.0)
     assert b["crossing"] == "divergence" and b["type"] == "divergence" and b["symmetric"]
     assert abs(b["critical"] / T_short - 1) < 1e-6  # measured 2e-9 (FFFF)
-    # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
-    assert -3e-4 < T_short / T_inf - 1 < 0
 
 
 def test_in_vacuo_eigenvalues_are_the_membrane_modes_through_the_bdf_relation():
