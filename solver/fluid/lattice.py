@@ -173,6 +173,10 @@ class VortexLattice:
         O(dt^4) per step, below the scheme's O(dt^3) local error; evaluate then depends on the
         first call of the step. With either per-step option the LU of the step's first
         influence matrix is reused with iterative refinement (``_strengths``).
+    scheme: the panel scheme (:class:`solver.fluid.geometry.Stencil`). This low-level class keeps
+        ``"cubic_te"`` as its own default (the lattice tests measure against it); a run built
+        from a Case (:meth:`from_case`) takes ``Case.panel_scheme``, whose default is
+        ``"split_te"``. pressure: ``"bernoulli"`` or ``"te_zero"`` (``Case.pressure``).
     """
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
