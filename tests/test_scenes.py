@@ -291,7 +291,8 @@ def test_cost_model_formula_and_monotonicity():
     assert w["wake_segments"] < 0.5 * full
     per_step = (81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"]
                 + COST["iterations_per_step"] * (81**2 * COST["seconds_per_point2"] + COST["seconds_per_iteration"]))
-    refactor = COST["refactorizations"] * 81**3 * COST["seconds_per_point3"]
+    refactor = ((COST["refactorizations"] + COST["refactorizations_per_step"] * 800) * 81**3
+                * COST["seconds_per_point3"])
     expect = COST["overhead_minutes"] + (800 * per_step + refactor) / 60
     assert estimate_runtime_minutes(c) == pytest.approx(expect)
     assert estimate_runtime_minutes(c.replace(n_span=16)) > estimate_runtime_minutes(c)

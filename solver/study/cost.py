@@ -25,22 +25,30 @@ COST = {
     # and the quasi-Newton LU solves on ~3 x points DOFs) and a fixed seconds per iteration
     # (Python overhead), plus the refactorizations. Refitted on whole real runs measured two at a
     # time on this project's 2-core machine, i.e. as ``snakemake --cores 2`` runs them (the
-    # memory bus shared: an iteration costs ~3x its single-process time):
-    # ``python benchmarks/real_runs.py --fit after-s22b`` over the time windows of the four runs
-    # of benchmarks/RESULTS.md (20 x 40 to t = 200): 14.7 ms per step, 17.2 ms per iteration,
-    # 0.38 s per refactorization, window means within -23 % .. +14 %. (The synthetic-step fit
-    # of benchmarks/fit_cost.py, one process alone: 3.79e-9, 8.0e-9, 0.99e-3.)
-    "seconds_per_interaction": 2.5e-9,
-    "seconds_per_point2": 2.19e-8,
+    # memory bus shared: an iteration costs ~3x its single-process time), on the default
+    # split_te (solver 0.2): ``python benchmarks/real_runs.py --fit split_te_default
+    # cubic_te_same_sitting`` over the time windows of the six runs of benchmarks/RESULTS.md
+    # ("Third sitting", 20 x 40 to t = 200): 19.8 ms per step, 20.4 ms per iteration, 0.34 s per
+    # refactorization, window means within -10 % .. +12 %; whole split_te runs predicted at
+    # 0.83 .. 1.10 of their wall time (cubic_te runs, which iterate less: 1.18, 1.42). (The
+    # solver-0.1 fit on cubic_te runs of another sitting: 2.49e-9, 2.19e-8, 5.89e-10; the
+    # synthetic-step fit of benchmarks/fit_cost.py, one process alone: 3.79e-9, 8.0e-9, 0.99e-3.)
+    "seconds_per_interaction": 3.34e-9,
+    "seconds_per_point2": 2.62e-8,
     "seconds_per_iteration": 1.0e-3,
     # nonlinear (quasi-Newton) iterations per time step, a run's mean: 1-2 at steady states,
-    # 5-6 in transients and oscillations; the four real runs to t = 200: 3.8-5.2 (mean 4.5)
-    "iterations_per_step": 4.5,
+    # 5-6 in transients and oscillations; the four split_te runs to t = 200: 4.9-5.4 (mean 5.16;
+    # cubic_te 3.7-5.0)
+    "iterations_per_step": 5.16,
     # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
-    # ~ points^3): 20-70 in the start-up of a skewed run at 20 x 40 (most for t <= 5), a few
-    # afterwards; 0.38 s each at 20 x 40 with two runs on the machine = 5.9e-10 s x points^3
-    "refactorizations": 40,
-    "seconds_per_point3": 5.9e-10,
+    # ~ points^3): 20-40 in the start-up of a skewed run at 20 x 40 (most for t <= 5), then
+    # refactorizations_per_step (steps that needed more than stepper.REFACTOR_ITERS iterations:
+    # ~0.005 with cubic_te, 0.01-0.1 per step with split_te in unsteady states after t = 5; the
+    # four split_te runs: 34-328 in all, mean 162); 0.34 s each at 20 x 40 with two runs on the
+    # machine = 5.3e-10 s x points^3
+    "refactorizations": 30,
+    "refactorizations_per_step": 0.033,
+    "seconds_per_point3": 5.32e-10,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
     # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
@@ -96,7 +104,8 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     minutes = overhead + {steps x [points x (body + wake segments) x seconds_per_interaction
                                    + iterations_per_step x (points^2 x seconds_per_point2
                                                             + seconds_per_iteration)]
-                          + refactorizations x points^3 x seconds_per_point3} / 60
+                          + min(refactorizations + refactorizations_per_step x steps, steps)
+                            x points^3 x seconds_per_point3} / 60
 
     with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
     over the run (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with
@@ -120,7 +129,8 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     per_step = (w["points"] * segments * c["seconds_per_interaction"]
                 + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
     refactor = 0.0 if case.fluid == "none" else (
-        min(c["refactorizations"], w["steps"]) * w["points"] ** 3 * c["seconds_per_point3"])
+        min(c["refactorizations"] + c["refactorizations_per_step"] * w["steps"], w["steps"])
+        * w["points"] ** 3 * c["seconds_per_point3"])
     return c["overhead_minutes"] + (w["steps"] * per_step + refactor) / 60.0
 
 
