@@ -10,7 +10,10 @@
 # 10^-0.75, is left out: there every FFFF run of this config with the former `cubic` (R1 = 0.1,
 # 1, 10; 8 to 16 panels, and R1 = 1 at 20 x 40) was compressed within t < 15 (principal tension below -T0),
 # and computing through it fails a few time units later (wrinkling of the bending-free
-# membrane); see docs/fidelity.md. The snapshot mosaics use the symmetric IC: the
+# membrane); see docs/fidelity.md. With split_te the row computes at 10 x 10 (symmetric start,
+# t = 80: R1 = 0.1 periodic one-sided and never compressed, R1 = 1 and 10 nonperiodic one-sided,
+# compressed for 0.3 and 2.7 time units, down to -1.3 and -1.7 T0); it stays out of this config
+# for its time budget (about a minute more on 2 cores). The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
 # to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
 # (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
