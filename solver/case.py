@@ -238,8 +238,7 @@ class Case:
             for k, v in self.to_dict(drop_defaults=True).items()
         }
         blob = json.dumps(canon, sort_keys=True, separators=(",", ":"))
-        if DEFAULTS_REVISION > 1:  # revision 1 hashed the fields alone
-            blob = f"defaults-{DEFAULTS_REVISION}:{blob}"
+        blob = f"defaults-{DEFAULTS_REVISION}:{blob}"  # (revision 1 hashed the fields alone)
         return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 

@@ -14,8 +14,8 @@ Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` 
     1.90 (1.7-2.3 asserted on the last three; with the defaults fluid_update="per_step" and
     wake_coarsening=0.1); the same with nu = 0.5 or R3 = 4 to 1.4e-8 (fit on [8, 18]: the
     in-plane coupling enters at second order in the amplitude, 2.8e-6 on [10, 25]);
-  * iterations per step (T0 ~ T0*): R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.31):
-    4.5 (max 8); R1 = 100: 1.6 (max 2); |z| ~ 0.57 (T0 = 0.45, sigma = 0.05): 5.1 (max 7).
+  * iterations per step (T0 ~ T0*): R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.27):
+    4.6 (max 7); R1 = 100: 1.6 (max 2); |z| ~ 0.45 (T0 = 0.45, sigma = 0.05): 5.0 (max 7).
 """
 
 import numpy as np
@@ -238,8 +238,8 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pr
     # the follower load and the turning of the normal in n . Q) against a finite-difference
     # Jacobian of the full coupled residual at a large-deflection state (max|z| = 0.17, t <= 15;
     # T0 = 0.41). Measured values and bounds above (one-sided "cubic" at T0 = 0.45: 0.0151, and
-    # 0.083 before the n . Q term replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian, where Broyden then needed 14
-    # iterations per step instead of 5). The bound is twice the measured value.
+    # 0.083 before the n . Q term replaced U n_z d1z; 0.52 with the flat-state fluid Jacobian,
+    # where Broyden then needed 14 iterations per step instead of 5).
     import scipy.linalg as sla
 
     from solver.simulation import _Run

@@ -20,7 +20,8 @@ z_center between successive dt) the families converge at first order -- the pape
 the initial shape for three steps, an O(dt) perturbation of the early transient: fig. 9 lower
 right (FRFR, R1 = 10^0.5, T0 = 10^-0.5) ratios 0.61 (max|z|) and 0.56 (z_center), order
 0.71 / 0.84, the dt/2-dt/4 difference 2.0 % of max|z| (cubic_te: 0.51 / 0.52, 2.2 %; bilinear
-scheme: ratios 0.39-0.63 over all families). (`python -m pytest -m slow tests/test_hard_cases.py -s` prints them.)
+scheme: ratios 0.39-0.63 over all families). (`python -m pytest -m slow
+tests/test_hard_cases.py -s` prints them.)
 """
 
 import numpy as np

@@ -181,8 +181,9 @@ def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
     print(bc, T_short, T_inf, rates)
     # measured at 0.999 / 1 / 1.001 T0* (8 x 8): cubic_te +0.0023, 2e-11, -0.0023 (FFFF;
     # FRFR +0.0024, 3e-11, -0.0025): growth below T0*, decay above. With the default split_te
-    # -0.0038, -4e-11, +0.0040: there this root is s = -K/C of a real pair with a negative aerodynamic damping C
-    # (its partner -C/M = +0.19 is the growing divergence root; both from the flutter pair)
+    # -0.0038, -4e-11, +0.0040: there this root is s = -K/C of a real pair with a negative
+    # aerodynamic damping C (its partner -C/M = +0.19 is the growing divergence root; both from
+    # the flutter pair)
     assert rates[0] * rates[2] < 0
     assert abs(rates[1]) < 1e-4 * min(abs(rates[0]), abs(rates[2]))
     # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)

@@ -196,8 +196,8 @@ class Stencil:
     between the (inset) lattice lines.
 
     ``"cubic_te"`` (the Case default up to solver 0.1): as "cubic", but the panel next to the
-    trailing edge uses the quadratic through its node rows nc-2 .. nc instead of the one-sided cubic nc-3 .. nc, whose
-    weights (0.055, -0.258, 0.602, 0.602) push node row nc-2 against the load: at 20 x 40 the
+    trailing edge uses the quadratic through its node rows nc-2 .. nc instead of the one-sided
+    cubic nc-3 .. nc, whose weights (0.055, -0.258, 0.602, 0.602) push node row nc-2 against the load: at 20 x 40 the
     paper's skewed start (FFFF, chi = 2, R1 = 1, T0 = 10^-0.3 and chi = 1, R1 = 10,
     T0 = 10^-0.5) then grows a node-to-node sawtooth in the last two rows, the trailing-edge cell
     is compressed chordwise and the run blows up at t = 3.3-3.7; with the quadratic panel
@@ -212,8 +212,8 @@ class Stencil:
     linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
 
     ``"split_te"`` (the Case default): as "cubic_te", with the wake's first line on the trailing
-    edge (not a quarter panel behind it: ``wake_offset``), and the pressure's two parts acting where they live: the
-    unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
+    edge (not a quarter panel behind it: ``wake_offset``), and the pressure's two parts acting
+    where they live: the unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
     collocation point) through the transpose of the kinematic interpolation as in "cubic_te",
     the chordwise convective part (q1 times the bound vortex's strength) on the bound vortex
     (1/4 line) through the transpose of its linear interpolation (``distribute_bound``), with
