@@ -98,6 +98,9 @@ class Case:
             ``"bilinear"`` (the first scheme: bilinear panel-average slopes; the threshold 10 %
             low at 20 x 40) or ``"bound_cubic"`` (all loads at the bound vortex: a spurious
             short-wave flutter in the time domain; for linear thresholds only).
+        chord_clustering: chordwise node spacing of membrane and lattice together, 0 (default:
+            uniform) to 1 (full cosine, edge panels ~ pi^2/n^2 instead of 2/n), a blend between
+            (solver.grid.chord_nodes); docs/fidelity.md "Chordwise clustering".
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
@@ -150,6 +153,7 @@ class Case:
     wake_near: float = 2.0
     fluid_update: str = "per_step"
     panel_scheme: str = "split_te"
+    chord_clustering: float = 0.0
     pressure: str = "bernoulli"
     tol: float = 1e-6
     max_iter: int = 40
@@ -314,6 +318,7 @@ def _validate(c: Case) -> None:
             _fail("fluid", c.fluid, "'vortex_lattice' when membrane='prescribed' (nothing to solve)")
     _number(c, "R3", lo=0.0, lo_open=True)
     _number(c, "bending", lo=0.0)
+    _number(c, "chord_clustering", lo=0.0, hi=1.0)
     _number(c, "nu", lo=0.0, hi=0.5)
     _number(c, "chi", lo=0.0, lo_open=True)
     _number(c, "sigma", lo=0.0)

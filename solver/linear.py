@@ -37,7 +37,8 @@ def steady_aero_stiffness(case: Case, eps: float = 1e-6,
 
     mem = Membrane.from_case(case)
     fluid = VortexLattice(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length,
-                          scheme=case.panel_scheme, pressure=case.pressure)
+                          scheme=case.panel_scheme, pressure=case.pressure,
+                          chord_clustering=case.chord_clustering)
     free = np.flatnonzero(mem.free_mask(case.bc, inplane=False)[..., 2].reshape(-1))
     r0 = mem.reference()
     A = np.empty((free.size, free.size))

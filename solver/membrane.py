@@ -62,6 +62,8 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
+from .grid import chord_nodes, chord_panels, span_nodes
+
 STRAIN_LAWS = ("green_lagrange", "linearized")
 
 _G = 1.0 / math.sqrt(3.0)  # 2-point Gauss abscissa on [-1, 1] (weights 1)
@@ -84,6 +86,7 @@ _G = 1.0 / math.sqrt(3.0)  # 2-point Gauss abscissa on [-1, 1] (weights 1)
 
 @njit(cache=True, fastmath=False)
 def _energy_kernel(r, D1, D2, wq, mat):
+    # D1 (nc, 4, 4), wq (nc,): per chordwise cell row (nonuniform alpha1 spacing)
     Ks, nu, A, B, C, a1, a2 = mat[0], mat[1], mat[2], mat[3], mat[4], mat[5], mat[6]
     nc = r.shape[0] - 1
     ns = r.shape[1] - 1
@@ -95,27 +98,28 @@ def _energy_kernel(r, D1, D2, wq, mat):
                 e22 = -a2
                 e12 = 0.0
                 for k in range(3):
-                    g1 = (D1[g, 0] * r[i, j, k] + D1[g, 1] * r[i + 1, j, k]
-                          + D1[g, 2] * r[i, j + 1, k] + D1[g, 3] * r[i + 1, j + 1, k])
-                    g2 = (D2[g, 0] * r[i, j, k] + D2[g, 1] * r[i + 1, j, k]
-                          + D2[g, 2] * r[i, j + 1, k] + D2[g, 3] * r[i + 1, j + 1, k])
+                    g1 = (D1[i, g, 0] * r[i, j, k] + D1[i, g, 1] * r[i + 1, j, k]
+                          + D1[i, g, 2] * r[i, j + 1, k] + D1[i, g, 3] * r[i + 1, j + 1, k])
+                    g2 = (D2[i, g, 0] * r[i, j, k] + D2[i, g, 1] * r[i + 1, j, k]
+                          + D2[i, g, 2] * r[i, j + 1, k] + D2[i, g, 3] * r[i + 1, j + 1, k])
                     e11 += 0.5 * g1 * g1
                     e22 += 0.5 * g2 * g2
                     e12 += 0.5 * g1 * g2
-                W += wq * 0.5 * Ks * (A * e11 * e11 + B * e22 * e22 + 2.0 * nu * C * e11 * e22
+                W += wq[i] * 0.5 * Ks * (A * e11 * e11 + B * e22 * e22 + 2.0 * nu * C * e11 * e22
                                       + 2.0 * (1.0 - nu) * C * e12 * e12)
     return W
 
 
 @njit(cache=True, fastmath=False)
 def _cell_kinematics(r, i, j, Wt, h1, h2, a1, a2, g1, g2, e11, e22):
-    """g1[q, :], g2[p, :] of cell (i, j) and the normal strains e11[q], e22[p]."""
+    """g1[q, :], g2[p, :] of cell (i, j) and the normal strains e11[q], e22[p]; h1 (nc,) the
+    chordwise cell lengths."""
     for x in range(2):
         e11[x] = -a1
         e22[x] = -a2
     for k in range(3):
-        d10 = (r[i + 1, j, k] - r[i, j, k]) / h1  # alpha1 differences along sides ja = 0, 1
-        d11 = (r[i + 1, j + 1, k] - r[i, j + 1, k]) / h1
+        d10 = (r[i + 1, j, k] - r[i, j, k]) / h1[i]  # alpha1 differences along sides ja = 0, 1
+        d11 = (r[i + 1, j + 1, k] - r[i, j + 1, k]) / h1[i]
         d20 = (r[i, j + 1, k] - r[i, j, k]) / h2  # alpha2 differences along sides ia = 0, 1
         d21 = (r[i + 1, j + 1, k] - r[i + 1, j, k]) / h2
         for x in range(2):
@@ -142,10 +146,10 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
         M12[ja, ib] = sum_pq Wt[q,ja] Wt[p,ib] wq H12 / (h1 h2),
         K_ab = s(ia)s(ib) M11[ja,jb] + s(ja)s(jb) M22[ia,ib] + s(ia)s(jb) M12[ja,ib] + s(ja)s(ib) M12[jb,ia]'.
     Only the upper triangle of the 12 x 12 cell matrix is computed and mirrored, so the element
-    matrices, and the assembled matrix, are exactly symmetric.
+    matrices, and the assembled matrix, are exactly symmetric. h1 (nc,): the chordwise cell
+    lengths (h1 and wq per cell row).
     """
     Ks, nu, A, B, C, a1, a2 = mat[0], mat[1], mat[2], mat[3], mat[4], mat[5], mat[6]
-    wq = 0.25 * h1 * h2
     cA = Ks * A
     cB = Ks * B
     cN = Ks * nu * C
@@ -178,6 +182,8 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
     for i in range(nc):
         for j in range(ns):
             _cell_kinematics(r, i, j, Wt, h1, h2, a1, a2, g1, g2, e11, e22)
+            h1i = h1[i]
+            wq = 0.25 * h1i * h2
             for p in range(2):
                 for q in range(2):
                     e12 = 0.5 * (g1[q, 0] * g2[p, 0] + g1[q, 1] * g2[p, 1] + g1[q, 2] * g2[p, 2])
@@ -194,7 +200,7 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
                                       + S12[x, 0] * g1[0, k] + S12[x, 1] * g1[1, k])
                     for ja in range(2):
                         for ia in range(2):
-                            f[i + ia, j + ja, k] -= (sg[ia] / h1 * (Wt[0, ja] * R1[0] + Wt[1, ja] * R1[1])
+                            f[i + ia, j + ja, k] -= (sg[ia] / h1i * (Wt[0, ja] * R1[0] + Wt[1, ja] * R1[1])
                                                      + sg[ja] / h2 * (Wt[0, ia] * R2[0] + Wt[1, ia] * R2[1]))
             if not want_stiffness:
                 continue
@@ -208,9 +214,9 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
                     Q1[1, k, l] = g1[1, k] * g1[1, l]
                     Q2[0, k, l] = g2[0, k] * g2[0, l]
                     Q2[1, k, l] = g2[1, k] * g2[1, l]
-            c1 = wq / (h1 * h1)
+            c1 = wq / (h1i * h1i)
             c2 = wq / (h2 * h2)
-            c3 = wq / (h1 * h2)
+            c3 = wq / (h1i * h2)
             for m in range(2):
                 for n in range(2):
                     s3 = (Wt[0, m] * (Wt[0, n] * S12[0, 0] + Wt[1, n] * S12[1, 0])
@@ -266,15 +272,17 @@ class Membrane:
     Build with ``Membrane.from_case(case)`` or ``Membrane(n_chord, n_span, chi, e_c, e_s, nu, Ks,
     strain)``; e_c, e_s are the pre-strains (``Case.prestrain``), Ks = R3 / (1 - nu^2).
 
-    Attributes: ``alpha1`` (n_chord+1,), ``alpha2`` (n_span+1,) node coordinates; ``h1``, ``h2``
-    cell sizes; ``shape`` = (n_chord+1, n_span+1, 3); ``n_dof``; ``Kb_z`` the bending stiffness
+    Attributes: ``alpha1`` (n_chord+1,), ``alpha2`` (n_span+1,) node coordinates (chordwise
+    clustered with ``chord_clustering`` > 0, solver.grid); ``h1`` (n_chord,) the chordwise cell
+    lengths, ``h2`` the spanwise one; ``shape`` = (n_chord+1, n_span+1, 3); ``n_dof``; ``Kb_z`` the bending stiffness
     on the nodes' z (sparse, nodes i*(n_span+1)+j; None without bending); ``lumped_area``
     (n_chord+1, n_span+1), summing to 4 chi; ``T0c``, ``T0s`` the tensions of the flat state
     implied by (e_c, e_s) and the strain law; ``nnz`` of the stiffness pattern.
     """
 
     def __init__(self, n_chord: int, n_span: int, chi: float, e_c: float, e_s: float,
-                 nu: float, Ks: float, strain: str = "green_lagrange", bending: float = 0.0):
+                 nu: float, Ks: float, strain: str = "green_lagrange", bending: float = 0.0,
+                 chord_clustering: float = 0.0):
         if strain not in STRAIN_LAWS:
             raise ValueError(f"strain = {strain!r}: allowed {STRAIN_LAWS}")
         if n_chord < 1 or n_span < 1:
@@ -289,9 +297,10 @@ class Membrane:
         self.n_dof = 3 * (nc + 1) * (ns + 1)
         # written so that alpha2[n_span - j] == -alpha2[j] exactly (likewise alpha1): a state built
         # from them is exactly mirror symmetric
-        self.alpha1 = (2.0 * np.arange(nc + 1) - nc) / nc
-        self.alpha2 = self.chi * (2.0 * np.arange(ns + 1) - ns) / ns
-        self.h1, self.h2 = 2.0 / nc, 2.0 * self.chi / ns
+        self.chord_clustering = float(chord_clustering)
+        self.alpha1 = chord_nodes(nc, self.chord_clustering)
+        self.alpha2 = span_nodes(ns, self.chi)
+        self.h1, self.h2 = chord_panels(nc, self.chord_clustering), 2.0 * self.chi / ns
 
         if strain == "green_lagrange":
             A, B = (1 + e_c) ** 4, (1 + e_s) ** 4
@@ -307,21 +316,27 @@ class Membrane:
         self.T0s = self.Ks * (B * e22 + self.nu * C * e11)
 
         # shape-function derivatives at the 2x2 Gauss points, local nodes (0,0),(1,0),(0,1),(1,1)
-        D1 = np.empty((4, 4))
-        D2 = np.empty((4, 4))
+        # (per chordwise cell row: the rows may differ in length)
+        D1 = np.empty((nc, 4, 4))
+        D2 = np.empty((nc, 4, 4))
         for g, (xi, eta) in enumerate([(-_G, -_G), (_G, -_G), (-_G, _G), (_G, _G)]):
             for a, (ia, ja) in enumerate([(0, 0), (1, 0), (0, 1), (1, 1)]):
                 phi = (1 + xi) / 2 if ia else (1 - xi) / 2
                 psi = (1 + eta) / 2 if ja else (1 - eta) / 2
-                D1[g, a] = (1.0 if ia else -1.0) / self.h1 * psi
-                D2[g, a] = (1.0 if ja else -1.0) / self.h2 * phi
+                D1[:, g, a] = (1.0 if ia else -1.0) / self.h1 * psi
+                D2[:, g, a] = (1.0 if ja else -1.0) / self.h2 * phi
         self._D1, self._D2 = D1, D2
         self._wq = self.h1 * self.h2 / 4.0
         # 1-D linear weights of cell side m at Gauss abscissa x (the factored form of D1, D2)
         self._Wt = np.array([[(1 + _G) / 2, (1 - _G) / 2], [(1 - _G) / 2, (1 + _G) / 2]])
 
-        w1 = np.full(nc + 1, self.h1)
-        w1[[0, -1]] *= 0.5
+        if self.chord_clustering == 0.0:
+            w1 = np.full(nc + 1, 2.0 / nc)
+            w1[[0, -1]] *= 0.5
+        else:
+            w1 = np.zeros(nc + 1)  # half of each adjacent cell
+            w1[:-1] += 0.5 * self.h1
+            w1[1:] += 0.5 * self.h1
         w2 = np.full(ns + 1, self.h2)
         w2[[0, -1]] *= 0.5
         self.lumped_area = np.outer(w1, w2)
@@ -334,7 +349,7 @@ class Membrane:
     def from_case(cls, case) -> "Membrane":
         e_c, e_s = case.prestrain
         return cls(case.n_chord, case.n_span, case.chi, e_c, e_s, case.nu, case.Ks, case.strain,
-                   bending=case.bending)
+                   bending=case.bending, chord_clustering=case.chord_clustering)
 
     def _bending_operator(self):
         """(K_b on the nodes' z, the same scattered on the 3N DOFs): D h1 h2 L^T L (module doc)."""
@@ -343,12 +358,23 @@ class Membrane:
         def second_difference(n, h):  # interior rows 1 .. n-1 of the (n+1)-node lattice
             return sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 1, n + 1)) / h**2
 
+        def second_difference_nonuniform(h):  # the three-point d2/dx2 on cells h (n,)
+            a, b = h[:-1], h[1:]
+            return sp.diags([2.0 / (a * (a + b)), -2.0 / (a * b), 2.0 / (b * (a + b))],
+                            [0, 1, 2], shape=(h.size - 1, h.size + 1))
+
         def interior(n):
             return sp.eye(n + 1, format="csr")[1:-1]
 
-        L = (sp.kron(second_difference(nc, self.h1), interior(ns))
-             + sp.kron(interior(nc), second_difference(ns, self.h2)))
-        Kb = (self.bending * self.h1 * self.h2 * (L.T @ L)).tocsr()
+        if self.chord_clustering == 0.0:
+            L = (sp.kron(second_difference(nc, 2.0 / nc), interior(ns))
+                 + sp.kron(interior(nc), second_difference(ns, self.h2)))
+            Kb = (self.bending * (2.0 / nc) * self.h2 * (L.T @ L)).tocsr()
+        else:  # weighted by each interior node's area (its share of the adjacent cells)
+            L = (sp.kron(second_difference_nonuniform(self.h1), interior(ns))
+                 + sp.kron(interior(nc), second_difference(ns, self.h2)))
+            w = self.lumped_area[1:-1, 1:-1].reshape(-1)
+            Kb = (self.bending * (L.T @ sp.diags(w) @ L)).tocsr()
         z = 3 * np.arange((nc + 1) * (ns + 1)) + 2
         Kc = Kb.tocoo()
         Kd = sp.csr_matrix((Kc.data, (z[Kc.row], z[Kc.col])), shape=(self.n_dof, self.n_dof))
@@ -481,7 +507,7 @@ def min_principal_tension(mem: "Membrane", r) -> float:
     """
     r = np.asarray(r, dtype=float).reshape(mem.shape)
     Ks, nu, A, B, C, a1, a2 = mem._mat
-    g1 = 0.5 * ((r[1:, 1:] - r[:-1, 1:]) + (r[1:, :-1] - r[:-1, :-1])) / mem.h1
+    g1 = 0.5 * ((r[1:, 1:] - r[:-1, 1:]) + (r[1:, :-1] - r[:-1, :-1])) / mem.h1[:, None, None]
     g2 = 0.5 * ((r[1:, 1:] - r[1:, :-1]) + (r[:-1, 1:] - r[:-1, :-1])) / mem.h2
     e11 = 0.5 * np.einsum("ijk,ijk->ij", g1, g1) - a1
     e22 = 0.5 * np.einsum("ijk,ijk->ij", g2, g2) - a2

@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .grid import chord_nodes
+
 __all__ = ["write_store", "verify_store", "quarantine_store", "error_dataset",
            "REQUIRED_VARS", "REQUIRED_ATTRS"]
 
@@ -105,7 +107,7 @@ def error_dataset(case, reason: str, wall_time: float = 0.0) -> xr.Dataset:
     recorded as data (``on_error: record``) so that a sweep completes."""
     from . import __version__
 
-    a1 = np.linspace(-1.0, 1.0, case.n_chord + 1)
+    a1 = chord_nodes(case.n_chord, case.chord_clustering)
     a2 = np.linspace(-case.chi, case.chi, case.n_span + 1)
     ni, nj = len(a1), len(a2)
     ds = xr.Dataset(

@@ -50,7 +50,7 @@ def large_state(mem, seed=0, amp=0.3):
     a1, a2 = np.meshgrid(mem.alpha1, mem.alpha2, indexing="ij")
     r[:, :, 2] += 0.8 * np.cos(np.pi * a1 / 2) * np.cos(np.pi * a2 / (2 * mem.chi))
     r[:, :, 0] += 0.2 * a2
-    return r + amp * mem.h1 * rng.standard_normal(r.shape)
+    return r + amp * mem.h1.min() * rng.standard_normal(r.shape)
 
 
 def gauss_strains(mem, r):
@@ -178,7 +178,7 @@ def test_flat_state_is_equilibrium_with_the_pretension(strain, nu, T):
     mem, case = membrane(strain, nu=nu, T=T, chi=chi, nc=6, ns=9)
     T0c, T0s = case.tensions
     f = mem.force(mem.reference())
-    scale = max(T0c, T0s) * max(mem.h1, mem.h2)  # size of one nodal force term
+    scale = max(T0c, T0s) * max(mem.h1.max(), mem.h2)  # size of one nodal force term
     tol = 64 * U * scale
     # every free DOF of either BC (interior x, y, z; side-edge z) is in equilibrium
     assert np.abs(f[mem.free_mask("FFFF")]).max() <= tol
@@ -197,8 +197,8 @@ def test_flat_state_is_equilibrium_with_the_pretension(strain, nu, T):
 def test_lumped_area_and_masks():
     mem, _ = membrane(nc=4, ns=6, chi=2.0)
     assert mem.lumped_area.sum() == pytest.approx(4 * 2.0, rel=8 * U)
-    assert mem.lumped_area[0, 0] == pytest.approx(mem.h1 * mem.h2 / 4)
-    assert mem.lumped_area[1, 1] == pytest.approx(mem.h1 * mem.h2)
+    assert mem.lumped_area[0, 0] == pytest.approx(mem.h1[0] * mem.h2 / 4)
+    assert mem.lumped_area[1, 1] == pytest.approx(mem.h1[0] * mem.h2)
     ffff, frfr = mem.free_mask("FFFF"), mem.free_mask("FRFR")
     assert ffff.sum() == 3 * 3 * 5 and frfr.sum() == 3 * 3 * 5 + 2 * 3
     assert not frfr[1:-1, [0, -1], :2].any() and frfr[1:-1, [0, -1], 2].all()
@@ -411,7 +411,7 @@ def test_energy_nonnegative_and_zero_only_without_strain(strain, nu):
     rng = np.random.default_rng(5)
     for k in range(20):
         amp = 10.0 ** rng.uniform(-4, 0)
-        s = r0 + amp * mem.h1 * rng.standard_normal(r0.shape)
+        s = r0 + amp * mem.h1.min() * rng.standard_normal(r0.shape)
         e11, e22, e12, wq = gauss_strains(mem, s)
         lower = 0.5 * mem.Ks * lmin * wq * np.sum(e11**2 + e22**2 + 2 * e12**2)
         W = mem.energy(s)

@@ -229,7 +229,7 @@ def test_wagner_limit():
         for k in range(1, n + 1):
             ev = f.evaluate(r, v, k * dt, 1.0)
             f.commit(ev, k * dt, 1.0)
-            lift.append(-(ev.dp[:, ns // 2]).sum() * f.h1 / (2 * np.pi * 1e-3))
+            lift.append(-(ev.dp[:, ns // 2] * f.h1).sum() / (2 * np.pi * 1e-3))
         lift = np.array(lift)
         t = dt * np.arange(1, n + 1)
         np.testing.assert_allclose(lift, two_d_lumped_vortex(nc, dt, t_end), rtol=0, atol=2e-5)

@@ -5,9 +5,11 @@ Conventions (owned by this module)
 ----------------------------------
 * Nondimensional: lengths by the half-chord L.
 * Membrane nodes ``r[i, j, :]``, shape (nc+1, ns+1, 3): i chordwise (alpha1 = -1 + 2 i/nc,
-  leading edge i = 0, trailing edge i = nc at x = 1), j spanwise (alpha2 = -chi + 2 chi j/ns).
-  h1 = 2/nc and h2 = 2 chi/ns are the panel sizes in material coordinates. The surface between
-  nodes is the bilinear interpolant.
+  or clustered toward the edges: solver.grid; leading edge i = 0, trailing edge i = nc at
+  x = 1), j spanwise (alpha2 = -chi + 2 chi j/ns). h1 (2/nc when uniform; per panel row
+  otherwise) and h2 = 2 chi/ns are the panel sizes in material coordinates; every fraction of
+  a panel below (1/4, 3/4 lines) is of that panel's own h1. The surface between nodes is the
+  bilinear interpolant.
 * Panels / vortex rings are indexed (i, j), i < nc, j < ns, flattened p = i*ns + j.
 * Ring (i, j): leading spanwise segment on the quarter line alpha1_i + h1/4, trailing segment on
   alpha1_{i+1} + h1/4, both on the bilinear surface; the last row's trailing segment lies on the
@@ -25,6 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..grid import chord_nodes
 
 
 @dataclass(frozen=True)
@@ -64,7 +68,7 @@ def panel_geometry(r, h1: float, h2: float, stencil: "Stencil | None" = None) ->
     rings = np.empty_like(r)
     rings[:-1] = 0.75 * r[:-1] + 0.25 * r[1:]
     rings[-1] = r[-1]
-    rings[-1, :, 0] += 0.25 * h1
+    rings[-1, :, 0] += 0.25 * _last(h1)
     colloc = at_collocation(r)
     e1 = 0.5 * (r10 + r11 - r00 - r01)  # = d1 r * h1 (independent of alpha1 on a bilinear patch)
     e2c = 0.25 * (r01 - r00) + 0.75 * (r11 - r10)  # d2 r * h2 at the collocation point
@@ -84,10 +88,17 @@ def panel_geometry(r, h1: float, h2: float, stencil: "Stencil | None" = None) ->
     )
 
 
-def flat_nodes(n_chord: int, n_span: int, chi: float) -> np.ndarray:
-    """The flat reference lattice r = (alpha1, alpha2, 0), shape (nc+1, ns+1, 3)."""
+def _last(h1) -> float:
+    """The trailing-edge panel's length of h1 (a scalar, or per panel row)."""
+    return float(np.ravel(h1)[-1])
+
+
+def flat_nodes(n_chord: int, n_span: int, chi: float, clustering: float = 0.0) -> np.ndarray:
+    """The flat reference lattice r = (alpha1, alpha2, 0), shape (nc+1, ns+1, 3); chordwise
+    node spacing as solver.grid.chord_nodes(n_chord, clustering)."""
     r = np.zeros((n_chord + 1, n_span + 1, 3))
-    r[..., 0] = np.linspace(-1.0, 1.0, n_chord + 1)[:, None]
+    r[..., 0] = (np.linspace(-1.0, 1.0, n_chord + 1) if clustering == 0.0
+                 else chord_nodes(n_chord, clustering))[:, None]
     r[..., 1] = np.linspace(-chi, chi, n_span + 1)[None, :]
     return r
 
@@ -154,21 +165,24 @@ def _lagrange(x, xp, lo, p):
 
 
 def _surface_stencil(x, offset: float, te_order):
-    """(idx, val, der) (nc, p+1) of the cubic Lagrange interpolant in alpha1 at i + offset (units
-    of h1) of each panel i, through the 4 nearest node rows (i-1 .. i+2, shifted inside at the
-    edges); the trailing-edge panel of order ``te_order`` on its last rows (None: the cubic)."""
+    """(idx, val, der) (nc, p+1) of the cubic Lagrange interpolant in alpha1 at x_i + offset h_i
+    of each panel i (h_i = x_{i+1} - x_i; x in units of a reference length, der per unit h_i),
+    through the 4 nearest node rows (i-1 .. i+2, shifted inside at the edges); the
+    trailing-edge panel of order ``te_order`` on its last rows (None: the cubic)."""
     nc = x.size - 1
+    h = np.diff(x)
     p = min(3, nc)
     lo = np.clip(np.arange(nc) - 1, 0, nc - p)
     idx = lo[:, None] + np.arange(p + 1)
-    vd = [_lagrange(x, i + offset, lo[i], p) for i in range(nc)]
+    vd = [_lagrange(x, x[i] + offset * h[i], lo[i], p) for i in range(nc)]
     val = np.array([v for v, _ in vd])
-    der = np.array([d for _, d in vd])
+    der = np.array([d for _, d in vd]) * h[:, None]
     if te_order is not None and te_order < p:
         # order te_order on the last te_order + 1 node rows (the stencil's other entries point
         # at node nc with weight 0)
         q = te_order
-        v, d = _lagrange(x, nc - 1 + offset, nc - q, q)
+        v, d = _lagrange(x, x[nc - 1] + offset * h[nc - 1], nc - q, q)
+        d = d * h[nc - 1]
         idx[-1] = np.r_[np.arange(nc - q, nc + 1), np.full(p - q, nc)]
         val[-1] = np.r_[v, np.zeros(p - q)]
         der[-1] = np.r_[d, np.zeros(p - q)]
@@ -176,7 +190,8 @@ def _surface_stencil(x, offset: float, te_order):
 
 
 class Stencil:
-    """Node -> lattice interpolation of one panel scheme (nodes uniform in alpha1, alpha2).
+    """Node -> lattice interpolation of one panel scheme (nodes uniform in alpha2; in alpha1
+    uniform, or at the given ``alpha1``: solver.grid).
 
     ``"bilinear"`` (the scheme before issue 10): collocation point at 3/4 panel on the bilinear
     surface (slope = the panel average d1 r), load transferred with the transpose of that
@@ -228,13 +243,23 @@ class Stencil:
     (docs/fidelity.md).
     """
 
-    def __init__(self, nc: int, ns: int, scheme: str):
+    def __init__(self, nc: int, ns: int, scheme: str, alpha1=None):
         if scheme not in SCHEMES:
             raise ValueError(f"scheme {scheme!r} is invalid: allowed {SCHEMES}")
         self.scheme, self.nc, self.ns = scheme, int(nc), int(ns)
         self._matrices = {}  # matrix(), built on first use
         kin, load, self.inset, te_order = _PARTS[scheme]
-        x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
+        if alpha1 is None:
+            x = np.arange(nc + 1, dtype=float)  # alpha1 in units of h1 (uniform nodes)
+        else:
+            x = np.asarray(alpha1, dtype=float)
+            if x.shape != (nc + 1,) or not np.all(np.diff(x) > 0):
+                raise ValueError("alpha1 must be nc + 1 increasing node coordinates")
+        h = np.diff(x)
+        # to_bound's weights: the bound vortex of panel i (x_i + h_i/4) between the collocation
+        # points of panels i-1 and i (x_i - h_{i-1}/4, x_i + 3 h_i/4); 1/2 on uniform nodes
+        self._tb = (h[1:] + h[:-1]) / (3.0 * h[1:] + h[:-1])
+        self._tb0 = (0.5 * h[0]) / (0.25 * h[0] + 0.75 * h[1]) if nc > 1 else 0.0
         if kin == "bilinear":
             idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
             self.c_idx, self.c_val = idx, np.tile([0.25, 0.75], (nc, 1))
@@ -325,8 +350,16 @@ class Stencil:
         and i (3/4 lines), linear extrapolation at the leading edge."""
         q = np.asarray(q, dtype=float)
         out = np.empty_like(q)
-        out[1:] = 0.5 * (q[1:] + q[:-1])
-        out[0] = 1.5 * q[0] - 0.5 * q[1] if q.shape[0] > 1 else q[0]
+        if q.shape[0] == 1:
+            out[0] = q[0]
+            return out
+        w = self._tb.reshape((-1,) + (1,) * (q.ndim - 1))
+        if np.all(self._tb == 0.5):  # uniform nodes (kept in this form: bit for bit)
+            out[1:] = 0.5 * (q[1:] + q[:-1])
+            out[0] = 1.5 * q[0] - 0.5 * q[1]
+        else:  # linear in alpha1 between the collocation points; extrapolated at the LE
+            out[1:] = w * q[1:] + (1.0 - w) * q[:-1]
+            out[0] = q[0] - self._tb0 * (q[1] - q[0])
         return out
 
     def distribute(self, g):
@@ -384,7 +417,7 @@ class Stencil:
         else:
             rings[:-1] = 0.75 * rl[:-1] + 0.25 * rl[1:]
         rings[-1] = rl[-1]
-        rings[-1, :, 0] += wake_offset(self.scheme) * h1
+        rings[-1, :, 0] += wake_offset(self.scheme) * _last(h1)
         colloc = self.colloc(r)
         e1 = self.colloc_d1(r)
         e2 = self.colloc_d2(r)

@@ -28,7 +28,7 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     """
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
-    geo = panel_geometry(flat_nodes(nc, ns, fl.chi), fl.h1, fl.h2, fl.stencil)
+    geo = panel_geometry(flat_nodes(nc, ns, fl.chi, fl.chord_clustering), fl.h1, fl.h2, fl.stencil)
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
     A0 = K[..., 2].reshape(N, N)  # n = e_z
     eye = np.eye(Nn).reshape(nc + 1, ns + 1, Nn)

@@ -65,6 +65,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import biot_savart as bs
+from ..grid import chord_nodes, chord_panels
 from .geometry import (_PARTS, W_LEAD, W_TRAIL, PanelGeometry, Stencil, panel_geometry,
                        wake_offset)
 from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
@@ -181,7 +182,8 @@ class VortexLattice:
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
                  parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate", scheme="cubic_te", pressure="bernoulli"):
+                 wake_near=4.0, update="iterate", scheme="cubic_te", pressure="bernoulli",
+                 chord_clustering=0.0):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
@@ -208,9 +210,13 @@ class VortexLattice:
         self.wake_mode = wake_mode
         self.sheet = WakeSheet(self.ns, self.dt, self.wake_length, wake_mode)
         self.parallel = bool(parallel)
-        self.h1 = 2.0 / self.nc
+        # chordwise node spacing (solver.grid): h1 the panel lengths per chordwise row
+        self.chord_clustering = float(chord_clustering)
+        self.alpha1 = chord_nodes(self.nc, self.chord_clustering)
+        self.h1 = chord_panels(self.nc, self.chord_clustering)
         self.h2 = 2.0 * self.chi / self.ns
-        self.stencil = Stencil(self.nc, self.ns, scheme)
+        self.stencil = Stencil(self.nc, self.ns, scheme,
+                               alpha1=None if self.chord_clustering == 0.0 else self.alpha1)
         self.scheme = scheme
         # corner weights of the load transfer (leading, trailing; per spanwise side) used in
         # the approximate follower-load Jacobian (solver.fluid.jacobians.load_stiffness)
@@ -230,7 +236,7 @@ class VortexLattice:
             raise ValueError("case.fluid == 'none': no flow model is built for in-vacuo cases")
         kw = {"wake_coarsening": case.wake_coarsening, "wake_near": case.wake_near,
               "update": case.fluid_update, "scheme": case.panel_scheme,
-              "pressure": case.pressure}
+              "pressure": case.pressure, "chord_clustering": case.chord_clustering}
         kw.update(kwargs)
         return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kw)
 
@@ -306,7 +312,7 @@ class VortexLattice:
 
     def _wake_nodes(self, r, offsets):
         line = self.stencil.lines(r[-1:])[0].copy()
-        line[:, 0] += wake_offset(self.scheme) * self.h1
+        line[:, 0] += wake_offset(self.scheme) * self.h1[-1]
         nodes = np.repeat(line[None], len(offsets), axis=0)
         nodes[..., 0] += offsets[:, None]
         return nodes
@@ -478,7 +484,8 @@ class VortexLattice:
             G1 = 0.5 * (eye[1:, :-1] + eye[1:, 1:] - eye[:-1, :-1] - eye[:-1, 1:])
         else:
             G1 = self.stencil.colloc_d1(eye)
-        return S, G1.reshape(N, Nn) / self.h1
+        G1 = G1.reshape(self.nc, self.ns, Nn) / self.h1[:, None, None]
+        return S, G1.reshape(N, Nn)
 
     def drop_factorization(self) -> None:
         """Forget the carried LU (the next evaluate factors afresh). Called where a run may be

@@ -40,7 +40,7 @@ class Kinematics:
 
 def flat_plate(case) -> Kinematics:
     a = math.radians(case.alpha_deg)
-    r = flat_nodes(case.n_chord, case.n_span, case.chi)
+    r = flat_nodes(case.n_chord, case.n_span, case.chi, case.chord_clustering)
     x = r[..., 0].copy()
     r[..., 0] = x * math.cos(a)
     r[..., 2] = -x * math.sin(a)

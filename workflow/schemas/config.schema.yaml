@@ -107,6 +107,7 @@ $defs:
       wake_near: {$ref: "#/$defs/nonnegative"}
       fluid_update: {enum: [per_step, wake_per_step, iterate]}
       panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear, split_te]}
+      chord_clustering: {type: number, minimum: 0, maximum: 1}
       pressure: {enum: [bernoulli, te_zero]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
@@ -212,5 +213,5 @@ $defs:
             - {type: object}
   case_field:
     enum: [bc, ic, R1, R3, bending, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, pressure, tol, max_iter, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
