@@ -115,16 +115,20 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
                        converged=converged, history=history)
 
 
-def resample(u, chi: float, n_chord: int, n_span: int) -> np.ndarray:
-    """Displacements u (nc+1, ns+1, 3) of a uniform lattice on [-1, 1] x [-chi, chi] on another
-    lattice (n_chord+1, n_span+1, 3), by bicubic splines (lower order on lattices of fewer than
-    4 panels): the start of a refined steady solve from a coarser solution."""
+def resample(u, chi: float, n_chord: int, n_span: int, clustering: float = 0.0,
+             to_clustering: float | None = None) -> np.ndarray:
+    """Displacements u (nc+1, ns+1, 3) of a lattice on [-1, 1] x [-chi, chi] (chordwise nodes
+    of ``clustering``, solver.grid) on another lattice (n_chord+1, n_span+1, 3; chordwise nodes
+    of ``to_clustering``, default the same), by bicubic splines (lower order on lattices of
+    fewer than 4 panels): the start of a refined steady solve from a coarser solution."""
     from scipy.interpolate import RectBivariateSpline
 
+    from .grid import chord_nodes
+
     u = np.asarray(u, dtype=float)
-    a1 = np.linspace(-1.0, 1.0, u.shape[0])
+    a1 = chord_nodes(u.shape[0] - 1, clustering)
     a2 = np.linspace(-chi, chi, u.shape[1])
-    b1 = np.linspace(-1.0, 1.0, n_chord + 1)
+    b1 = chord_nodes(n_chord, clustering if to_clustering is None else to_clustering)
     b2 = np.linspace(-chi, chi, n_span + 1)
     kx, ky = min(3, u.shape[0] - 1), min(3, u.shape[1] - 1)
     return np.stack([RectBivariateSpline(a1, a2, u[..., k], kx=kx, ky=ky)(b1, b2)
