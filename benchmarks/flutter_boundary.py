@@ -4,7 +4,7 @@ item 4), by the linear stability engine: a scan of the leading growth rate over 
 (solver.stability.crossing, xtol 1e-4). One JSON line per (bc, R1, lattice, scheme).
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/flutter_boundary.py \
-        [--bc FFFF FRFR] [--scheme split_te] [--n 20x40 32x32] [--out FILE]
+        [--bc FFFF FRFR] [--scheme split_te] [--n 20x40 32x32] [--clustering 0 1] [--out FILE]
 """
 
 import argparse
@@ -28,16 +28,19 @@ def main():
     ap.add_argument("--hi", type=float, default=0.5)
     ap.add_argument("--step", type=float, default=0.125)
     ap.add_argument("--max-frequency", type=float, default=4.0)
+    ap.add_argument("--clustering", nargs="*", type=float, default=[0.0],
+                    help="Case.chord_clustering values")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
     for bc in a.bc:
         for sch in a.scheme:
-            for lat in a.n:
+            for lat, cl in ((lat, cl) for lat in a.n for cl in a.clustering):
                 nc, ns = (int(x) for x in lat.split("x"))
                 for R1 in a.R1:
                     t0 = time.perf_counter()
-                    base = Case(bc=bc, R1=R1, T0=1.0, n_chord=nc, n_span=ns, panel_scheme=sch)
+                    base = Case(bc=bc, R1=R1, T0=1.0, n_chord=nc, n_span=ns, panel_scheme=sch,
+                                chord_clustering=cl)
                     k = round((a.hi - a.lo) / a.step)
                     grid = [a.hi - i * a.step for i in range(k + 1)]
                     flow, scan = None, []
@@ -45,7 +48,7 @@ def main():
                         rec, flow = point(base.replace(T0=10**lt), flow,
                                           max_frequency=a.max_frequency)
                         scan.append((lt, rec["growth_rate"], rec["type"]))
-                    res = {"bc": bc, "scheme": sch, "n": lat, "R1": R1,
+                    res = {"bc": bc, "scheme": sch, "n": lat, "chord_clustering": cl, "R1": R1,
                            "log10_R1": round(math.log10(R1), 3),
                            "scan": [[round(x, 4), round(g, 5), t] for x, g, t in scan]}
                     pair = next(((s0, s1) for s0, s1 in zip(scan[:-1], scan[1:])

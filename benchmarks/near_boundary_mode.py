@@ -3,7 +3,8 @@
 leading oscillatory mode of FFFF, chi = 1, nu = 0 at (R1, T0) on n x (span_factor n) panels.
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/near_boundary_mode.py \
-        [--R1 1] [--log-T0 -0.25] [--n 16 20 24 28 32 40] [--span-factor 2 | --n-span NS] [--out FILE]
+        [--R1 1] [--log-T0 -0.25] [--n 16 20 24 28 32 40] [--span-factor 2 | --n-span NS]
+        [--clustering C] [--out FILE]
 """
 
 import argparse
@@ -23,15 +24,18 @@ def main():
     ap.add_argument("--span-factor", type=float, default=2.0)
     ap.add_argument("--n-span", type=int, default=None, help="fixed spanwise panels")
     ap.add_argument("--max-frequency", type=float, default=2.0)
+    ap.add_argument("--clustering", type=float, default=0.0, help="Case.chord_clustering")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
     for n in a.n:
-        c = Case(bc=a.bc, R1=a.R1, T0=10**a.log_T0, n_chord=n, n_span=a.n_span or int(round(a.span_factor * n)))
+        c = Case(bc=a.bc, R1=a.R1, T0=10**a.log_T0, n_chord=n, n_span=a.n_span or int(round(a.span_factor * n)),
+                 chord_clustering=a.clustering)
         t0 = time.perf_counter()
         df = modes(c, k=4, max_frequency=a.max_frequency)
         osc = df[~df.real]
         res = {"bc": a.bc, "R1": a.R1, "log10_T0": a.log_T0, "n": f"{c.n_chord} x {c.n_span}",
+               "chord_clustering": a.clustering,
                "leading": [float(df.growth_rate.iloc[0]), float(df.frequency.iloc[0])],
                "oscillatory": [float(osc.growth_rate.iloc[0]), float(osc.frequency.iloc[0]),
                                bool(osc.symmetric.iloc[0])] if len(osc) else None,
