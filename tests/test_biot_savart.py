@@ -200,3 +200,13 @@ def test_rankine_core_regularization():
         assert np.all(np.isfinite(u)) and np.abs(u).max() == 0.0
     u = bs.segments_velocity([[0.3, 0.2, 0.1]], a, a, [1.0], core)
     assert np.all(np.isfinite(u)) and np.abs(u).max() == 0.0
+
+
+def test_normal_component_is_the_normal_projection_of_the_influence_tensor():
+    from solver.fluid.biot_savart import normal_component
+
+    rng = np.random.default_rng(7)
+    K = rng.standard_normal((13, 11, 3))
+    n = rng.standard_normal((13, 3))
+    np.testing.assert_allclose(normal_component(n, K), np.einsum("pk,pqk->pq", n, K),
+                               rtol=1e-14, atol=1e-14)

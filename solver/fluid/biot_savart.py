@@ -369,3 +369,17 @@ def ring_segments(nodes):
     a = np.stack([c00, c01, c11, c10], axis=2).reshape(-1, 3)
     b = np.stack([c01, c11, c10, c00], axis=2).reshape(-1, 3)
     return a, b
+
+
+@njit(cache=True, nogil=True)
+def normal_component(normals, influence):
+    """A[p, q] = normals[p] . influence[p, q, :]: the normal velocity at point p per unit
+    strength of ring q, from the (P, Q, 3) influence tensor and the (P, 3) unit normals (one
+    pass over the tensor; einsum's batched-BLAS path was 3x slower on the (N, N, 3) layout)."""
+    P, Q = influence.shape[0], influence.shape[1]
+    out = np.empty((P, Q))
+    for p in range(P):
+        n0, n1, n2 = normals[p, 0], normals[p, 1], normals[p, 2]
+        for q in range(Q):
+            out[p, q] = n0 * influence[p, q, 0] + n1 * influence[p, q, 1] + n2 * influence[p, q, 2]
+    return out

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from . import biot_savart as bs
 from .geometry import flat_nodes, panel_geometry
 from .lattice import Evaluation, te_matrix
 
@@ -130,7 +131,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     cv, cg = c_vel / dt, c_gam / dt
     K = fl.body_influence(geo, U * dt * (0.5 if fl.shed == "midpoint" else 1.0))
     nrm = geo.normal.reshape(N, 3)
-    A = np.einsum("pk,pijk->pij", nrm, K).reshape(N, N)
+    A = bs.normal_component(nrm, K.reshape(N, N, 3))
     S = fl.stencil.matrix("colloc")
     dc, db = geo.dc.reshape(N), geo.db.reshape(N)
     # chordwise backward difference (row 0: itself) and spanwise central difference (zero pad)
