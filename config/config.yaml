@@ -12,8 +12,11 @@
 # and computing through it fails a few time units later (wrinkling of the bending-free
 # membrane); see docs/fidelity.md. With split_te the row computes at 10 x 10 (symmetric start,
 # t = 80: R1 = 0.1 periodic one-sided and never compressed, R1 = 1 and 10 nonperiodic one-sided,
-# compressed for 0.3 and 2.7 time units, down to -1.3 and -1.7 T0); it stays out of this config
-# for its time budget (about a minute more on 2 cores). The snapshot mosaics use the symmetric IC: the
+# compressed for 0.3 and 2.7 time units, down to -1.3 and -1.7 T0), but at the paper's 20 x 40
+# the same runs are dominated by compression (benchmarks/low_t0_row.py): R1 = 0.1 fails as
+# `compressed` at t = 8 (-3.5 T0), R1 = 1 and 10 are nonperiodic one-sided (the 10 x 10 class)
+# while compressed for 63 and 25 of 80 time units (down to -2.5 and -3.1 T0). The coarse lattice
+# hides the model's limit there, so the row stays out. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
 # to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
 # (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
