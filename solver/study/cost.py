@@ -33,8 +33,13 @@ COST = {
     # 0.83 .. 1.10 of their wall time (cubic_te runs, which iterate less: 1.18, 1.42). (The
     # solver-0.1 fit on cubic_te runs of another sitting: 2.49e-9, 2.19e-8, 5.89e-10; the
     # synthetic-step fit of benchmarks/fit_cost.py, one process alone: 3.79e-9, 8.0e-9, 0.99e-3.)
+    # seconds_per_point2 rescaled after the influence matrix's normal projection became a numba
+    # kernel (benchmarks/RESULTS.md, "Fourth sitting"; 2.62e-8 before): the four split_te runs
+    # of label normal_component (20 x 40 to t = 200, two at a time) predicted at 0.94 .. 1.06
+    # (the full refit of the three per-step terms on these four runs alone is ill-conditioned:
+    # their iteration counts hardly differ).
     "seconds_per_interaction": 3.34e-9,
-    "seconds_per_point2": 2.62e-8,
+    "seconds_per_point2": 2.15e-8,
     "seconds_per_iteration": 1.0e-3,
     # nonlinear (quasi-Newton) iterations per time step, a run's mean: 1-2 at steady states,
     # 5-6 in transients and oscillations; the four split_te runs to t = 200: 4.9-5.4 (mean 5.16;
