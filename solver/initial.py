@@ -1,7 +1,8 @@
 """Initial perturbations, edge motion and free stream of the paper (§2, eqs. saddleShapePert,
 inclinedPlaneIC).
 
-Coordinates: node lattice r[i, j, :] with alpha1 = -1 + 2i/n_chord (leading edge i = 0) and
+Coordinates: node lattice r[i, j, :] with alpha1 = -1 + 2i/n_chord (uniform; clustered nodes:
+solver.grid; leading edge i = 0) and
 alpha2 = -chi + 2 chi j/n_span; z is the out-of-plane deflection (half-chords).
 
 * ``skewed``: the membrane starts flat; its fixed edges follow the transient

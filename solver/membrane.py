@@ -28,20 +28,25 @@ bending-free model: the linear Kirchhoff energy of the deflection z (small slope
     W_b = D/2 iint (d11 z + d22 z)^2 dalpha1 dalpha2,
 
 discretized by the 5-point Laplacian at the interior nodes (i = 1 .. n_chord-1, j = 1 .. n_span-1)
-weighted by the cell area h1 h2: W_b = D/2 h1 h2 |L z|^2, so K_b = D h1 h2 L^T L acts on z only.
+weighted by the cell area h1 h2: W_b = D/2 h1 h2 |L z|^2, so K_b = D h1 h2 L^T L acts on z only
+(clustered nodes: the three-point second difference of the nonuniform rows, each interior node
+weighted by its lumped area).
 With z = 0 on a fixed edge and no curvature row there this is the hinged (simply supported)
 plate (the ghost-node reflection z_-1 = -z_1); at the free side edges of FRFR the rows stop one
 node in (the discrete natural condition d22 z ~ 0 next to the edge). Its flat-state eigenvalues
 in vacuo: R1 w^2 = T0c k1^2 + T0s k2^2 + D (k1^2 + k2^2)^2 to second order (tests).
 
-Discretization. Bilinear (Q1) elements on the cells of a uniform node lattice, 2 x 2 Gauss
+Discretization. Bilinear (Q1) elements on the cells of a tensor-product node lattice (uniform, or
+chordwise clustered toward the edges: ``chord_clustering``, solver.grid; each cell row has its own
+length h1[i]), 2 x 2 Gauss
 quadrature (exact for the flat-state linearization; no hourglass modes; no diagonal, so the
 lattice and the energy are symmetric under alpha2 -> -alpha2). The discrete force is the exact
 gradient of the discrete energy and the stiffness is its exact, symmetric Hessian.
 
 Conventions.
     Nodes: ``r[i, j, :]`` of shape (n_chord+1, n_span+1, 3), float64; i chordwise with
-        alpha1_i = -1 + 2 i / n_chord, j spanwise with alpha2_j = -chi + 2 chi j / n_span.
+        alpha1_i = -1 + 2 i / n_chord (uniform; solver.grid.chord_nodes when clustered), j spanwise
+        with alpha2_j = -chi + 2 chi j / n_span.
     DOFs: the C-order flattening ``r.reshape(-1)``: index (i*(n_span+1) + j)*3 + k, k = x, y, z.
     Cell (i, j) has corners (i, j), (i+1, j), (i, j+1), (i+1, j+1) (local nodes 0..3).
     Force: ``force(r) = -dW/dr``, the total elastic force on each node (not per area); at fixed

@@ -346,8 +346,9 @@ class Stencil:
 
     def to_bound(self, q):
         """Panel values at the collocation points (nc, ns, ...) -> at the bound vortices: the bound
-        vortex of panel i (1/4 line) lies midway between the collocation points of panels i-1
-        and i (3/4 lines), linear extrapolation at the leading edge."""
+        vortex of panel i (1/4 line) lies between the collocation points of panels i-1 and i
+        (3/4 lines; midway on uniform nodes), linear interpolation in alpha1, extrapolation at
+        the leading edge."""
         q = np.asarray(q, dtype=float)
         out = np.empty_like(q)
         if q.shape[0] == 1:
