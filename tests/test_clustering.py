@@ -181,3 +181,28 @@ def test_clustered_flat_plate_has_the_uniform_lattices_lift_slope():
     print("CL_alpha, uniform and cosine:", cl)
     assert area[1.0] == pytest.approx(area[0.0], rel=1e-13)
     assert cl[1.0] == pytest.approx(cl[0.0], rel=3e-4)  # measured 7.2e-5 apart
+
+
+def test_bending_on_clustered_nodes_converges_like_the_uniform_lattice():
+    """The hinged plate with bending (D = 3e-2, FFFF, 32 spanwise panels): the fundamental's
+    omega^2 under chordwise refinement 16, 32, 64, uniform and full cosine. Measured orders 2.00
+    and 1.99; at 64 panels both are 0.13 % below R1 w^2 = T0 k^2 + D k^4 (the spanwise error)."""
+    T0, R1, D = 10**-0.5, 0.7, 3e-2
+    k2 = 2 * (np.pi / 2) ** 2
+    exact = (T0 * k2 + D * k2**2) / R1
+    last = {}
+    for c in (0.0, 1.0):
+        lam = []
+        for nc in (16, 32, 64):
+            mem = Membrane.from_case(Case(bc="FFFF", R1=R1, T0=T0, n_chord=nc, n_span=32,
+                                          bending=D, chord_clustering=c))
+            z = mem.free_mask("FFFF", inplane=False).reshape(-1)
+            K = mem.stiffness(mem.reference())[z][:, z].toarray()
+            M = R1 * np.repeat(mem.lumped_area.reshape(-1), 3)[z]
+            lam.append(np.linalg.eigvalsh(K / np.sqrt(np.outer(M, M)))[0])
+        order = np.log2((lam[0] - lam[1]) / (lam[1] - lam[2]))
+        print(f"c = {c}: omega^2 {lam}, order {order:.3f}")
+        assert 1.8 < order < 2.2
+        last[c] = lam[2]
+    assert last[1.0] == pytest.approx(last[0.0], rel=2e-4)  # measured 9e-5 apart
+    assert abs(last[1.0] / exact - 1) < 3e-3
