@@ -178,6 +178,8 @@ class VortexLattice:
         ``"cubic_te"`` as its own default (the lattice tests measure against it); a run built
         from a Case (:meth:`from_case`) takes ``Case.panel_scheme``, whose default is
         ``"split_te"``. pressure: ``"bernoulli"`` or ``"te_zero"`` (``Case.pressure``).
+    chord_clustering: chordwise node spacing, 0 uniform to 1 full cosine (solver.grid,
+        ``Case.chord_clustering``); ``h1`` holds the panel lengths per chordwise row.
     """
 
     def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
