@@ -558,3 +558,29 @@ def test_split_te_jacobian_rebuilds_a_geometry_without_the_bound_normal():
     old = dataclasses.replace(ev, geometry=dataclasses.replace(ev.geometry, bound_an=None))
     J = jacobian(fl, r, ev, 0.05, 1.0)
     np.testing.assert_array_equal(jacobian(fl, r, old, 0.05, 1.0), J)
+
+
+def test_carried_single_precision_lu_gives_the_direct_double_precision_solution():
+    """The influence-matrix LU carried across evaluates is single precision (REUSE_LU_DTYPE),
+    refined in double: fresh, and reused for a perturbed matrix, the strengths equal the direct
+    double-precision solve to the refinement tolerance."""
+    from solver.fluid import lattice as lat
+
+    nc, ns, chi = 8, 12, 1.0
+    f = VortexLattice(nc, ns, chi, 0.05, 5.0, U0=1.0, update="per_step", scheme="split_te")
+    r = flat_nodes(nc, ns, chi)
+    r[..., 2] = 0.1 * (1 - r[..., 0] ** 2) * np.cos(0.5 * np.pi * r[..., 1] / chi)
+    geo = panel_geometry(r, f.h1, f.h2, f.stencil)
+    K = f.body_influence(geo, 0.025).reshape(nc * ns, nc * ns, 3)
+    A = np.einsum("pk,pqk->pq", geo.normal.reshape(-1, 3), K)
+    rhs = np.random.default_rng(4).standard_normal(nc * ns)
+    f._lu = None
+    g = f._strengths(A, rhs, reuse=True)
+    assert f._lu is not None and f._lu[0].dtype == lat.REUSE_LU_DTYPE
+    exact = np.linalg.solve(A, rhs)
+    assert np.linalg.norm(A @ g - rhs) <= lat.REFINE_TOL * np.linalg.norm(rhs)
+    np.testing.assert_allclose(g, exact, rtol=0, atol=1e-11 * np.abs(exact).max())
+    # the carried LU on a moved surface (a matrix a few % off): refined to the same tolerance
+    A2 = A * (1 + 0.02 * np.random.default_rng(5).standard_normal(A.shape))
+    g2 = f._strengths(A2, rhs, reuse=True, guess=g)
+    assert np.linalg.norm(A2 @ g2 - rhs) <= lat.REFINE_TOL * np.linalg.norm(rhs)

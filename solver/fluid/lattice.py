@@ -76,6 +76,10 @@ MAX_REFINE = 8
 REFINE_TOL = 1e-13
 #: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
 STALE_SWEEPS = 4
+#: precision of the influence-matrix LU carried across evaluates and steps (``_strengths``):
+#: single, refined in double to REFINE_TOL (benchmarks/RESULTS.md, "Fourth sitting": whole runs
+#: to t = 50 side by side 0.95x and 0.94x per step, the same iterations and refactorizations)
+REUSE_LU_DTYPE = np.float32
 
 #: refinement sweeps allowed with the carried LU at a step's first evaluate before the step's
 #: influence matrix is factored afresh (~12 ms at 20 x 40, compute-bound), so that the later
@@ -455,27 +459,47 @@ class VortexLattice:
         at the next evaluate) once it needs more than STALE_SWEEPS sweeps. Measured at 20 x 40
         (up-down case, t = 40): an LU some steps old contracts the residual by ~3e-3 a sweep
         (6 sweeps from the first evaluate's guess, relative residual ~1e-2), the step's own LU
-        by ~1e-9 (one sweep). ``drop_factorization`` makes restarts reproducible."""
-        lu = self._lu if reuse else None
-        if lu is not None:
-            if guess is None:
-                gamma = sla.lu_solve(lu, rhs, check_finite=False)
-            else:
-                gamma = guess.copy()
-            scale = np.linalg.norm(rhs)
-            for sweep in range(max_sweeps + 1):
-                res = rhs - A @ gamma
-                if np.linalg.norm(res) <= REFINE_TOL * scale:
-                    if sweep > STALE_SWEEPS:
-                        self._lu = None
-                    return gamma
-                if sweep == max_sweeps:
-                    break
-                gamma += sla.lu_solve(lu, res, check_finite=False)
-        lu = sla.lu_factor(A, check_finite=False)
-        if reuse:
-            self._lu = lu
-        return sla.lu_solve(lu, rhs, check_finite=False)
+        by ~1e-9 (one sweep). ``drop_factorization`` makes restarts reproducible.
+
+        The carried LU is factored in REUSE_LU_DTYPE (single precision: half the factor and
+        solve time; the refinement's residual is in double, so the result is the same
+        REFINE_TOL-accurate solution, and a fresh single-precision LU is refined like a carried
+        one). Without ``reuse`` the solve is the direct double-precision one."""
+        if not reuse:
+            return sla.lu_solve(sla.lu_factor(A, check_finite=False), rhs, check_finite=False)
+        if self._lu is not None:
+            gamma = self._refine(A, rhs, self._lu, guess, max_sweeps, STALE_SWEEPS)
+            if gamma is not None:
+                return gamma
+        self._lu = sla.lu_factor(A.astype(REUSE_LU_DTYPE), check_finite=False)
+        gamma = self._refine(A, rhs, self._lu, None, MAX_REFINE, MAX_REFINE)
+        if gamma is None:  # single precision too coarse for this matrix: the direct solve
+            self._lu = None
+            return sla.lu_solve(sla.lu_factor(A, check_finite=False), rhs, check_finite=False)
+        return gamma
+
+    def _refine(self, A, rhs, lu, guess, max_sweeps: int, stale: int):
+        """Iterative refinement of A gamma = rhs with the LU ``lu`` (of A or of an earlier
+        matrix) from ``guess`` (None: lu's own solution) to a relative residual of REFINE_TOL;
+        None if not converged in ``max_sweeps`` sweeps. Drops the carried LU when it needed more
+        than ``stale`` sweeps."""
+        dtype = lu[0].dtype
+
+        def solve(b):
+            return sla.lu_solve(lu, b.astype(dtype, copy=False), check_finite=False).astype(float)
+
+        gamma = solve(rhs) if guess is None else guess.copy()
+        scale = np.linalg.norm(rhs)
+        for sweep in range(max_sweeps + 1):
+            res = rhs - A @ gamma
+            if np.linalg.norm(res) <= REFINE_TOL * scale:
+                if sweep > stale:
+                    self._lu = None
+                return gamma
+            if sweep == max_sweeps:
+                return None
+            gamma += solve(res)
+        return None
 
     def colloc_operators(self, eye):
         """(S, G1): the node -> collocation-point value and d/dalpha1 matrices (N x Nn) of the
