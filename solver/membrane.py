@@ -67,6 +67,7 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
+from .diagnostics import node_weights
 from .grid import chord_nodes, chord_panels, span_nodes
 
 STRAIN_LAWS = ("green_lagrange", "linearized")
@@ -335,13 +336,11 @@ class Membrane:
         # 1-D linear weights of cell side m at Gauss abscissa x (the factored form of D1, D2)
         self._Wt = np.array([[(1 + _G) / 2, (1 - _G) / 2], [(1 - _G) / 2, (1 + _G) / 2]])
 
-        if self.chord_clustering == 0.0:
+        if self.chord_clustering == 0.0:  # (kept in this form: bit for bit the uniform runs)
             w1 = np.full(nc + 1, 2.0 / nc)
             w1[[0, -1]] *= 0.5
-        else:
-            w1 = np.zeros(nc + 1)  # half of each adjacent cell
-            w1[:-1] += 0.5 * self.h1
-            w1[1:] += 0.5 * self.h1
+        else:  # half of each adjacent cell
+            w1 = node_weights(self.alpha1)
         w2 = np.full(ns + 1, self.h2)
         w2[[0, -1]] *= 0.5
         self.lumped_area = np.outer(w1, w2)

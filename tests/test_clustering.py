@@ -6,7 +6,7 @@ numbers printed by ``pytest -s``):
 * interpolation exactness and the adjoint load transfer: round-off, 1e-13 relative as for the
   uniform nodes (tests/test_vortex_lattice.py);
 * force = -dW/dr by central differences at step 1e-6: truncation ~1e-12 relative, measured
-  max 3e-10 of the largest force term with round-off; allowed 1e-8;
+  max 9e-11 of the largest force term with round-off; allowed 1e-8;
 * in-vacuo frequencies: second-order convergence, orders 1.9-2.1 measured on the uniform
   lattice (band 1.8-2.2), and the same chordwise limit with clustering (measured below);
 * thresholds: values of benchmarks/clustering.jsonl (regression 2e-4, as the uniform values in

@@ -260,6 +260,7 @@ class Stencil:
         # points of panels i-1 and i (x_i - h_{i-1}/4, x_i + 3 h_i/4); 1/2 on uniform nodes
         self._tb = (h[1:] + h[:-1]) / (3.0 * h[1:] + h[:-1])
         self._tb0 = (0.5 * h[0]) / (0.25 * h[0] + 0.75 * h[1]) if nc > 1 else 0.0
+        self._tb_uniform = bool(np.all(self._tb == 0.5))
         if kin == "bilinear":
             idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
             self.c_idx, self.c_val = idx, np.tile([0.25, 0.75], (nc, 1))
@@ -354,11 +355,11 @@ class Stencil:
         if q.shape[0] == 1:
             out[0] = q[0]
             return out
-        w = self._tb.reshape((-1,) + (1,) * (q.ndim - 1))
-        if np.all(self._tb == 0.5):  # uniform nodes (kept in this form: bit for bit)
+        if self._tb_uniform:  # uniform nodes (kept in this form: bit for bit)
             out[1:] = 0.5 * (q[1:] + q[:-1])
             out[0] = 1.5 * q[0] - 0.5 * q[1]
         else:  # linear in alpha1 between the collocation points; extrapolated at the LE
+            w = self._tb.reshape((-1,) + (1,) * (q.ndim - 1))
             out[1:] = w * q[1:] + (1.0 - w) * q[:-1]
             out[0] = q[0] - self._tb0 * (q[1] - q[0])
         return out

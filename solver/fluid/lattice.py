@@ -459,7 +459,8 @@ class VortexLattice:
         at the next evaluate) once it needs more than STALE_SWEEPS sweeps. Measured at 20 x 40
         (up-down case, t = 40): an LU some steps old contracts the residual by ~3e-3 a sweep
         (6 sweeps from the first evaluate's guess, relative residual ~1e-2), the step's own LU
-        by ~1e-9 (one sweep). ``drop_factorization`` makes restarts reproducible.
+        by ~1e-9 a sweep in double precision (in single, REUSE_LU_DTYPE, by ~1e-5: two or three
+        sweeps). ``drop_factorization`` makes restarts reproducible.
 
         The carried LU is factored in REUSE_LU_DTYPE (single precision: half the factor and
         solve time; the refinement's residual is in double, so the result is the same
@@ -499,7 +500,6 @@ class VortexLattice:
             if sweep == max_sweeps:
                 return None
             gamma += solve(res)
-        return None
 
     def colloc_operators(self, eye):
         """(S, G1): the node -> collocation-point value and d/dalpha1 matrices (N x Nn) of the
