@@ -12,6 +12,8 @@ cases, on the default split_te lattice (n x 2n panels, chi = 1 unless given).
         [--c 0 0.5 1] [--out FILE]     # the paper's hard skewed start-ups at 20 x 40 to t = 12
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py directions \
         [--out FILE]                   # FRFR growth rate: chordwise and spanwise refinement apart
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py quicklook \
+        [--c 0.5] [--n 20 10] [--out FILE]  # the quick look's FFFF mosaic cells, t = 80, classes
     python benchmarks/clustering.py table [--files FILE ...]   # markdown tables of the lines
 
 One JSON line per (case, c, n) with the wall time; ``table`` prints them as the relative error
@@ -38,7 +40,7 @@ GROWTH = {"FRFR smooth": dict(bc="FRFR", R1=0.1, T0=0.6),
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("part", choices=("thresholds", "growth", "spectrum", "startups", "directions",
-                                         "table"))
+                                         "quicklook", "table"))
     ap.add_argument("--bc", nargs="*", default=["FFFF", "FRFR"])
     ap.add_argument("--chi", nargs="*", type=float, default=[1.0])
     ap.add_argument("--c", nargs="*", type=float, default=None)
@@ -64,6 +66,8 @@ def main():
         return None
     if a.part == "startups":
         return startups(a.c or [0.0, 0.5, 1.0], out)
+    if a.part == "quicklook":
+        return quicklook(a.c or [0.5], a.n or [20, 10], out)
     if a.part == "thresholds":
         for bc in a.bc:
             for chi in a.chi:
@@ -135,6 +139,43 @@ def startups(cs, out) -> None:
                   "zmax": float(np.abs(ds["r"].values[..., 2]).max()),
                   "iterations_per_step": float(ds["iterations"].values.mean()),
                   "wall_s": round(time.perf_counter() - t, 1)}, out)
+
+
+#: the cells of config/config.yaml's phase_mosaic (FFFF, chi = 1, nu = 0, symmetric start) with
+#: its numerics (t_end 80, tol 1e-4): does the class hold under clustering and resolution?
+QUICKLOOK = [dict(R1=R1, T0=10**lt) for R1 in (0.1, 1.0, 10.0) for lt in (-0.3, -0.5)]
+
+
+def _quicklook_run(args):
+    import numpy as np
+
+    from solver import simulate
+    from solver.study.outcomes import classify
+
+    c, n, kw = args
+    t = time.perf_counter()
+    ds = simulate(Case(bc="FFFF", chi=1.0, nu=0.0, ic="symmetric", n_chord=n,
+                       n_span=n if n <= 10 else 2 * n, t_end=80.0, tol=1e-4, output_every=4,
+                       chord_clustering=c, **kw))
+    row = classify(ds)
+    return {"part": "quicklook", "c": c, "n_chord": n, "n_span": n if n <= 10 else 2 * n,
+            "R1": kw["R1"], "log10_T0": round(float(np.log10(kw["T0"])), 6),
+            **{k: ds.attrs.get(k) for k in ("status", "reason", "t_reached", "compressed_time",
+                                            "compressed_min")},
+            **{k: row.get(k) for k in ("stability", "long_time", "symmetry", "sidedness",
+                                       "amplitude")},
+            "iterations_per_step": float(ds["iterations"].values.mean()),
+            "wall_s": round(time.perf_counter() - t, 1)}
+
+
+def quicklook(cs, ns, out) -> None:
+    """The quick look's six FFFF mosaic cells at n x n (n <= 10) or n x 2n panels, two at a time."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = [(c, n, kw) for c in cs for n in ns for kw in QUICKLOOK]
+    with ProcessPoolExecutor(2) as pool:
+        for res in pool.map(_quicklook_run, jobs):
+            emit(res, out)
 
 
 def table(paths) -> None:

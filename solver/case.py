@@ -40,8 +40,9 @@ PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
-#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md)
-DEFAULTS_REVISION = 2
+#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
+#: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md)
+DEFAULTS_REVISION = 3
 
 
 def _sig(x: float) -> float:
@@ -98,9 +99,10 @@ class Case:
             ``"bilinear"`` (the first scheme: bilinear panel-average slopes; the threshold 10 %
             low at 20 x 40) or ``"bound_cubic"`` (all loads at the bound vortex: a spurious
             short-wave flutter in the time domain; for linear thresholds only).
-        chord_clustering: chordwise node spacing of membrane and lattice together, 0 (default:
-            uniform) to 1 (full cosine, edge panels ~ pi^2/n^2 instead of 2/n), a blend between
-            (solver.grid.chord_nodes); docs/fidelity.md "Chordwise clustering".
+        chord_clustering: chordwise node spacing of membrane and lattice together, 0 (uniform,
+            the default up to solver 0.2) to 1 (full cosine, edge panels ~ pi^2/n^2 instead of
+            2/n), a blend between (solver.grid.chord_nodes); default 0.5 (edge panels about
+            half the uniform ones): docs/fidelity.md "Chordwise clustering".
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
@@ -153,7 +155,7 @@ class Case:
     wake_near: float = 2.0
     fluid_update: str = "per_step"
     panel_scheme: str = "split_te"
-    chord_clustering: float = 0.0
+    chord_clustering: float = 0.5
     pressure: str = "bernoulli"
     tol: float = 1e-6
     max_iter: int = 40

@@ -47,9 +47,9 @@ def test_clustering_outside_zero_to_one_is_a_clear_error():
         Case(R1=1.0, T0=0.5, chord_clustering=1.5)
     with pytest.raises(ValueError, match="clustering"):
         chord_nodes(8, -0.1)
-    # the default is not part of a run id (existing stores keep their ids)
-    assert Case(R1=1.0, T0=0.5).run_id == Case(R1=1.0, T0=0.5, chord_clustering=0.0).run_id
-    assert Case(R1=1.0, T0=0.5).run_id != Case(R1=1.0, T0=0.5, chord_clustering=0.5).run_id
+    # the default (0.5 since solver 0.3) is not part of a run id; uniform nodes are
+    assert Case(R1=1.0, T0=0.5).run_id == Case(R1=1.0, T0=0.5, chord_clustering=0.5).run_id
+    assert Case(R1=1.0, T0=0.5).run_id != Case(R1=1.0, T0=0.5, chord_clustering=0.0).run_id
 
 
 @pytest.mark.parametrize("scheme", ["split_te", "cubic_te", "cubic"])
@@ -163,6 +163,20 @@ def test_a_clustered_run_keeps_the_spanwise_symmetry_to_round_off():
     z = ds["r"].values[..., 2]
     assert np.abs(z - z[:, :, ::-1]).max() <= 1e-14 * np.abs(z).max()
     np.testing.assert_array_equal(ds["alpha1"].values, chord_nodes(8, 1.0))
+
+
+def test_a_clustered_runs_diagnostics_integrate_on_its_own_nodes():
+    # the stored z_asymm and chordwise mean are the trapezoidal integrals over the actual
+    # (clustered) nodes, as diagnostics.series computes them from the stored trajectory
+    from solver.diagnostics import series
+
+    c = Case(bc="FFFF", R1=1.0, T0=0.3, n_chord=8, n_span=8, ic="skewed", t_end=1.0,
+             output_every=4, chord_clustering=1.0, asymmetry_seed=1e-3)
+    ds = simulate(c)
+    zcen, zasy, zc = series(ds["r"].values[..., 2], ds["alpha1"].values, ds["alpha2"].values)
+    np.testing.assert_allclose(ds["z_asymm"].values, zasy, rtol=1e-6)  # r is stored in float32
+    np.testing.assert_allclose(ds["zc_mean"].values, zc, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(ds["z_center"].values, zcen, rtol=1e-6, atol=1e-9)
 
 
 def test_clustered_flat_plate_has_the_uniform_lattices_lift_slope():

@@ -53,11 +53,12 @@ def thresholds():
 
 def test_divergence_threshold_values(thresholds):
     print("T0* at 8 x 8:", thresholds)
-    # regression values of the default scheme "split_te" at 8 x 8, +2.5 % and +0.04 % off the
-    # converged 0.5256, 0.8417 (docs/fidelity.md); the former default "cubic_te": 0.45562,
-    # 0.74477; one-sided "cubic": 0.49927, 0.76150
-    assert thresholds["FFFF"] == pytest.approx(0.53870, rel=2e-4)
-    assert thresholds["FRFR"] == pytest.approx(0.84202, rel=2e-4)
+    # regression values of the default lattice (split_te, chord_clustering 0.5) at 8 x 8, +0.44 %
+    # and -1.08 % off the converged 0.5256, 0.8417 (docs/fidelity.md); uniform nodes (solver
+    # 0.2): 0.53870, 0.84202; the former default "cubic_te" (uniform): 0.45562, 0.74477;
+    # one-sided "cubic" (uniform): 0.49927, 0.76150
+    assert thresholds["FFFF"] == pytest.approx(0.52792, rel=2e-4)
+    assert thresholds["FRFR"] == pytest.approx(0.83261, rel=2e-4)
     assert thresholds["FRFR"] > thresholds["FFFF"]  # free side edges destabilize
 
 
@@ -223,15 +224,16 @@ def test_growth_rate_converges_under_panel_refinement():
     assert (rates[0] - rates[-1]) / rates[-1] < 0.06  # measured 0.041 (cubic_te: 0.175)
 
 
-# measured ||J^-1 J_fd - I||: bernoulli 0.0076, te_zero 0.20 (the "te_zero" form moves the last two
-# panels' pressure into every panel of the strip, so the terms the Jacobian leaves out there -
-# the change of the flow's tangential velocity times the bound vorticity - weigh on all panels;
-# quasi-Newton then takes 6 instead of 4 iterations at this state); split_te 0.030 (0.036 before
-# the convective load moved to the bound vortex's own line, normal and q1); bounds twice the
-# measured
-@pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.016),
+# measured ||J^-1 J_fd - I|| on the default clustered nodes (chord_clustering 0.5): cubic_te
+# bernoulli 0.0183, te_zero 0.182 (the "te_zero" form moves the last two panels' pressure into
+# every panel of the strip, so the terms the Jacobian leaves out there - the change of the flow's
+# tangential velocity times the bound vorticity - weigh on all panels; quasi-Newton then takes 6
+# instead of 4 iterations at this state); split_te 0.043 (uniform nodes: 0.0076, 0.20, 0.030;
+# split_te 0.036 before the convective load moved to the bound vortex's own line, normal and
+# q1); bounds twice the measured
+@pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.037),
                                                    ("te_zero", "cubic_te", 0.4),
-                                                   ("bernoulli", "split_te", 0.06)])
+                                                   ("bernoulli", "split_te", 0.09)])
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme,
                                                                               bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.

@@ -42,10 +42,12 @@ FAMILIES = {
 }
 
 
-#: families that pass through compression at 8 x 8 with COMPRESSING_SCHEME: time of the first
+#: families that pass through compression at 8 x 8 with COMPRESSING: time of the first
 #: compressed step (measured; see the module docstring)
 COMPRESSED = {"fig5_lower_right": 9.00, "aspect_ratio_4": 7.65}
-COMPRESSING_SCHEME = "cubic_te"
+#: the lattice of those measurements: cubic_te on uniform nodes (with the default clustering 0.5
+#: cubic_te compresses the aspect-ratio-4 family from t = 4.9 and fails at t = 7.6)
+COMPRESSING = dict(panel_scheme="cubic_te", chord_clustering=0.0)
 
 
 def _bounded(ds, case):
@@ -68,7 +70,7 @@ def test_hard_case_computes_with_bounded_energy(name):
 
 @pytest.mark.parametrize("name", sorted(COMPRESSED))
 def test_a_compression_is_recorded_and_the_run_goes_on(name):
-    case = Case(**{**BASE, **FAMILIES[name]}, panel_scheme=COMPRESSING_SCHEME)
+    case = Case(**{**BASE, **FAMILIES[name]}, **COMPRESSING)
     ds = simulate(case)
     _bounded(ds, case)
     assert ds.attrs["compressed_first_t"] == pytest.approx(COMPRESSED[name], abs=0.2)
@@ -77,7 +79,7 @@ def test_a_compression_is_recorded_and_the_run_goes_on(name):
 
 @pytest.mark.parametrize("name", sorted(COMPRESSED))
 def test_on_compression_stop_ends_the_run_at_the_first_compressed_step(name):
-    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, panel_scheme=COMPRESSING_SCHEME,
+    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, **COMPRESSING,
                        on_compression="stop"))
     assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
     assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
@@ -116,7 +118,7 @@ def test_near_slack_membrane_stops_as_compressed(tmp_path):
 def test_compression_limit_sets_what_counts_as_compressed():
     # measured (8 x 8, the fig. 5 lower-right family, cubic_te): tensions down to -1.22 T0 by
     # t = 10; with the limit raised nothing counts as compressed, and min_tension still shows it
-    kw = {**BASE, **FAMILIES["fig5_lower_right"], "panel_scheme": COMPRESSING_SCHEME}
+    kw = {**BASE, **FAMILIES["fig5_lower_right"], **COMPRESSING}
     ds = simulate(Case(**kw, compression_limit=1e9, on_compression="stop"))
     assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(10.0)
     assert ds.attrs["compressed_time"] == 0.0

@@ -4,13 +4,14 @@ import numpy as np
 import pytest
 
 from solver import Case, simulate
+from solver.grid import chord_nodes, span_nodes
 from solver.initial import prescribed_z
 
 BASE = dict(R1=1.0, T0=0.3, n_chord=8, n_span=8)
 
 
 def lattice(c):
-    return np.linspace(-1, 1, c.n_chord + 1), np.linspace(-c.chi, c.chi, c.n_span + 1)
+    return chord_nodes(c.n_chord, c.chord_clustering), span_nodes(c.n_span, c.chi)
 
 
 @pytest.mark.parametrize("ic", ["skewed", "symmetric"])

@@ -38,8 +38,11 @@ G = 1.0 / math.sqrt(3.0)
 
 def membrane(strain="green_lagrange", nu=0.3, T=ANISO, R3=1.0, chi=1.3, nc=5, ns=7, bc="FFFF",
              bending=0.0):
+    # uniform nodes (chord_clustering 0): the tensor-product lattice whose discrete modes are
+    # the sampled analytic ones and whose Gauss strains the helpers below rebuild with one h1;
+    # the same properties on clustered nodes (the Case default) are tests/test_clustering.py's
     case = Case(bc=bc, R1=1.0, R3=R3, T0c=T[0], T0s=T[1], nu=nu, chi=chi, n_chord=nc,
-                n_span=ns, strain=strain, bending=bending)
+                n_span=ns, strain=strain, bending=bending, chord_clustering=0.0)
     return Membrane.from_case(case), case
 
 

@@ -270,7 +270,8 @@ def generalized_aero_force(n, omega, scheme):
     (FFFF, chi = 1, n x 16 panels) oscillating at angular frequency omega (the map's own
     reduced flow rows at sigma = exp(i omega dt)): real part the aerodynamic stiffness, imaginary
     part the aerodynamic damping."""
-    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=16, panel_scheme=scheme))
+    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=16, panel_scheme=scheme,
+                        chord_clustering=0.0))  # uniform nodes: phi below is sampled on them
     i, j = np.unravel_index(m.free_z, m.shape_nodes)
     phi = np.sin(np.pi * i / n) * np.sin(np.pi * j / 16)
     s = np.exp(1j * omega * m.dt)
