@@ -1,16 +1,18 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
-# Panel scheme: the Case default `split_te` (docs/fidelity.md): at 10 x 10 its divergence
-# thresholds are FFFF 0.535 = 10^-0.272 and FRFR 0.842, +1.8 % and +0.02 % off the converged
-# 0.526 = 10^-0.279 and 0.842 (the former `cubic` of this config: 0.509 and 0.784, -3.2 % and
-# -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's unstable T0 = 10^-0.3 came out stable), and
-# its near-boundary flutter is the converged model's. So the mosaics use the paper's T0 = 10^-0.3
-# and 10^-0.5 (config/paper.yaml has the full grids, at 20 x 40 panels). The paper's third value,
-# 10^-0.75, is left out: there every FFFF run of this config with the former `cubic` (R1 = 0.1,
-# 1, 10; 8 to 16 panels, and R1 = 1 at 20 x 40) was compressed within t < 15 (principal tension below -T0),
-# and computing through it fails a few time units later (wrinkling of the bending-free
-# membrane); see docs/fidelity.md. With split_te the row computes at 10 x 10 (symmetric start,
+# Lattice: the Case default, `split_te` on chordwise nodes clustered 0.5 toward both edges
+# (solver 0.3; docs/fidelity.md): at 10 x 10 its divergence thresholds are FFFF 0.5275 =
+# 10^-0.278 and FRFR 0.836, +0.35 % and -0.73 % off the converged 0.526 = 10^-0.279 and 0.842
+# (uniform nodes, solver 0.2: 0.535 and 0.842, +1.8 % and +0.02 %; the former `cubic` of this
+# config: 0.509 and 0.784, -3.2 % and -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's
+# unstable T0 = 10^-0.3 came out stable), and its near-boundary flutter is the converged model's.
+# So the mosaics use the paper's T0 = 10^-0.3 and 10^-0.5 (config/paper.yaml has the full grids,
+# at 20 x 40 panels). The paper's third value, 10^-0.75, is left out: there every FFFF run of
+# this config with the former `cubic` (R1 = 0.1, 1, 10; 8 to 16 panels, and R1 = 1 at 20 x 40)
+# was compressed within t < 15 (principal tension below -T0), and computing through it fails a
+# few time units later (wrinkling of the bending-free membrane); see docs/fidelity.md. With
+# split_te on uniform nodes the row computes at 10 x 10 (symmetric start,
 # t = 80: R1 = 0.1 periodic one-sided and never compressed, R1 = 1 and 10 nonperiodic one-sided,
 # compressed for 0.3 and 2.7 time units, down to -1.3 and -1.7 T0), but at the paper's 20 x 40
 # the same runs are dominated by compression (benchmarks/low_t0_row.py): R1 = 0.1 fails as

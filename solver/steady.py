@@ -115,16 +115,19 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
                        converged=converged, history=history)
 
 
-def resample(u, chi: float, n_chord: int, n_span: int, clustering: float = 0.0,
+def resample(u, chi: float, n_chord: int, n_span: int, clustering: float | None = None,
              to_clustering: float | None = None) -> np.ndarray:
     """Displacements u (nc+1, ns+1, 3) of a lattice on [-1, 1] x [-chi, chi] (chordwise nodes
-    of ``clustering``, solver.grid) on another lattice (n_chord+1, n_span+1, 3; chordwise nodes
-    of ``to_clustering``, default the same), by bicubic splines (lower order on lattices of
-    fewer than 4 panels): the start of a refined steady solve from a coarser solution."""
+    of ``clustering``, solver.grid; default the Case default) on another lattice (n_chord+1,
+    n_span+1, 3; chordwise nodes of ``to_clustering``, default the same), by bicubic splines
+    (lower order on lattices of fewer than 4 panels): the start of a refined steady solve from
+    a coarser solution."""
     from scipy.interpolate import RectBivariateSpline
 
     from .grid import chord_nodes
 
+    if clustering is None:
+        clustering = Case.__dataclass_fields__["chord_clustering"].default
     u = np.asarray(u, dtype=float)
     a1 = chord_nodes(u.shape[0] - 1, clustering)
     a2 = np.linspace(-chi, chi, u.shape[1])
