@@ -161,8 +161,11 @@ class Factor:
     def solve(self, v: np.ndarray, trans: bool = False) -> np.ndarray:
         if self.sparse:
             return self.lu.solve(v, trans="T" if trans else "N")
-        out = sla.lu_solve(self.lu, v.astype(self.lu[0].dtype), trans=1 if trans else 0,
-                           check_finite=False)
+        # a diverging iterate can exceed the single-precision range: the cast then gives inf,
+        # which the iteration reports as a non-finite residual and retries (no warning needed)
+        with np.errstate(over="ignore"):
+            v = v.astype(self.lu[0].dtype)
+        out = sla.lu_solve(self.lu, v, trans=1 if trans else 0, check_finite=False)
         return out.astype(np.float64)
 
     def refresh(self, K_now, inner: int) -> None:
