@@ -25,14 +25,16 @@
 
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
 # against dt = 0.0125, a 40 half-chord wake and tol = 1e-8 at the same 10 x 10 panels, t = 60;
-# both cells oscillate, nonperiodically, with split_te): the dt = 0.05 default is 0.04-0.18 % off
-# in amplitude and 0.06-0.24 % in growth rate (dt = 0.1: 0.5-2.6 % and 0.6-3.9 %); a wake of 4
-# half-chords raises the amplitude error to 0.44 % at the second cell, 20 half-chords with the
-# default far-wake coarsening cost what 8 cost; tol = 1e-4 changes amplitude and rate by < 1e-5
-# with 9-46 % fewer iterations than 1e-8. The dominant frequency of these nonperiodic signals
-# (a periodogram peak) moves by 2-6 % between any two variants without order in dt. The panel
-# counts dominate (accuracy_panels, against 16 x 16: at 10 x 10 amplitude 0.1-3.1 %, growth rate
-# 0.8-5.2 %, frequency 14-38 %).
+# both cells oscillate, nonperiodically; the default lattice of solver 0.3, 2026-12-21): the
+# dt = 0.05 default is 0.07-1.9 % off in amplitude and 0.7 % in growth rate (dt = 0.1: 0.4-5.6 %
+# and 1.8-3.4 %; dt = 0.025: 0.01-0.34 % and 0.3-0.45 %; on uniform nodes, solver 0.2, dt = 0.05
+# was 0.04-0.18 % and 0.06-0.24 % off: the clustered edge cells carry faster motion, whose time
+# error is larger); a wake of 4 or 8 half-chords or no far-wake coarsening change amplitude and
+# rate by <= 6e-4; tol = 1e-4 changes them by < 1e-5 with 9-46 % fewer iterations than 1e-8.
+# The dominant frequency of these nonperiodic signals (a periodogram peak) moves by 1-7 %
+# between variants without order in dt. The panel counts dominate (accuracy_panels, against
+# 16 x 16: at 10 x 10 amplitude 0.24-1.5 %, growth rate 0.44-1.4 %, frequency 5-53 %; uniform
+# nodes: 0.1-3.1 %, 0.8-5.2 %, 14-38 %).
 defaults:
   n_chord: 10
   n_span: 10
