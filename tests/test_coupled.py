@@ -183,12 +183,14 @@ def test_skewed_ic_reaches_the_same_steady_state():
 @pytest.mark.parametrize("scheme, max_err, side", [("split_te", 0.01, 1), ("cubic_te", 0.015, -1),
                                                    ("cubic", 0.01, -1)])
 def test_threshold_converges_under_refinement(scheme, max_err, side):
+    # uniform nodes (the measured values below; the default clustered lattice: next test)
     # measured (n x n panels, n = 10, 16, 20): split_te 0.53502, 0.52978, 0.52835,
     # observed order 1.57, +0.52 % at n = 20 (from above; at n x 2n the order is 1.8-2.1,
     # docs/fidelity.md); default cubic_te 0.48493, 0.51333, 0.51899, order 2.39, -1.26 % (from below);
     # one-sided cubic 0.50895, 0.51933, 0.52210, order 1.61, -0.67 % (bilinear: 0.3226, 0.4480,
     # 0.4757, order 2.1, 9 % low)
-    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=n, panel_scheme=scheme))[0]
+    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=n, panel_scheme=scheme,
+                                       chord_clustering=0.0))[0]
             for n in (10, 16, 20)]
     d = np.diff(vals)
     # unequal ratios 10 -> 16 -> 20: solve (16^-p - 10^-p)/(20^-p - 16^-p) = d0/d1 for p
@@ -200,6 +202,23 @@ def test_threshold_converges_under_refinement(scheme, max_err, side):
     assert 1.4 < order < 2.6
     # monotone from one side towards the converged 0.5256
     assert side * (vals[-1] - 0.5256) > 0 and abs(vals[-1] / 0.5256 - 1) < max_err
+
+
+@pytest.mark.slow
+def test_default_lattice_threshold_converges_from_above_within_a_few_tenths_of_a_percent():
+    # the default lattice (split_te, chordwise clustering 0.5), n x 2n panels, n = 12, 16, 20:
+    # measured 0.527184, 0.526569, 0.526243 (benchmarks/clustering.jsonl; 28 x 56: 0.525929),
+    # +0.30 %, +0.18 %, +0.12 % off the converged 0.5256; self-convergence order 1.5 (16/20/28:
+    # 1.6); uniform nodes +1.35 %, +0.81 %, +0.53 %; full cosine -0.26 %, -0.11 %, -0.06 % from
+    # below, so that the converged value lies between c = 1's 0.52550 and c = 0.5's 0.52593 at 28
+    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=2 * n))[0] for n in (12, 16, 20)]
+    d = np.diff(vals)
+    from scipy.optimize import brentq
+
+    order = brentq(lambda p: (12.0**-p - 16.0**-p) / (16.0**-p - 20.0**-p) - d[0] / d[1], 0.2, 5.0)
+    print("default lattice FFFF thresholds", vals, "order", order)
+    assert np.all(d < 0) and 1.3 < order < 2.2
+    assert 0 < vals[-1] / 0.5256 - 1 < 0.002 and vals[0] / 0.5256 - 1 < 0.004
 
 
 @pytest.mark.slow
