@@ -97,7 +97,7 @@ def long(a, out):
                 "sidedness", "z_center_mean", "z_center_amp", "waves", "amplitude",
                 "iterations_per_step")
         emit({"what": "long", "pressure": a.pressure, "panel_scheme": c.panel_scheme,
-              "bc": "FRFR", "nu": 0.5,
+              "chord_clustering": c.chord_clustering, "bc": "FRFR", "nu": 0.5,
               "log10_R1": round(math.log10(LONG[k]), 2), "log10_T0": -0.5,
               **{x: row[x] for x in keep}, "reason": ds.attrs["reason"],
               "n_fd_jacobians": ds.attrs["n_fd_jacobians"],
