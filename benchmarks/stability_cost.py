@@ -9,7 +9,9 @@ Points: the twelve of config/paper_check.yaml's pc_stability scene (the appendix
 BCs, nu = 0 / 0.5, chi = 1 / 2 / 4) unless --quick (four of them); ``--heavy`` adds three heavy
 membranes of the appendix's map (R1 = 10, 10^1.5, 100: crowded spectra). ``--eigen-only`` skips
 the time-domain probe (to compare two versions of the engine side by side: run the script with
-PYTHONPATH pointing at each). Writes one JSON line per point.
+PYTHONPATH pointing at each). ``--parity-ab`` runs the engine at each point twice in one
+process, once searching the whole map and once the symmetric and antisymmetric modes apart
+(solver.stability.SPLIT_PARITY), and records both. Writes one JSON line per point.
 """
 
 import argparse
@@ -31,6 +33,26 @@ HEAVY = [("FFFF", 1.0, 0.0, 10.0, -0.25), ("FRFR", 1.0, 0.0, 10**1.5, 0.0),
          ("FFFF", 1.0, 0.0, 100.0, -0.5)]
 
 
+def parity_ab(c, res: dict) -> dict:
+    """The engine on the whole map and on the two parities apart, one after the other."""
+    import solver.stability as st
+
+    keep = st.SPLIT_PARITY
+    try:
+        for split, name in ((False, "whole"), (True, "split")):
+            st.SPLIT_PARITY = split
+            t0 = time.perf_counter()
+            rec, _ = point(c)
+            res.update({f"{name}_s": round(time.perf_counter() - t0, 2),
+                        f"{name}_type": rec["type"], f"{name}_growth_rate": rec["growth_rate"],
+                        f"{name}_frequency": rec["frequency"], f"{name}_n_solves": rec["n_solves"],
+                        f"{name}_complete_below": rec["complete_below_frequency"]})
+    finally:
+        st.SPLIT_PARITY = keep
+    res["split_over_whole"] = round(res["split_s"] / res["whole_s"], 3)
+    return res
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("n_chord", nargs="?", type=int, default=20)
@@ -40,6 +62,7 @@ def main():
     ap.add_argument("--heavy", action="store_true")
     ap.add_argument("--eigen-only", action="store_true")
     ap.add_argument("--label", default="")
+    ap.add_argument("--parity-ab", action="store_true")
     a = ap.parse_args()
     n = a.n_chord
     simulate(Case(R1=1.0, T0=0.3, n_chord=4, n_span=4, ic="symmetric", t_end=0.5))  # JIT
@@ -48,6 +71,10 @@ def main():
     for bc, chi, nu, R1, lt in points + (HEAVY if a.heavy else []):
         c = Case(bc=bc, chi=chi, nu=nu, R1=R1, T0=10.0**lt, n_chord=n, n_span=2 * n, ic="symmetric",
                  sigma=1e-5, stop="growth_measured", stop_growth=100.0, t_end=a.t_end, output_every=2)
+        if a.parity_ab:
+            emit(parity_ab(c, {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1,
+                               "log10_T0": lt, "n": f"{n} x {2 * n}"}), out)
+            continue
         t0 = time.perf_counter()
         rec, _ = point(c)
         t_eig = time.perf_counter() - t0

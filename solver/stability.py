@@ -93,6 +93,10 @@ K_FAR = 8
 #: Arnoldi basis of the far disk: its nearest eigenvalues are many near-neutral modes at about
 #: the same distance, so a small basis converges slowly
 NCV_FAR = 64
+#: search the spanwise-symmetric and -antisymmetric modes apart (LinearStep.fold): the lattice and
+#: both BCs are symmetric under alpha2 -> -alpha2, so the map is block diagonal in the two
+#: parities; each block has half the dimension and half the modes (benchmarks/STABILITY.md)
+SPLIT_PARITY = True
 #: ARPACK tolerance of the far disk (|d mu| <= tol |mu - sigma|: ~3e-5 in s); only its modes
 #: outside the strip's disks (computed at 1e-7) enter the table
 FAR_TOL = 1e-5
@@ -105,6 +109,21 @@ def _dense_mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
         return A @ x
     y = A @ np.ascontiguousarray(x).view(float).reshape(-1, 2)
     return y[:, 0] + 1j * y[:, 1]
+
+
+def _parity(mirror: np.ndarray, sign: int):
+    """(reps, E) of an index involution ``mirror``: the representatives k < mirror[k] (and the
+    self-mirror k for sign +1), increasing, and the sparse expansion E (n x reps.size) with
+    E[k, c] = 1 and E[mirror[k], c] = sign for the representative k of column c."""
+    k = np.arange(mirror.size)
+    reps = k[(k < mirror) | ((k == mirror) & (sign > 0))]
+    pair = mirror[reps] != reps
+    cols = np.arange(reps.size)
+    rows = np.concatenate([reps, mirror[reps][pair]])
+    vals = np.concatenate([np.ones(reps.size), np.full(int(pair.sum()), float(sign))])
+    E = sp.csr_matrix((vals, (rows, np.concatenate([cols, cols[pair]]))),
+                      shape=(mirror.size, reps.size))
+    return reps, E
 
 
 def _fluid_key(case: Case) -> Case:
@@ -323,6 +342,7 @@ class LinearStep(_MapState):
         self.shape_nodes = sm.shape_nodes
         self.fluid = fl = I.fluid
         self._B = {}
+        self._fold_flow = {}  # parity -> the folded flow operators (shared along a line)
         if fl is None:
             return
         nc, ns = case.n_chord, case.n_span
@@ -539,6 +559,85 @@ class LinearStep(_MapState):
 
         return spla.LinearOperator((self.n, self.n), matvec=solve, dtype=dtype)
 
+    # ----- spanwise parity -----------------------------------------------------------------------
+    def _mirrors(self) -> dict:
+        """The reflection alpha2 -> -alpha2 as index permutations of the free z nodes, the panels,
+        the strips and the wake rings' columns of Wz (ring-major, strip-minor)."""
+        nc, ns = self.shape_nodes[0] - 1, self.shape_nodes[1] - 1
+        i, j = np.divmod(self.free_z, ns + 1)
+        pos = np.full(self.shape_nodes[0] * self.shape_nodes[1], -1)
+        pos[self.free_z] = np.arange(self.nz)
+        out = {"z": pos[i * (ns + 1) + ns - j]}
+        if self.fluid is not None:
+            strip = ns - 1 - np.arange(ns)
+            out["strip"] = strip
+            out["panel"] = (np.arange(nc)[:, None] * ns + strip[None, :]).ravel()
+            rings = self.Wz.shape[1] // ns
+            out["ring"] = (np.arange(rings)[:, None] * ns + strip[None, :]).ravel()
+        return out
+
+    def fold(self, sign: int) -> "LinearStep":
+        """The map restricted to the modes of one spanwise parity: ``sign`` +1 the symmetric ones
+        (z(alpha2) = z(-alpha2), Gamma and the wake likewise), -1 the antisymmetric ones. The
+        lattice and both BCs are symmetric under the reflection P, so Phi commutes with P and is
+        block diagonal in the two parities. The folded map keeps one representative of each
+        mirror pair (index k < P(k); a self-mirror index, on the midspan line, in the symmetric
+        block only): every operator M becomes M[reps] E with the expansion E (x_k = y_k,
+        x_P(k) = sign y_k), so the folded system has half the dimension and its eigenvalues are
+        exactly those of Phi's modes of that parity. ``expand`` maps a folded state back."""
+        import copy
+
+        f = copy.copy(self)
+        f._B, f._J0, f.n_solves, f.sign = {}, None, 0, int(sign)
+        mir = self._mirrors()
+        E = {k: _parity(v, sign) for k, v in mir.items()}
+        f._E = E
+        rz, Ez = E["z"]
+        f.nz = rz.size
+        f.m = self.m[rz]
+        f.K = (self.K[rz] @ Ez).tocsr()
+        parts = [("z", (self.parts[0][1][0], f.nz))]
+        if self.fluid is not None:
+            if sign not in self._fold_flow:
+                rp, Ep = E["panel"]
+                rr, Er = E["ring"]
+                self._fold_flow[sign] = {
+                    "S": (self.S[rp] @ Ez).tocsr(), "G1": (self.G1[rp] @ Ez).tocsr(),
+                    "Pa": (self.Pa[rz] @ Ep).tocsr(), "Pc": (self.Pc[rz] @ Ep).tocsr(),
+                    "Dc": (self.Dc[rp] @ Ep).tocsr(),
+                    "A0": np.ascontiguousarray((Ep.T @ self.A0[rp].T).T),
+                    "Wz": np.ascontiguousarray((Er.T @ self.Wz[rp].T).T)}
+            f.__dict__.update(self._fold_flow[sign])
+            f.N, f.ns = E["panel"][0].size, E["strip"][0].size
+            f.te = np.arange(f.N - f.ns, f.N)  # representatives are row-major: the last row
+            parts += [("gamma", (self.parts[1][1][0], f.N)), ("wake", (self.wake_rows, f.ns))]
+        f.parts = parts
+        f.sizes = [int(np.prod(sh)) for _, sh in parts]
+        f.n = int(sum(f.sizes))
+        return f
+
+    def expand(self, y: np.ndarray) -> np.ndarray:
+        """A folded state (or columns of states) as the full state of the parent map."""
+        y = np.asarray(y)
+        if y.ndim == 2:
+            return np.column_stack([self.expand(y[:, k]) for k in range(y.shape[1])])
+        p = self.split(y)
+        out = [(self._E["z"][1] @ p["z"].T).T.ravel()]
+        if self.fluid is not None:
+            out += [(self._E["panel"][1] @ p["gamma"].T).T.ravel(),
+                    (self._E["strip"][1] @ p["wake"].T).T.ravel()]
+        return np.concatenate(out)
+
+    def symmetric_lattice(self, rtol: float = 1e-12) -> bool:
+        """Whether the operators commute with the reflection (to round-off): the fold is exact."""
+        mir = self._mirrors()
+        z = mir["z"]
+        ok = abs(self.K[z][:, z] - self.K).max() <= rtol * abs(self.K).max()
+        if self.fluid is not None:
+            pp = mir["panel"]
+            ok = ok and np.abs(self.A0[np.ix_(pp, pp)] - self.A0).max() <= rtol * np.abs(self.A0).max()
+        return bool(ok)
+
     # ----- eigenvalues --------------------------------------------------------------------------
     def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,
              tol: float = 1e-7, ncv: int | None = None, maxiter: int = 5000):
@@ -619,12 +718,11 @@ def _collect(found: list, vecs: list, mu, V) -> None:
             vecs.append(v)
 
 
-def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
-                 flow: "LinearStep | None" = None):
-    """Shift-invert Arnoldi at centres shift + i c, c = 0 < c1 < c2 < ..., placed so that their
-    disks cover the strip 0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage), then
-    one disk about s = FAR_SHIFT; returns (LinearStep, rows sorted by growth rate, info)."""
-    m = LinearStep(case, flow)
+def _search(m: "LinearStep", k: int, shift: float, max_frequency: float):
+    """Shift-invert Arnoldi of the map ``m`` (whole or folded to one parity) at centres
+    shift + i c, c = 0 < c1 < c2 < ..., placed so that their disks cover the strip
+    0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage), then one disk about
+    s = FAR_SHIFT; returns (eigenvalues, eigenvectors of m, centres, radii, cover, far radius)."""
     found, vecs, centres, radii = [], [], [], []
     c, covered, stalled = 0.0, -1.0, 0
     kk = max(k, K_EIGS)
@@ -663,11 +761,32 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
                       for c_, r_ in zip(centres, radii))]
     _collect(found, vecs, mu[outside], V[:, outside])
     far_radius = rho / (math.exp(FAR_SHIFT * m.dt) * m.dt)
+    return found, vecs, centres, radii, cover, far_radius
+
+
+def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
+                 flow: "LinearStep | None" = None):
+    """The disks of :func:`_search`, for the symmetric and the antisymmetric modes apart
+    (SPLIT_PARITY, LinearStep.fold) or for the whole map; returns (LinearStep, rows sorted by
+    growth rate, info)."""
+    m = LinearStep(case, flow)
+    subs = ([m.fold(+1), m.fold(-1)] if SPLIT_PARITY and m.symmetric_lattice() else [m])
+    found, vecs, centres, radii, covers, fars, n_disks = [], [], [], [], [], [], []
+    for sub in subs:
+        f, v, c_, r_, cover, far = _search(sub, k, shift, max_frequency)
+        found += f
+        vecs += [sub.expand(x) for x in v] if sub is not m else v
+        centres += c_
+        radii += r_
+        covers.append(cover)
+        fars.append(far)
+        n_disks.append(len(c_))
     rows = _rows(m, np.array(found), np.array(vecs).T)
     rows.sort(key=lambda r_: -r_["growth_rate"])
-    info = {"dt": m.dt, "n_state": m.n, "n_solves": m.n_solves, "shift": shift,
+    info = {"dt": m.dt, "n_state": m.n, "n_solves": int(sum(sub.n_solves for sub in subs)),
+            "shift": shift, "parities": len(subs), "disks_per_parity": n_disks,
             "centres": [float(x) for x in centres], "search_radius": [float(x) for x in radii],
-            "complete_below_frequency": float(cover), "far_radius": float(far_radius)}
+            "complete_below_frequency": float(min(covers)), "far_radius": float(min(fars))}
     return m, rows, info
 
 

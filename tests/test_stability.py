@@ -101,6 +101,51 @@ def test_arnoldi_finds_every_eigenvalue_inside_its_disk():
             assert np.min(np.abs(mu - w)) <= 1e-8 * abs(w)
 
 
+@pytest.mark.parametrize("bc,n_span", [("FFFF", 6), ("FRFR", 6), ("FRFR", 5)])
+def test_the_two_parity_folds_hold_every_mode_of_the_map(bc, n_span):
+    # a short wake: the dense map (n = 558 at 6 x 6) against its two folds; an odd span count
+    # has a self-mirror panel strip (and no midspan node line)
+    c = case8(bc=bc, n_chord=6, n_span=n_span, R1=1.0, T0=0.3, wake_length=4.0)
+    ls = LinearStep(c)
+    assert ls.symmetric_lattice()
+    mu_all = np.sort_complex(np.linalg.eigvals(ls.matrix()))
+    folds = [ls.fold(+1), ls.fold(-1)]
+    assert sum(f.n for f in folds) == ls.n
+    mu_f = np.sort_complex(np.concatenate([np.linalg.eigvals(f.matrix()) for f in folds]))
+    # the modes that matter (|mu| > 0.9: growth rates above -2.1 at dt = 0.05) to 1e-9; the
+    # rest (the BDF's parasitic roots, the wake delay line's cluster at 0) are ill-conditioned
+    # in a dense eigen-decomposition (measured up to 2e-8 apart) and only counted
+    big = np.abs(mu_all) > 0.9
+    assert big.sum() == (np.abs(mu_f) > 0.9).sum() and big.sum() > 20
+    for w in mu_all[big]:
+        assert np.min(np.abs(mu_f - w)) <= 1e-9 * abs(w)
+    # a folded eigenvector expands to an eigenvector of the whole map, of its own parity
+    for f, sign in zip(folds, (1, -1)):
+        mu, V, _ = f.eigs(4, 0.5, 0.0)
+        x = f.expand(V[:, 0])
+        assert np.linalg.norm(ls.apply(x) - mu[0] * x) <= 1e-9 * np.linalg.norm(x)
+        z = ls.z_shape(x)
+        assert np.allclose(z[:, ::-1], sign * z, atol=1e-12)
+
+
+def test_the_parity_split_search_finds_the_whole_maps_modes(monkeypatch):
+    import solver.stability as st
+
+    c = case8(bc="FRFR", R1=1.0, T0=10**-0.3)
+    monkeypatch.setattr(st, "SPLIT_PARITY", False)
+    whole = modes(c, k=12)
+    monkeypatch.setattr(st, "SPLIT_PARITY", True)
+    split = modes(c, k=12)
+    assert split.attrs["parities"] == 2 and whole.attrs["parities"] == 1
+    # every mode both searches cover (frequency below both covers) is in both, same parity
+    top = min(whole.attrs["complete_below_frequency"], split.attrs["complete_below_frequency"])
+    for df, other in ((whole, split), (split, whole)):
+        for _, r in df[(df.frequency < top - 0.05) & (df.growth_rate > -0.01)].iterrows():
+            d = np.abs(other.mu.values - r.mu)
+            assert d.min() <= 1e-7 * abs(r.mu), r
+            assert bool(other.symmetric.values[np.argmin(d)]) == bool(r.symmetric)
+
+
 def _time_domain(case, wake_mode="lumped"):
     """z on the free nodes at every step of a sigma = 1e-5 run of the time stepper."""
     mem = Membrane.from_case(case)
