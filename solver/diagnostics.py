@@ -9,13 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def trapezoid_weights(n_panels: int, length: float) -> np.ndarray:
-    """Trapezoidal quadrature weights of n_panels equal panels over an interval of given length."""
-    w = np.full(n_panels + 1, length / n_panels)
-    w[0] = w[-1] = 0.5 * length / n_panels
-    return w
-
-
 def z_center(z: np.ndarray) -> float:
     """z at (alpha1, alpha2) = (0, 0), bilinear between the nearest nodes for odd panel counts."""
     ni, nj = z.shape[0] - 1, z.shape[1] - 1

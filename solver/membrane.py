@@ -343,6 +343,9 @@ class Membrane:
             w1 = node_weights(self.alpha1)
         w2 = np.full(ns + 1, self.h2)
         w2[[0, -1]] *= 0.5
+        #: trapezoidal weights of the chordwise and spanwise nodes (the lumped area's factors;
+        #: also the quadrature of the run diagnostics, solver.simulation)
+        self.w1, self.w2 = w1, w2
         self.lumped_area = np.outer(w1, w2)
 
         self._build_pattern()

@@ -110,11 +110,8 @@ class _Run:
         from .stepper import Integrator
 
         self.integ = Integrator(case, self.mem, fluid)
-        # trapezoidal weights on the actual chordwise nodes (uniform ones kept in their own form:
-        # bit for bit the runs of solver 0.2)
-        self.w1 = (diagnostics.trapezoid_weights(case.n_chord, 2.0) if case.chord_clustering == 0
-                   else diagnostics.node_weights(self.mem.alpha1))
-        self.w2 = diagnostics.trapezoid_weights(case.n_span, 2.0 * case.chi)
+        # the trapezoidal weights of the membrane's own (possibly clustered) nodes
+        self.w1, self.w2 = self.mem.w1, self.mem.w2
         self.W_flat = self.mem.energy(self.mem.reference())
         self.out = {k: [] for k in ("t", "r", "z_center", "z_asymm", "zc_mean", "zmax",
                                     "energy_kinetic", "energy_elastic", "lift", "min_tension")}

@@ -588,7 +588,7 @@ class LinearStep(_MapState):
         import copy
 
         f = copy.copy(self)
-        f._B, f._J0, f.n_solves, f.sign = {}, None, 0, int(sign)
+        f._B, f._J0, f.n_solves = {}, None, 0
         mir = self._mirrors()
         E = {k: _parity(v, sign) for k, v in mir.items()}
         f._E = E
@@ -600,7 +600,7 @@ class LinearStep(_MapState):
         if self.fluid is not None:
             if sign not in self._fold_flow:
                 rp, Ep = E["panel"]
-                rr, Er = E["ring"]
+                Er = E["ring"][1]
                 self._fold_flow[sign] = {
                     "S": (self.S[rp] @ Ez).tocsr(), "G1": (self.G1[rp] @ Ez).tocsr(),
                     "Pa": (self.Pa[rz] @ Ep).tocsr(), "Pc": (self.Pc[rz] @ Ep).tocsr(),

@@ -8,9 +8,9 @@ T0 = 10^-0.75, max|z| 0.61; -0.87 T0 at aspect ratio 4, FFFF, R1 = 1, T0 = 10^-0
 energy per unit span 3.0; on uniform nodes -0.88 T0 / 0.52 and -0.70 T0 / 1.12, the same to
 t = 20). These two are where the paper's own runs failed (fig. 5 and the chi = 4 cells at
 R1 >= 1), and where the former default "cubic_te" (uniform nodes) passes through compression
-(recorded, on_compression="record"): first compressed at t = 9.00 (principal tension down to -1.22 T0, 0.65
-time units compressed, max|z| 0.37) and t = 7.65 (-1.03 T0, 0.55 time units, max|z| 1.05); the
-compression tests below use it. (Before split_te's convective load took the bound vortex's own
+(recorded, on_compression="record"): first compressed at t = 9.00 (principal tension down to
+-1.22 T0, 0.65 time units compressed, max|z| 0.37) and t = 7.65 (-1.03 T0, 0.55 time units,
+max|z| 1.05); the compression tests below use it. (Before split_te's convective load took the bound vortex's own
 line, normal and velocity, split_te compressed them at t = 7.25 and 6.25; the one-sided "cubic"
 scheme at t = 8.4 and 4.55; the bilinear lattice, 2.5x stiffer than the continuum at 8 x 8, not at
 all.) The near-slack membrane (T0 = 1e-3) fails soon after it is compressed and is reported as

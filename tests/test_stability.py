@@ -112,8 +112,8 @@ def test_the_two_parity_folds_hold_every_mode_of_the_map(bc, n_span):
     folds = [ls.fold(+1), ls.fold(-1)]
     assert sum(f.n for f in folds) == ls.n
     mu_f = np.sort_complex(np.concatenate([np.linalg.eigvals(f.matrix()) for f in folds]))
-    # the modes that matter (|mu| > 0.9: growth rates above -2.1 at dt = 0.05) to 1e-9; the
-    # rest (the BDF's parasitic roots, the wake delay line's cluster at 0) are ill-conditioned
+    # the modes that matter (|mu| > 0.9: growth rates above -2.1 at dt = 0.05) to 1e-9
+    # (measured <= 1e-12 relative, 55-75 of them); the rest (the BDF's parasitic roots, the wake delay line's cluster at 0) are ill-conditioned
     # in a dense eigen-decomposition (measured up to 2e-8 apart) and only counted
     big = np.abs(mu_all) > 0.9
     assert big.sum() == (np.abs(mu_f) > 0.9).sum() and big.sum() > 20
@@ -137,7 +137,8 @@ def test_the_parity_split_search_finds_the_whole_maps_modes(monkeypatch):
     monkeypatch.setattr(st, "SPLIT_PARITY", True)
     split = modes(c, k=12)
     assert split.attrs["parities"] == 2 and whole.attrs["parities"] == 1
-    # every mode both searches cover (frequency below both covers) is in both, same parity
+    # every mode both searches cover (frequency below both covers; growth rate above -0.01, well
+    # inside the disks, not on their rims) is in both, same parity, to ARPACK's tol 1e-7
     top = min(whole.attrs["complete_below_frequency"], split.attrs["complete_below_frequency"])
     for df, other in ((whole, split), (split, whole)):
         for _, r in df[(df.frequency < top - 0.05) & (df.growth_rate > -0.01)].iterrows():
