@@ -487,7 +487,11 @@ class VortexLattice:
         dtype = lu[0].dtype
 
         def solve(b):
-            return sla.lu_solve(lu, b.astype(dtype, copy=False), check_finite=False).astype(float)
+            # a diverging iterate can exceed the single-precision range: the cast gives inf, the
+            # refinement then fails (non-finite) and the caller falls back (no warning needed)
+            with np.errstate(over="ignore"):
+                b = b.astype(dtype, copy=False)
+            return sla.lu_solve(lu, b, check_finite=False).astype(float)
 
         gamma = solve(rhs) if guess is None else guess.copy()
         scale = np.linalg.norm(rhs)
