@@ -8,12 +8,12 @@
 # Expected cost (solver.study.cost.estimate_runtime_minutes with the constants of solver.study.cost.COST,
 # refitted on whole 20 x 40 runs measured two at a time, benchmarks/real_runs.py --fit;
 # results/tables/runs.csv, column est_runtime_min, has every run's estimate):
-#   377 distinct runs, ~236 CPU hours;
-#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~40 CPU minutes each, ~227 CPU hours (the
-#   split_te fit, which also charges its refactorizations per step over the whole run; with the
-#   solver-0.1 cubic_te fit ~31 minutes each; six fig. 5 cells measured to t = 1000 with
+#   377 distinct runs, ~193 CPU hours (solver 0.4, tol 1e-4; ~236 at the former tol 1e-6);
+#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~32 CPU minutes each, ~186 CPU hours (the
+#   fit also charges refactorizations per step over the whole run and the mean iteration count
+#   of unsteady runs, so settled cells cost less; six fig. 5 cells measured to t = 1000 with
 #   cubic_te: benchmarks/RESULTS.md);
-#   the two accuracy scenes (34 runs to t = 200): ~8 CPU hours;
+#   the two accuracy scenes (34 runs to t = 200): ~7 CPU hours;
 #   the stability map (fig. 19) and its boundary come from the linear stability engine, no runs
 #   (method: time_domain would add the paper's 1,404 stability runs).
 #   On SLURM each run asks for 2x its estimate, capped at cost.max_runtime_minutes (48 h); a run
@@ -331,7 +331,7 @@ scenes:
       - {wake_length: 40.0}
       - {wake_coarsening: 0.0}
       - {wake_coarsening: 0.3}
-      - {tol: 1.0e-4}
+      - {tol: 1.0e-6}
       - {tol: 1.0e-8}
       - {strain: linearized}
       - {fluid_update: iterate}

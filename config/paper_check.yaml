@@ -1,14 +1,14 @@
 # Estimated cost (solver.study.cost.estimate_runtime_minutes per run, summed; checked by
-# tests/test_paper_check.py): 47 runs, 508 CPU minutes (8.5 CPU hours), about 254 minutes on 2 cores.
-#   pc_stability    12 runs,  45 CPU min (costed at their cap t_end; they stop once growth or
+# tests/test_paper_check.py): 47 runs, 417 CPU minutes (6.9 CPU hours), about 208 minutes on 2 cores.
+#   pc_stability    12 runs,  37 CPU min (costed at their cap t_end; they stop once growth or
 #                                        decay by 100x is measured, mostly far earlier: measured
 #                                        9.3 min on one core with split_te)
-#   pc_transitions   8 runs,  81 CPU min (t_end 100-600)
-#   pc_ffff         14 runs, 189 CPU min (t_end 300-400)
-#   pc_frfr         13 runs, 193 CPU min (t_end 200-500)
-# (cost model refitted on whole real runs of the default split_te measured two at a time,
-# benchmarks/RESULTS.md "Third sitting", its per-iteration term rescaled in the "Fourth sitting":
-# 584 CPU minutes before that; with the solver-0.1 cubic_te fit: 403 CPU minutes, and
+#   pc_transitions   8 runs,  66 CPU min (t_end 100-600)
+#   pc_ffff         14 runs, 155 CPU min (t_end 300-400)
+#   pc_frfr         13 runs, 158 CPU min (t_end 200-500)
+# (cost model of solver 0.4, tol 1e-4 by default, rescaled on whole real runs measured two at a
+# time, benchmarks/RESULTS.md "Sixth sitting": 508 CPU minutes with the "Fourth sitting" model
+# at tol 1e-6, 584 before that; with the solver-0.1 cubic_te fit: 403 CPU minutes, and
 # the full run of 2026-12-15 with cubic_te measured 325)
 # 57 claims, 103 checks (rows of the table). Claims per BC: FFFF 33, FRFR 24; per nu: 0: 33,
 # 0.5: 24; per chi: 1: 38, 2: 11, 4: 8; per figure: 2: 9, 3: 3, 4: 2, 5: 2, 6: 2, 7: 2, 8: 2,

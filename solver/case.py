@@ -41,8 +41,9 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
-#: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md)
-DEFAULTS_REVISION = 3
+#: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
+#: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md)
+DEFAULTS_REVISION = 4
 
 
 def _sig(x: float) -> float:
@@ -109,8 +110,11 @@ class Case:
             trailing edge with [p] = 0 there; on the lattice the Bernoulli expression minus its
             value at the trailing edge, extrapolated linearly from the last two load points;
             needs a scheme that applies the whole pressure at one point, e.g. ``"cubic_te"``).
-        tol: nonlinear tolerance on the scaled residual; max_iter: iterations per step;
-            max_halvings: a failed step is retried with dt/2, at most this many times.
+        tol: nonlinear tolerance on the scaled residual (solver.stepper: relative to the elastic
+            force of the current deflection; 1e-4 changes answers by < 1e-5 relative against
+            1e-8, three orders below the dt error, docs/accuracy-cost.md); max_iter:
+            iterations per step; max_halvings: a failed step is retried with dt/2, at most this
+            many times.
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):
@@ -157,7 +161,7 @@ class Case:
     panel_scheme: str = "split_te"
     chord_clustering: float = 0.5
     pressure: str = "bernoulli"
-    tol: float = 1e-6
+    tol: float = 1e-4
     max_iter: int = 40
     max_halvings: int = 6
     compression_limit: float = 1.0

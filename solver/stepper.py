@@ -32,8 +32,12 @@ Convergence: max over free DOFs of |G| / (nodal area) <= tol * T_ref * max(max|z
 T_ref = max(T0c, T0s): a residual small relative to the elastic force scale of the current
 deflection, so that tiny linear-regime perturbations (sigma = 1e-5) are resolved as accurately as
 large ones; or a quasi-Newton update below :data:`STAGNATION` (the round-off floor). The default
-tol = 1e-6 keeps the iteration error five orders below the time-discretization error (measured:
-z_center changes by 2.3e-7 relative against tol = 1e-9, by 1.2e-2 when dt is halved).
+tol = 1e-4 keeps the iteration error three orders below the time-discretization error (measured:
+max|z|(t) changes by < 1e-5 relative against tol = 1e-8 at 10 x 10, by 3.8e-6 against 1e-6 at
+20 x 40, by ~1e-2 when dt is halved). Where the iterations go (benchmarks/iteration_history.py):
+the predictor's scaled residual is ~1e7 (the quadratic extrapolation's error times the mass
+matrix over dt^2) and each iteration reduces it ~40-fold, so tol = 1e-6 takes ~5 iterations a
+step and 1e-4 ~4 (benchmarks/RESULTS.md, "Sixth sitting").
 """
 
 from __future__ import annotations

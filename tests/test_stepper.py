@@ -129,9 +129,10 @@ def test_checkpoint_resume_after_sigkill_is_bit_for_bit(tmp_path):
 
 
 def test_rejected_steps_are_retried_with_smaller_dt_and_output_stays_on_cadence():
-    # max_iter = 4 is too few for this large-amplitude state at dt = 0.05 (it needs ~5), enough
-    # at dt/2 or below: the step-size control must get through, and say so
-    ds = simulate(mode_case(mode_amplitude=0.3, max_iter=4, t_end=10.0, output_every=4))
+    # max_iter = 4 is too few for this large-amplitude state at dt = 0.05 and tol = 1e-6 (it
+    # needs ~5; at the default tol 1e-4 four suffice), enough at dt/2 or below: the step-size
+    # control must get through, and say so
+    ds = simulate(mode_case(mode_amplitude=0.3, max_iter=4, t_end=10.0, output_every=4, tol=1e-6))
     assert ds.attrs["status"] == "ok"
     assert ds.attrs["n_rejected"] > 0 and ds.sizes["rejection"] == ds.attrs["n_rejected"]
     assert "did not converge" in ds.attrs["rejection_reasons"]

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..case import Case
 
-__all__ = ["COST", "wake_rows", "work_estimate", "estimate_runtime_minutes", "estimate_mem_mb",
-           "estimate_eigen_minutes"]
+__all__ = ["COST", "wake_rows", "work_estimate", "iterations_per_step", "estimate_runtime_minutes",
+           "estimate_mem_mb", "estimate_eigen_minutes"]
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
@@ -37,14 +37,20 @@ COST = {
     # kernel (benchmarks/RESULTS.md, "Fourth sitting"; 2.62e-8 before): the four split_te runs
     # of label normal_component (20 x 40 to t = 200, two at a time) predicted at 0.94 .. 1.06
     # (the full refit of the three per-step terms on these four runs alone is ill-conditioned:
-    # their iteration counts hardly differ).
-    "seconds_per_interaction": 3.34e-9,
-    "seconds_per_point2": 2.15e-8,
+    # their iteration counts hardly differ). Both rescaled by 0.898 on solver 0.4 (tol 1e-4 by
+    # default): eight whole runs to t = 200 at 20 x 40, the four cases at tol 1e-4 and 1e-6 side by
+    # side (benchmarks/RESULTS.md, "Sixth sitting"), predicted at 0.92 .. 1.18 of their wall time
+    # (1.01 .. 1.29 before the rescale, with the tolerance term below).
+    "seconds_per_interaction": 3.00e-9,
+    "seconds_per_point2": 1.93e-8,
     "seconds_per_iteration": 1.0e-3,
-    # nonlinear (quasi-Newton) iterations per time step, a run's mean: 1-2 at steady states,
-    # 5-6 in transients and oscillations; the four split_te runs to t = 200: 4.9-5.4 (mean 5.16;
-    # cubic_te 3.7-5.0)
-    "iterations_per_step": 5.16,
+    # nonlinear (quasi-Newton) iterations per time step at the default tol 1e-4, a run's mean: 1-2
+    # at steady states, 4-6 in transients and oscillations; the four real runs to t = 200 of
+    # solver 0.4: 4.08-4.71 (mean 4.41; at tol 1e-6 4.94-5.34, the solver-0.2 fit's 5.16)
+    "iterations_per_step": 4.41,
+    # ... more for each decade of a tighter tol than the default 1e-4 (see iterations_per_step):
+    # the four runs' (iterations at 1e-6 - at 1e-4) / 2 = 0.43, 0.46, 0.31, 0.20
+    "iterations_per_decade": 0.35,
     # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
     # ~ points^3): 20-40 in the start-up of a skewed run at 20 x 40 (most for t <= 5), then
     # refactorizations_per_step (steps that needed more than stepper.REFACTOR_ITERS iterations:
@@ -103,18 +109,29 @@ def work_estimate(case: Case) -> dict:
     return {"steps": steps, "points": points, "body_segments": body_segments, "wake_segments": wake_segments}
 
 
+def iterations_per_step(case: Case, cost: dict | None = None) -> float:
+    """The run's mean quasi-Newton iterations a step: ``iterations_per_step`` at the default
+    tolerance 1e-4, plus ``iterations_per_decade`` for each decade the case's tol is tighter (the
+    predictor's residual is a fixed multiple of the tolerance scale and each iteration reduces it
+    by a roughly fixed factor; benchmarks/RESULTS.md, "Sixth sitting"); at least one."""
+    c = {**COST, **(cost or {})}
+    extra = c["iterations_per_decade"] * math.log10(1e-4 / case.tol)
+    return max(1.0, c["iterations_per_step"] + extra)
+
+
 def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     """Estimated wall time of one run in minutes (single thread).
 
     minutes = overhead + {steps x [points x (body + wake segments) x seconds_per_interaction
-                                   + iterations_per_step x (points^2 x seconds_per_point2
+                                   + iterations(case) x (points^2 x seconds_per_point2
                                                             + seconds_per_iteration)]
                           + min(refactorizations + refactorizations_per_step x steps, steps)
                             x points^3 x seconds_per_point3} / 60
 
-    with points = (n_chord+1)(n_span+1), body segments of the ring lattice, wake segments averaged
-    over the run (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with
-    "iterate" both sums count (iterations_per_step + 1) times. In vacuo (``fluid="none"``) the fluid terms vanish and the
+    with points = (n_chord+1)(n_span+1), iterations(case) = :func:`iterations_per_step` (the
+    case's tolerance), body segments of the ring lattice, wake segments averaged over the run
+    (:func:`wake_rows`); with ``fluid_update`` "wake_per_step" the body sum, with "iterate"
+    both sums count (iterations + 1) times. In vacuo (``fluid="none"``) the fluid terms vanish and the
     elastic work (~ 30 interactions per point) remains. ``stop="growth_measured"`` runs are costed
     at their cap ``t_end`` (an upper bound). Constants: :data:`COST`, fitted by
     benchmarks/fit_cost.py from 8 x 8 to 20 x 40 panels, the per-iteration and refactorization
@@ -122,7 +139,7 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     """
     c = {**COST, **(cost or {})}
     w = work_estimate(case)
-    its = c["iterations_per_step"]
+    its = iterations_per_step(case, c)
     if case.fluid == "none":
         segments = 30.0  # elastic work only
     else:
