@@ -11,8 +11,10 @@ Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` 
     flutter); the decay test guards against it;
   * growth rate (FFFF, R1 = 0.1, T0 = 0.485 = 0.9 T0*, sigma = 1e-8, fit on t in [12, 22]) vs
     dt = 0.1/0.05/0.025/0.0125: 0.495092, 0.488153, 0.486055, 0.485493 -> observed order 1.73,
-    1.90 (1.7-2.3 asserted on the last three; with the defaults fluid_update="per_step" and
-    wake_coarsening=0.1); the same with nu = 0.5 or R3 = 4 to 1.4e-8 (fit on [8, 18]: the
+    1.90 on the uniform nodes of solver 0.2 (1.7-2.3 asserted on the last three; with the
+    defaults fluid_update="per_step" and wake_coarsening=0.1); on the default clustered nodes
+    0.414509, 0.411702, 0.410900 at dt = 0.05/0.025/0.0125: order 1.81, the same to 1e-11 at
+    tol 1e-4, 1e-6 and 1e-8; the same with nu = 0.5 or R3 = 4 to 1.4e-8 (fit on [8, 18]: the
     in-plane coupling enters at second order in the amplitude, 2.8e-6 on [10, 25]);
   * iterations per step (T0 ~ T0*): R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.27):
     4.6 (max 7); R1 = 100: 1.6 (max 2); |z| ~ 0.45 (T0 = 0.45, sigma = 0.05): 5.0 (max 7).
