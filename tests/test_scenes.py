@@ -281,6 +281,20 @@ def test_embedded_configs_expand():
 # ----- cost model --------------------------------------------------------------------------------
 
 
+def test_cost_model_iterations_follow_the_tolerance():
+    from solver.study.cost import DEFAULT_TOL, iterations_per_step
+
+    c = Case(R1=1.0, T0=0.3)
+    assert DEFAULT_TOL == c.tol
+    base, per = COST["iterations_per_step"], COST["iterations_per_decade"]
+    assert iterations_per_step(c) == pytest.approx(base)
+    assert iterations_per_step(c.replace(tol=DEFAULT_TOL / 100)) == pytest.approx(base + 2 * per)
+    assert iterations_per_step(c, {"iterations_per_decade": 0.0}) == pytest.approx(base)
+    assert iterations_per_step(c.replace(tol=1e13 * DEFAULT_TOL)) == 1.0  # at least one
+    # a tighter tolerance costs more time
+    assert estimate_runtime_minutes(c.replace(tol=1e-8)) > estimate_runtime_minutes(c)
+
+
 def test_cost_model_formula_and_monotonicity():
     c = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, dt=0.05, t_end=40.0, wake_length=10.0)
     w = work_estimate(c)

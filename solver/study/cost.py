@@ -8,6 +8,7 @@ by benchmarks/fit_cost.py and used by the workflow for the scheduler's ``runtime
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -109,13 +110,18 @@ def work_estimate(case: Case) -> dict:
     return {"steps": steps, "points": points, "body_segments": body_segments, "wake_segments": wake_segments}
 
 
+#: the Case default tolerance, at which ``iterations_per_step`` was measured
+DEFAULT_TOL = next(f.default for f in dataclasses.fields(Case) if f.name == "tol")
+
+
 def iterations_per_step(case: Case, cost: dict | None = None) -> float:
     """The run's mean quasi-Newton iterations a step: ``iterations_per_step`` at the default
-    tolerance 1e-4, plus ``iterations_per_decade`` for each decade the case's tol is tighter (the
-    predictor's residual is a fixed multiple of the tolerance scale and each iteration reduces it
-    by a roughly fixed factor; benchmarks/RESULTS.md, "Sixth sitting"); at least one."""
+    tolerance (:data:`DEFAULT_TOL`), plus ``iterations_per_decade`` for each decade the case's tol
+    is tighter, minus as much for each looser one (the predictor's residual is a fixed multiple
+    of the tolerance scale and each iteration reduces it by a roughly fixed factor;
+    benchmarks/RESULTS.md, "Sixth sitting"); at least one."""
     c = {**COST, **(cost or {})}
-    extra = c["iterations_per_decade"] * math.log10(1e-4 / case.tol)
+    extra = c["iterations_per_decade"] * math.log10(DEFAULT_TOL / case.tol)
     return max(1.0, c["iterations_per_step"] + extra)
 
 
