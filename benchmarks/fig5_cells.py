@@ -1,0 +1,62 @@
+"""One cell of the paper's fig. 5 mosaic (FFFF, chi = 1, nu = 0, skewed start) at the paper's
+20 x 40 panels, with optional Case fields (a panel scheme, a clustering), from t = 0: status,
+compression bookkeeping, the outcome's class columns and z_center / z_asymm per time window.
+Which lattice computes the paper's late-time state, and which one fails?
+
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fig5_cells.py LOG10_T0 LOG10_R1 \\
+        T_END ['{"panel_scheme": "cubic_te"}'] [--out benchmarks/fig5_cells.jsonl]
+
+Lines in benchmarks/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
+"""
+
+import argparse
+import json
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from jsonl import emit, open_out
+from solver import Case, simulate
+from solver.study.outcomes import classify
+
+WINDOWS = (0, 20, 40, 60, 80, 100, 150, 200, 300, 500, 1000)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("log10_T0", type=float)
+    ap.add_argument("log10_R1", type=float)
+    ap.add_argument("t_end", type=float)
+    ap.add_argument("case_kw", nargs="?", default="{}", help="extra Case fields as JSON")
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    kw = json.loads(a.case_kw)
+    case = Case(bc="FFFF", chi=1.0, nu=0.0, ic="skewed", R1=10**a.log10_R1, T0=10**a.log10_T0,
+                n_chord=20, n_span=40, t_end=a.t_end, **kw)
+    t0 = time.perf_counter()
+    ds = simulate(case, progress=False)
+    wall = time.perf_counter() - t0
+    at, t = ds.attrs, ds.t.values
+    cls = classify(ds)
+    windows = []
+    for lo, hi in zip(WINDOWS[:-1], WINDOWS[1:]):
+        m = (t > lo) & (t <= hi)
+        if m.any():
+            zc, za = ds.z_center.values[m], ds.z_asymm.values[m]
+            windows.append({"t": [lo, hi], "z_center": [float(zc.min()), float(zc.max())],
+                            "z_asymm_median": float(np.median(za))})
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True, cwd=Path(__file__).parent).stdout.strip()
+    emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "case_kw": kw, "commit": commit,
+          "status": at["status"], "reason": at.get("reason", ""), "t_reached": at["t_reached"],
+          "wall_s": round(wall, 1), "iterations": float(ds.iterations.values.mean()),
+          "compressed_time": at.get("compressed_time"),
+          "min_tension_over_T0": float(np.nanmin(ds.min_tension.values)) / case.tensions[0],
+          **{k: cls.get(k) for k in ("long_time", "symmetry", "sidedness", "amplitude")},
+          "windows": windows}, open_out(a.out))
+
+
+if __name__ == "__main__":
+    main()
