@@ -1,5 +1,5 @@
 """One cell of the paper's fig. 5 mosaic (FFFF, chi = 1, nu = 0, skewed start) at the paper's
-20 x 40 panels, with optional Case fields (a panel scheme, a clustering), from t = 0: status,
+20 x 40 panels (or ``--n``), with optional Case fields (a panel scheme, a clustering), from t = 0: status,
 compression bookkeeping, the outcome's class columns and z_center / z_asymm per time window.
 Which lattice computes the paper's late-time state, and which one fails?
 
@@ -30,11 +30,13 @@ def main():
     ap.add_argument("log10_R1", type=float)
     ap.add_argument("t_end", type=float)
     ap.add_argument("case_kw", nargs="?", default="{}", help="extra Case fields as JSON")
+    ap.add_argument("--n", type=int, nargs=2, default=(20, 40), metavar=("N_CHORD", "N_SPAN"),
+                    help="panels (default: the paper's 20 x 40)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     kw = json.loads(a.case_kw)
     case = Case(bc="FFFF", chi=1.0, nu=0.0, ic="skewed", R1=10**a.log10_R1, T0=10**a.log10_T0,
-                n_chord=20, n_span=40, t_end=a.t_end, **kw)
+                n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end, **kw)
     t0 = time.perf_counter()
     ds = simulate(case, progress=False)
     wall = time.perf_counter() - t0
@@ -49,7 +51,8 @@ def main():
                             "z_asymm_median": float(np.median(za))})
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, cwd=Path(__file__).parent).stdout.strip()
-    emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "case_kw": kw, "commit": commit,
+    emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "n": list(a.n), "case_kw": kw,
+          "commit": commit,
           "status": at["status"], "reason": at.get("reason", ""), "t_reached": at["t_reached"],
           "wall_s": round(wall, 1), "iterations": float(ds.iterations.values.mean()),
           "compressed_time": at.get("compressed_time"),
