@@ -488,7 +488,10 @@ class Integrator:
                 s_prev, gf_prev = pending
                 Hg = F.H(gf)
                 if F.update(s_prev, gf - gf_prev, Hy=Hg + s_prev):
-                    Hg += F.a[-1] * (F.b[-1] @ gf)
+                    # a diverging iterate can overflow the single-precision solve: the step then
+                    # turns non-finite, which the next residual reports and the step retries
+                    with np.errstate(over="ignore", invalid="ignore"):
+                        Hg += F.a[-1] * (F.b[-1] @ gf)
                 s = -Hg
                 pending = None
             else:
