@@ -4,20 +4,18 @@ compression bookkeeping, the outcome's class columns and z_center / z_asymm per 
 Which lattice computes the paper's late-time state, and which one fails?
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fig5_cells.py LOG10_T0 LOG10_R1 \\
-        T_END ['{"panel_scheme": "cubic_te"}'] [--out benchmarks/fig5_cells.jsonl]
+        T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out benchmarks/fig5_cells.jsonl]
 
 Lines in benchmarks/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
 """
 
 import argparse
 import json
-import subprocess
 import time
-from pathlib import Path
 
 import numpy as np
 
-from jsonl import emit, open_out
+from jsonl import commit, emit, open_out
 from solver import Case, simulate
 from solver.study.outcomes import classify
 
@@ -49,10 +47,8 @@ def main():
             zc, za = ds.z_center.values[m], ds.z_asymm.values[m]
             windows.append({"t": [lo, hi], "z_center": [float(zc.min()), float(zc.max())],
                             "z_asymm_median": float(np.median(za))})
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True, cwd=Path(__file__).parent).stdout.strip()
     emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "n": list(a.n), "case_kw": kw,
-          "commit": commit,
+          "commit": commit(),
           "status": at["status"], "reason": at.get("reason", ""), "t_reached": at["t_reached"],
           "wall_s": round(wall, 1), "iterations": float(ds.iterations.values.mean()),
           "compressed_time": at.get("compressed_time"),

@@ -2,6 +2,8 @@
 an optional file (the ``--out FILE`` of each script)."""
 
 import json
+import subprocess
+from pathlib import Path
 
 
 def open_out(path):
@@ -16,3 +18,9 @@ def emit(res: dict, out=None) -> None:
     if out:
         out.write(line + "\n")
         out.flush()
+
+
+def commit() -> str:
+    """The short hash of the checkout the benchmarks run from (recorded with each result)."""
+    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                          cwd=Path(__file__).parent).stdout.strip()

@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import json
 import resource
-import subprocess
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -264,8 +263,9 @@ def main():
         return
     from threadpoolctl import threadpool_limits
 
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True, cwd=Path(__file__).parent).stdout.strip()
+    from jsonl import commit as checkout
+
+    commit = checkout()
     from solver import stepper
 
     for k, v in json.loads(a.stepper_kw).items():
