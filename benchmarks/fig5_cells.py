@@ -4,7 +4,11 @@ compression bookkeeping, the outcome's class columns and z_center / z_asymm per 
 Which lattice computes the paper's late-time state, and which one fails?
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fig5_cells.py LOG10_T0 LOG10_R1 \\
-        T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out benchmarks/fig5_cells.jsonl]
+        T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out benchmarks/fig5_cells.jsonl] \\
+        [--store runs/cell.zarr]
+
+With ``--store`` the run is written there and checkpointed (``<store>.ckpt``, every
+``Case.checkpoint_every`` steps): a long run stopped early resumes from its checkpoint, bit for bit.
 
 Lines in benchmarks/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
 """
@@ -31,12 +35,13 @@ def main():
     ap.add_argument("--n", type=int, nargs=2, default=(20, 40), metavar=("N_CHORD", "N_SPAN"),
                     help="panels (default: the paper's 20 x 40)")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--store", default=None, help="Zarr store of the run (checkpointed, resumable)")
     a = ap.parse_args()
     kw = json.loads(a.case_kw)
     case = Case(bc="FFFF", chi=1.0, nu=0.0, ic="skewed", R1=10**a.log10_R1, T0=10**a.log10_T0,
                 n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end, **kw)
     t0 = time.perf_counter()
-    ds = simulate(case, progress=False)
+    ds = simulate(case, store=a.store, progress=False)
     wall = time.perf_counter() - t0
     at, t = ds.attrs, ds.t.values
     cls = classify(ds)
@@ -50,7 +55,9 @@ def main():
     emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "n": list(a.n), "case_kw": kw,
           "commit": commit(),
           "status": at["status"], "reason": at.get("reason", ""), "t_reached": at["t_reached"],
-          "wall_s": round(wall, 1), "iterations": float(ds.iterations.values.mean()),
+          "wall_s": round(float(at.get("wall_time", wall)), 1),  # resumed runs: all sittings
+          "resumed_from": at.get("resumed_from", "[]"),
+          "iterations": float(ds.iterations.values.mean()),
           "compressed_time": at.get("compressed_time"),
           "min_tension_over_T0": float(np.nanmin(ds.min_tension.values)) / case.tensions[0],
           **{k: cls.get(k) for k in ("long_time", "symmetry", "sidedness", "amplitude")},
