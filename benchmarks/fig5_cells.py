@@ -1,7 +1,8 @@
 """One cell of the paper's fig. 5 mosaic (FFFF, chi = 1, nu = 0, skewed start) at the paper's
 20 x 40 panels (or ``--n``), with optional Case fields (a panel scheme, a clustering), from t = 0: status,
 compression bookkeeping, the outcome's class columns and z_center / z_asymm per time window.
-Which lattice computes the paper's late-time state, and which one fails?
+Which lattice computes the paper's late-time state, and which one fails? Another figure's cell:
+put its bc, nu, chi or ic in the JSON (e.g. '{"bc": "FRFR"}' for fig. 3(a)).
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fig5_cells.py LOG10_T0 LOG10_R1 \\
         T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out benchmarks/fig5_cells.jsonl] \\
@@ -38,8 +39,9 @@ def main():
     ap.add_argument("--store", default=None, help="Zarr store of the run (checkpointed, resumable)")
     a = ap.parse_args()
     kw = json.loads(a.case_kw)
-    case = Case(bc="FFFF", chi=1.0, nu=0.0, ic="skewed", R1=10**a.log10_R1, T0=10**a.log10_T0,
-                n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end, **kw)
+    base = dict(bc="FFFF", chi=1.0, nu=0.0, ic="skewed")  # case_kw may change these too
+    case = Case(**{**base, **kw}, R1=10**a.log10_R1, T0=10**a.log10_T0,
+                n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end)
     t0 = time.perf_counter()
     ds = simulate(case, store=a.store, progress=False)
     wall = time.perf_counter() - t0
