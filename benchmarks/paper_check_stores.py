@@ -53,11 +53,13 @@ def main():
     for path in a.stores:
         ds = open_run(path)
         case = Case.from_dict(json.loads(ds.attrs["case"]))
-        hits = [(sc, entry, run) for sc, entry, run in points if _key(run.case, a.free) == _key(case, a.free)]
+        ds.close()
+        key = _key(case, a.free)
+        hits = [(sc, entry, run) for sc, entry, run in points if _key(run.case, a.free) == key]
         if not hits:
             print(f"{path}: matches no checked point of {a.config}", file=sys.stderr)
             continue
-        row = classify(ds)
+        row = classify(path)
         for sc, entry, run in hits:
             spec = {"name": sc.name, "claims": [{**entry, "run_id": case.run_id,
                                                  "case": case_summary(case)}]}
@@ -68,8 +70,8 @@ def main():
     if a.out:
         df.to_csv(a.out, index=False)
     with pd.option_context("display.width", 200, "display.max_colwidth", 48):
-        print(df[["claim_id", "panel_scheme", "resolution", "expected", "measured", "verdict", "status",
-                  "t_reached"]].to_string(index=False))
+        print(df[["claim_id", "panel_scheme", "resolution", "expected", "measured", "verdict",
+                  "status", "t_reached"]].to_string(index=False))
 
 
 if __name__ == "__main__":
