@@ -52,14 +52,16 @@ def main():
     rows = []
     for path in a.stores:
         ds = open_run(path)
-        case = Case.from_dict(json.loads(ds.attrs["case"]))
-        ds.close()
-        key = _key(case, a.free)
-        hits = [(sc, entry, run) for sc, entry, run in points if _key(run.case, a.free) == key]
+        try:
+            case = Case.from_dict(json.loads(ds.attrs["case"]))
+            key = _key(case, a.free)
+            hits = [(sc, entry, run) for sc, entry, run in points if _key(run.case, a.free) == key]
+            row = classify(ds) if hits else None
+        finally:
+            ds.close()
         if not hits:
             print(f"{path}: matches no checked point of {a.config}", file=sys.stderr)
             continue
-        row = classify(path)
         for sc, entry, run in hits:
             spec = {"name": sc.name, "claims": [{**entry, "run_id": case.run_id,
                                                  "case": case_summary(case)}]}
