@@ -6,6 +6,8 @@
     ... jacobian_age.py carry --n 20 --t-end 25 --cap 40 [--no-refresh] [--out FILE]
     ... jacobian_age.py refactor --n 20 [--repeat 3] [--out FILE]
     ... jacobian_age.py load-refresh --n 20 --t-end 25 [--out FILE]
+    ... jacobian_age.py inplane-drop --n 20 [--out FILE]
+    ... jacobian_age.py z-only --n 10 --t-end 30 [--case hump] [--out FILE]
 
 One of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels, Case defaults).
 
@@ -21,6 +23,15 @@ One of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels, 
 - ``load-refresh``: the elastic refresh of H0 extended by the change of the follower-load
   stiffness (jacobians.load_stiffness, sparse) since the factorization: whether that part of the
   Jacobian is what ages (the factor built at large deflection only; the flat-state one has none).
+- ``inplane-drop``: whether a smaller dense system would do. The step Jacobian at t = 20
+  (double precision) against the same with the fluid's in-plane rows and columns dropped (then
+  only the z-z block is dense, and the in-plane DOFs could be eliminated by a sparse Schur
+  complement), and against the Jacobian of 10 steps earlier: the spectral radius of
+  I - J_approx^-1 J by power iteration (the asymptotic contraction of an iteration with that
+  factor; < 0.025 is what a carried factor achieves with its Broyden and elastic updates).
+- ``z-only``: a whole run with that Jacobian (the fluid's dense part in the z-z block only, its
+  sparse follower-load part everywhere) and the stepper's own refactorization rules: iterations
+  and refactorizations a step, against the same run with today's Jacobian.
 - ``refactor``: what one refactorization costs at large deflection, by part (the dense Jacobian's
   assembly, jacobians.jacobian, and its single-precision LU), from a state of the run at t = 20.
 """
@@ -217,6 +228,101 @@ def load_refresh(a, out):
           "commit": commit(), **_summary(rec, wall)}, out)
 
 
+def _grab(a, times):
+    """Run the case to max(times); return the integrator and its committed state before the
+    step to each time (deep copies)."""
+    from solver import simulate
+    from solver import stepper as S
+
+    states, try_step = {}, S.Integrator._try_step
+
+    def step(self, h):
+        for T in times:
+            if abs(self.t + h - T) < 1e-9:
+                states[T] = (copy.deepcopy(self.u), list(self.ts), self.last_ev)
+                states["integ"] = self
+        return try_step(self, h)
+
+    S.Integrator._try_step = step
+    try:
+        simulate(_case(a, max(times) + 0.01))
+    finally:
+        S.Integrator._try_step = try_step
+    return states.pop("integ"), states
+
+
+def _step_jacobian(I, state):
+    """(J, J_fluid): the large-deflection step Jacobian on the free DOFs (as Integrator._factorize
+    builds it, in double precision) and its fluid part, about a committed state."""
+    from solver import stepper as S
+    from solver.fluid import jacobians
+
+    I.u, I.ts, I.last_ev = copy.deepcopy(state[0]), list(state[1]), state[2]
+    t = I.t + I.dt
+    U = I.U(t)
+    wa = S.fd_weights(t, [t] + I.ts[:3], 2)
+    cv = I._vel_weights(t)[0] * I.dt
+    f = I.free
+    Jfl = -jacobians.jacobian(I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, U, c_vel=cv, c_gam=cv,
+                              dofs=f, dtype=np.float64)
+    J = Jfl + I.mem.stiffness(I.r_of(I.u[0]))[f][:, f].toarray()
+    J[np.diag_indices_from(J)] += wa[0] * I.mass[f]
+    return J, Jfl
+
+
+def _radius(J_approx, J, iters=30):
+    lu = sla.lu_factor(J_approx, check_finite=False)
+    x = np.random.default_rng(0).standard_normal(J.shape[0])
+    r = 0.0
+    for _ in range(iters):
+        y = x - sla.lu_solve(lu, J @ x, check_finite=False)
+        r = np.linalg.norm(y) / np.linalg.norm(x)
+        x = y / np.linalg.norm(y)
+    return r
+
+
+def inplane_drop(a, out):
+    I, st = _grab(a, (19.5, 20.0))
+    J, Jfl = _step_jacobian(I, st[20.0])
+    J_old, _ = _step_jacobian(I, st[19.5])
+    z = np.isin(I.free, I.z_dofs)
+    drop = np.zeros_like(J, dtype=bool)
+    drop[~z, :] = True
+    drop[:, ~z] = True
+    J_z = J - np.where(drop, Jfl, 0.0)
+    emit({"what": "inplane_drop", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t": 20.0,
+          "dofs": int(I.free.size), "z_dofs": int(z.sum()), "commit": commit(),
+          "fluid_share_inplane_rows": round(float(np.linalg.norm(Jfl[~z]) / np.linalg.norm(Jfl)), 3),
+          "radius_inplane_fluid_dropped": round(_radius(J_z, J), 4),
+          "radius_10_steps_old": round(_radius(J_old, J), 4)}, out)
+
+
+def z_only(a, out):
+    from solver.fluid import jacobians
+
+    full = jacobians.jacobian
+
+    def jac_z(fl, r, ev, dt, U, c_vel=1.5, c_gam=1.5, dofs=None, dtype=np.float64):
+        J = full(fl, r, ev, dt, U, c_vel=c_vel, c_gam=c_gam, dofs=dofs, dtype=dtype)
+        z = (np.asarray(dofs) % 3) == 2
+        Jz = np.zeros_like(J)
+        Jz[np.ix_(z, z)] = J[np.ix_(z, z)]
+        Ls = jacobians.load_stiffness(fl, r, ev.dp)[dofs][:, dofs].tocoo()
+        Ls.sum_duplicates()
+        off = ~(z[Ls.row] & z[Ls.col])
+        Jz[Ls.row[off], Ls.col[off]] += Ls.data[off].astype(Jz.dtype)
+        return Jz
+
+    for label, jac in (("full", full), ("z_only", jac_z)):
+        jacobians.jacobian = jac
+        try:
+            rec, wall = _timed_run(a, a.t_end)
+        finally:
+            jacobians.jacobian = full
+        emit({"what": "z_only", "jacobian": label, "case": a.case, "n": f"{a.n} x {2 * a.n}",
+              "t_end": a.t_end, "commit": commit(), **_summary(rec, wall)}, out)
+
+
 def refactor(a, out):
     from solver import simulate
     from solver import stepper as S
@@ -258,7 +364,8 @@ def refactor(a, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=("contraction", "age", "carry", "load-refresh", "refactor"))
+    ap.add_argument("mode", choices=("contraction", "age", "carry", "load-refresh", "inplane-drop",
+                                       "z-only", "refactor"))
     ap.add_argument("--case", default="updown", choices=sorted(CASES))
     ap.add_argument("--n", type=int, default=None, help="chordwise panels (span: 2n); "
                     "default 10 for contraction, 20 otherwise")
@@ -271,10 +378,10 @@ def main():
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     if a.n is None:
-        a.n = 10 if a.mode == "contraction" else 20
+        a.n = 10 if a.mode in ("contraction", "z-only") else 20
     out = open_out(a.out)
     {"contraction": contraction, "age": age, "carry": carry, "load-refresh": load_refresh,
-     "refactor": refactor}[a.mode](a, out)
+     "inplane-drop": inplane_drop, "z-only": z_only, "refactor": refactor}[a.mode](a, out)
 
 
 if __name__ == "__main__":
