@@ -8,6 +8,7 @@
     ... jacobian_age.py load-refresh --n 20 --t-end 25 [--out FILE]
     ... jacobian_age.py inplane-drop --n 20 [--out FILE]
     ... jacobian_age.py z-only --n 10 --t-end 30 [--case hump] [--out FILE]
+    ... jacobian_age.py predictor --n 20 --t-end 15 --orders 2 4 6 [--case C] [--out FILE]
 
 One of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels, Case defaults).
 
@@ -32,6 +33,8 @@ One of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels, 
 - ``z-only``: a whole run with that Jacobian (the fluid's dense part in the z-z block only, its
   sparse follower-load part everywhere) and the stepper's own refactorization rules: iterations
   and refactorizations a step, against the same run with today's Jacobian.
+- ``predictor``: the same run with each Case.predictor_order of ``--orders`` (the polynomial
+  order of the iteration's starting guess; 2 = the solver's guess up to 0.4).
 - ``refactor``: what one refactorization costs at large deflection, by part (the dense Jacobian's
   assembly, jacobians.jacobian, and its single-precision LU), from a state of the run at t = 20.
 """
@@ -50,11 +53,11 @@ from jsonl import commit, emit, open_out
 from real_runs import CASES
 
 
-def _case(a, t_end):
+def _case(a, t_end, **kw):
     from solver import Case
 
     return Case(**CASES[a.case], ic="skewed", n_chord=a.n, n_span=2 * a.n, t_end=t_end,
-                output_every=10)
+                output_every=10, **kw)
 
 
 def _scaled(self, u, gf):
@@ -113,7 +116,7 @@ def contraction(a, out):
         S.Integrator.residual, S.Integrator._try_step = residual, try_step
 
 
-def _timed_run(a, t_end, before_step=None):
+def _timed_run(a, t_end, before_step=None, **case_kw):
     """Run the case, returning per step (t, iterations, refactored, seconds)."""
     from solver import simulate
     from solver import stepper as S
@@ -131,7 +134,7 @@ def _timed_run(a, t_end, before_step=None):
     S.Integrator._try_step = step
     try:
         t0 = time.perf_counter()
-        simulate(_case(a, t_end))
+        simulate(_case(a, t_end, **case_kw))
         wall = time.perf_counter() - t0
     finally:
         S.Integrator._try_step = try_step
@@ -323,6 +326,14 @@ def z_only(a, out):
               "t_end": a.t_end, "commit": commit(), **_summary(rec, wall)}, out)
 
 
+def predictor(a, out):
+    for order in a.orders:
+        rec, wall = _timed_run(a, a.t_end, predictor_order=order)
+        emit({"what": "predictor", "predictor_order": order, "case": a.case,
+              "n": f"{a.n} x {2 * a.n}", "t_end": a.t_end, "commit": commit(),
+              **_summary(rec, wall)}, out)
+
+
 def refactor(a, out):
     from solver import simulate
     from solver import stepper as S
@@ -365,7 +376,7 @@ def refactor(a, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("mode", choices=("contraction", "age", "carry", "load-refresh", "inplane-drop",
-                                       "z-only", "refactor"))
+                                       "z-only", "predictor", "refactor"))
     ap.add_argument("--case", default="updown", choices=sorted(CASES))
     ap.add_argument("--n", type=int, default=None, help="chordwise panels (span: 2n); "
                     "default 10 for contraction, 20 otherwise")
@@ -375,13 +386,15 @@ def main():
     ap.add_argument("--cap", type=int, default=40)
     ap.add_argument("--no-refresh", action="store_true")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--orders", type=int, nargs="*", default=[2, 4, 6])
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     if a.n is None:
         a.n = 10 if a.mode in ("contraction", "z-only") else 20
     out = open_out(a.out)
     {"contraction": contraction, "age": age, "carry": carry, "load-refresh": load_refresh,
-     "inplane-drop": inplane_drop, "z-only": z_only, "refactor": refactor}[a.mode](a, out)
+     "inplane-drop": inplane_drop, "z-only": z_only, "predictor": predictor,
+     "refactor": refactor}[a.mode](a, out)
 
 
 if __name__ == "__main__":

@@ -42,8 +42,12 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
 #: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
-#: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md)
-DEFAULTS_REVISION = 4
+#: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 6
+#: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting")
+DEFAULTS_REVISION = 5
+#: highest Case.predictor_order: beyond ~7 the extrapolation amplifies the converged states'
+#: tolerance-level errors (weights ~2^order) more than it gains (benchmarks/RESULTS.md)
+MAX_PREDICTOR_ORDER = 8
 
 
 def _sig(x: float) -> float:
@@ -115,6 +119,13 @@ class Case:
             1e-8, three orders below the dt error, docs/accuracy-cost.md); max_iter:
             iterations per step; max_halvings: a failed step is retried with dt/2, at most this
             many times.
+        predictor_order: polynomial order of the nonlinear iteration's starting guess, the
+            extrapolation through the last predictor_order + 1 committed states (used while they
+            are equally spaced at the step; after a change of step size the order-2 guess from the
+            last three states until enough equal steps exist). It changes only where the
+            iteration starts, so answers only at the tolerance's level; 6 (default since solver
+            0.5) takes 10-30 % fewer iterations a step than 2, the solver's former guess
+            (benchmarks/RESULTS.md, "Eighth sitting").
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):
@@ -163,6 +174,7 @@ class Case:
     pressure: str = "bernoulli"
     tol: float = 1e-4
     max_iter: int = 40
+    predictor_order: int = 4
     max_halvings: int = 6
     compression_limit: float = 1.0
     on_compression: str = "record"
@@ -344,6 +356,9 @@ def _validate(c: Case) -> None:
     _integer(c, "n_chord", 2)
     _integer(c, "n_span", 2)
     _integer(c, "max_iter", 1)
+    _integer(c, "predictor_order", 2)
+    if c.predictor_order > MAX_PREDICTOR_ORDER:
+        _fail("predictor_order", c.predictor_order, f"an integer from 2 to {MAX_PREDICTOR_ORDER}")
     _integer(c, "max_halvings", 0)
     _integer(c, "output_every", 1)
     _integer(c, "checkpoint_every", 1)

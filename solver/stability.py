@@ -131,7 +131,7 @@ def _fluid_key(case: Case) -> Case:
     return dataclasses.replace(case, R1=1.0, R3=1.0, T0=1.0, T0c=None, T0s=None, nu=0.0,
                                bending=0.0, strain="green_lagrange", ic="symmetric", sigma=1e-5,
                                t_end=1.0, stop="t_end", stop_growth=100.0, output_every=1, tol=1e-6,
-                               max_iter=40)
+                               max_iter=40, predictor_order=2)
 
 
 class _MapState:
@@ -175,9 +175,11 @@ class StepMap(_MapState):
         if case.membrane != "dynamic":
             raise ValueError("stability needs membrane='dynamic'")
         # the flat state at U = 1: an impulsive free stream (symmetric IC) after the start; only
-        # the numerics matter (the IC never enters: the state is written directly)
+        # the numerics matter (the IC never enters: the state is written directly). The map's
+        # state is the BDF's four levels: the order-2 predictor keeps no more (at TOL the
+        # converged step does not depend on where the iteration started)
         c = dataclasses.replace(case, ic="symmetric", tol=tol, max_iter=max(case.max_iter, 60),
-                                stop="t_end")
+                                stop="t_end", predictor_order=2)
         self.case, self.eps = c, float(eps)
         self.dt = c.dt
         self.mem = Membrane.from_case(c)

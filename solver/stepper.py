@@ -56,6 +56,8 @@ from .case import Case
 Z_LIMIT = 5.0
 #: a quasi-Newton update smaller than this (half-chords) means the iteration reached round-off
 STAGNATION = 1e-13
+#: steps of the prescribed start (Integrator.start: t = dt, 2 dt, 3 dt)
+PRESCRIBED_STEPS = 3
 #: a step that needed more iterations than this triggers a Jacobian refactorization
 REFACTOR_ITERS = 6
 #: below this deflection the fluid Jacobian is the exact flat-state one
@@ -255,8 +257,10 @@ class Integrator:
         self.factor: Factor | None = None
         self.force_refactor = False
         # committed history, latest first: u[k] = u(ts[k]) (flattened, 3N)
-        self.u = [np.zeros(self.mask.size) for _ in range(4)]
-        self.ts = [0.0, -1.0, -2.0, -3.0]
+        # as many levels as the predictor needs (the BDF2 step itself uses the latest three)
+        self.levels = max(4, case.predictor_order + 1)
+        self.u = [np.zeros(self.mask.size) for _ in range(self.levels)]
+        self.ts = [-float(k) for k in range(self.levels)]
         self.n = 0
         self.dt_cur = case.dt
         self.good_steps = 0
@@ -301,12 +305,12 @@ class Integrator:
         c, m = self.case, self.mem
         u0 = np.zeros(self.shape)
         u0[..., 2] = initial.prescribed_z(c, 0.0, m.alpha1, m.alpha2)
-        self.u = [u0.reshape(-1).copy() for _ in range(4)]
-        self.ts = [0.0, -self.dt, -2 * self.dt, -3 * self.dt]
+        self.u = [u0.reshape(-1).copy() for _ in range(self.levels)]
+        self.ts = [-k * self.dt for k in range(self.levels)]
         self.n = 0
         if on_state is not None:
             on_state()
-        for k in range(1, 4):
+        for k in range(1, PRESCRIBED_STEPS + 1):
             t = k * self.dt
             u = np.zeros(self.shape)
             u[..., 2] = initial.prescribed_z(c, t, m.alpha1, m.alpha2)
@@ -320,11 +324,31 @@ class Integrator:
                 on_state()
 
     def _push(self, u: np.ndarray, t: float) -> None:
-        self.u = [u] + self.u[:3]
-        self.ts = [t] + self.ts[:3]
+        self.u = [u] + self.u[: self.levels - 1]
+        self.ts = [t] + self.ts[: self.levels - 1]
         self.n += 1
 
     # ----- one implicit step ---------------------------------------------------------------
+    def _predictor(self, t: float, h: float) -> np.ndarray:
+        """Starting guess of the step to t: the polynomial of order Case.predictor_order through
+        the last committed states while they are equally spaced at the step h and all but the
+        oldest are free steps (a state checkpointed with fewer levels, a changed step, the first
+        steps after the prescribed start, across whose kink a high order would extrapolate: the
+        order-2 polynomial through the last three, as before solver 0.5). Each
+        order above 2 lowers the guess's residual; at 20 x 40 order 6 takes ~14 % fewer
+        iterations a step than 2 (benchmarks/RESULTS.md, "Eighth sitting")."""
+        k = self.case.predictor_order + 1
+        ts = self.ts
+        equal = len(ts) >= k and all(abs((a - b) - h) <= 1e-9 * h
+                                     for a, b in zip([t] + ts[: k - 1], ts[:k]))
+        if not equal or self.n - PRESCRIBED_STEPS < k - 1:
+            k = 3
+        w = fd_weights(t, ts[:k], 0)
+        u = w[0] * self.u[0]
+        for j in range(1, k):
+            u = u + w[j] * self.u[j]
+        return u
+
     def residual(self, u: np.ndarray, t: float, U: float, wa: np.ndarray):
         """Full residual G(u) (3N) and the fluid evaluation (or None) at trial u, time t;
         wa are the r_tt weights over (t, ts[0], ts[1], ts[2])."""
@@ -427,8 +451,7 @@ class Integrator:
         t = self.t + h
         U = self.U(t)
         wa = fd_weights(t, [t] + self.ts[:3], 2)
-        wp = fd_weights(t, self.ts[:3], 0)
-        u = wp[0] * self.u[0] + wp[1] * self.u[1] + wp[2] * self.u[2]  # predictor
+        u = self._predictor(t, h)
         # driven / fixed DOFs take their prescribed values
         fixed = ~self.mask
         drive = np.zeros(self.shape)

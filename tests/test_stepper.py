@@ -223,3 +223,68 @@ def test_bad_broyden_update_keeps_the_secant_condition():
             finally:
                 stepper.BROYDEN = old
             assert np.abs(F.H(y) - s).max() < 1e-10 * np.abs(s).max()
+
+
+def test_predictor_is_exact_to_its_order_and_falls_back_to_order_two_after_a_step_change():
+    """Integrator._predictor: the polynomial through the last predictor_order + 1 committed
+    states, exact for trajectories of that degree; with unequally spaced states (a changed step)
+    or fewer free steps than the order since the prescribed start, the order-2 polynomial through
+    the last three, as before solver 0.5."""
+    from solver.membrane import Membrane
+    from solver.stepper import Integrator
+
+    c = mode_case(predictor_order=6)
+    I = Integrator(c, Membrane.from_case(c), None)
+    assert len(I.u) == len(I.ts) == 7
+    rng = np.random.default_rng(1)
+    coef = rng.standard_normal((7, I.mask.size))  # u(t) = sum_j coef_j t^j
+
+    def u_of(t, degree):
+        return sum(coef[j] * t**j for j in range(degree + 1))
+
+    h, t_new = 0.05, 1.0
+    I.ts = [t_new - h * (k + 1) for k in range(7)]
+    I.n = 3 + 6  # six free steps after the prescribed start
+    for degree in (2, 4, 6):
+        I.u = [u_of(t, degree) for t in I.ts]
+        np.testing.assert_allclose(I._predictor(t_new, h), u_of(t_new, degree), rtol=0, atol=1e-9)
+    # a degree-7 trajectory is beyond it
+    I.u = [u_of(t, 6) + t**7 for t in I.ts]
+    assert np.abs(I._predictor(t_new, h) - (u_of(t_new, 6) + t_new**7)).max() > 1e-9
+    # right after the prescribed start (fewer free steps than the order): order 2
+    I.n = 3 + 5
+    I.u = [u_of(t, 3) for t in I.ts]
+    assert np.abs(I._predictor(t_new, h) - u_of(t_new, 3)).max() > 1e-6
+    I.n = 3 + 6
+    # unequal spacing (the last step was halved): order 2, exact for quadratics, not for cubics
+    I.ts = [t_new - h / 2] + [t_new - h / 2 - h * (k + 1) for k in range(6)]
+    I.u = [u_of(t, 2) for t in I.ts]
+    np.testing.assert_allclose(I._predictor(t_new, h / 2), u_of(t_new, 2), rtol=0, atol=1e-9)
+    I.u = [u_of(t, 3) for t in I.ts]
+    assert np.abs(I._predictor(t_new, h / 2) - u_of(t_new, 3)).max() > 1e-6
+
+
+def test_higher_order_predictor_changes_only_where_the_iteration_starts():
+    """The default predictor_order (4) against 2, coupled, through the skewed start (8 x 8,
+    t <= 6). At tol 1e-8 with the flow recomputed at every iterate (fluid_update="iterate") both
+    converge to the same steps: measured 1.2e-10 apart in z, the tolerance's level. With the
+    default per-step flow (body influence frozen at the predictor's surface) the answer moves by
+    that freezing's own error, which the better guess makes smaller (measured max|z - z_iterate|
+    3.3e-5 with order 2, 4.0e-6 with order 4, max|z| 0.16). At the default tol 1e-4 it takes
+    fewer iterations (measured 3.0 against 4.0 a step for t > 2)."""
+    base = dict(bc="FFFF", ic="skewed", R1=10**0.5, T0=10**-0.3, n_chord=8, n_span=8,
+                t_end=6.0, output_every=5)
+    assert Case(**base).predictor_order == 4
+    z, it = {}, {}
+    for po in (2, 4):
+        for fu in ("iterate", "per_step"):
+            ds = simulate(Case(**base, predictor_order=po, fluid_update=fu, tol=1e-8))
+            assert ds.attrs["status"] == "ok"
+            z[po, fu] = ds.r.values[..., 2]
+        ds = simulate(Case(**base, predictor_order=po))
+        it[po] = float(ds.iterations[ds.t_step > 2.0].mean())
+    assert np.abs(z[4, "iterate"] - z[2, "iterate"]).max() < 1e-8
+    err2 = np.abs(z[2, "per_step"] - z[2, "iterate"]).max()
+    err4 = np.abs(z[4, "per_step"] - z[4, "iterate"]).max()
+    assert 1e-7 < err4 < 0.5 * err2
+    assert it[4] < it[2] - 0.5

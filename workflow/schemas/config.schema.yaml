@@ -112,6 +112,7 @@ $defs:
       pressure: {enum: [bernoulli, te_zero]}
       tol: {$ref: "#/$defs/positive"}
       max_iter: {type: integer, minimum: 1}
+      predictor_order: {type: integer, minimum: 2, maximum: 8}
       max_halvings: {type: integer, minimum: 0}
       compression_limit: {$ref: "#/$defs/nonnegative"}
       on_compression: {enum: [record, stop]}
@@ -214,5 +215,5 @@ $defs:
             - {type: object}
   case_field:
     enum: [bc, ic, R1, R3, bending, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
+           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
