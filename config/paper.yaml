@@ -8,8 +8,9 @@
 # Expected cost (solver.study.cost.estimate_runtime_minutes with the constants of solver.study.cost.COST,
 # refitted on whole 20 x 40 runs measured two at a time, benchmarks/real_runs.py --fit;
 # results/tables/runs.csv, column est_runtime_min, has every run's estimate):
-#   377 distinct runs, ~193 CPU hours (solver 0.4, tol 1e-4; ~236 at the former tol 1e-6);
-#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~32 CPU minutes each, ~186 CPU hours (the
+#   377 distinct runs, ~183 CPU hours (solver 0.5, predictor order 4; ~193 with solver 0.4,
+#   ~236 at its former tol 1e-6);
+#   343 dynamics runs to t = 1000 at 20 x 40 panels: ~31 CPU minutes each, ~176 CPU hours (the
 #   fit also charges refactorizations per step over the whole run and the mean iteration count
 #   of unsteady runs, so settled cells cost less; six fig. 5 cells measured to t = 1000 with
 #   cubic_te: benchmarks/RESULTS.md);

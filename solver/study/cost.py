@@ -45,13 +45,20 @@ COST = {
     "seconds_per_interaction": 3.00e-9,
     "seconds_per_point2": 1.93e-8,
     "seconds_per_iteration": 1.0e-3,
-    # nonlinear (quasi-Newton) iterations per time step at the default tol 1e-4, a run's mean: 1-2
-    # at steady states, 4-6 in transients and oscillations; the four real runs to t = 200 of
-    # solver 0.4: 4.08-4.71 (mean 4.41; at tol 1e-6 4.94-5.34, the solver-0.2 fit's 5.16)
-    "iterations_per_step": 4.41,
+    # nonlinear (quasi-Newton) iterations per time step at the default tol 1e-4 and predictor
+    # order 4, a run's mean: 1-2 at steady states, 3-6 in transients and oscillations; the four
+    # real runs to t = 200 of solver 0.4 (order 2): 4.08-4.71 (mean 4.41; at tol 1e-6 4.94-5.34,
+    # the solver-0.2 fit's 5.16), less 2 x iterations_per_order for order 4 (the four cases to
+    # t = 100 side by side, order 2 -> 4: 4.28 -> 3.42, 4.35 -> 3.69, ...: RESULTS.md, "Eighth
+    # sitting")
+    "iterations_per_step": 4.07,
     # ... more for each decade of a tighter tol than the default 1e-4 (see iterations_per_step):
     # the four runs' (iterations at 1e-6 - at 1e-4) / 2 = 0.43, 0.46, 0.31, 0.20
     "iterations_per_decade": 0.35,
+    # ... fewer for each order of Case.predictor_order above the default (more below it), up to
+    # order 6: the up-down case at 20 x 40, t <= 15, orders 2 / 4 / 6: 4.70 / 4.32 / 4.02
+    # iterations a step (benchmarks/RESULTS.md, "Eighth sitting")
+    "iterations_per_order": 0.17,
     # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
     # ~ points^3): 20-40 in the start-up of a skewed run at 20 x 40 (most for t <= 5), then
     # refactorizations_per_step (steps that needed more than stepper.REFACTOR_ITERS iterations:
@@ -112,16 +119,21 @@ def work_estimate(case: Case) -> dict:
 
 #: the Case default tolerance, at which ``iterations_per_step`` was measured
 DEFAULT_TOL = next(f.default for f in dataclasses.fields(Case) if f.name == "tol")
+#: the Case default predictor order, at which ``iterations_per_step`` was measured
+DEFAULT_ORDER = next(f.default for f in dataclasses.fields(Case) if f.name == "predictor_order")
 
 
 def iterations_per_step(case: Case, cost: dict | None = None) -> float:
     """The run's mean quasi-Newton iterations a step: ``iterations_per_step`` at the default
-    tolerance (:data:`DEFAULT_TOL`), plus ``iterations_per_decade`` for each decade the case's tol
-    is tighter, minus as much for each looser one (the predictor's residual is a fixed multiple
-    of the tolerance scale and each iteration reduces it by a roughly fixed factor;
-    benchmarks/RESULTS.md, "Sixth sitting"); at least one."""
+    tolerance (:data:`DEFAULT_TOL`) and predictor order (:data:`DEFAULT_ORDER`), plus
+    ``iterations_per_decade`` for each decade the case's tol is tighter, minus as much for each
+    looser one (the predictor's residual is a fixed multiple of the tolerance scale and each
+    iteration reduces it by a roughly fixed factor; benchmarks/RESULTS.md, "Sixth sitting"), plus
+    ``iterations_per_order`` for each predictor order below the default, minus as much for each
+    above it up to 6 ("Eighth sitting"); at least one."""
     c = {**COST, **(cost or {})}
     extra = c["iterations_per_decade"] * math.log10(DEFAULT_TOL / case.tol)
+    extra += c["iterations_per_order"] * (DEFAULT_ORDER - min(case.predictor_order, 6))
     return max(1.0, c["iterations_per_step"] + extra)
 
 
