@@ -29,6 +29,7 @@ properties:
       seconds_per_iteration: {type: number, minimum: 0}
       iterations_per_step: {type: number, minimum: 0}
       iterations_per_decade: {type: number, minimum: 0}
+      iterations_per_order: {type: number, minimum: 0}
       refactorizations: {type: number, minimum: 0}
       refactorizations_per_step: {type: number, minimum: 0}
       seconds_per_point3: {type: number, minimum: 0}
