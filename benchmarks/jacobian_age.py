@@ -36,7 +36,8 @@ One of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels, 
 - ``predictor``: the same run with each Case.predictor_order of ``--orders`` (the polynomial
   order of the iteration's starting guess; 2 = the solver's guess up to 0.4).
 - ``refactor``: what one refactorization costs at large deflection, by part (the dense Jacobian's
-  assembly, jacobians.jacobian, and its single-precision LU), from a state of the run at t = 20.
+  assembly, jacobians.jacobian, and its single-precision LU), from the run's state before its
+  step to t = 20.
 """
 
 from __future__ import annotations
@@ -335,23 +336,11 @@ def predictor(a, out):
 
 
 def refactor(a, out):
-    from solver import simulate
     from solver import stepper as S
     from solver.fluid import jacobians
 
-    grab, try_step = {}, S.Integrator._try_step
-
-    def step(self, h):
-        if not grab and self.t + h >= 20.0 - 1e-9:
-            grab["integ"] = self
-        return try_step(self, h)
-
-    S.Integrator._try_step = step
-    try:
-        simulate(_case(a, 20.0))
-    finally:
-        S.Integrator._try_step = try_step
-    I = grab["integ"]
+    I, st = _grab(a, (20.0,))
+    I.u, I.ts, I.last_ev = copy.deepcopy(st[20.0][0]), list(st[20.0][1]), st[20.0][2]
     t, U = I.t + I.dt, I.U(I.t + I.dt)
     wa = S.fd_weights(t, [t] + I.ts[:3], 2)
     cv = I._vel_weights(t)[0] * I.dt

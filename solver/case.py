@@ -42,11 +42,11 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
 #: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
-#: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 6
+#: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 4
 #: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting")
 DEFAULTS_REVISION = 5
-#: highest Case.predictor_order: beyond ~7 the extrapolation amplifies the converged states'
-#: tolerance-level errors (weights ~2^order) more than it gains (benchmarks/RESULTS.md)
+#: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
+#: on it gains no iterations (benchmarks/RESULTS.md, "Eighth sitting")
 MAX_PREDICTOR_ORDER = 8
 
 
@@ -123,9 +123,11 @@ class Case:
             extrapolation through the last predictor_order + 1 committed states (used while they
             are equally spaced at the step; after a change of step size the order-2 guess from the
             last three states until enough equal steps exist). It changes only where the
-            iteration starts, so answers only at the tolerance's level; 6 (default since solver
-            0.5) takes 10-30 % fewer iterations a step than 2, the solver's former guess
-            (benchmarks/RESULTS.md, "Eighth sitting").
+            iteration starts, so answers only at the tolerance's level (and, with fluid_update
+            "per_step", by the error of the flow frozen at the guess, which it makes smaller);
+            4 (default since solver 0.5) takes 10-20 % fewer iterations a step than 2, the
+            solver's former guess; 6 fewer still, but it raises the spanwise-asymmetry
+            round-off floor of symmetric runs tenfold (benchmarks/RESULTS.md, "Eighth sitting").
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):

@@ -16,8 +16,10 @@ Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` 
     0.414509, 0.411702, 0.410900 at dt = 0.05/0.025/0.0125: order 1.81, the same to 1e-11 at
     tol 1e-4, 1e-6 and 1e-8; the same with nu = 0.5 or R3 = 4 to 1.4e-8 (fit on [8, 18]: the
     in-plane coupling enters at second order in the amplitude, 2.8e-6 on [10, 25]);
-  * iterations per step (T0 ~ T0*): R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.27):
-    4.6 (max 7); R1 = 100: 1.6 (max 2); |z| ~ 0.45 (T0 = 0.45, sigma = 0.05): 5.0 (max 7).
+  * iterations per step (T0 ~ T0*, t <= 20; solver 0.5, predictor order 4, against order 2):
+    R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.24): 2.21 (max 7) against 3.88 (max 7);
+    R1 = 100: 1.01 (max 2) for both; |z| ~ 0.43 (T0 = 0.45, sigma = 0.05): 4.31 (max 5)
+    against 4.73 (max 7). (Measured with an earlier solver: 4.6, 1.6, 5.0.)
 """
 
 import numpy as np
