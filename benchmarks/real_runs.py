@@ -66,13 +66,30 @@ TIMED = [
 
 
 class Timers:
-    """Accumulated seconds and call counts per part, plus the per-step refactorization count."""
+    """Exclusive seconds and call counts per part, plus the per-step refactorization count. A
+    part's time excludes the timed parts it calls (an FD Jacobian's residual evaluations count as
+    residual and fluid evaluate, not as jacobian+LU); nested calls of the same part (H calls
+    solve) are counted once."""
 
     def __init__(self):
         self.seconds = defaultdict(float)
         self.calls = defaultdict(int)
-        self.depth = defaultdict(int)
+        self.stack: list[str] = []
+        self.mark = 0.0
         self.factorizations_in_step = 0
+        self._restore: list[tuple] = []
+
+    def _switch(self, push: str | None) -> None:
+        now = time.perf_counter()
+        if self.stack:
+            self.seconds[self.stack[-1]] += now - self.mark
+        if push is None:
+            part = self.stack.pop()
+            if part not in self.stack:
+                self.calls[part] += 1
+        else:
+            self.stack.append(push)
+        self.mark = now
 
     def wrap(self, obj, name, part):
         import functools
@@ -81,20 +98,22 @@ class Timers:
 
         @functools.wraps(fn)
         def timed(*a, **k):
-            # nested calls of the same part (H calls solve) are counted once
-            self.depth[part] += 1
-            t0 = time.perf_counter()
+            self._switch(part)
             try:
                 return fn(*a, **k)
             finally:
-                self.depth[part] -= 1
-                if self.depth[part] == 0:
-                    self.seconds[part] += time.perf_counter() - t0
-                    self.calls[part] += 1
+                self._switch(None)
                 if name == "_factorize":
                     self.factorizations_in_step += 1
 
+        self._restore.append((obj, name, fn))
         setattr(obj, name, timed)
+
+    def uninstall(self) -> None:
+        """Put the original methods back (a later run installs its own timers)."""
+        for obj, name, fn in reversed(self._restore):
+            setattr(obj, name, fn)
+        self._restore.clear()
 
 
 def install_timers() -> Timers:
@@ -126,9 +145,12 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
     Integrator.step = step
     case = Case(ic="skewed", n_chord=n_chord, n_span=n_span, t_end=t_end, **CASES[name], **extra)
     t0 = time.perf_counter()
-    ds = simulate(case, progress=False)
-    wall = time.perf_counter() - t0
-    Integrator.step = orig_step
+    try:
+        ds = simulate(case, progress=False)
+    finally:
+        wall = time.perf_counter() - t0
+        Integrator.step = orig_step
+        timers.uninstall()
     t, w, it = ds.t_step.values, ds.wall_step.values, ds.iterations.values
     refac = np.asarray(refac[: t.size])
     windows = []
@@ -139,11 +161,11 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
                             "max_ms": 1e3 * float(w[m].max()),
                             "iterations": float(it[m].mean()), "refactor": float(refac[m].mean())})
     s = dict(timers.seconds)
-    # exclusive split: residual contains the fluid evaluate
+    # exclusive times (Timers): the residual's own part is the membrane and the assembly
     split = {
         "jacobian+LU": s.get("jacobian+LU", 0.0),
         "fluid evaluate": s.get("fluid evaluate", 0.0),
-        "membrane + residual assembly": s.get("residual", 0.0) - s.get("fluid evaluate", 0.0),
+        "membrane + residual assembly": s.get("residual", 0.0),
         "quasi-Newton solves": s.get("quasi-Newton solves", 0.0),
         "fluid commit": s.get("fluid commit", 0.0),
     }
