@@ -37,15 +37,17 @@ def main():
             case = Case(bc=a.bc, chi=a.chi, nu=a.nu, R1=10**r1, T0=10**t0, ic="symmetric",
                         n_chord=a.n, n_span=2 * a.n)
             w0 = time.perf_counter()
+            # every mode found, not only the k leading (modes() and point() truncate); the
+            # returned LinearStep's flow operators are reused at the next T0
             flow, rows, info = _solve_modes(case, 4, SHIFT, MAX_FREQUENCY, flow)
             grow = [[round(r["growth_rate"], 5), round(r["frequency"], 4), bool(r["symmetric"])]
                     for r in rows if r["growth_rate"] > 0]
             emit({"bc": a.bc, "chi": a.chi, "nu": a.nu, "log10_R1": r1, "log10_T0": t0,
-                       "n": f"{a.n} x {2 * a.n}", "growing": grow,
-                       "max_growing_frequency": max((g[1] for g in grow), default=None),
-                       "complete_below_frequency": round(info["complete_below_frequency"], 3),
-                       "n_solves": info["n_solves"],
-                       "wall_s": round(time.perf_counter() - w0, 1), "commit": commit()}, out)
+                  "n": f"{a.n} x {2 * a.n}", "growing": grow,
+                  "max_growing_frequency": max((g[1] for g in grow), default=None),
+                  "complete_below_frequency": round(info["complete_below_frequency"], 3),
+                  "n_solves": info["n_solves"],
+                  "wall_s": round(time.perf_counter() - w0, 1), "commit": commit()}, out)
 
 
 if __name__ == "__main__":
