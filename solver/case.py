@@ -43,8 +43,11 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
 #: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
 #: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 4
-#: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting")
-DEFAULTS_REVISION = 5
+#: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting"), 6 = the refactorization
+#: rules of solver 0.6 (a U change of 10 %, not 0.1 %; no refactorization where the factor's own
+#: step needed as many iterations) and its single-precision Jacobian assembled in another order
+#: (answers move within the iteration tolerance; benchmarks/RESULTS.md "Tenth sitting")
+DEFAULTS_REVISION = 6
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
 #: on it gains no iterations (benchmarks/RESULTS.md, "Eighth sitting")
 MAX_PREDICTOR_ORDER = 8

@@ -21,9 +21,10 @@ an LU factorization of the initial Jacobian J0 = 2M/dt^2 + K_el(u_pred) - J_fl),
 cubic predictor u = 3u_{n-1} - 3u_{n-2} + u_{n-3}. J_fl is the fluid's exact z-z linearization at
 the flat state (added mass and aerodynamic stiffness; dominant for light membranes), or at large
 deflection its linearization about the last evaluated surface (:mod:`solver.fluid.jacobians`).
-The LU is reused across steps and refactored when a step needed many iterations, when U changed,
-after a checkpoint (so that a resumed run retraces the uninterrupted one bit for bit), or when the
-iteration diverges; a step that reuses it puts the membrane's current elastic stiffness into H0 by
+The LU is reused across steps and refactored when a step needed many iterations (more than
+:data:`REFACTOR_ITERS` and more than the factor's own first step), when U changed by more than
+:data:`U_REFACTOR`, after a checkpoint (so that a resumed run retraces the uninterrupted one bit
+for bit), or when the iteration diverges; a step that reuses it puts the membrane's current elastic stiffness into H0 by
 one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`, :meth:`Factor.refresh`), since the
 elastic part is what makes the Jacobian age. ``solver="newton"`` refactors at every iteration
 instead (no Broyden).
@@ -60,6 +61,17 @@ STAGNATION = 1e-13
 PRESCRIBED_STEPS = 3
 #: a step that needed more iterations than this triggers a Jacobian refactorization
 REFACTOR_ITERS = 6
+#: ... and more than this above the iterations of the step that built the factor: where even a
+#: fresh factor needs many iterations (the strongly nonlinear start-up, where a fresh analytic or
+#: even a finite-difference Jacobian at the predictor contracts the residual only ~10x an
+#: iteration), a new one buys nothing (benchmarks/RESULTS.md, "Tenth sitting")
+REFACTOR_EXCESS = 0
+#: a change of the free-stream speed U (relative) since the factorization that triggers a
+#: refactorization (the skewed start's ramp U(1 - exp(-(t/eta)^3))). 1e-3 up to solver 0.5,
+#: which refactored at each of the ramp's steps; with 0.1 the iteration-count rules decide after
+#: the ramp's first steps (benchmarks/RESULTS.md, "Tenth sitting"; never refactoring for U
+#: leaves 24-33-iteration steps in the ramp)
+U_REFACTOR = 0.1
 #: below this deflection the fluid Jacobian is the exact flat-state one
 JAC_FLAT_BELOW = 1e-3
 #: precision of the dense LU of the initial quasi-Newton Jacobian. That Jacobian is approximate
@@ -161,6 +173,8 @@ class Factor:
     K: object = None
     dK: object = None
     inner: int = 0
+    #: iterations of the step that built this factor (its fresh contraction; -1 until known)
+    fresh_iters: int = -1
     a: list = field(default_factory=list)
     b: list = field(default_factory=list)
 
@@ -387,7 +401,9 @@ class Integrator:
             Kc.sum_duplicates()
             J[Kc.row, Kc.col] += Kc.data.astype(J.dtype)
             J[np.diag_indices_from(J)] += diag.astype(J.dtype)
-            return Factor(sla.lu_factor(J, check_finite=False), sparse=False, U=U, dt=h, K=Kf)
+            # J is a temporary in Fortran order (jacobians.jacobian): factored in place
+            return Factor(sla.lu_factor(J, overwrite_a=True, check_finite=False), sparse=False,
+                          U=U, dt=h, K=Kf)
         # near the flat state: the exact flat-state z-z fluid Jacobian
         Kf = K[f][:, f]
         J = Kf.toarray()
@@ -463,9 +479,9 @@ class Integrator:
             F is None
             or self.force_refactor
             or c.solver == "newton"
-            or self.last_iters > REFACTOR_ITERS
+            or self.last_iters > max(REFACTOR_ITERS, F.fresh_iters + REFACTOR_EXCESS)
             or abs(F.dt - h) > 1e-12 * h
-            or abs(U - F.U) > 1e-3 * max(abs(U), 1e-3)
+            or abs(U - F.U) > U_REFACTOR * max(abs(U), 1e-3)
         ):
             self.factor = F = self._factorize(u, U, t, wa)
             self.force_refactor = False
@@ -541,6 +557,8 @@ class Integrator:
         self.last_ev = ev
         self._push(u, t)
         self.last_iters = it
+        if refactored:
+            F.fresh_iters = it
         return StepStats(it, float(res), refactored, h)
 
     def at_rest(self, u: np.ndarray, t: float, n: int | None = None) -> None:

@@ -9,6 +9,7 @@ coefficients of the backward differences for the node velocity and dGamma/dt (BD
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 
 from . import biot_savart as bs
@@ -151,8 +152,9 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     g = ev.gamma
     g1 = (D1 @ g.reshape(N))
     g2 = (D2 @ g.reshape(N))
-    # (N, N); in the result's precision (single: half the time; the Jacobian is approximate)
-    Ainv = np.linalg.inv(A.astype(dtype))
+    # (N, N) in the result's precision (single: half the time; the Jacobian is approximate).
+    # scipy's inv (getrf + getri) takes a third of numpy's (gesv on the identity) here.
+    Ainv = sla.inv(A.astype(dtype), check_finite=False)
     LAinv = np.asarray(L @ Ainv)
     LcAinv = np.asarray(Lc @ Ainv) if split else None
     P = fl.stencil.matrix("distribute")
@@ -161,43 +163,60 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     anb = geo.bound_an.reshape(N, 3) if split else None
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
     dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)
-    comp, node = dofs % 3, dofs // 3
-    sel = [np.flatnonzero(comp == m) for m in range(3)]  # positions in dofs of component m
-    nodes = [node[i] for i in sel]
-    J = np.zeros((dofs.size, dofs.size), dtype=dtype)
     # the normal turns with the slopes: -dn . Q = q1 n . dE1 / dc + q2 n . dE2 / db (E1, E2: the
     # stencil's tangent operators; at the flat state this is the U n_z G1 of flat_z_jacobian)
     E1, E2 = fl.stencil.matrix("colloc_d1"), fl.stencil.matrix("colloc_d2")
-    cols = []
+    # Column operators per component k (N x Nn), interleaved to N x 3Nn in the node-major DOF
+    # order (column node*3 + k), and row operators per load component m (Nn x N), interleaved
+    # to 3Nn x N (row node*3 + m): J = W drhs - Pan eS [- PBan eSb] + load stiffness, so the
+    # blocks J_mk land in place without a scatter.
+    drhs, eS, eSb = [], [], []
     for k in range(3):
-        drhs = (sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
-                + sp.diags(nrm[:, k] * q2 / db) @ E2)
+        drhs.append(sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
+                    + sp.diags(nrm[:, k] * q2 / db) @ E2)
         if split:
             e = cv * tau2[:, k] * g2 / db
         else:
             e = cv * (tau1[:, k] * g1 / dc + tau2[:, k] * g2 / db)
-        eS = sp.diags(e) @ S[:, nodes[k]]
-        if E is not None:
-            eS = E @ eS
+        eS.append(sp.diags(e) @ S if E is None else E @ (sp.diags(e) @ S))
         # split: the membrane's tangential velocity in q1, taken to the bound vortex
-        eSb = (sp.diags(g1 / dc) @ Mb @ sp.diags(cv * tau1[:, k]) @ S[:, nodes[k]]
-               if split else None)
-        cols.append((drhs.tocsc()[:, nodes[k]].T.tocsr(), eS, eSb))
-    for m in range(3):
-        Pm = P[nodes[m]]
-        W = Pm @ (an[:, m:m + 1] * LAinv)  # (rows of component m, N)
         if split:
-            W = W + PB[nodes[m]] @ (anb[:, m:m + 1] * LcAinv)
-        WT = np.ascontiguousarray(W.T)
-        Pan = Pm @ sp.diags(an[:, m])
-        PBan = PB[nodes[m]] @ sp.diags(anb[:, m]) if split else None
-        for k in range(3):
-            drhsT, eS, eSb = cols[k]
-            blk = (drhsT @ WT).T - (Pan @ eS).toarray()
-            if split:
-                blk -= (PBan @ eSb).toarray()
-            J[np.ix_(sel[m], sel[k])] = blk
-    Ls = load_stiffness(fl, r, ev.dp)[dofs][:, dofs].tocoo()
-    Ls.sum_duplicates()
-    J[Ls.row, Ls.col] += Ls.data.astype(dtype)
+            eSb.append(sp.diags(g1 / dc) @ Mb @ sp.diags(cv * tau1[:, k]) @ S)
+    W = np.empty((3 * Nn, N), dtype=dtype)
+    Pan, PBan = [], []
+    for m in range(3):
+        Wm = P @ (an[:, m:m + 1] * LAinv)  # (Nn, N)
+        if split:
+            Wm = Wm + PB @ (anb[:, m:m + 1] * LcAinv)
+            PBan.append(PB @ sp.diags(anb[:, m]))
+        W[m::3] = Wm
+        Pan.append(P @ sp.diags(an[:, m]))
+    Wsel = W[dofs]
+    drhs_sel = _interleave_columns(drhs)[:, dofs].astype(dtype)
+    # J = Wsel @ drhs_sel, formed as (drhs_sel^T Wsel^T)^T (sparse times dense, one product);
+    # the transpose is a view (Fortran order, which the LU takes without a copy)
+    J = np.asarray(drhs_sel.T.tocsr() @ np.ascontiguousarray(Wsel.T)).T
+    assert J.dtype == dtype
+    Jsp = -(_interleave_rows(Pan) @ _interleave_columns(eS))
+    if split:
+        Jsp = Jsp - _interleave_rows(PBan) @ _interleave_columns(eSb)
+    Jsp = (Jsp + load_stiffness(fl, r, ev.dp)).tocsr()[dofs][:, dofs].tocoo()
+    Jsp.sum_duplicates()
+    J[Jsp.row, Jsp.col] += Jsp.data.astype(dtype)
     return J
+
+
+def _interleave_columns(blocks):
+    """[B_0, B_1, B_2] (each R x n, sparse) -> R x 3n with column 3c + k = column c of B_k."""
+    R, n = blocks[0].shape
+    out = sp.hstack([b.tocsc() for b in blocks], format="csc")
+    perm = np.arange(3 * n).reshape(3, n).T.reshape(-1)  # new column 3c + k <- old k n + c
+    return out[:, perm]
+
+
+def _interleave_rows(blocks):
+    """[B_0, B_1, B_2] (each n x C, sparse) -> 3n x C with row 3r + m = row r of B_m."""
+    n = blocks[0].shape[0]
+    out = sp.vstack([b.tocsr() for b in blocks], format="csr")
+    perm = np.arange(3 * n).reshape(3, n).T.reshape(-1)
+    return out[perm]

@@ -397,10 +397,10 @@ class VortexLattice:
                 cache["u_w"] = u_w
         t3 = tm()
         K2 = K.reshape(N, N, 3)
-        A = bs.normal_component(nrm, K2)  # one pass; 3-5x faster than einsum's BLAS path
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
+        A = bs.normal_component(nrm, K2)  # one pass; 3-5x faster than einsum's BLAS path
         guess, sweeps = None, MAX_REFINE
         if cache is not None:
             if "gamma" in cache:
@@ -408,9 +408,9 @@ class VortexLattice:
             else:  # the step's first evaluate
                 guess, sweeps = self._gamma_guess(), FIRST_SWEEPS
         gamma = self._strengths(A, rhs, cache is not None, guess, sweeps)
+        u_b = bs.induced_velocity(K2, gamma)  # (N, 3) = sum_q K2[p, q, :] gamma_q
         if cache is not None:
             cache["gamma"] = gamma
-        u_b = np.matmul(gamma, K2)  # (N, 3) = sum_q K2[p, q, :] gamma_q; 6x faster than einsum
         t4 = tm()
         gamma = gamma.reshape(nc, ns)
         Q = (u_b + u_ext).reshape(nc, ns, 3)
