@@ -120,7 +120,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
 
     ``dofs`` (sorted DOF indices): return only J[dofs][:, dofs], assembled block by block without
     the full matrix (the stepper's free DOFs); ``dtype`` of the result (the stepper factors it in
-    single precision).
+    single precision). The result is in Fortran order (the transpose of the sparse-dense product
+    that forms it), which LAPACK's LU factors in place.
     """
     nc, ns = fl.nc, fl.ns
     N, Nn = nc * ns, (nc + 1) * (ns + 1)
@@ -195,8 +196,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     drhs_sel = _interleave_columns(drhs)[:, dofs].astype(dtype)
     # J = Wsel @ drhs_sel, formed as (drhs_sel^T Wsel^T)^T (sparse times dense, one product);
     # the transpose is a view (Fortran order, which the LU takes without a copy)
-    J = np.asarray(drhs_sel.T.tocsr() @ np.ascontiguousarray(Wsel.T)).T
-    assert J.dtype == dtype
+    Jt = np.asarray(drhs_sel.T.tocsr() @ np.ascontiguousarray(Wsel.T))
+    J = Jt.astype(dtype, copy=False).T
     Jsp = -(_interleave_rows(Pan) @ _interleave_columns(eS))
     if split:
         Jsp = Jsp - _interleave_rows(PBan) @ _interleave_columns(eSb)
@@ -208,7 +209,7 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
 
 def _interleave_columns(blocks):
     """[B_0, B_1, B_2] (each R x n, sparse) -> R x 3n with column 3c + k = column c of B_k."""
-    R, n = blocks[0].shape
+    n = blocks[0].shape[1]
     out = sp.hstack([b.tocsc() for b in blocks], format="csc")
     perm = np.arange(3 * n).reshape(3, n).T.reshape(-1)  # new column 3c + k <- old k n + c
     return out[:, perm]
