@@ -1,12 +1,13 @@
 # Estimated cost (solver.study.cost.estimate_runtime_minutes per run, summed; checked by
-# tests/test_paper_check.py): 47 runs, 395 CPU minutes (6.6 CPU hours), about 197 minutes on 2 cores.
-#   pc_stability    12 runs,  35 CPU min (costed at their cap t_end; they stop once growth or
+# tests/test_paper_check.py): 47 runs, 369 CPU minutes (6.1 CPU hours), about 184 minutes on 2 cores.
+#   pc_stability    12 runs,  32 CPU min (costed at their cap t_end; they stop once growth or
 #                                        decay by 100x is measured, mostly far earlier: measured
 #                                        9.3 min on one core with split_te)
-#   pc_transitions   8 runs,  63 CPU min (t_end 100-600)
-#   pc_ffff         14 runs, 147 CPU min (t_end 300-400)
-#   pc_frfr         13 runs, 150 CPU min (t_end 200-500)
-# (cost model of solver 0.5, predictor order 4 by default: 417 CPU minutes with solver 0.4's
+#   pc_transitions   8 runs,  59 CPU min (t_end 100-600)
+#   pc_ffff         14 runs, 137 CPU min (t_end 300-400)
+#   pc_frfr         13 runs, 140 CPU min (t_end 200-500)
+# (cost model of solver 0.6, whose refactorization costs half of solver 0.5's: 395 CPU minutes
+# with solver 0.5's constants; predictor order 4 by default: 417 CPU minutes with solver 0.4's
 # order 2; tol 1e-4 by default, rescaled on whole real runs measured two at a
 # time, benchmarks/RESULTS.md "Sixth sitting": 508 CPU minutes with the "Fourth sitting" model
 # at tol 1e-6, 584 before that; with the solver-0.1 cubic_te fit: 403 CPU minutes, and

@@ -64,10 +64,11 @@ COST = {
     # refactorizations_per_step (steps that needed more than stepper.REFACTOR_ITERS iterations:
     # ~0.005 with cubic_te, 0.01-0.1 per step with split_te in unsteady states after t = 5; the
     # four split_te runs: 34-328 in all, mean 162); 0.34 s each at 20 x 40 with two runs on the
-    # machine = 5.3e-10 s x points^3
+    # machine up to solver 0.5 (5.32e-10 s x points^3); solver 0.6's assembly takes 0.52 of that
+    # (side-by-side fits of the tenth sitting, benchmarks/RESULTS.md: 343 -> 177 ms)
     "refactorizations": 30,
     "refactorizations_per_step": 0.033,
-    "seconds_per_point3": 5.32e-10,
+    "seconds_per_point3": 2.77e-10,
     # fixed cost of a job outside the time stepping: imports, JIT (numba cache), store I/O (~3-6 s)
     "overhead_minutes": 0.1,
     # the scheduler's time limit is safety_factor x estimate (>= min_runtime_minutes)
