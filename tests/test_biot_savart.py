@@ -168,6 +168,14 @@ def test_lattice_kernels_match_segment_sums():
                                np.einsum("pijk,ij->pk", infl, g), rtol=1e-11, atol=1e-13)
 
 
+def test_induced_velocity_is_the_influence_tensor_times_the_strengths():
+    # the numba pass of the fluid's evaluate (u_b = K gamma) against the plain tensor contraction
+    infl = RNG.normal(size=(13, 9, 3))
+    g = RNG.normal(size=9)
+    np.testing.assert_allclose(bs.induced_velocity(infl, g), np.einsum("pqk,q->pk", infl, g),
+                               rtol=1e-13, atol=1e-14)
+
+
 def test_parallel_variants_agree():
     nodes = RNG.normal(size=(5, 7, 3))
     pts = RNG.normal(size=(13, 3))

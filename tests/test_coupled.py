@@ -357,6 +357,24 @@ def test_finite_difference_jacobian_equals_the_exact_flat_state_one():
     assert err < 1e-3
 
 
+def test_large_deflection_jacobian_on_the_free_dofs_is_the_full_one_restricted():
+    # jacobians.jacobian assembles J[dofs][:, dofs] directly from interleaved operators (one
+    # sparse-dense product, one sparse scatter): the same as the full matrix restricted, in both
+    # precisions and for the schemes whose load has one or two parts
+    from solver.fluid import jacobians
+
+    for scheme in ("split_te", "cubic_te"):
+        I = _started(small("FFFF", R1=0.3, T0=0.3, sigma=0.05, t_end=20.0, panel_scheme=scheme),
+                     1.0)
+        args = (I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, 1.0)
+        full = jacobians.jacobian(*args)
+        for dtype, tol in ((np.float64, 1e-13), (np.float32, 1e-5)):
+            sub = jacobians.jacobian(*args, dofs=I.free, dtype=dtype)
+            assert sub.dtype == dtype and sub.shape == (I.free.size, I.free.size)
+            ref = full[np.ix_(I.free, I.free)]
+            assert np.abs(sub - ref).max() <= tol * np.abs(ref).max()
+
+
 def test_a_step_the_approximate_jacobian_cannot_take_goes_through_by_finite_differences(monkeypatch):
     # a fluid Jacobian 100x too large makes quasi-Newton fail at dt and dt/2; the retry at dt/4
     # refactors by finite differences (FD_JACOBIAN_AFTER = 2) and converges (30x too large
