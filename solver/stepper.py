@@ -24,8 +24,8 @@ deflection its linearization about the last evaluated surface (:mod:`solver.flui
 The LU is reused across steps and refactored when a step needed many iterations (more than
 :data:`REFACTOR_ITERS` and more than the factor's own first step), when U changed by more than
 :data:`U_REFACTOR`, after a checkpoint (so that a resumed run retraces the uninterrupted one bit
-for bit), or when the iteration diverges; a step that reuses it puts the membrane's current elastic stiffness into H0 by
-one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`, :meth:`Factor.refresh`), since the
+for bit), or when the iteration diverges; a step that reuses it puts the membrane's current
+elastic stiffness into H0 by one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`, :meth:`Factor.refresh`), since the
 elastic part is what makes the Jacobian age. ``solver="newton"`` refactors at every iteration
 instead (no Broyden).
 
@@ -62,9 +62,9 @@ PRESCRIBED_STEPS = 3
 #: a step that needed more iterations than this triggers a Jacobian refactorization
 REFACTOR_ITERS = 6
 #: ... and more than this above the iterations of the step that built the factor: where even a
-#: fresh factor needs many iterations (the strongly nonlinear start-up, where a fresh analytic or
-#: even a finite-difference Jacobian at the predictor contracts the residual only ~10x an
-#: iteration), a new one buys nothing (benchmarks/RESULTS.md, "Tenth sitting")
+#: fresh factor needs many iterations (the strongly nonlinear start-up, where a fresh analytic
+#: Jacobian contracts the residual ~30x an iteration and even a finite-difference one at the
+#: predictor only 50-300x), a new one buys nothing (benchmarks/RESULTS.md, "Tenth sitting")
 REFACTOR_EXCESS = 0
 #: a change of the free-stream speed U (relative) since the factorization that triggers a
 #: refactorization (the skewed start's ramp U(1 - exp(-(t/eta)^3))). 1e-3 up to solver 0.5,

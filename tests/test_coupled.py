@@ -19,7 +19,8 @@ Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` 
   * iterations per step (T0 ~ T0*, t <= 20; solver 0.5, predictor order 4, against order 2):
     R1 = 0.01 (T0 = 0.5, unstable, grows to max|z| 0.24): 2.21 (max 7) against 3.88 (max 7);
     R1 = 100: 1.01 (max 2) for both; |z| ~ 0.43 (T0 = 0.45, sigma = 0.05): 4.31 (max 5)
-    against 4.73 (max 7). (Measured with an earlier solver: 4.6, 1.6, 5.0.)
+    against 4.73 (max 7). (Measured with an earlier solver: 4.6, 1.6, 5.0.) Solver 0.6's
+    refactorization rules: 2.28 (max 8), 1.01 (max 2), 4.31 (max 5).
 """
 
 import numpy as np
@@ -359,20 +360,24 @@ def test_finite_difference_jacobian_equals_the_exact_flat_state_one():
 
 def test_large_deflection_jacobian_on_the_free_dofs_is_the_full_one_restricted():
     # jacobians.jacobian assembles J[dofs][:, dofs] directly from interleaved operators (one
-    # sparse-dense product, one sparse scatter): the same as the full matrix restricted, in both
-    # precisions and for the schemes whose load has one or two parts
+    # sparse-dense product, one sparse scatter). This checks the indexing of that assembly (the
+    # matrix's content is checked against finite differences by
+    # test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences): in double precision the restricted
+    # assembly sums the same terms in the same order, so it is bit for bit the full matrix
+    # restricted; in single precision it differs by the float32 inverse and products (measured
+    # 1.7e-7 of the largest entry for both schemes; bound 1e-6, ~16 float32 epsilons)
     from solver.fluid import jacobians
 
     for scheme in ("split_te", "cubic_te"):
         I = _started(small("FFFF", R1=0.3, T0=0.3, sigma=0.05, t_end=20.0, panel_scheme=scheme),
                      1.0)
         args = (I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, 1.0)
-        full = jacobians.jacobian(*args)
-        for dtype, tol in ((np.float64, 1e-13), (np.float32, 1e-5)):
-            sub = jacobians.jacobian(*args, dofs=I.free, dtype=dtype)
-            assert sub.dtype == dtype and sub.shape == (I.free.size, I.free.size)
-            ref = full[np.ix_(I.free, I.free)]
-            assert np.abs(sub - ref).max() <= tol * np.abs(ref).max()
+        ref = jacobians.jacobian(*args)[np.ix_(I.free, I.free)]
+        sub = jacobians.jacobian(*args, dofs=I.free)
+        assert sub.shape == ref.shape and np.array_equal(sub, ref)
+        sub32 = jacobians.jacobian(*args, dofs=I.free, dtype=np.float32)
+        assert sub32.dtype == np.float32
+        assert np.abs(sub32 - ref).max() <= 1e-6 * np.abs(ref).max()
 
 
 def test_a_step_the_approximate_jacobian_cannot_take_goes_through_by_finite_differences(monkeypatch):

@@ -397,10 +397,10 @@ class VortexLattice:
                 cache["u_w"] = u_w
         t3 = tm()
         K2 = K.reshape(N, N, 3)
+        A = bs.normal_component(nrm, K2)  # one pass; 3-5x faster than einsum's BLAS path
         u_ext = u_w - v_c
         u_ext[:, 0] += U
         rhs = -np.einsum("pk,pk->p", nrm, u_ext)
-        A = bs.normal_component(nrm, K2)  # one pass; 3-5x faster than einsum's BLAS path
         guess, sweeps = None, MAX_REFINE
         if cache is not None:
             if "gamma" in cache:
