@@ -267,11 +267,12 @@ def test_predictor_is_exact_to_its_order_and_falls_back_to_order_two_after_a_ste
 def test_higher_order_predictor_changes_only_where_the_iteration_starts():
     """The default predictor_order (4) against 2, coupled, through the skewed start (8 x 8,
     t <= 6). At tol 1e-8 with the flow recomputed at every iterate (fluid_update="iterate") both
-    converge to the same steps: measured 1.2e-10 apart in z, the tolerance's level. With the
+    converge to the same steps: measured 4.7e-10 apart in z (1.2e-10 before solver 0.6's
+    refactorization rules), the tolerance's level. With the
     default per-step flow (body influence frozen at the predictor's surface) the answer moves by
     that freezing's own error, which the better guess makes smaller (measured max|z - z_iterate|
     3.3e-5 with order 2, 4.0e-6 with order 4, max|z| 0.16). At the default tol 1e-4 it takes
-    fewer iterations (measured 3.0 against 4.0 a step for t > 2)."""
+    fewer iterations (measured 3.0 against 3.9 a step for t > 2; 4.0 before solver 0.6)."""
     base = dict(bc="FFFF", ic="skewed", R1=10**0.5, T0=10**-0.3, n_chord=8, n_span=8,
                 t_end=6.0, output_every=5)
     assert Case(**base).predictor_order == 4
