@@ -55,7 +55,7 @@ def main():
         return table(a.files)
     out = open_out(a.out)
     if a.part == "spectrum":
-        return spectrum(a.c or [0.0, 0.5, 1.0], out)
+        return spectrum(a.c or [0.0, 0.5, 1.0], out, a.scheme)
     if a.part == "directions":
         for nc, ns in ((32, 16), (32, 32), (32, 64), (32, 128), (12, 64), (16, 64), (24, 64),
                        (48, 64)):
@@ -65,9 +65,9 @@ def main():
                   "n_span": ns, "growth_rate": float(df.growth_rate.iloc[0])}, out)
         return None
     if a.part == "startups":
-        return startups(a.c or [0.0, 0.5, 1.0], out)
+        return startups(a.c or [0.0, 0.5, 1.0], out, a.scheme)
     if a.part == "quicklook":
-        return quicklook(a.c or [0.5], a.n or [20, 10], out)
+        return quicklook(a.c or [0.5], a.n or [20, 10], out, a.scheme)
     if a.part == "thresholds":
         for bc in a.bc:
             for chi in a.chi:
@@ -93,7 +93,7 @@ def main():
                           "wall_s": round(time.perf_counter() - t, 2)}, out)
 
 
-def spectrum(cs, out) -> None:
+def spectrum(cs, out, scheme="split_te") -> None:
     """The engine's three leading modes at 1.25, 2 and 4 T0* (FFFF, R1 = 1 and 0.1, n x n
     panels, n = 8, 16): growth rate, angular frequency, and the mode's chordwise roughness at
     midspan (max |second difference| / max |z|; a node-to-node sawtooth gives ~4)."""
@@ -103,14 +103,16 @@ def spectrum(cs, out) -> None:
 
     for n in (8, 16):
         for c in cs:
-            base = Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=n, chord_clustering=c)
+            base = Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=n, chord_clustering=c,
+                        panel_scheme=scheme)
             Ts = divergence_threshold(base)[0]
             for R1 in (1.0, 0.1):
                 for f in (1.25, 2.0, 4.0):
                     ds = mode_shapes(base.replace(R1=R1, T0=f * Ts), k=3)
                     for m in range(min(3, ds.sizes["mode"])):
                         z = (ds.z_real.values[m] + 1j * ds.z_imag.values[m])[:, n // 2]
-                        emit({"part": "spectrum", "n": n, "c": c, "R1": R1, "T0_over_T0star": f,
+                        emit({"part": "spectrum", "n": n, "c": c, "scheme": scheme, "R1": R1,
+                              "T0_over_T0star": f,
                               "mode": m, "growth_rate": float(ds.growth_rate[m]),
                               "frequency": float(ds.frequency[m]),
                               "roughness": float(np.abs(np.diff(z, 2)).max() / np.abs(z).max())},
@@ -122,7 +124,7 @@ STARTUPS = {"chi2 hump": dict(bc="FFFF", chi=2.0, R1=1.0, T0=10**-0.3),
             "fig5 R1=10": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5)}
 
 
-def startups(cs, out) -> None:
+def startups(cs, out, scheme="split_te") -> None:
     import numpy as np
 
     from solver import simulate
@@ -131,8 +133,9 @@ def startups(cs, out) -> None:
         for name, kw in STARTUPS.items():
             t = time.perf_counter()
             ds = simulate(Case(ic="skewed", n_chord=20, n_span=40, t_end=12.0,
-                               chord_clustering=c, **kw))
-            emit({"part": "startup", "case": name, "c": c, "status": ds.attrs["status"],
+                               chord_clustering=c, panel_scheme=scheme, **kw))
+            emit({"part": "startup", "case": name, "c": c, "scheme": scheme,
+                  "status": ds.attrs["status"],
                   "t_reached": ds.attrs["t_reached"], "reason": ds.attrs.get("reason", ""),
                   "compressed_time": ds.attrs.get("compressed_time"),
                   "compressed_min": ds.attrs.get("compressed_min"),
@@ -152,13 +155,13 @@ def _quicklook_run(args):
     from solver import simulate
     from solver.study.outcomes import classify
 
-    c, n, kw = args
+    c, n, kw, scheme = args
     t = time.perf_counter()
     ds = simulate(Case(bc="FFFF", chi=1.0, nu=0.0, ic="symmetric", n_chord=n,
                        n_span=n if n <= 10 else 2 * n, t_end=80.0, tol=1e-4, output_every=4,
-                       chord_clustering=c, **kw))
+                       chord_clustering=c, panel_scheme=scheme, **kw))
     row = classify(ds)
-    return {"part": "quicklook", "c": c, "n_chord": n, "n_span": n if n <= 10 else 2 * n,
+    return {"part": "quicklook", "c": c, "scheme": scheme, "n_chord": n, "n_span": n if n <= 10 else 2 * n,
             "R1": kw["R1"], "log10_T0": round(float(np.log10(kw["T0"])), 6),
             **{k: ds.attrs.get(k) for k in ("status", "reason", "t_reached", "compressed_time",
                                             "compressed_min")},
@@ -168,11 +171,11 @@ def _quicklook_run(args):
             "wall_s": round(time.perf_counter() - t, 1)}
 
 
-def quicklook(cs, ns, out) -> None:
+def quicklook(cs, ns, out, scheme="split_te") -> None:
     """The quick look's six FFFF mosaic cells at n x n (n <= 10) or n x 2n panels, two at a time."""
     from concurrent.futures import ProcessPoolExecutor
 
-    jobs = [(c, n, kw) for c in cs for n in ns for kw in QUICKLOOK]
+    jobs = [(c, n, kw, scheme) for c in cs for n in ns for kw in QUICKLOOK]
     with ProcessPoolExecutor(2) as pool:
         for res in pool.map(_quicklook_run, jobs):
             emit(res, out)

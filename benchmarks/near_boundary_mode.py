@@ -25,17 +25,18 @@ def main():
     ap.add_argument("--n-span", type=int, default=None, help="fixed spanwise panels")
     ap.add_argument("--max-frequency", type=float, default=2.0)
     ap.add_argument("--clustering", type=float, default=0.0, help="Case.chord_clustering")
+    ap.add_argument("--scheme", default="split_te", help="Case.panel_scheme")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
     for n in a.n:
         c = Case(bc=a.bc, R1=a.R1, T0=10**a.log_T0, n_chord=n, n_span=a.n_span or int(round(a.span_factor * n)),
-                 chord_clustering=a.clustering)
+                 chord_clustering=a.clustering, panel_scheme=a.scheme)
         t0 = time.perf_counter()
         df = modes(c, k=4, max_frequency=a.max_frequency)
         osc = df[~df.real]
         res = {"bc": a.bc, "R1": a.R1, "log10_T0": a.log_T0, "n": f"{c.n_chord} x {c.n_span}",
-               "chord_clustering": a.clustering,
+               "chord_clustering": a.clustering, "scheme": a.scheme,
                "leading": [float(df.growth_rate.iloc[0]), float(df.frequency.iloc[0])],
                "oscillatory": [float(osc.growth_rate.iloc[0]), float(osc.frequency.iloc[0]),
                                bool(osc.symmetric.iloc[0])] if len(osc) else None,

@@ -36,7 +36,7 @@ STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
-PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
+PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te", "split_ring")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
@@ -46,8 +46,10 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting"), 6 = the refactorization
 #: rules of solver 0.6 (a U change of 10 %, not 0.1 %; no refactorization where the factor's own
 #: step needed as many iterations) and its single-precision Jacobian assembled in another order
-#: (answers move within the iteration tolerance; benchmarks/RESULTS.md "Tenth sitting")
-DEFAULTS_REVISION = 6
+#: (answers move within the iteration tolerance; benchmarks/RESULTS.md "Tenth sitting"), 7 =
+#: panel_scheme "split_ring" (solver 0.7: the unsteady load on the rings' areas,
+#: docs/fidelity.md "The unsteady load on the ring's area")
+DEFAULTS_REVISION = 7
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
 #: on it gains no iterations (benchmarks/RESULTS.md, "Eighth sitting")
 MAX_PREDICTOR_ORDER = 8
@@ -94,8 +96,12 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_te"``
-            (default: cubic chordwise interpolation of the nodes to the collocation points for
+            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_ring"``
+            (default since solver 0.7: as "split_te", with the unsteady and spanwise parts of the
+            pressure weighted by the area of the ring they act on, not the panel's: the
+            first-order error of the unsteady aerodynamic force on clustered nodes removed,
+            growth rates at order ~1.9), ``"split_te"`` (the default of solver 0.2-0.6: cubic
+            chordwise interpolation of the nodes to the collocation points for
             positions, slopes and velocities, quadratic at the trailing-edge panel, the two tip
             lines inset by 1/4 panel; the pressure's unsteady part at the collocation point, back
             through the transpose of that interpolation, its chordwise convective part on the
@@ -174,7 +180,7 @@ class Case:
     wake_coarsening: float = 0.1
     wake_near: float = 2.0
     fluid_update: str = "per_step"
-    panel_scheme: str = "split_te"
+    panel_scheme: str = "split_ring"
     chord_clustering: float = 0.5
     pressure: str = "bernoulli"
     tol: float = 1e-4
@@ -328,8 +334,8 @@ def _validate(c: Case) -> None:
     _choice(c, "fluid_update", FLUID_UPDATES)
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     _choice(c, "pressure", PRESSURE_FORMS)
-    if c.pressure == "te_zero" and c.panel_scheme == "split_te":
-        _fail("pressure", c.pressure, "'bernoulli' with panel_scheme 'split_te' (which applies the "
+    if c.pressure == "te_zero" and c.panel_scheme in ("split_te", "split_ring"):
+        _fail("pressure", c.pressure, f"'bernoulli' with panel_scheme {c.panel_scheme!r} (which applies the "
               "pressure's two parts at two points; use e.g. panel_scheme='cubic_te' for 'te_zero')")
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")

@@ -296,8 +296,8 @@ class LinearStep(_MapState):
     the membrane stiffness at the flat pre-strained state (T0c L_c + T0s L_s), A0 the flat body
     influence (n = e_z; the implicit Kutta ring, U dt/2 long, folded into the trailing-edge
     column), S and G1 the stencil's node -> collocation value and d/dalpha1 operators (n_x =
-    -d1 z), Pa the load distribution times the panel areas (times lattice.te_matrix with
-    pressure "te_zero"), Dc the chordwise difference of the
+    -d1 z), Pa the load distribution times the panel areas (split_ring: the rings' areas,
+    Stencil.ring; times lattice.te_matrix with pressure "te_zero"), Dc the chordwise difference of the
     pressure formula over dc (q1 = U = 1 at the flat state; the spanwise and the normal-turning
     terms are of second order since [p] = 0 there), and w(W) the z velocity at the collocation
     points of the committed wake rows W, by the lattice's own wake layout and kernel
@@ -380,7 +380,9 @@ class LinearStep(_MapState):
         S, G1 = fl.colloc_operators(np.eye(Nn).reshape(nc + 1, ns + 1, Nn))
         self.S, self.G1 = (sp.csr_matrix(M[:, self.free_z]) for M in (S, G1))
         P = fl.stencil.matrix("distribute")
-        self.Pa = (P[self.free_z] @ sp.diags(geo.area.reshape(N))).tocsr()
+        # the unsteady and spanwise parts on the ring's area (split_ring: Stencil.ring)
+        area_u = (geo.area * fl.stencil.ring[:, None]).reshape(N)
+        self.Pa = (P[self.free_z] @ sp.diags(area_u)).tocsr()
         if fl.pressure == "te_zero":  # [p] minus its trailing-edge value (Case.pressure)
             from .fluid.lattice import te_matrix
 
@@ -639,6 +641,23 @@ class LinearStep(_MapState):
             pp = mir["panel"]
             ok = ok and np.abs(self.A0[np.ix_(pp, pp)] - self.A0).max() <= rtol * np.abs(self.A0).max()
         return bool(ok)
+
+    def aero_force(self, z: np.ndarray, s: complex) -> tuple[complex, complex]:
+        """The generalized aerodynamic force of the prescribed motion z exp(s t) of the flat
+        membrane (z on the free z nodes, ``free_z``; s in 1 / time), as the time stepper's
+        discretization sees it at mu = exp(s dt): the flow's rows of T(mu) solved for the ring
+        strengths, then z . f with f the nodal z load per unit amplitude (the membrane rows
+        read m z'' + K z = f; f = Pa gdot + Pc Dc Gamma). Returned as (Qa, Qc): the part of the
+        unsteady and spanwise pressure terms (d Gamma/dt on the ring, Pa) and the part of the
+        chordwise convective term (on the bound vortex, Pc). benchmarks/ring_load.py."""
+        if self.fluid is None:
+            raise ValueError("no flow in vacuo (fluid='none')")
+        sig = np.exp(complex(s) * self.dt)
+        ck, _, cb = self._coefficients(sig)
+        Mgg = ck * self.A0.astype(complex)
+        Mgg[:, self.te] += self.B(sig)
+        G = np.linalg.solve(Mgg, (ck * self.G1 + cb * self.S) @ z)
+        return complex(z @ (self.Pa @ G)) * cb / ck, complex(z @ (self.Pc @ (self.Dc @ G)))
 
     # ----- eigenvalues --------------------------------------------------------------------------
     def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,

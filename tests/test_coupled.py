@@ -254,10 +254,11 @@ def test_growth_rate_converges_under_panel_refinement():
 # tangential velocity times the bound vorticity - weigh on all panels; quasi-Newton then takes 6
 # instead of 4 iterations at this state); split_te 0.043 (uniform nodes: 0.0076, 0.20, 0.030;
 # split_te 0.036 before the convective load moved to the bound vortex's own line, normal and
-# q1); bounds twice the measured
+# q1); split_ring 0.037 (its unsteady load on the rings' areas); bounds twice the measured
 @pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.037),
                                                    ("te_zero", "cubic_te", 0.4),
-                                                   ("bernoulli", "split_te", 0.09)])
+                                                   ("bernoulli", "split_te", 0.09),
+                                                   ("bernoulli", "split_ring", 0.075)])
 def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme,
                                                                               bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.

@@ -37,7 +37,7 @@ def case8(bc="FFFF", **kw):
 @pytest.mark.parametrize("bc,bending,pressure,scheme", [
     ("FFFF", 0.0, "bernoulli", "cubic_te"), ("FRFR", 0.0, "bernoulli", "cubic_te"),
     ("FFFF", 0.01, "bernoulli", "cubic_te"), ("FFFF", 0.0, "te_zero", "cubic_te"),
-    ("FRFR", 0.0, "bernoulli", "split_te")])
+    ("FRFR", 0.0, "bernoulli", "split_te"), ("FFFF", 0.0, "bernoulli", "split_ring")])
 def test_assembled_map_equals_the_actual_step(bc, bending, pressure, scheme):
     c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure,
               panel_scheme=scheme)
@@ -182,11 +182,14 @@ def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
 
 
 @pytest.mark.parametrize("kw, window, wake_mode", [
-    # growing divergence, FFFF (T0* = 0.5387 at 8 x 8; leading 0.16015, next symmetric 0.0015
-    # at 1.78)
+    # growth next to the divergence threshold, FFFF (T0* = 0.5387 at 8 x 8): a slow
+    # oscillation, 0.05100 at angular frequency 0.0643 (split_te 0.05828 at 0.0570), next
+    # symmetric +0.0390 at 2.80
     (dict(bc="FFFF", R1=3.0, T0=0.535), (5.0, 28.0), "lumped"),
-    # growing divergence, FRFR (T0* = 0.8420; 0.10031, next symmetric 0.0018 at 2.93)
-    (dict(bc="FRFR", R1=3.0, T0=0.83), (10.0, 40.0), "lumped"),
+    # growing divergence, FRFR (T0* = 0.8420 at 8 x 8; split_ring: 0.12221, next symmetric
+    # +0.0290 at 3.63; at T0 = 0.83 the leading 0.0496 (split_te 0.0578) is too close to that
+    # weakly growing mode for the window)
+    (dict(bc="FRFR", R1=3.0, T0=0.81), (10.0, 35.0), "lumped"),
     # an oscillatory mode (light membrane above its flutter boundary: -0.03171 at 2.0626, next
     # symmetric -0.45). It decays, so the time
     # domain runs with the far ring truncated: with the lumped far ring, the ring carries the

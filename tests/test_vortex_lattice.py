@@ -164,7 +164,10 @@ def test_impulsive_start_lift_history():
     # (added-mass spike, first-order dGamma/dt), -2.81 (the BDF2 echo of the jump), then 0.908
     # falling to a minimum 0.862 at t = 1.0 (the discrete start-up dip, see the Wagner test) and a
     # monotone rise to 0.998 at t = 40 (the starting vortex is then 40 half-chords away); the
-    # bilinear scheme: 9.08, -3.00, 0.916, 0.869 at t = 0.9, 0.998.
+    # bilinear scheme: 9.08, -3.00, 0.916, 0.869 at t = 0.9, 0.998. The default schemes on
+    # half-cosine nodes: split_te 7.45, -2.25, dip 0.813 at t = 0.7; split_ring (the unsteady
+    # load on the rings' areas) 7.13, -2.23, dip 0.779 at t = 0.5; both 0.998 at t = 40. The
+    # dip lies above the 2-D (Wagner) value, as a finite span's start does (next tests).
     c = Case(membrane="prescribed", chi=8.0, n_chord=4, n_span=16, dt=0.1, t_end=40.0,
              wake_length=40.0, alpha_deg=5.0)
     ds = run_prescribed(c)
@@ -172,7 +175,7 @@ def test_impulsive_start_lift_history():
     r, t = ds.cl.values / steady, ds.t.values
     assert r[0] > 5  # added-mass spike
     k = 2 + int(np.argmin(r[2:]))
-    assert t[k] < 1.5 and r[k] > 0.8
+    assert t[k] < 1.5 and wagner_jones(t[k]) < r[k] < 1.0
     assert np.all(np.diff(r[k:]) > 0)
     assert 0.995 < r[-1] < 1.0
 
@@ -325,7 +328,7 @@ def test_wake_bookkeeping_ramped_stream():
 
 
 @pytest.mark.parametrize("pressure,scheme", [("bernoulli", "cubic_te"), ("te_zero", "cubic_te"),
-                                             ("bernoulli", "split_te")])
+                                             ("bernoulli", "split_te"), ("bernoulli", "split_ring")])
 @pytest.mark.parametrize("committed", [0, 2])
 def test_flat_z_jacobian_matches_finite_differences(committed, pressure, scheme):
     nc, ns, chi, dt, U = 4, 3, 0.8, 0.05, 1.0
@@ -471,7 +474,7 @@ def test_no_fluid_object_for_in_vacuo_cases():
 # ----- load transfer: energy consistency of every scheme --------------------------------------
 
 
-@pytest.mark.parametrize("scheme", ["split_te", "cubic_te", "bound_cubic", "cubic"])
+@pytest.mark.parametrize("scheme", ["split_te", "split_ring", "cubic_te", "bound_cubic", "cubic"])
 def test_load_transfer_is_the_adjoint_of_the_interpolation_to_its_load_point(scheme):
     """Power of the nodal loads = power of the panel loads at the velocities of the points where
     they act (collocation point, or bound vortex for split_te's convective part and for

@@ -129,7 +129,7 @@ def distribute_to_nodes(f_panel):
 
 
 #: panel schemes (``VortexLattice(scheme=...)``, ``Case.panel_scheme``)
-SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te")
+SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te", "split_ring")
 #: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
 TIP_INSET = 0.25
 #: (kinematics, load point, tip inset, interpolation order of the trailing-edge panel) of each
@@ -138,13 +138,14 @@ _PARTS = {"cubic_te": ("cubic", "colloc", TIP_INSET, 2),
           "cubic": ("cubic", "colloc", TIP_INSET, None),
           "bound_cubic": ("cubic", "bound", TIP_INSET, None),
           "bilinear": ("bilinear", "colloc", 0.0, None),
-          "split_te": ("cubic", "split", TIP_INSET, 2)}
+          "split_te": ("cubic", "split", TIP_INSET, 2),
+          "split_ring": ("cubic", "split", TIP_INSET, 2)}
 #: where the wake's first line (the last ring's trailing segment) sits behind the trailing
 #: edge, in panel lengths h1: the classic lattice's quarter panel, or (split_te) the trailing
 #: edge itself, where the continuum sheds its vorticity (the steady problem is the same: that
 #: line carries no vorticity in steady flow; in unsteady flow the quarter panel is an O(h)
 #: error of the aerodynamic damping, docs/fidelity.md)
-WAKE_OFFSET = {"split_te": 0.0}
+WAKE_OFFSET = {"split_te": 0.0, "split_ring": 0.0}
 
 
 def wake_offset(scheme: str) -> float:
@@ -226,7 +227,7 @@ class Stencil:
     short-wave flutter above T0* (FFFF, R1 = 1, 1.25 T0* grows at 8 x 8 and 16 x 16): for the
     linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
 
-    ``"split_te"`` (the Case default): as "cubic_te", with the wake's first line on the trailing
+    ``"split_te"`` (the Case default of solver 0.2-0.6): as "cubic_te", with the wake's first line on the trailing
     edge (not a quarter panel behind it: ``wake_offset``), and the pressure's two parts acting
     where they live: the unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
     collocation point) through the transpose of the kinematic interpolation as in "cubic_te",
@@ -241,6 +242,15 @@ class Stencil:
     "cubic_te" and "bound_cubic" misplaces one of the two by h/2: the first-order error of the
     aerodynamic stiffness (cubic_te) or damping (bound_cubic) of smooth modes
     (docs/fidelity.md).
+
+    ``"split_ring"`` (the Case default since solver 0.7): as "split_te", with the unsteady and spanwise parts weighted by the area of
+    the ring they live on instead of the panel's (``ring``). Ring i spans from its bound vortex
+    (x_i + h_i/4) to the next one (x_{i+1} + h_{i+1}/4), the last one to the trailing edge, so
+    its area is (3/4 h_i + 1/4 h_{i+1}) h2 (the last 3/4 h h2), and the leading quarter panel,
+    where the potential jump is 0, carries none. The panel's area h_i h2 misplaces that part of
+    the load by O(h) wherever h varies: a first-order error of the unsteady aerodynamic force on
+    clustered nodes (docs/fidelity.md, "The unsteady load on the ring's area"). About the flat
+    state at rest and in steady flow the two are the same.
     """
 
     def __init__(self, nc: int, ns: int, scheme: str, alpha1=None):
@@ -273,6 +283,12 @@ class Stencil:
         b_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
         b_val = np.tile([0.75, 0.25], (nc, 1))
         self.split = load == "split"
+        #: per panel row, the share of the panel's area that weights the unsteady and spanwise
+        #: parts of the load (split_ring: the ring's area / the panel's; else 1)
+        self.ring = np.ones(nc)
+        if scheme == "split_ring" and nc > 1:
+            self.ring[:-1] = 0.75 + 0.25 * h[1:] / h[:-1]
+            self.ring[-1] = 0.75
         if load in ("colloc", "split"):
             self.l_idx, self.l_val = self.c_idx, self.c_val
         else:

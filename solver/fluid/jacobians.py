@@ -41,7 +41,8 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     unsteady = (c_gam / dt) * dG
     conv = U * d1 / geo.dc[..., None]
     if fl.stencil.split:  # split_te: the convective part on the bound vortex
-        return (fl.stencil.distribute(geo.area[..., None] * unsteady)
+        ring = fl.stencil.ring[:, None, None]
+        return (fl.stencil.distribute(ring * geo.area[..., None] * unsteady)
                 + fl.stencil.distribute_bound(geo.area[..., None] * conv)).reshape(Nn, Nn)
     dp = (unsteady + conv).reshape(N, Nn)
     if fl.pressure == "te_zero":
@@ -160,7 +161,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     LcAinv = np.asarray(Lc @ Ainv) if split else None
     P = fl.stencil.matrix("distribute")
     PB = fl.stencil.matrix("distribute_bound") if split else None
-    an = (geo.area[..., None] * geo.normal).reshape(N, 3)
+    # the unsteady and spanwise parts on the ring's area (split_ring; Stencil.ring)
+    an = ((geo.area * fl.stencil.ring[:, None])[..., None] * geo.normal).reshape(N, 3)
     anb = geo.bound_an.reshape(N, 3) if split else None
     tau1, tau2 = geo.tau1.reshape(N, 3), geo.tau2.reshape(N, 3)
     dofs = np.arange(3 * Nn) if dofs is None else np.asarray(dofs)

@@ -27,7 +27,9 @@ Conventions (owned by this module)
   (variable-step) second-order backward difference over the committed history,
   (3 Gamma_n - 4 Gamma_{n-1} + Gamma_{n-2}) / (2 dt) for equal steps, first order at the first
   step. The history starts from Gamma = 0 (fluid at rest) at ``t0``.
-* Loads: panel force F_ij = -[p]_ij n_ij A_ij to the nodes (:func:`~.geometry.distribute_to_nodes`):
+* Loads: panel force F_ij = -[p]_ij n_ij A_ij to the nodes (:func:`~.geometry.distribute_to_nodes`;
+  split_te and split_ring: the chordwise convective part on the bound vortex, and with
+  split_ring the unsteady and spanwise parts on the ring's area, ``Stencil.ring``):
   ``force`` has shape (nc+1, ns+1, 3). ``lift`` is the total z force and
   cl = lift / (U^2/2 * 4 chi) (planform area 2 x 2 chi).
 
@@ -196,8 +198,8 @@ class VortexLattice:
             raise ValueError("need wake_coarsening >= 0 and wake_near >= 0")
         if pressure not in PRESSURE_FORMS:
             raise ValueError(f"pressure {pressure!r} is invalid: allowed {PRESSURE_FORMS}")
-        if pressure == "te_zero" and scheme == "split_te":
-            raise ValueError("pressure 'te_zero' is not available with scheme 'split_te'")
+        if pressure == "te_zero" and scheme in ("split_te", "split_ring"):
+            raise ValueError(f"pressure 'te_zero' is not available with scheme {scheme!r}")
         self.pressure = pressure
         self.update = update
         self.wake_coarsening = float(wake_coarsening)
@@ -429,7 +431,7 @@ class VortexLattice:
             w_last, w_prev = te_weights(self.scheme)
             dp = dp - (w_last * dp[-1] + w_prev * (dp[-2] if nc > 1 else dp[-1]))[None, :]
         if self.stencil.split:  # split_te: the convective part on the bound vortex
-            an = geo.area[..., None] * geo.normal
+            an = (geo.area * self.stencil.ring[:, None])[..., None] * geo.normal
             force = (self.stencil.distribute(-(dp + conv)[..., None] * an)
                      + self.stencil.distribute_bound(conv[..., None] * geo.bound_an))
         else:

@@ -108,7 +108,7 @@ $defs:
       wake_coarsening: {$ref: "#/$defs/nonnegative"}
       wake_near: {$ref: "#/$defs/nonnegative"}
       fluid_update: {enum: [per_step, wake_per_step, iterate]}
-      panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear, split_te]}
+      panel_scheme: {enum: [cubic_te, cubic, bound_cubic, bilinear, split_te, split_ring]}
       chord_clustering: {type: number, minimum: 0, maximum: 1}
       pressure: {enum: [bernoulli, te_zero]}
       tol: {$ref: "#/$defs/positive"}
