@@ -33,6 +33,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--c", nargs="*", type=float, default=[0.5], help="chord_clustering values")
     ap.add_argument("--n", default="20x40")
+    ap.add_argument("--scheme", default=Case.panel_scheme, help="Case.panel_scheme")
     ap.add_argument("--out", default=None, help="JSON-lines file to append the results to")
     a = ap.parse_args()
     nc, ns = (int(x) for x in a.n.split("x"))
@@ -43,8 +44,9 @@ def main():
             for lt in LOG_T0:
                 t = time.perf_counter()
                 rec, flow = point(Case(bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**lt, n_chord=nc,
-                                       n_span=ns, chord_clustering=c), flow)
-                emit({"c": c, "n": a.n, "log10_R1": round(math.log10(R1), 3), "log10_T0": lt,
+                                       n_span=ns, chord_clustering=c, panel_scheme=a.scheme),
+                                  flow)
+                emit({"c": c, "scheme": a.scheme, "n": a.n, "log10_R1": round(math.log10(R1), 3), "log10_T0": lt,
                       "type": rec["type"], "growth_rate": round(rec["growth_rate"], 5),
                       "frequency": round(rec["frequency"], 4), "symmetric": rec["symmetric"],
                       "holds": holds(lt, rec),

@@ -135,6 +135,8 @@ def table(paths) -> None:
         print(f"\n{name}:\n\n| scheme | c | " + " | ".join(
             sorted({r["n"] for r in growth if r["case"] == name},
                    key=lambda x: int(x.split()[0]))) + " | observed orders | wall s (finest) |")
+        n_cols = len({r["n"] for r in growth if r["case"] == name})
+        print("|---" * (n_cols + 4) + "|")
         for sch, c in sorted({(r["scheme"], r["c"]) for r in growth if r["case"] == name}):
             sel = sorted((r for r in growth if (r["case"], r["scheme"], r["c"]) == (name, sch, c)),
                          key=lambda r: r["n_chord"])

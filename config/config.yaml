@@ -1,8 +1,10 @@
 # Embedded default sweep: a reduced version of every figure type of the paper at coarse resolution,
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
-# Lattice: the Case default, `split_te` on chordwise nodes clustered 0.5 toward both edges
-# (solver 0.3; docs/fidelity.md): at 10 x 10 its divergence thresholds are FFFF 0.5275 =
+# Lattice: the Case default, `split_ring` on chordwise nodes clustered 0.5 toward both edges
+# (solver 0.7; the same thresholds as split_te, growth rates at second order: docs/fidelity.md
+# "The unsteady load on the ring's area"; its FFFF mosaic at 10 x 10 has the 20 x 40 class in
+# all 6 cells): at 10 x 10 its divergence thresholds are FFFF 0.5275 =
 # 10^-0.278 and FRFR 0.836, +0.35 % and -0.73 % off the converged 0.526 = 10^-0.279 and 0.842
 # (uniform nodes, solver 0.2: 0.535 and 0.842, +1.8 % and +0.02 %; the former `cubic` of this
 # config: 0.509 and 0.784, -3.2 % and -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's

@@ -278,8 +278,7 @@ scenes:
     description: >-
       Fig. 19: stability and instability type (divergence / flutter / both), FFFF and FRFR,
       nu = 0 and 0.5, chi = 1, 2, 4; leading eigenvalues of the linearized time stepper
-      (split_te lattice: docs/fidelity.md)
-    fixed: {panel_scheme: split_te}
+      (the default split_ring lattice: docs/fidelity.md)
     axes:
       bc: [FFFF, FRFR]
       nu: [0.0, 0.5]
@@ -291,8 +290,7 @@ scenes:
   # appendix's cases; the scan's sign changes root-found to 1e-4 in log10 T0
   fig19_boundary:
     kind: stability_boundary
-    description: "Appendix: critical T0 against R1, FFFF and FRFR, nu = 0 and 0.5, chi = 1, 2, 4 (split_te)"
-    fixed: {panel_scheme: split_te}
+    description: "Appendix: critical T0 against R1, FFFF and FRFR, nu = 0 and 0.5, chi = 1, 2, 4 (split_ring)"
     axes:
       bc: [FFFF, FRFR]
       nu: [0.0, 0.5]
