@@ -222,7 +222,7 @@ def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
     T_short = divergence_threshold(c, far=extent)[0]
     T_inf = divergence_threshold(c)[0]
     rates = []
-    for f in (1 - 1e-3, 1.0, 1 + 1e-3):
+    for f in (1 - 1e-4, 1.0, 1 + 1e-4):
         # max_frequency 0: the real axis' disk only
         df = modes(c.replace(T0=f * T_short), k=6, max_frequency=0.0)
         g = df[df.real].growth_rate.values
@@ -232,7 +232,9 @@ def test_zero_frequency_crossing_is_the_divergence_threshold(bc):
     # FRFR +0.0024, 3e-11, -0.0025): growth below T0*, decay above. With the default split_te
     # -0.0038, -4e-11, +0.0040: there this root is s = -K/C of a real pair with a negative
     # aerodynamic damping C (its partner -C/M = +0.19 is the growing divergence root; both from
-    # the flutter pair)
+    # the flutter pair). At 1 -/+ 1e-4 T0* with the default split_ring: FFFF -0.00046, -3e-11,
+    # +0.00047; FRFR -0.00189, -1.5e-10, +0.00211 (there the pair meets its partner, +0.035 at
+    # T0*, and turns complex before 1.001 T0*: hence the 1e-4 steps)
     assert rates[0] * rates[2] < 0
     assert abs(rates[1]) < 1e-4 * min(abs(rates[0]), abs(rates[2]))
     # the finite explicit wake: measured -1.8e-4 (FFFF and FRFR at wake_length = 20)
