@@ -46,7 +46,8 @@ def main():
                 rec, flow = point(Case(bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**lt, n_chord=nc,
                                        n_span=ns, chord_clustering=c, panel_scheme=a.scheme),
                                   flow)
-                emit({"c": c, "scheme": a.scheme, "n": a.n, "log10_R1": round(math.log10(R1), 3), "log10_T0": lt,
+                emit({"c": c, "scheme": a.scheme, "n": a.n,
+                      "log10_R1": round(math.log10(R1), 3), "log10_T0": lt,
                       "type": rec["type"], "growth_rate": round(rec["growth_rate"], 5),
                       "frequency": round(rec["frequency"], 4), "symmetric": rec["symmetric"],
                       "holds": holds(lt, rec),

@@ -161,7 +161,8 @@ def _quicklook_run(args):
                        n_span=n if n <= 10 else 2 * n, t_end=80.0, tol=1e-4, output_every=4,
                        chord_clustering=c, panel_scheme=scheme, **kw))
     row = classify(ds)
-    return {"part": "quicklook", "c": c, "scheme": scheme, "n_chord": n, "n_span": n if n <= 10 else 2 * n,
+    return {"part": "quicklook", "c": c, "scheme": scheme, "n_chord": n,
+            "n_span": n if n <= 10 else 2 * n,
             "R1": kw["R1"], "log10_T0": round(float(np.log10(kw["T0"])), 6),
             **{k: ds.attrs.get(k) for k in ("status", "reason", "t_reached", "compressed_time",
                                             "compressed_min")},

@@ -27,6 +27,8 @@ import json
 import math
 from dataclasses import dataclass, fields
 
+from .fluid.geometry import SCHEMES as PANEL_SCHEMES, SPLIT_SCHEMES
+
 BCS = ("FFFF", "FRFR")
 ICS = ("skewed", "symmetric", "flat")
 FLUIDS = ("vortex_lattice", "none")
@@ -36,7 +38,6 @@ STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
-PANEL_SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te", "split_ring")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
@@ -334,9 +335,10 @@ def _validate(c: Case) -> None:
     _choice(c, "fluid_update", FLUID_UPDATES)
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     _choice(c, "pressure", PRESSURE_FORMS)
-    if c.pressure == "te_zero" and c.panel_scheme in ("split_te", "split_ring"):
-        _fail("pressure", c.pressure, f"'bernoulli' with panel_scheme {c.panel_scheme!r} (which applies the "
-              "pressure's two parts at two points; use e.g. panel_scheme='cubic_te' for 'te_zero')")
+    if c.pressure == "te_zero" and c.panel_scheme in SPLIT_SCHEMES:
+        _fail("pressure", c.pressure, f"'bernoulli' with panel_scheme {c.panel_scheme!r} (which "
+              "applies the pressure's two parts at two points; use e.g. panel_scheme='cubic_te' "
+              "for 'te_zero')")
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":

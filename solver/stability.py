@@ -297,8 +297,8 @@ class LinearStep(_MapState):
     influence (n = e_z; the implicit Kutta ring, U dt/2 long, folded into the trailing-edge
     column), S and G1 the stencil's node -> collocation value and d/dalpha1 operators (n_x =
     -d1 z), Pa the load distribution times the panel areas (split_ring: the rings' areas,
-    Stencil.ring; times lattice.te_matrix with pressure "te_zero"), Dc the chordwise difference of the
-    pressure formula over dc (q1 = U = 1 at the flat state; the spanwise and the normal-turning
+    Stencil.ring; times lattice.te_matrix with pressure "te_zero"), Dc the chordwise
+    difference of the pressure formula over dc (q1 = U = 1 at the flat state; the spanwise and the normal-turning
     terms are of second order since [p] = 0 there), and w(W) the z velocity at the collocation
     points of the committed wake rows W, by the lattice's own wake layout and kernel
     (:meth:`~solver.fluid.lattice.VortexLattice.wake_layout`, ``wake_velocity``: midpoint lines,
@@ -654,9 +654,8 @@ class LinearStep(_MapState):
             raise ValueError("no flow in vacuo (fluid='none')")
         sig = np.exp(complex(s) * self.dt)
         ck, _, cb = self._coefficients(sig)
-        Mgg = ck * self.A0.astype(complex)
-        Mgg[:, self.te] += self.B(sig)
-        G = np.linalg.solve(Mgg, (ck * self.G1 + cb * self.S) @ z)
+        _, _, Mgz, Mgg = self._blocks(sig)
+        G = np.linalg.solve(Mgg, -(Mgz @ z))
         return complex(z @ (self.Pa @ G)) * cb / ck, complex(z @ (self.Pc @ (self.Dc @ G)))
 
     # ----- eigenvalues --------------------------------------------------------------------------

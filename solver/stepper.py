@@ -25,8 +25,8 @@ The LU is reused across steps and refactored when a step needed many iterations 
 :data:`REFACTOR_ITERS` and more than the factor's own first step), when U changed by more than
 :data:`U_REFACTOR`, after a checkpoint (so that a resumed run retraces the uninterrupted one bit
 for bit), or when the iteration diverges; a step that reuses it puts the membrane's current
-elastic stiffness into H0 by one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`, :meth:`Factor.refresh`), since the
-elastic part is what makes the Jacobian age. ``solver="newton"`` refactors at every iteration
+elastic stiffness into H0 by one preconditioned Richardson sweep (:data:`ELASTIC_REFRESH`,
+:meth:`Factor.refresh`), since the elastic part is what makes the Jacobian age. ``solver="newton"`` refactors at every iteration
 instead (no Broyden).
 
 Convergence: max over free DOFs of |G| / (nodal area) <= tol * T_ref * max(max|z|, 1e-8), with

@@ -363,8 +363,8 @@ def test_large_deflection_jacobian_on_the_free_dofs_is_the_full_one_restricted()
     # jacobians.jacobian assembles J[dofs][:, dofs] directly from interleaved operators (one
     # sparse-dense product, one sparse scatter). This checks the indexing of that assembly (the
     # matrix's content is checked against finite differences by
-    # test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences): in double precision the restricted
-    # assembly sums the same terms in the same order, so it is bit for bit the full matrix
+    # test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences): in double
+    # precision the restricted assembly sums the same terms in the same order, so it is bit for bit the full matrix
     # restricted; in single precision it differs by the float32 inverse and products (measured
     # 1.7e-7 of the largest entry for both schemes; bound 1e-6, ~16 float32 epsilons)
     from solver.fluid import jacobians

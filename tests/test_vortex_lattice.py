@@ -328,7 +328,8 @@ def test_wake_bookkeeping_ramped_stream():
 
 
 @pytest.mark.parametrize("pressure,scheme", [("bernoulli", "cubic_te"), ("te_zero", "cubic_te"),
-                                             ("bernoulli", "split_te"), ("bernoulli", "split_ring")])
+                                             ("bernoulli", "split_te"),
+                                             ("bernoulli", "split_ring")])
 @pytest.mark.parametrize("committed", [0, 2])
 def test_flat_z_jacobian_matches_finite_differences(committed, pressure, scheme):
     nc, ns, chi, dt, U = 4, 3, 0.8, 0.05, 1.0

@@ -133,13 +133,17 @@ SCHEMES = ("cubic_te", "cubic", "bound_cubic", "bilinear", "split_te", "split_ri
 #: spanwise inset of the two tip lines of the lattice (fraction of the outermost panel width)
 TIP_INSET = 0.25
 #: (kinematics, load point, tip inset, interpolation order of the trailing-edge panel) of each
-#: scheme (None: the interior order, one-sided)
+#: scheme (None: the interior order, one-sided); load point "split": the convective part on the
+#: bound vortex, the rest at the collocation point; "split_ring": the same, the rest weighted by
+#: the ring's area (Stencil.ring)
 _PARTS = {"cubic_te": ("cubic", "colloc", TIP_INSET, 2),
           "cubic": ("cubic", "colloc", TIP_INSET, None),
           "bound_cubic": ("cubic", "bound", TIP_INSET, None),
           "bilinear": ("bilinear", "colloc", 0.0, None),
           "split_te": ("cubic", "split", TIP_INSET, 2),
-          "split_ring": ("cubic", "split", TIP_INSET, 2)}
+          "split_ring": ("cubic", "split_ring", TIP_INSET, 2)}
+#: the schemes whose convective load acts on the bound vortex (no "te_zero" pressure form)
+SPLIT_SCHEMES = tuple(k for k, v in _PARTS.items() if v[1] in ("split", "split_ring"))
 #: where the wake's first line (the last ring's trailing segment) sits behind the trailing
 #: edge, in panel lengths h1: the classic lattice's quarter panel, or (split_te) the trailing
 #: edge itself, where the continuum sheds its vorticity (the steady problem is the same: that
@@ -227,9 +231,9 @@ class Stencil:
     short-wave flutter above T0* (FFFF, R1 = 1, 1.25 T0* grows at 8 x 8 and 16 x 16): for the
     linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
 
-    ``"split_te"`` (the Case default of solver 0.2-0.6): as "cubic_te", with the wake's first line on the trailing
-    edge (not a quarter panel behind it: ``wake_offset``), and the pressure's two parts acting
-    where they live: the unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
+    ``"split_te"`` (the Case default of solver 0.2-0.6): as "cubic_te", with the wake's first
+    line on the trailing edge (not a quarter panel behind it: ``wake_offset``), and the
+    pressure's two parts acting where they live: the unsteady and spanwise parts (d Gamma/dt, the ring strength at the ring centre = the
     collocation point) through the transpose of the kinematic interpolation as in "cubic_te",
     the chordwise convective part (q1 times the bound vortex's strength) on the bound vortex
     (1/4 line) through the transpose of its linear interpolation (``distribute_bound``), with
@@ -243,8 +247,9 @@ class Stencil:
     aerodynamic stiffness (cubic_te) or damping (bound_cubic) of smooth modes
     (docs/fidelity.md).
 
-    ``"split_ring"`` (the Case default since solver 0.7): as "split_te", with the unsteady and spanwise parts weighted by the area of
-    the ring they live on instead of the panel's (``ring``). Ring i spans from its bound vortex
+    ``"split_ring"`` (the Case default since solver 0.7): as "split_te", with the unsteady and
+    spanwise parts weighted by the area of the ring they live on instead of the panel's
+    (``ring``). Ring i spans from its bound vortex
     (x_i + h_i/4) to the next one (x_{i+1} + h_{i+1}/4), the last one to the trailing edge, so
     its area is (3/4 h_i + 1/4 h_{i+1}) h2 (the last 3/4 h h2), and the leading quarter panel,
     where the potential jump is 0, carries none. The panel's area h_i h2 misplaces that part of
@@ -282,14 +287,14 @@ class Stencil:
         # bound vortex (1/4 line, linear between the panel's node rows)
         b_idx = np.stack([np.arange(nc), np.arange(nc) + 1], axis=1)
         b_val = np.tile([0.75, 0.25], (nc, 1))
-        self.split = load == "split"
+        self.split = load in ("split", "split_ring")
         #: per panel row, the share of the panel's area that weights the unsteady and spanwise
         #: parts of the load (split_ring: the ring's area / the panel's; else 1)
         self.ring = np.ones(nc)
-        if scheme == "split_ring" and nc > 1:
+        if load == "split_ring" and nc > 1:
             self.ring[:-1] = 0.75 + 0.25 * h[1:] / h[:-1]
             self.ring[-1] = 0.75
-        if load in ("colloc", "split"):
+        if load in ("colloc", "split", "split_ring"):
             self.l_idx, self.l_val = self.c_idx, self.c_val
         else:
             self.l_idx, self.l_val = b_idx, b_val

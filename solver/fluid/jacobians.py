@@ -120,8 +120,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     N x N inverse and sparse products (20 x 40: ~10x faster than solving for all 3 Nn columns).
 
     ``dofs`` (sorted DOF indices): return only J[dofs][:, dofs], from the operators restricted to
-    those rows and columns, without the full matrix (the stepper's free DOFs); ``dtype`` of the result (the stepper factors it in
-    single precision). The result is in Fortran order (the transpose of the sparse-dense product
+    those rows and columns, without the full matrix (the stepper's free DOFs); ``dtype`` of the
+    result (the stepper factors it in single precision). The result is in Fortran order (the transpose of the sparse-dense product
     that forms it), which LAPACK's LU factors in place.
     """
     nc, ns = fl.nc, fl.ns

@@ -68,8 +68,8 @@ import scipy.linalg as sla
 
 from . import biot_savart as bs
 from ..grid import chord_nodes, chord_panels
-from .geometry import (_PARTS, W_LEAD, W_TRAIL, PanelGeometry, Stencil, panel_geometry,
-                       wake_offset)
+from .geometry import (_PARTS, SPLIT_SCHEMES, W_LEAD, W_TRAIL, PanelGeometry, Stencil,
+                       panel_geometry, wake_offset)
 from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
 
 #: iterative-refinement sweeps allowed before a fresh LU of the influence matrix is taken
@@ -198,7 +198,7 @@ class VortexLattice:
             raise ValueError("need wake_coarsening >= 0 and wake_near >= 0")
         if pressure not in PRESSURE_FORMS:
             raise ValueError(f"pressure {pressure!r} is invalid: allowed {PRESSURE_FORMS}")
-        if pressure == "te_zero" and scheme in ("split_te", "split_ring"):
+        if pressure == "te_zero" and scheme in SPLIT_SCHEMES:
             raise ValueError(f"pressure 'te_zero' is not available with scheme {scheme!r}")
         self.pressure = pressure
         self.update = update
