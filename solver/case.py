@@ -34,6 +34,7 @@ ICS = ("skewed", "symmetric", "flat")
 FLUIDS = ("vortex_lattice", "none")
 MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
+WRINKLINGS = ("none", "tension_field")
 STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
@@ -76,6 +77,12 @@ class Case:
             membrane). A regularization study of the model, not in the paper: linear Kirchhoff
             bending of the deflection z (small slopes), hinged at the fixed edges
             (:class:`solver.membrane.Membrane`, docs/fidelity.md).
+        wrinkling: ``"none"`` (default: the paper's law, also under compression, where the
+            bending-free membrane is ill-posed) or ``"tension_field"`` (compressive principal
+            stresses relaxed at each quadrature point, tension-field theory: the membrane
+            wrinkles below the grid scale instead of buckling at it; identical while it is in
+            tension. An extension of the model, not in the paper: solver.membrane,
+            docs/fidelity.md "Tension-field wrinkling").
         T0 or (T0c, T0s): pretension(s), > 0.
         nu: Poisson ratio in [0, 0.5].  chi: aspect ratio W/(2L), > 0.
         asymmetry_seed: amplitude (half-chords) of a fixed smooth perturbation added to the
@@ -161,6 +168,7 @@ class Case:
     R1: float | None = None
     R3: float = 1.0
     bending: float = 0.0
+    wrinkling: str = "none"
     T0: float | None = None
     T0c: float | None = None
     T0s: float | None = None
@@ -329,6 +337,7 @@ def _validate(c: Case) -> None:
     _choice(c, "fluid", FLUIDS)
     _choice(c, "membrane", MEMBRANES)
     _choice(c, "strain", STRAINS)
+    _choice(c, "wrinkling", WRINKLINGS)
     _choice(c, "stop", STOPS)
     _choice(c, "solver", SOLVERS)
     _choice(c, "on_compression", ON_COMPRESSION)

@@ -22,6 +22,16 @@ state r = (alpha1, alpha2, 0) carries the uniform tensions (per unit length)
 
 which are the paper's formulas T0c/T0s (green_lagrange) and Ks (e_c + nu e_s) (linearized).
 
+Wrinkling (optional, ``wrinkling = "tension_field"``; the paper's membrane has none). Under
+compression the bending-free law above is ill-posed (its short waves grow without bound, and a
+discrete run blows up at the grid scale). Tension-field theory (Stein & Hedgepeth; Pipkin's
+relaxed energy) replaces w, at each Gauss point, by its relaxation: with the principal Green
+strains eps1 >= eps2 of the stress-free frame, w is unchanged while both principal stresses are
+>= 0 (taut), 0 when eps1 <= 0 (slack), and Ks (1 - nu^2) eps1^2 / 2 otherwise (wrinkled: uniaxial
+tension along the major strain axis, the compression carried by wrinkles below the grid scale).
+The relaxed w is C1 in the strains, and equal to w wherever the membrane is in tension, so a run
+that never compresses is the same run (to round-off: a different, generic kernel).
+
 Bending (optional, ``bending`` = D > 0; the paper's membrane has none). A regularization of the
 bending-free model: the linear Kirchhoff energy of the deflection z (small slopes),
 
@@ -71,6 +81,9 @@ from .diagnostics import node_weights
 from .grid import chord_nodes, chord_panels, span_nodes
 
 STRAIN_LAWS = ("green_lagrange", "linearized")
+#: ``"none"``: the paper's law in compression too; ``"tension_field"``: compressive stresses
+#: relaxed (:func:`_relaxed_point`)
+WRINKLING = ("none", "tension_field")
 
 _G = 1.0 / math.sqrt(3.0)  # 2-point Gauss abscissa on [-1, 1] (weights 1)
 
@@ -269,6 +282,169 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
             ci += 1
 
 
+@njit(cache=True, fastmath=False)
+def _relaxed_point(a, b, c, Ks, nu, grad, hess):
+    """Tension-field (relaxed) energy density at one Gauss point, its gradient and Hessian.
+
+    (a, b, c) = (E11, E22, E12) is the Green strain in the stress-free frame (orthonormal
+    material axes of the unstrained sheet), where the law is isotropic St Venant-Kirchhoff,
+    w = Ks/2 (a^2 + b^2 + 2 nu a b + 2 (1 - nu) c^2). With principal strains eps1 >= eps2:
+    taut (eps2 + nu eps1 >= 0, both principal stresses >= 0): w unchanged; slack (eps1 <= 0):
+    w = 0; wrinkled (otherwise): uniaxial tension along the major strain axis,
+    w = Ks (1 - nu^2) eps1^2 / 2 (the compressive stress relaxed by sub-grid wrinkles). The
+    relaxed w is C1 across the regime boundaries; its Hessian jumps there.
+    """
+    x = 0.5 * (a - b)
+    R = math.sqrt(x * x + c * c)
+    m = 0.5 * (a + b)
+    e1 = m + R
+    e2 = m - R
+    for k in range(3):
+        grad[k] = 0.0
+        for l in range(3):
+            hess[k, l] = 0.0
+    if e2 + nu * e1 >= 0.0:  # taut
+        grad[0] = Ks * (a + nu * b)
+        grad[1] = Ks * (b + nu * a)
+        grad[2] = 2.0 * Ks * (1.0 - nu) * c
+        hess[0, 0] = Ks
+        hess[1, 1] = Ks
+        hess[0, 1] = Ks * nu
+        hess[1, 0] = Ks * nu
+        hess[2, 2] = 2.0 * Ks * (1.0 - nu)
+        return 0.5 * Ks * (a * a + b * b + 2.0 * nu * a * b + 2.0 * (1.0 - nu) * c * c)
+    if e1 <= 0.0:  # slack
+        return 0.0
+    # wrinkled: here e1 - e2 = 2 R > (1 + nu) e1 > 0
+    Ew = Ks * (1.0 - nu * nu)
+    d0 = 0.5 + 0.5 * x / R  # d eps1 / d(a, b, c)
+    d1 = 0.5 - 0.5 * x / R
+    d2 = c / R
+    R3 = R * R * R
+    s = Ew * e1 / R3  # eps1 times the Hessian of R in (a, b, c)
+    grad[0] = Ew * e1 * d0
+    grad[1] = Ew * e1 * d1
+    grad[2] = Ew * e1 * d2
+    dd = (d0, d1, d2)
+    for k in range(3):
+        for l in range(3):
+            hess[k, l] = Ew * dd[k] * dd[l]
+    hess[0, 0] += 0.25 * s * c * c
+    hess[1, 1] += 0.25 * s * c * c
+    hess[0, 1] -= 0.25 * s * c * c
+    hess[1, 0] -= 0.25 * s * c * c
+    hess[0, 2] -= 0.5 * s * x * c
+    hess[2, 0] -= 0.5 * s * x * c
+    hess[1, 2] += 0.5 * s * x * c
+    hess[2, 1] += 0.5 * s * x * c
+    hess[2, 2] += s * x * x
+    return 0.5 * Ew * e1 * e1
+
+
+@njit(cache=True, fastmath=False)
+def _relaxed_kernel(r, D1, D2, wq, mat, pos, f, data, want_force, want_stiffness):
+    """Energy, f = -dW/dr and the CSR values of d^2W/dr^2 of the tension-field membrane.
+
+    The generic form (per Gauss point g = p + 2 q: g1 = sum_a D1[i, g, a] r_a, likewise g2),
+    with the strains mapped to the stress-free frame, a = P e11, b = Q e22, c = sqrt(PQ) e12
+    (P = sqrt(A), Q = sqrt(B); P = Q = 1 for the linearized law). With h = d2w/d(a,b,c)^2 and
+    S11 = P w_a, S22 = Q w_b, S12 = sqrt(PQ) w_c / 2 (the stresses of _force_stiffness_kernel
+    when taut): dw/dg1 = S11 g1 + S12 g2, dw/dg2 = S22 g2 + S12 g1 and
+        H11 = S11 I + h_aa P^2 g1 g1' + h_cc PQ/4 g2 g2' + h_ac P sqrt(PQ)/2 (g1 g2' + g2 g1'),
+        H22 = S22 I + h_bb Q^2 g2 g2' + h_cc PQ/4 g1 g1' + h_bc Q sqrt(PQ)/2 (g1 g2' + g2 g1'),
+        H12 = S12 I + h_ab PQ g1 g2' + h_ac P sqrt(PQ)/2 g1 g1' + h_bc Q sqrt(PQ)/2 g2 g2'
+              + h_cc PQ/4 g2 g1'.
+    Returns W; f and data are overwritten if wanted (as _force_stiffness_kernel).
+    """
+    Ks, nu, A, B, C, a1, a2 = mat[0], mat[1], mat[2], mat[3], mat[4], mat[5], mat[6]
+    P = math.sqrt(A)
+    Q = math.sqrt(B)
+    H = math.sqrt(C)
+    nc = r.shape[0] - 1
+    ns = r.shape[1] - 1
+    if want_force:
+        f[:] = 0.0
+    if want_stiffness:
+        data[:] = 0.0
+    g1 = np.empty(3)
+    g2 = np.empty(3)
+    grad = np.empty(3)
+    hess = np.empty((3, 3))
+    H11 = np.empty((3, 3))
+    H22 = np.empty((3, 3))
+    H12 = np.empty((3, 3))
+    Ke = np.empty((12, 12))
+    ii = (0, 1, 0, 1)
+    jj = (0, 0, 1, 1)
+    W = 0.0
+    ci = 0
+    for i in range(nc):
+        for j in range(ns):
+            if want_stiffness:
+                Ke[:, :] = 0.0
+            for g in range(4):
+                for k in range(3):
+                    g1[k] = 0.0
+                    g2[k] = 0.0
+                    for n in range(4):
+                        x = r[i + ii[n], j + jj[n], k]
+                        g1[k] += D1[i, g, n] * x
+                        g2[k] += D2[i, g, n] * x
+                e11 = 0.5 * (g1[0] * g1[0] + g1[1] * g1[1] + g1[2] * g1[2]) - a1
+                e22 = 0.5 * (g2[0] * g2[0] + g2[1] * g2[1] + g2[2] * g2[2]) - a2
+                e12 = 0.5 * (g1[0] * g2[0] + g1[1] * g2[1] + g1[2] * g2[2])
+                W += wq[i] * _relaxed_point(P * e11, Q * e22, H * e12, Ks, nu, grad, hess)
+                S11 = P * grad[0]
+                S22 = Q * grad[1]
+                S12 = 0.5 * H * grad[2]
+                if want_force:
+                    for k in range(3):
+                        t1 = S11 * g1[k] + S12 * g2[k]
+                        t2 = S22 * g2[k] + S12 * g1[k]
+                        for n in range(4):
+                            f[i + ii[n], j + jj[n], k] -= wq[i] * (D1[i, g, n] * t1
+                                                                   + D2[i, g, n] * t2)
+                if not want_stiffness:
+                    continue
+                caa = hess[0, 0] * P * P
+                cbb = hess[1, 1] * Q * Q
+                ccc = 0.25 * hess[2, 2] * P * Q
+                cab = hess[0, 1] * P * Q
+                cac = 0.5 * hess[0, 2] * P * H
+                cbc = 0.5 * hess[1, 2] * Q * H
+                for k in range(3):
+                    for l in range(3):
+                        H11[k, l] = (caa * g1[k] * g1[l] + ccc * g2[k] * g2[l]
+                                     + cac * (g1[k] * g2[l] + g2[k] * g1[l]))
+                        H22[k, l] = (cbb * g2[k] * g2[l] + ccc * g1[k] * g1[l]
+                                     + cbc * (g1[k] * g2[l] + g2[k] * g1[l]))
+                        H12[k, l] = (cab * g1[k] * g2[l] + cac * g1[k] * g1[l]
+                                     + cbc * g2[k] * g2[l] + ccc * g2[k] * g1[l])
+                    H11[k, k] += S11
+                    H22[k, k] += S22
+                    H12[k, k] += S12
+                for n in range(4):
+                    p1, p2 = D1[i, g, n], D2[i, g, n]
+                    for m in range(4):
+                        q1, q2 = D1[i, g, m], D2[i, g, m]
+                        for k in range(3):
+                            for l in range(3):
+                                Ke[3 * n + k, 3 * m + l] += wq[i] * (
+                                    p1 * q1 * H11[k, l] + p2 * q2 * H22[k, l]
+                                    + p1 * q2 * H12[k, l] + p2 * q1 * H12[l, k])
+            if want_stiffness:
+                for p in range(12):
+                    for q in range(p + 1, 12):  # exactly symmetric (round-off of the two halves)
+                        v = 0.5 * (Ke[p, q] + Ke[q, p])
+                        Ke[p, q] = v
+                        Ke[q, p] = v
+                for p in range(12):
+                    for q in range(12):
+                        data[pos[ci, p, q]] += Ke[p, q]
+            ci += 1
+    return W
+
+
 # ----- the membrane -------------------------------------------------------------------------
 
 
@@ -288,9 +464,12 @@ class Membrane:
 
     def __init__(self, n_chord: int, n_span: int, chi: float, e_c: float, e_s: float,
                  nu: float, Ks: float, strain: str = "green_lagrange", bending: float = 0.0,
-                 chord_clustering: float = 0.0):
+                 chord_clustering: float = 0.0, wrinkling: str = "none"):
         if strain not in STRAIN_LAWS:
             raise ValueError(f"strain = {strain!r}: allowed {STRAIN_LAWS}")
+        if wrinkling not in WRINKLING:
+            raise ValueError(f"wrinkling = {wrinkling!r}: allowed {WRINKLING}")
+        self.wrinkling = wrinkling
         if n_chord < 1 or n_span < 1:
             raise ValueError("n_chord and n_span must be >= 1")
         if not bending >= 0.0:
@@ -356,7 +535,8 @@ class Membrane:
     def from_case(cls, case) -> "Membrane":
         e_c, e_s = case.prestrain
         return cls(case.n_chord, case.n_span, case.chi, e_c, e_s, case.nu, case.Ks, case.strain,
-                   bending=case.bending, chord_clustering=case.chord_clustering)
+                   bending=case.bending, chord_clustering=case.chord_clustering,
+                   wrinkling=case.wrinkling)
 
     def _bending_operator(self):
         """(K_b on the nodes' z, the same scattered on the 3N DOFs): D h1 h2 L^T L (module doc)."""
@@ -432,7 +612,11 @@ class Membrane:
     def energy(self, r) -> float:
         """Total discrete elastic energy W(r)."""
         r = self._check(r)
-        w = float(_energy_kernel(r, self._D1, self._D2, self._wq, self._mat))
+        if self.wrinkling == "tension_field":
+            w = float(_relaxed_kernel(r, self._D1, self._D2, self._wq, self._mat, self._pos,
+                                      self._no_force, self._no_data, False, False))
+        else:
+            w = float(_energy_kernel(r, self._D1, self._D2, self._wq, self._mat))
         if self.Kb_z is not None:
             z = r[:, :, 2].reshape(-1)
             w += 0.5 * float(z @ (self.Kb_z @ z))
@@ -457,6 +641,10 @@ class Membrane:
             f[:, :, 2] -= (self.Kb_z @ z).reshape(f.shape[:2])
 
     def _run(self, r, f, data, want_force, want_stiffness) -> None:
+        if self.wrinkling == "tension_field":
+            _relaxed_kernel(self._check(r), self._D1, self._D2, self._wq, self._mat, self._pos,
+                            f, data, want_force, want_stiffness)
+            return
         _force_stiffness_kernel(self._check(r), self._Wt, self.h1, self.h2, self._mat, self._pos,
                                 f, data, want_force, want_stiffness)
 

@@ -77,6 +77,7 @@ CHOICES = {
     "fluid": _case.FLUIDS,
     "membrane": _case.MEMBRANES,
     "strain": _case.STRAINS,
+    "wrinkling": _case.WRINKLINGS,
     "stop": _case.STOPS,
     "solver": _case.SOLVERS,
 }

@@ -121,6 +121,7 @@ $defs:
       fluid: {enum: [vortex_lattice, none]}
       membrane: {enum: [dynamic, prescribed]}
       strain: {enum: [green_lagrange, linearized]}
+      wrinkling: {enum: [none, tension_field]}
       inplane: {type: boolean}
       kinematics: {type: string}
       alpha_deg: {$ref: "#/$defs/number"}
@@ -215,6 +216,6 @@ $defs:
             - {type: array, minItems: 1, items: {type: string}}
             - {type: object}
   case_field:
-    enum: [bc, ic, R1, R3, bending, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
+    enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
            n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
