@@ -290,6 +290,8 @@ class _Run:
             cp["min"], cp["min_t"] = float(T), float(t)
 
     def compression_note(self) -> str:
+        if self.case.wrinkling == "tension_field":
+            return "the tension-field membrane failed while wrinkled (compressive strain relaxed)"
         if self.case.bending > 0:
             return (f"the membrane (bending rigidity {self.case.bending:g}) failed under "
                     "compression")

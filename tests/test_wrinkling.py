@@ -169,3 +169,29 @@ def test_a_run_that_stays_in_tension_is_the_same_run():
     assert c.replace(wrinkling="tension_field").run_id != c.run_id == c.replace(wrinkling="none").run_id
     with pytest.raises(ValueError, match="wrinkling"):
         Case(R1=1.0, T0=0.3, wrinkling="stein")
+
+
+def test_a_tensionless_membrane_in_flow_is_ill_posed_and_bending_bounds_it():
+    """Why relaxing compression is not enough: where the chordwise tension vanishes (a wrinkled
+    cell compressed chordwise), the fluid's static suction alone drives a divergence whose
+    growth rate rises without bound under refinement, the grid's shortest wave the fastest
+    (the flat-state linear engine; FFFF, R1 = 1, T0s = 10^-0.75, 8 spanwise panels; measured
+    by benchmarks/tensionless.py: 2.64, 5.09, 8.80, 14.6 at 8, 16, 32, 64 chordwise panels).
+    A bending rigidity bounds it (D = 1e-3: 2.21, 2.30, 2.25, 2.27), and with the tension kept
+    (T0c = T0s) the rate converges (1.60, 1.96, 1.95, 1.93)."""
+    from solver.stability import modes
+
+    def rate(T0c, D, nc):
+        c = Case(bc="FFFF", ic="symmetric", R1=1.0, T0c=T0c, T0s=10**-0.75, n_chord=nc,
+                 n_span=8, bending=D)
+        return float(modes(c, k=1, shift=8.0, max_frequency=60.0).growth_rate[0])
+
+    slack = [rate(1e-3, 0.0, n) for n in (8, 16, 32)]
+    bent = [rate(1e-3, 1e-3, n) for n in (8, 16, 32)]
+    taut = [rate(10**-0.75, 0.0, n) for n in (16, 32)]
+    print(f"\ntensionless {slack}, with D = 1e-3 {bent}, taut {taut}")
+    # unbounded: each doubling raises the rate by > 50 % (measured 93 %, 73 %)
+    assert slack[1] > 1.5 * slack[0] and slack[2] > 1.5 * slack[1]
+    # bounded: within 5 % from 8 to 32 panels (measured 4.0 %, 2.3 %); taut: 0.3 % (16 -> 32)
+    assert max(abs(b / bent[-1] - 1) for b in bent) < 0.05
+    assert abs(taut[1] / taut[0] - 1) < 0.01
