@@ -10,17 +10,14 @@
 # config: 0.509 and 0.784, -3.2 % and -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's
 # unstable T0 = 10^-0.3 came out stable), and its near-boundary flutter is the converged model's.
 # So the mosaics use the paper's T0 = 10^-0.3 and 10^-0.5 (config/paper.yaml has the full grids,
-# at 20 x 40 panels). The paper's third value, 10^-0.75, is left out: there every FFFF run of
-# this config with the former `cubic` (R1 = 0.1, 1, 10; 8 to 16 panels, and R1 = 1 at 20 x 40)
-# was compressed within t < 15 (principal tension below -T0), and computing through it fails a
-# few time units later (wrinkling of the bending-free membrane); see docs/fidelity.md. With
-# split_te on uniform nodes the row computes at 10 x 10 (symmetric start,
-# t = 80: R1 = 0.1 periodic one-sided and never compressed, R1 = 1 and 10 nonperiodic one-sided,
-# compressed for 0.3 and 2.7 time units, down to -1.3 and -1.7 T0), but at the paper's 20 x 40
-# the same runs are dominated by compression (benchmarks/low_t0_row.py): R1 = 0.1 fails as
-# `compressed` at t = 8 (-3.5 T0), R1 = 1 and 10 are nonperiodic one-sided (the 10 x 10 class)
-# while compressed for 63 and 25 of 80 time units (down to -2.5 and -3.1 T0). The coarse lattice
-# hides the model's limit there, so the row stays out. The snapshot mosaics use the symmetric IC: the
+# at 20 x 40 panels). The paper's third value, 10^-0.75, is left out: at 10 x 10 its row
+# computes (nonperiodic one-sided, compressed for up to 3.75 time units), but at the paper's
+# 20 x 40 R1 = 1 fails at t = 10.2 when a cell on a fixed side edge folds flat, and R1 = 0.1 runs
+# compressed for 52.5 of 80 time units (benchmarks/low_t0_row.py). Where a region loses its
+# tension the bending-free membrane in flow is ill-posed (growth unbounded under refinement,
+# benchmarks/tensionless.py); relaxing the compression (wrinkling: tension_field) or a small
+# bending term does not carry the run through (docs/fidelity.md, last section). No lattice gives
+# that row a class a finer one keeps, so it stays out. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
 # to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
 # (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
