@@ -12,7 +12,7 @@
 # So the mosaics use the paper's T0 = 10^-0.3 and 10^-0.5 (config/paper.yaml has the full grids,
 # at 20 x 40 panels). The paper's third value, 10^-0.75, is left out: at 10 x 10 its row
 # computes (nonperiodic one-sided, compressed for up to 3.75 time units), but at the paper's
-# 20 x 40 R1 = 1 fails at t = 10.2 when a cell on a fixed side edge folds flat, and R1 = 0.1 runs
+# 20 x 40 R1 = 1 fails at t = 10.2 when the trailing-edge corner cells fold over, and R1 = 0.1 runs
 # compressed for 52.5 of 80 time units (benchmarks/low_t0_row.py). Where a region loses its
 # tension the bending-free membrane in flow is ill-posed (growth unbounded under refinement,
 # benchmarks/tensionless.py); relaxing the compression (wrinkling: tension_field) or a small
