@@ -4,9 +4,11 @@
     python benchmarks/pressure_forms.py thresholds      # divergence threshold T0*, FFFF / FRFR
     python benchmarks/pressure_forms.py engine          # leading mode (linear engine) vs n
     python benchmarks/pressure_forms.py long [--t-end 400] [--cases 0 1 2] [--pressure P]
-                                             [--scheme S] [--out FILE]
+                                             [--scheme S] [--seed A] [--store DIR] [--out FILE]
         # the FRFR, nu = 0.5, chi = 1, T0 = 10^-0.5 cells at R1 = 10^-2, 10^-1.5, 10^-1, skewed
-        # start, 20 x 40, with pressure = te_zero: the long-time class (the paper: up-down)
+        # start, 20 x 40, with pressure = te_zero: the long-time class (the paper: up-down);
+        # --seed: Case.asymmetry_seed (breaks the start's spanwise symmetries; default 0: exact
+        # symmetry, round-off only); --store: keep each trajectory as DIR/<run_id>.zarr
 
 "bernoulli" (default): the unsteady Bernoulli expression per panel from ring-strength differences
 (Katz & Plotkin). "te_zero": the paper's form, d[p]/dalpha1 integrated from the trailing edge with
@@ -89,14 +91,16 @@ def long(a, out):
 
     for k in a.cases:
         c = Case(bc="FRFR", ic="skewed", R1=LONG[k], T0=10**-0.5, nu=0.5, chi=1.0,
-                 t_end=a.t_end, output_every=10, pressure=a.pressure, panel_scheme=a.scheme)
+                 t_end=a.t_end, output_every=10, pressure=a.pressure, panel_scheme=a.scheme,
+                 asymmetry_seed=a.seed)
         t0 = time.perf_counter()
-        ds = simulate(c)
+        ds = simulate(c, store=f"{a.store}/{c.run_id}.zarr" if a.store else None)
         row = classify(ds)
         keep = ("status", "t_reached", "stability", "long_time", "frequency", "symmetry",
                 "sidedness", "z_center_mean", "z_center_amp", "waves", "amplitude",
                 "iterations_per_step")
         emit({"what": "long", "pressure": a.pressure, "panel_scheme": c.panel_scheme,
+              "asymmetry_seed": c.asymmetry_seed, "z_asymm_last": float(ds["z_asymm"][-1]),
               "chord_clustering": c.chord_clustering, "bc": "FRFR", "nu": 0.5,
               "log10_R1": round(math.log10(LONG[k]), 2), "log10_T0": -0.5,
               **{x: row[x] for x in keep}, "reason": ds.attrs["reason"],
@@ -112,6 +116,8 @@ def main():
     ap.add_argument("--pressure", default="te_zero", choices=FORMS)
     ap.add_argument("--scheme", default=SCHEME,
                     help="panel_scheme (split_te only with --pressure bernoulli)")
+    ap.add_argument("--seed", type=float, default=0.0, help="Case.asymmetry_seed")
+    ap.add_argument("--store", default=None, help="directory for the trajectories")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
