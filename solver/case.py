@@ -28,13 +28,13 @@ import math
 from dataclasses import dataclass, fields
 
 from .fluid.geometry import SCHEMES as PANEL_SCHEMES, SPLIT_SCHEMES
+from .membrane import WRINKLING as WRINKLINGS
 
 BCS = ("FFFF", "FRFR")
 ICS = ("skewed", "symmetric", "flat")
 FLUIDS = ("vortex_lattice", "none")
 MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
-WRINKLINGS = ("none", "tension_field")
 STOPS = ("t_end", "growth_measured")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
