@@ -2,15 +2,21 @@
 
     python benchmarks/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 96] [--out F]
     python benchmarks/hump_stability.py --scheme split_te --n 14x14 --amp 0.01 0.03 0.1  # the basin
+    python benchmarks/hump_stability.py --scheme split_ring --n 20x20 --bc FRFR --nu 0.5 \
+        --R1 -2 -1.5 -1 --parity antisymmetric symmetric            # issue 10 item 3's cells
 
-The paper's fig. 2 case (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5). The hump is solved by
+The paper's fig. 2 case (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5) by default; --bc, --nu and
+--R1 (log10, several) select other cells of T0 = 10^-0.5, e.g. item 3's FRFR nu = 0.5 cells. The hump is solved by
 Newton's method on the steady problem (steady_hump.py); the time stepper is then put on it: the
 membrane at rest on the hump at every history level, the lattice's ring strengths at their
 steady values, and the wake saturated by committing the steady flow past the fixed hump
 (wake_length / dt + 4 commits, so that the wake rows, the lumped far ring and its coarsening
-are the time stepper's own). A spanwise-symmetric random perturbation of z (max --amp, default 1e-5) is added
-and the run goes on for --t time units. Prints the deviation max|z - z_hump| every time unit and
-its growth rate fitted over the second half: a growing deviation means the hump is unstable in
+are the time stepper's own). A random perturbation of z (max --amp, default 1e-5) is added,
+spanwise symmetric or antisymmetric (--parity), and the run goes on for --t time units. The hump
+is symmetric and the stepper keeps parity to round-off, so the two parities are the two
+invariant families of the hump's linear modes. Prints the deviation every time unit
+(symmetric: max|z - z_hump|; antisymmetric: max|z - z mirrored| / 2, which the hump does not
+contribute to) and its growth rate fitted over the second half: a growing deviation means the hump is unstable in
 that scheme (the drift to the time stepper's own steady state, whose finite wake differs from
 the Newton solve's, is a small constant part of the deviation).
 """
@@ -28,7 +34,9 @@ from steady_hump import solve, start_shape
 WINDOW = 12.0
 
 
-def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0):
+def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz):
+    """z of every node each time unit, from the hump at rest plus dz (node array of z) on its
+    saturated steady wake."""
     from solver import Case
     from solver.fluid.lattice import VortexLattice
     from solver.membrane import Membrane
@@ -48,23 +56,38 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0):
         ev = fl.evaluate(r, v, t, 1.0)
         fl.commit(ev, t, 1.0)
     u0 = u_hump.reshape(-1).copy()
-    rng = np.random.default_rng(seed)
-    dz = rng.standard_normal(I.shape[:2])
-    dz = 0.5 * (dz + dz[:, ::-1])
     pert = np.zeros(I.shape)
-    pert[..., 2] = amp * dz / np.abs(dz).max()
-    pert = pert.reshape(-1) * I.mask  # free DOFs only
+    pert[..., 2] = dz
     I.at_rest(u0, t)
-    I.u[0] = u0 + pert
-    z_h = u_hump.reshape(ref.shape)[..., 2]
-    series = []
-    t_stop = t + t_run
-    while I.t < t_stop - 1e-9:
+    I.u[0] = u0 + pert.reshape(-1) * I.mask  # free DOFs only
+    out = []
+    while I.t < t + t_run - 1e-9:
         I.step()
         if abs((I.t - t) - round(I.t - t)) < 1e-6:
-            z = I.u[0].reshape(ref.shape)[..., 2]
-            series.append((round(I.t - t, 1), float(np.abs(z - z_h).max()),
-                           float(z[nc // 2, ns // 2])))
+            out.append((round(I.t - t, 1), I.u[0].reshape(ref.shape)[..., 2].copy()))
+    return out
+
+
+def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symmetric",
+            drift_free=False):
+    """(growth rate of the deviation's envelope over the second half, [(t, deviation,
+    z_center)]). drift_free (symmetric parity): the deviation from an unperturbed run on the
+    same hump instead of from the Newton hump, which removes the slow drift to the stepper's
+    own steady state (its finite wake differs from the Newton solve's) at twice the cost."""
+    rng = np.random.default_rng(seed)
+    dz = rng.standard_normal((nc + 1, ns + 1))
+    dz = 0.5 * (dz + (1.0 if parity == "symmetric" else -1.0) * dz[:, ::-1])
+    dz *= amp / np.abs(dz).max()
+    run = _trajectory(base, scheme, nc, ns, u_hump, t_run, dz)
+    z_h = u_hump.reshape(nc + 1, ns + 1, 3)[..., 2]
+    if parity == "symmetric" and drift_free:
+        ref = [z for _, z in _trajectory(base, scheme, nc, ns, u_hump, t_run, 0.0 * dz)]
+    else:
+        ref = [z_h] * len(run)
+    series = []
+    for (tk, z), zr in zip(run, ref):
+        d = z - zr if parity == "symmetric" else 0.5 * (z - z[:, ::-1])
+        series.append((tk, float(np.abs(d).max()), float(z[nc // 2, ns // 2])))
     tt = np.array([s[0] for s in series])
     dev = np.array([s[1] for s in series])
     # the envelope: the deviation's maximum over windows of WINDOW time units (longer than the
@@ -85,18 +108,31 @@ def main():
     ap.add_argument("--t", type=float, default=96.0)
     ap.add_argument("--amp", nargs="*", type=float, default=[1e-5],
                     help="max|dz| of the perturbation (several: the basin of the hump)")
+    ap.add_argument("--bc", default=BASE["bc"])
+    ap.add_argument("--nu", type=float, default=BASE["nu"])
+    ap.add_argument("--R1", nargs="*", type=float, default=[-0.5], help="log10 R1 (several)")
+    ap.add_argument("--parity", nargs="*", default=["symmetric"],
+                    choices=["symmetric", "antisymmetric"], help="of the perturbation")
+    ap.add_argument("--drift-free", action="store_true",
+                    help="symmetric deviation from an unperturbed run on the hump (2x cost)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
-    spl = start_shape(BASE)
+    base = {**BASE, "bc": a.bc, "nu": a.nu}
+    spl = start_shape(base)  # R1 does not enter the steady state: BASE's for the start shape
     for n in a.n:
         nc, ns = (int(x) for x in n.split("x"))
         for scheme in a.scheme:
             t0 = time.perf_counter()
-            rec, u_hump = solve(BASE, scheme, nc, ns, spl)
-            for amp in a.amp:
-                rate, series = on_hump(BASE, scheme, nc, ns, u_hump, a.t, amp=amp)
+            rec, u_hump = solve(base, scheme, nc, ns, spl)
+            for lr1, parity, amp in ((r, p, x) for r in a.R1 for p in a.parity for x in a.amp):
+                cell = {**base, "R1": 10**lr1}
+                rate, series = on_hump(cell, scheme, nc, ns, u_hump, a.t, amp=amp, parity=parity,
+                                       drift_free=a.drift_free)
                 emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
+                      **({} if a.bc == BASE["bc"] and a.nu == BASE["nu"] and lr1 == -0.5 else
+                         {"bc": a.bc, "nu": a.nu, "log10_R1": lr1, "log10_T0": -0.5}),
+                      "parity": parity, **({"drift_free": True} if a.drift_free else {}),
                       "z_center": rec["z_center"], "deviation_rate": rate,
                       "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series],
                       "wall_s": round(time.perf_counter() - t0, 1)}, out)
