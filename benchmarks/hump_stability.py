@@ -60,28 +60,16 @@ def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample=SAMPLE, case_kw=
     """z of every node each SAMPLE time units, from the hump at rest plus dz (node array of z) on its
     saturated steady wake."""
     from solver import Case
-    from solver.fluid.lattice import VortexLattice
-    from solver.membrane import Membrane
-    from solver.stepper import Integrator
+    from solver.steady import integrator_at_rest
 
     c = Case(**{**base, "ic": "symmetric", **(case_kw or {})}, n_chord=nc, n_span=ns,
              panel_scheme=scheme, t_end=1e4)
-    mem = Membrane.from_case(c)
-    fl = VortexLattice.from_case(c)
-    I = Integrator(c, mem, fl)
+    I, mem = integrator_at_rest(c, u_hump)
     ref = mem.reference()
-    r = ref + u_hump.reshape(ref.shape)
-    v = np.zeros_like(r)
-    t = 0.0
-    for _ in range(int(np.ceil(c.wake_length / c.dt)) + 4):
-        t += c.dt
-        ev = fl.evaluate(r, v, t, 1.0)
-        fl.commit(ev, t, 1.0)
-    u0 = u_hump.reshape(-1).copy()
+    t = I.t
     pert = np.zeros(I.shape)
     pert[..., 2] = dz
-    I.at_rest(u0, t)
-    I.u[0] = u0 + pert.reshape(-1) * I.mask  # free DOFs only
+    I.u[0] = u_hump.reshape(-1) + pert.reshape(-1) * I.mask  # free DOFs only
     out = []
     while I.t < t + t_run - 1e-9:
         I.step()

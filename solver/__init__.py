@@ -3,7 +3,7 @@
 Public entry points: :class:`Case` (one simulation) and :func:`simulate` (run it).
 """
 
-__version__ = "0.7.0"
+__version__ = "0.8.0"
 
 from .case import Case  # noqa: E402
 from .simulation import simulate  # noqa: E402

@@ -50,8 +50,10 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: step needed as many iterations) and its single-precision Jacobian assembled in another order
 #: (answers move within the iteration tolerance; benchmarks/RESULTS.md "Tenth sitting"), 7 =
 #: panel_scheme "split_ring" (solver 0.7: the unsteady load on the rings' areas,
-#: docs/fidelity.md "The unsteady load on the ring's area")
-DEFAULTS_REVISION = 7
+#: docs/fidelity.md "The unsteady load on the ring's area"), 8 = predictor_order 2 again
+#: (solver 0.8: with the per-step flow frozen at the predictor, orders 3 and 4 make light
+#: membranes numerically unstable at large deflection; docs/fidelity.md "The predictor")
+DEFAULTS_REVISION = 8
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
 #: on it gains no iterations (benchmarks/RESULTS.md, "Eighth sitting")
 MAX_PREDICTOR_ORDER = 8
@@ -139,12 +141,15 @@ class Case:
         predictor_order: polynomial order of the nonlinear iteration's starting guess, the
             extrapolation through the last predictor_order + 1 committed states (used while they
             are equally spaced at the step; after a change of step size the order-2 guess from the
-            last three states until enough equal steps exist). It changes only where the
-            iteration starts, so answers only at the tolerance's level (and, with fluid_update
-            "per_step", by the error of the flow frozen at the guess, which it makes smaller);
-            4 (default since solver 0.5) takes 10-20 % fewer iterations a step than 2, the
-            solver's former guess; 6 fewer still, but it raises the spanwise-asymmetry
-            round-off floor of symmetric runs tenfold (benchmarks/RESULTS.md, "Eighth sitting").
+            last three states until enough equal steps exist). With fluid_update "iterate" it
+            changes only where the iteration starts; with "per_step" (the default) the body
+            influence and wake velocity are frozen at this guess, so it is part of the scheme.
+            2 (the default; also up to solver 0.4): stable. Orders 3 and 4 (the default of
+            solver 0.5-0.7) take 10-20 % fewer iterations a step in heavier cases, but the
+            extrapolation amplifies the step-to-step oscillation of the frozen flow by up to
+            2^(order+1) - 1 (15, 31 against 7), and light membranes at large deflection go
+            numerically unstable: FRFR, R1 = 10^-2 and 10^-1.5 at 20 x 40, 10-24 rejected steps
+            by t = 40 against none, 1.4-2.5x the time (docs/fidelity.md "The predictor").
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):
@@ -194,7 +199,7 @@ class Case:
     pressure: str = "bernoulli"
     tol: float = 1e-4
     max_iter: int = 40
-    predictor_order: int = 4
+    predictor_order: int = 2
     max_halvings: int = 6
     compression_limit: float = 1.0
     on_compression: str = "record"

@@ -115,6 +115,34 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
                        converged=converged, history=history)
 
 
+def integrator_at_rest(case: Case, u, extra_commits: int = 4):
+    """The time stepper (solver.stepper.Integrator) of ``case`` with the membrane at rest at the
+    displacements u ((nc+1, ns+1, 3) or flat; e.g. a SteadyState's u) at every history level,
+    and the wake saturated by committing the flow past the fixed surface wake_length / dt +
+    ``extra_commits`` times at U = 1, so that the wake rows, the lumped far ring and its
+    coarsening are the stepper's own; returns (integrator, membrane). The stepper's clock
+    then reads the time of those commits, and its next step is a full BDF2 step. A
+    steady state of the stepper itself differs from Newton's by the finite wake (a slow drift of
+    ~1e-4 in z at 20 x 20)."""
+    from .fluid.lattice import VortexLattice
+    from .membrane import Membrane
+    from .stepper import Integrator
+
+    mem = Membrane.from_case(case)
+    fl = VortexLattice.from_case(case)
+    integ = Integrator(case, mem, fl)
+    ref = mem.reference()
+    u = np.asarray(u, dtype=float).reshape(-1)
+    r = ref + u.reshape(ref.shape)
+    v = np.zeros_like(r)
+    t = 0.0
+    for _ in range(int(np.ceil(case.wake_length / case.dt)) + extra_commits):
+        t += case.dt
+        fl.commit(fl.evaluate(r, v, t, 1.0), t, 1.0)
+    integ.at_rest(u.copy(), t)
+    return integ, mem
+
+
 def resample(u, chi: float, n_chord: int, n_span: int, clustering: float | None = None,
              to_clustering: float | None = None) -> np.ndarray:
     """Displacements u (nc+1, ns+1, 3) of a lattice on [-1, 1] x [-chi, chi] (chordwise nodes

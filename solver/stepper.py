@@ -348,9 +348,10 @@ class Integrator:
         the last committed states while they are equally spaced at the step h and all but the
         oldest are free steps (a state checkpointed with fewer levels, a changed step, the first
         steps after the prescribed start, across whose kink a high order would extrapolate: the
-        order-2 polynomial through the last three, as before solver 0.5). Each order above 2
-        lowers the guess's residual; at 20 x 40 order 4 takes 10-20 % fewer iterations a step
-        than 2 (benchmarks/RESULTS.md, "Eighth sitting")."""
+        order-2 polynomial through the last three, the default order). Each order above 2
+        lowers the guess's residual (at 20 x 40 order 4 takes 10-20 % fewer iterations a step
+        than 2: benchmarks/RESULTS.md, "Eighth sitting"), but with the per-step flow frozen at
+        the guess, orders 3 and 4 make light membranes unstable (Case.predictor_order)."""
         k = self.case.predictor_order + 1
         ts = self.ts
         equal = len(ts) >= k and all(abs((a - b) - h) <= 1e-9 * h

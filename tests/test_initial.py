@@ -40,9 +40,10 @@ def test_seeded_symmetric_run_is_asymmetric_at_the_seed_level():
     that order over the first time unit (measured 2.5e-5 at t = 1: the seed is not lost or
     amplified at the start). The unseeded floor is the rounding of the single-precision
     quasi-Newton solve (stepper.JACOBIAN_DTYPE) wherever a step converges in one iteration: with
-    the default predictor_order 4 these steps do from t ~ 0.4 (measured z_asymm 5.5e-11 at
-    t <= 1, six decades below the seeded run; ~3e-12 at t = 4 ... 20, as with order 2); with
-    the order-2 guess of solver <= 0.4 every step here takes two, and the floor is 6.5e-14."""
+    predictor_order 4 (the default of solver 0.5-0.7) these steps do from t ~ 0.4 (measured
+    z_asymm 5.5e-11 at t <= 1, six decades below the seeded run; ~3e-12 at t = 4 ... 20, as with
+    order 2); with the default order-2 guess every step here takes two, and the floor is
+    6.5e-14."""
     from solver.diagnostics import series
 
     c = Case(ic="symmetric", t_end=1.0, n_chord=6, n_span=6, R1=1.0, T0=0.3)
@@ -51,7 +52,7 @@ def test_seeded_symmetric_run_is_asymmetric_at_the_seed_level():
     za1 = simulate(c1).z_asymm.values
     a1, a2 = lattice(c1)
     expected = series(prescribed_z(c1, 0.0, a1, a2)[None], a1, a2)[1][0]
-    assert za0.max() < 1e-9
-    assert simulate(c.replace(predictor_order=2)).z_asymm.values.max() < 1e-12
+    assert za0.max() < 1e-12
+    assert simulate(c.replace(predictor_order=4)).z_asymm.values.max() < 1e-9
     assert za1[0] == pytest.approx(expected, rel=1e-9) and expected > 1e-5
     assert 0.2 < za1[-1] / za1[0] < 2.0

@@ -296,14 +296,14 @@ def test_cost_model_iterations_follow_the_tolerance():
     assert iterations_per_step(c.replace(tol=1e13 * DEFAULT_TOL)) == 1.0  # at least one
     # a tighter tolerance costs more time
     assert estimate_runtime_minutes(c.replace(tol=1e-8)) > estimate_runtime_minutes(c)
-    # ... the former order-2 predictor too, a higher order less (flat beyond 6)
+    # ... a higher-order predictor fewer (flat beyond 6)
     from solver.study.cost import DEFAULT_ORDER
 
-    assert DEFAULT_ORDER == c.predictor_order == 4
+    assert DEFAULT_ORDER == c.predictor_order == 2
     per_order = COST["iterations_per_order"]
-    assert iterations_per_step(c.replace(predictor_order=2)) == pytest.approx(base + 2 * per_order)
-    assert iterations_per_step(c.replace(predictor_order=8)) == pytest.approx(base - 2 * per_order)
-    assert estimate_runtime_minutes(c.replace(predictor_order=2)) > estimate_runtime_minutes(c)
+    assert iterations_per_step(c.replace(predictor_order=4)) == pytest.approx(base - 2 * per_order)
+    assert iterations_per_step(c.replace(predictor_order=8)) == pytest.approx(base - 4 * per_order)
+    assert estimate_runtime_minutes(c.replace(predictor_order=4)) < estimate_runtime_minutes(c)
 
 
 def test_cost_model_formula_and_monotonicity():

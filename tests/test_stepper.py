@@ -265,8 +265,8 @@ def test_predictor_is_exact_to_its_order_and_falls_back_to_order_two_after_a_ste
 
 
 def test_higher_order_predictor_changes_only_where_the_iteration_starts():
-    """The default predictor_order (4) against 2, coupled, through the skewed start (8 x 8,
-    t <= 6). At tol 1e-8 with the flow recomputed at every iterate (fluid_update="iterate") both
+    """predictor_order 4 against the default 2, coupled, through the skewed start (8 x 8,
+    t <= 6; a heavy membrane, R1 = 10^0.5, where order 4 is stable). At tol 1e-8 with the flow recomputed at every iterate (fluid_update="iterate") both
     converge to the same steps: measured 4.7e-10 apart in z (1.2e-10 before solver 0.6's
     refactorization rules), the tolerance's level. With the
     default per-step flow (body influence frozen at the predictor's surface) the answer moves by
@@ -275,7 +275,7 @@ def test_higher_order_predictor_changes_only_where_the_iteration_starts():
     fewer iterations (measured 3.0 against 3.9 a step for t > 2; 4.0 before solver 0.6)."""
     base = dict(bc="FFFF", ic="skewed", R1=10**0.5, T0=10**-0.3, n_chord=8, n_span=8,
                 t_end=6.0, output_every=5)
-    assert Case(**base).predictor_order == 4
+    assert Case(**base).predictor_order == 2
     z, it = {}, {}
     for po in (2, 4):
         for fu in ("iterate", "per_step"):
@@ -289,3 +289,52 @@ def test_higher_order_predictor_changes_only_where_the_iteration_starts():
     err4 = np.abs(z[4, "per_step"] - z[4, "iterate"]).max()
     assert 1e-7 < err4 < 0.5 * err2
     assert it[4] < it[2] - 0.5
+
+
+@pytest.mark.slow
+def test_the_default_predictor_keeps_a_light_membrane_stable_on_its_hump():
+    """Orders 3 and 4 of the predictor make the per-step flow (frozen at the predictor) unstable
+    for light membranes at large deflection (docs/fidelity.md "The predictor"); the default,
+    order 2, is stable. Item 3's FRFR cell (nu = 0.5, T0 = 10^-0.5, R1 = 10^-2) at 20 x 20: the
+    time stepper at rest on Newton's hump on its saturated wake, plus a spanwise-antisymmetric
+    random dz of 1e-4, for 8 time units. Measured (t > 2): the antisymmetric part of z peaks at
+    9.9e-6 and decays (4.6e-6 at t = 8) with order 2, no rejected step after t = 1 (order 4 with
+    fluid_update "iterate": 9.6e-6, 3.4e-6); with order 4 and the per-step flow it grows at
+    ~1.5 a time unit to 3.6e-3 at t = 6.2, where the iteration fails and a dt halving brings it
+    back (at tol 1e-6 the same, again and again). The hump's own antisymmetric modes decay
+    (rate -0.025 at 14 x 14, benchmarks/hump_stability.py)."""
+    from solver.membrane import Membrane
+    from solver.steady import integrator_at_rest, steady_state
+
+    c = Case(bc="FRFR", ic="symmetric", nu=0.5, T0=10**-0.5, R1=1e-2, n_chord=20, n_span=20)
+    mem = Membrane.from_case(c)
+    a1, _ = np.meshgrid(mem.alpha1, mem.alpha2, indexing="ij")
+    u0 = np.zeros(a1.shape + (3,))
+    u0[..., 2] = 0.58 * (1.0 - a1**2)
+    hump = steady_state(c, u0)
+    assert hump.converged and hump.z_center == pytest.approx(0.578, abs=2e-3)
+    dz = np.random.default_rng(0).standard_normal(a1.shape)
+    dz = 0.5 * (dz - dz[:, ::-1])
+    dz *= 1e-4 / np.abs(dz).max()
+
+    def run(order):
+        integ, _ = integrator_at_rest(c.replace(predictor_order=order), hump.u)
+        t0 = integ.t
+        pert = np.zeros(integ.shape)
+        pert[..., 2] = dz
+        integ.u[0] = integ.u[0] + pert.reshape(-1) * integ.mask
+        peak = 0.0
+        while integ.t < t0 + 8.0 - 1e-9:
+            integ.step()
+            z = integ.u[0].reshape(integ.shape)[..., 2]
+            asym = 0.5 * np.abs(z - z[:, ::-1]).max()
+            if integ.t > t0 + 2.0:
+                peak = max(peak, asym)
+        late = [r for r in integ.rejections if r[0] > t0 + 1.0]
+        return peak, len(late)
+
+    assert c.predictor_order == 2
+    peak2, rejected2 = run(c.predictor_order)
+    assert rejected2 == 0 and peak2 < 3e-5
+    peak4, _ = run(4)
+    assert peak4 > 3e-4

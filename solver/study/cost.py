@@ -46,12 +46,12 @@ COST = {
     "seconds_per_point2": 1.93e-8,
     "seconds_per_iteration": 1.0e-3,
     # nonlinear (quasi-Newton) iterations per time step at the default tol 1e-4 and predictor
-    # order 4, a run's mean: 1-2 at steady states, 3-6 in transients and oscillations; the four
+    # order 2, a run's mean: 1-2 at steady states, 3-6 in transients and oscillations; the four
     # real runs to t = 200 of solver 0.4 (order 2): 4.08-4.71 (mean 4.41; at tol 1e-6 4.94-5.34,
-    # the solver-0.2 fit's 5.16), less 2 x iterations_per_order for order 4 (the four cases to
-    # t = 100 side by side, order 2 -> 4: 4.28 -> 3.42, 4.35 -> 3.69, ...: RESULTS.md, "Eighth
-    # sitting")
-    "iterations_per_step": 4.07,
+    # the solver-0.2 fit's 5.16); 4.07 + 2 x iterations_per_order, the value of solver 0.5-0.7
+    # (order 4: the four cases to t = 100 side by side, order 2 -> 4: 4.28 -> 3.42,
+    # 4.35 -> 3.69, ...: RESULTS.md, "Eighth sitting") referred back to order 2
+    "iterations_per_step": 4.41,
     # ... more for each decade of a tighter tol than the default 1e-4 (see iterations_per_step):
     # the four runs' (iterations at 1e-6 - at 1e-4) / 2 = 0.43, 0.46, 0.31, 0.20
     "iterations_per_decade": 0.35,
