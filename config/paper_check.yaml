@@ -1,14 +1,15 @@
 # Estimated cost (solver.study.cost.estimate_runtime_minutes per run, summed; checked by
-# tests/test_paper_check.py): 47 runs, 369 CPU minutes (6.1 CPU hours), about 184 minutes on 2 cores.
-#   pc_stability    12 runs,  32 CPU min (costed at their cap t_end; they stop once growth or
+# tests/test_paper_check.py): 47 runs, 390 CPU minutes (6.5 CPU hours), about 195 minutes on 2 cores.
+#   pc_stability    12 runs,  34 CPU min (costed at their cap t_end; they stop once growth or
 #                                        decay by 100x is measured, mostly far earlier: measured
 #                                        9.3 min on one core with split_te)
-#   pc_transitions   8 runs,  59 CPU min (t_end 100-600)
-#   pc_ffff         14 runs, 137 CPU min (t_end 300-400)
-#   pc_frfr         13 runs, 140 CPU min (t_end 200-500)
-# (cost model of solver 0.6, whose refactorization costs half of solver 0.5's: 395 CPU minutes
-# with solver 0.5's constants; predictor order 4 by default: 417 CPU minutes with solver 0.4's
-# order 2; tol 1e-4 by default, rescaled on whole real runs measured two at a
+#   pc_transitions   8 runs,  62 CPU min (t_end 100-600)
+#   pc_ffff         14 runs, 145 CPU min (t_end 300-400)
+#   pc_frfr         13 runs, 148 CPU min (t_end 200-500)
+# (cost model of solver 0.6, whose refactorization costs half of solver 0.5's, with solver 0.8's
+# predictor order 2: 369 CPU minutes with the order 4 of solver 0.5-0.7, which the model
+# charges fewer iterations but which costs light membranes 1.2-2.5x in rejected steps
+# (docs/fidelity.md "The predictor"); 395 with solver 0.5's constants; tol 1e-4 by default, rescaled on whole real runs measured two at a
 # time, benchmarks/RESULTS.md "Sixth sitting": 508 CPU minutes with the "Fourth sitting" model
 # at tol 1e-6, 584 before that; with the solver-0.1 cubic_te fit: 403 CPU minutes, and
 # the full run of 2026-12-15 with cubic_te measured 325)

@@ -301,15 +301,16 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     default far-wake coarsening change the answer far less than halving dt does.
 
     Measured (8 x 8, FFFF, R1 = 0.3, T0 = 0.45 = 0.84 T0*, sigma = 1e-3, z_center at t = 12 in
-    the growth to large amplitude, relative to the exact implicit run, both at tol 1e-8):
-    per_step 1.8e-8, coarsening 0.1 / 2 2.9e-4, dt -> dt/2 5.0e-2. The body influence is frozen
-    at the predictor's surface, so per_step's error is the predictor's: with the order-2 guess of
-    solver <= 0.4 it was 2.2e-6 (at tol 1e-4: 1.4e-6 with cubic_te, 4.9e-7 before it; bilinear
-    scheme, T0 = 0.1, t = 30: 4.1e-8, 7.6e-4, 1.8e-2). At the default tol 1e-4 the iteration's
-    own stopping point, which the guess moves, is of the order-2 freezing error's size
-    (measured per_step against the exact run, both at tol 1e-4: 6.0e-6 with predictor_order 4,
-    2.2e-6 with 2), so the freezing is measured at 1e-8 and the default tolerance's whole effect
-    is checked against its documented bound (< 1e-5, docs/accuracy-cost.md)."""
+    the growth to large amplitude, relative to the exact implicit run, both at tol 1e-8;
+    solver 0.8, predictor_order 2): per_step 2.0e-6, coarsening 0.1 / 2 3.2e-4, dt -> dt/2
+    4.8e-2. The body influence is frozen at the predictor's surface, so per_step's error is the
+    predictor's: with the order-4 guess of solver 0.5-0.7 it was 1.8e-8 (at tol 1e-4: 1.4e-6
+    with cubic_te, 4.9e-7 before it; bilinear scheme, T0 = 0.1, t = 30: 4.1e-8, 7.6e-4,
+    1.8e-2), but order 4 makes light membranes unstable (test_stepper.py). At the default tol
+    1e-4 the iteration's own stopping point, which the guess moves, adds to it (per_step against
+    the exact run, both at tol 1e-4: 1.44e-5 with predictor_order 2, 6.0e-6 with 4), so the
+    freezing is measured at 1e-8 and the default tolerance's whole effect is checked against
+    its documented bound (< 3e-5, docs/accuracy-cost.md), 3e-4 of the dt error."""
     base = dict(R1=0.3, T0=0.45, sigma=1e-3, stop="t_end", t_end=12.0, tol=1e-8)
     exact = dict(fluid_update="iterate", wake_coarsening=0.0)
     zc = {}
@@ -322,12 +323,12 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     rel = {k: abs(v / zc["exact"] - 1) for k, v in zc.items()}
     print(rel)
     assert rel["half_dt"] > 5e-3  # the comparison scale itself (measured 5.7e-2)
-    assert rel["per_step"] < 1e-5 * rel["half_dt"]  # measured ratio 3.5e-7
+    assert rel["per_step"] < 1e-4 * rel["half_dt"]  # measured ratio 4.3e-5 (order 4: 3.5e-7)
     assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0058
     loose = {**base, "tol": 1e-4}
     zc_loose = float(simulate(small("FFFF", **loose, fluid_update="per_step",
                                     wake_coarsening=0.0)).z_center[-1])
-    assert abs(zc_loose / zc["exact"] - 1) < 1e-5  # measured 6.0e-6
+    assert abs(zc_loose / zc["exact"] - 1) < 3e-5  # measured 1.44e-5 (order 4: 6.0e-6)
 
 
 def _started(case, t_stop):
