@@ -3,10 +3,13 @@
     python benchmarks/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 96] [--out F]
     python benchmarks/hump_stability.py --scheme split_te --n 14x14 --amp 0.01 0.03 0.1  # the basin
     python benchmarks/hump_stability.py --scheme split_ring --n 20x20 --bc FRFR --nu 0.5 \
-        --R1 -2 -1.5 -1 --parity antisymmetric symmetric            # issue 10 item 3's cells
+        --R1 -2 -1.5 -1 --parity antisymmetric symmetric --drift-free --t 72 --sample 0.1 \
+        --amp 1e-4 --case-kw '{"tol": 1e-8}'                       # issue 10 item 3's cells
 
 The paper's fig. 2 case (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5) by default; --bc, --nu and
---R1 (log10, several) select other cells of T0 = 10^-0.5, e.g. item 3's FRFR nu = 0.5 cells. The hump is solved by
+--R1 (log10, several) select other cells of T0 = 10^-0.5, e.g. item 3's FRFR nu = 0.5 cells.
+--case-kw (JSON) sets other Case fields of the time-domain runs, e.g. '{"tol": 1e-8}' for the
+DMD (at the default tol 1e-4 the iteration's noise floor is ~1e-7 in z). The hump is solved by
 Newton's method on the steady problem (steady_hump.py); the time stepper is then put on it: the
 membrane at rest on the hump at every history level, the lattice's ring strengths at their
 steady values, and the wake saturated by committing the steady flow past the fixed hump
@@ -16,12 +19,13 @@ spanwise symmetric or antisymmetric (--parity), and the run goes on for --t time
 is symmetric and the stepper keeps parity to round-off, so the two parities are the two
 invariant families of the hump's linear modes. Prints the deviation every time unit
 (symmetric: max|z - z_hump|; antisymmetric: max|z - z mirrored| / 2, which the hump does not
-contribute to) and its growth rate fitted over the second half: a growing deviation means the hump is unstable in
-that scheme (the drift to the time stepper's own steady state, whose finite wake differs from
+contribute to) and its growth rate fitted over the second half, and the leading modes by DMD:
+a growing deviation means the hump is unstable in that scheme (the drift to the time stepper's own steady state, whose finite wake differs from
 the Newton solve's, is a small constant part of the deviation).
 """
 
 import argparse
+import json
 import time
 
 import numpy as np
@@ -57,19 +61,16 @@ def dmd(snaps, dt, rank=10, rel=1e-8):
 
 
 def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample=SAMPLE, case_kw=None):
-    """z of every node each SAMPLE time units, from the hump at rest plus dz (node array of z) on its
-    saturated steady wake."""
+    """z of every node each ``sample`` time units, from the hump at rest plus dz (node array of
+    z) on its saturated steady wake."""
     from solver import Case
     from solver.steady import integrator_at_rest
 
     c = Case(**{**base, "ic": "symmetric", **(case_kw or {})}, n_chord=nc, n_span=ns,
              panel_scheme=scheme, t_end=1e4)
-    I, mem = integrator_at_rest(c, u_hump)
+    I, mem = integrator_at_rest(c, u_hump, dz)
     ref = mem.reference()
     t = I.t
-    pert = np.zeros(I.shape)
-    pert[..., 2] = dz
-    I.u[0] = u_hump.reshape(-1) + pert.reshape(-1) * I.mask  # free DOFs only
     out = []
     while I.t < t + t_run - 1e-9:
         I.step()
@@ -82,8 +83,8 @@ def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample=SAMPLE, case_kw=
 def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symmetric",
             drift_free=False, sample=SAMPLE, case_kw=None):
     """(growth rate of the deviation's envelope over the second half, [(t, deviation,
-    z_center)] each time unit, dmd() of the deviation field over the last two thirds). drift_free (symmetric parity): the deviation from an unperturbed run on the
-    same hump instead of from the Newton hump, which removes the slow drift to the stepper's
+    z_center)] each time unit, dmd() of the deviation field over the last two thirds).
+    drift_free (symmetric parity): the deviation from an unperturbed run on the same hump instead of from the Newton hump, which removes the slow drift to the stepper's
     own steady state (its finite wake differs from the Newton solve's) at twice the cost."""
     rng = np.random.default_rng(seed)
     dz = rng.standard_normal((nc + 1, ns + 1))
@@ -117,13 +118,6 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symme
     return rate, series, modes
 
 
-def _value(v: str):
-    try:
-        return float(v)
-    except ValueError:
-        return v
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
@@ -138,15 +132,15 @@ def main():
                     choices=["symmetric", "antisymmetric"], help="of the perturbation")
     ap.add_argument("--sample", type=float, default=SAMPLE,
                     help="time between the deviation snapshots of the DMD (a multiple of dt)")
-    ap.add_argument("--case-kw", nargs="*", default=[], metavar="KEY=VALUE",
-                    help="other Case fields of the time-domain runs (numbers or words)")
+    ap.add_argument("--case-kw", default="{}",
+                    help="other Case fields of the time-domain runs, as JSON")
     ap.add_argument("--drift-free", action="store_true",
                     help="symmetric deviation from an unperturbed run on the hump (2x cost)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
     base = {**BASE, "bc": a.bc, "nu": a.nu}
-    case_kw = {k: _value(v) for k, v in (kv.split("=", 1) for kv in a.case_kw)}
+    case_kw = json.loads(a.case_kw)
     spl = start_shape(base)  # R1 does not enter the steady state: BASE's for the start shape
     for n in a.n:
         nc, ns = (int(x) for x in n.split("x"))
@@ -155,9 +149,9 @@ def main():
             rec, u_hump = solve(base, scheme, nc, ns, spl)
             for lr1, parity, amp in ((r, p, x) for r in a.R1 for p in a.parity for x in a.amp):
                 cell = {**base, "R1": 10**lr1}
-                rate, series, modes = on_hump(cell, scheme, nc, ns, u_hump, a.t, amp=amp, parity=parity,
-                                       drift_free=a.drift_free, sample=a.sample,
-                                       case_kw=case_kw)
+                rate, series, modes = on_hump(cell, scheme, nc, ns, u_hump, a.t, amp=amp,
+                                              parity=parity, drift_free=a.drift_free,
+                                              sample=a.sample, case_kw=case_kw)
                 emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
                       **({} if a.bc == BASE["bc"] and a.nu == BASE["nu"] and lr1 == -0.5 else
                          {"bc": a.bc, "nu": a.nu, "log10_R1": lr1, "log10_T0": -0.5}),

@@ -2,13 +2,14 @@
 (issue 10; docs/fidelity.md "The predictor").
 
     python benchmarks/light_runs.py --R1 -2 -1.5 -1 --orders 2 4 [--t-end 40] [--n 20x40]
-    python benchmarks/light_runs.py --R1 -2 --orders 4 --case-kw fluid_update=iterate --t-end 32
+    python benchmarks/light_runs.py --R1 -2 --orders 4 --case-kw '{"fluid_update": "iterate"}' \
+        --t-end 32
 
 FRFR, chi = 1, nu = 0.5, T0 = 10^-0.5, skewed start (--ic symmetric: the paper's other start,
-fig. 4 (b, d, f)), Case defaults otherwise. Prints per run the
-status, the rejected steps (count, first time, reasons), the iterations a step (all, t > 20), the
-finite-difference Jacobians, z_center and z_asymm every SERIES_EVERY time units and the wall time. Run
-the orders of one cell side by side (two processes) to compare their times.
+fig. 4 (b, d, f)), Case defaults otherwise. Prints per run the status, the rejected steps
+(count, first time, reasons), the iterations a step (all, t > 20), the finite-difference
+Jacobians, z_center and z_asymm every SERIES_EVERY time units and the wall time. Run the orders
+of one cell side by side (two processes) to compare their times.
 """
 
 import argparse
@@ -44,15 +45,6 @@ def run(lr1, order, n, t_end, case_kw, store=None, ic="skewed"):
             "wall_s": round(time.perf_counter() - t0, 1)}
 
 
-def _value(v: str):
-    for kind in (int, float):
-        try:
-            return kind(v)
-        except ValueError:
-            pass
-    return v
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--R1", nargs="*", type=float, default=[-2.0], help="log10 R1 (several)")
@@ -60,12 +52,12 @@ def main():
     ap.add_argument("--t-end", type=float, default=40.0)
     ap.add_argument("--n", default="20x40")
     ap.add_argument("--ic", default="skewed", choices=["skewed", "symmetric"])
-    ap.add_argument("--case-kw", nargs="*", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--case-kw", default="{}", help="other Case fields, as JSON")
     ap.add_argument("--store", default=None, help="directory for the trajectories")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
-    case_kw = {k: _value(v) for k, v in (kv.split("=", 1) for kv in a.case_kw)}
+    case_kw = json.loads(a.case_kw)
     for lr1 in a.R1:
         for order in a.orders:
             store = f"{a.store}/{a.ic}_R1_{lr1}_order{order}.zarr" if a.store else None

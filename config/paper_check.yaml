@@ -9,10 +9,11 @@
 # (cost model of solver 0.6, whose refactorization costs half of solver 0.5's, with solver 0.8's
 # predictor order 2: 369 CPU minutes with the order 4 of solver 0.5-0.7, which the model
 # charges fewer iterations but which costs light membranes 1.2-2.5x in rejected steps
-# (docs/fidelity.md "The predictor"); 395 with solver 0.5's constants; tol 1e-4 by default, rescaled on whole real runs measured two at a
-# time, benchmarks/RESULTS.md "Sixth sitting": 508 CPU minutes with the "Fourth sitting" model
-# at tol 1e-6, 584 before that; with the solver-0.1 cubic_te fit: 403 CPU minutes, and
-# the full run of 2026-12-15 with cubic_te measured 325)
+# (docs/fidelity.md "The predictor"); 395 with solver 0.5's constants; tol 1e-4 by default,
+# rescaled on whole real runs measured two at a time, benchmarks/RESULTS.md "Sixth sitting":
+# 508 CPU minutes with the "Fourth sitting" model at tol 1e-6, 584 before that; with the
+# solver-0.1 cubic_te fit: 403 CPU minutes, and the full run of 2026-12-15 with cubic_te
+# measured 325)
 # 57 claims, 103 checks (rows of the table). Claims per BC: FFFF 33, FRFR 24; per nu: 0: 33,
 # 0.5: 24; per chi: 1: 38, 2: 11, 4: 8; per figure: 2: 9, 3: 3, 4: 2, 5: 2, 6: 2, 7: 2, 8: 2,
 # 9: 3, 10: 2, 11: 2, 12: 3, 13: 5, 14: 4, 15: 3, 16: 2, 19 (appendix): 7, 20 (appendix): 4.

@@ -144,12 +144,13 @@ class Case:
             last three states until enough equal steps exist). With fluid_update "iterate" it
             changes only where the iteration starts; with "per_step" (the default) the body
             influence and wake velocity are frozen at this guess, so it is part of the scheme.
-            2 (the default; also up to solver 0.4): stable. Orders 3 and 4 (the default of
+            2 (the default; also up to solver 0.4): stable in every case measured (down to
+            R1 = 10^-2 at 20 x 40 and 28 x 56). Orders 3 and 4 (the default of
             solver 0.5-0.7) take 10-20 % fewer iterations a step in heavier cases, but the
             extrapolation amplifies the step-to-step oscillation of the frozen flow by up to
             2^(order+1) - 1 (15, 31 against 7), and light membranes at large deflection go
-            numerically unstable: FRFR, R1 = 10^-2 and 10^-1.5 at 20 x 40, 10-24 rejected steps
-            by t = 40 against none, 1.4-2.5x the time (docs/fidelity.md "The predictor").
+            numerically unstable: FRFR, R1 = 10^-2 to 10^-1 at 20 x 40, 11-24 rejected steps
+            by t = 40 against none, 1.2-2.5x the time (docs/fidelity.md "The predictor").
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):

@@ -115,10 +115,11 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
                        converged=converged, history=history)
 
 
-def integrator_at_rest(case: Case, u, extra_commits: int = 4):
+def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):
     """The time stepper (solver.stepper.Integrator) of ``case`` with the membrane at rest at the
     displacements u ((nc+1, ns+1, 3) or flat; e.g. a SteadyState's u) at every history level,
-    and the wake saturated by committing the flow past the fixed surface wake_length / dt +
+    plus ``dz`` ((nc+1, ns+1), optional) on the z of the newest level's free DOFs (a
+    perturbation: its first step then starts with velocity dz / dt), and the wake saturated by committing the flow past the fixed surface wake_length / dt +
     ``extra_commits`` times at U = 1, so that the wake rows, the lumped far ring and its
     coarsening are the stepper's own; returns (integrator, membrane). The stepper's clock
     then reads the time of those commits, and its next step is a full BDF2 step. A
@@ -140,6 +141,10 @@ def integrator_at_rest(case: Case, u, extra_commits: int = 4):
         t += case.dt
         fl.commit(fl.evaluate(r, v, t, 1.0), t, 1.0)
     integ.at_rest(u.copy(), t)
+    if dz is not None:
+        pert = np.zeros(integ.shape)
+        pert[..., 2] = dz
+        integ.u[0] = integ.u[0] + pert.reshape(-1) * integ.mask
     return integ, mem
 
 

@@ -318,11 +318,8 @@ def test_the_default_predictor_keeps_a_light_membrane_stable_on_its_hump():
     dz *= 1e-4 / np.abs(dz).max()
 
     def run(order):
-        integ, _ = integrator_at_rest(c.replace(predictor_order=order), hump.u)
+        integ, _ = integrator_at_rest(c.replace(predictor_order=order), hump.u, dz)
         t0 = integ.t
-        pert = np.zeros(integ.shape)
-        pert[..., 2] = dz
-        integ.u[0] = integ.u[0] + pert.reshape(-1) * integ.mask
         peak = 0.0
         while integ.t < t0 + 8.0 - 1e-9:
             integ.step()
