@@ -10,13 +10,13 @@ tests/test_coupled.py); C = FRFR, R1 = 0.1, T0 = 0.6, the same; B = FFFF, R1 = T
 10 x 10, t <= 70 (a steady hump: z_center at the end). ``--compare`` prints the relative change
 of each quantity between two result files next to the dt-halving change of the second.
 """
+
 from __future__ import annotations
 
 import json
 import sys
 import time
 from pathlib import Path
-
 
 sys.path.insert(0, str(Path(__file__).parent))
 from coupled_options import fit_rate as rate  # noqa: E402  the growth-rate fit of that script
@@ -26,12 +26,40 @@ def cases():
     from solver import Case
 
     return {
-        "A": Case(bc="FFFF", R1=0.1, T0=0.25, n_chord=8, n_span=8, ic="symmetric", sigma=1e-5,
-                  stop="t_end", t_end=30.0, output_every=4),
-        "C": Case(bc="FRFR", R1=0.1, T0=0.6, n_chord=8, n_span=8, ic="symmetric", sigma=1e-5,
-                  stop="t_end", t_end=30.0, output_every=4),
-        "B": Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, ic="symmetric", n_chord=10, n_span=10,
-                  t_end=70.0, output_every=10),
+        "A": Case(
+            bc="FFFF",
+            R1=0.1,
+            T0=0.25,
+            n_chord=8,
+            n_span=8,
+            ic="symmetric",
+            sigma=1e-5,
+            stop="t_end",
+            t_end=30.0,
+            output_every=4,
+        ),
+        "C": Case(
+            bc="FRFR",
+            R1=0.1,
+            T0=0.6,
+            n_chord=8,
+            n_span=8,
+            ic="symmetric",
+            sigma=1e-5,
+            stop="t_end",
+            t_end=30.0,
+            output_every=4,
+        ),
+        "B": Case(
+            bc="FFFF",
+            R1=10**-0.5,
+            T0=10**-0.5,
+            ic="symmetric",
+            n_chord=10,
+            n_span=10,
+            t_end=70.0,
+            output_every=10,
+        ),
     }
 
 
@@ -48,7 +76,9 @@ def run(out: str, halving: bool) -> None:
                 "rate": rate(ds) if name != "B" else None,
                 "z_center_end": float(ds.z_center.values[-1]),
                 "iterations": float(ds.iterations.values.mean()),
-                "wall_s": time.perf_counter() - t0, "status": ds.attrs["status"]}
+                "wall_s": time.perf_counter() - t0,
+                "status": ds.attrs["status"],
+            }
             print(name, dt, res[f"{name} dt={dt}"], flush=True)
     json.dump(res, open(out, "w"), indent=1)
 

@@ -17,6 +17,7 @@ import math
 import time
 
 from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import point
 
@@ -43,17 +44,38 @@ def main():
             flow = None
             for lt in LOG_T0:
                 t = time.perf_counter()
-                rec, flow = point(Case(bc="FFFF", chi=1.0, nu=0.0, R1=R1, T0=10**lt, n_chord=nc,
-                                       n_span=ns, chord_clustering=c, panel_scheme=a.scheme),
-                                  flow)
-                emit({"c": c, "scheme": a.scheme, "n": a.n,
-                      "log10_R1": round(math.log10(R1), 3), "log10_T0": lt,
-                      "type": rec["type"], "growth_rate": round(rec["growth_rate"], 5),
-                      "frequency": round(rec["frequency"], 4), "symmetric": rec["symmetric"],
-                      "holds": holds(lt, rec),
-                      "modes": [[round(g, 4), round(f, 3), s] for g, f, s in rec["modes"]],
-                      "complete_below_frequency": rec["complete_below_frequency"],
-                      "wall_s": round(time.perf_counter() - t, 1)}, out)
+                rec, flow = point(
+                    Case(
+                        bc="FFFF",
+                        chi=1.0,
+                        nu=0.0,
+                        R1=R1,
+                        T0=10**lt,
+                        n_chord=nc,
+                        n_span=ns,
+                        chord_clustering=c,
+                        panel_scheme=a.scheme,
+                    ),
+                    flow,
+                )
+                emit(
+                    {
+                        "c": c,
+                        "scheme": a.scheme,
+                        "n": a.n,
+                        "log10_R1": round(math.log10(R1), 3),
+                        "log10_T0": lt,
+                        "type": rec["type"],
+                        "growth_rate": round(rec["growth_rate"], 5),
+                        "frequency": round(rec["frequency"], 4),
+                        "symmetric": rec["symmetric"],
+                        "holds": holds(lt, rec),
+                        "modes": [[round(g, 4), round(f, 3), s] for g, f, s in rec["modes"]],
+                        "complete_below_frequency": rec["complete_below_frequency"],
+                        "wall_s": round(time.perf_counter() - t, 1),
+                    },
+                    out,
+                )
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ rows*41). Compared, on the same points/segments and strengths:
     per node, each shared segment once), the one the solver uses for the wake.
 Median of repeats; all variants run side by side in one process.
 """
+
 from __future__ import annotations
 
 import os
@@ -49,8 +50,11 @@ def scalar_velocity(points, a, b, gamma, core, out):
             den = max(c2, core2 * l2, 1e-300)
             if n1 < 1e-100 or n2 < 1e-100:
                 continue
-            f = gamma[s] * (r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2)
-                            + r0z * (r1z / n1 - r2z / n2)) / den
+            f = (
+                gamma[s]
+                * (r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2) + r0z * (r1z / n1 - r2z / n2))
+                / den
+            )
             ux += cx * f
             uy += cy * f
             uz += cz * f
@@ -86,7 +90,6 @@ def median_time(f, repeats):
 def main(rows=400, repeats=7):
     pts, nodes, g = problem(rows)
     a, b = bs.ring_segments(nodes)  # each ring's 4 segments (shared ones twice)
-    gs = np.repeat(g.reshape(-1), 4)
     gspan, gchord = bs.lattice_segment_strengths(g)
     # unique segments with net strengths (what the lattice kernel evaluates)
     sa = np.concatenate([nodes[:, :-1].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])
@@ -103,11 +106,15 @@ def main(rows=400, repeats=7):
     res["segments_velocity"] = median_time(lambda: bs.segments_velocity(pts, sa, sb, sg), repeats)
     res["lattice_velocity"] = median_time(lambda: bs.lattice_velocity(pts, nodes, g), repeats)
     work = P * n_unique
-    print(f"points {P}, wake rows {rows}, unique segments {n_unique} "
-          f"(ring segments incl. shared: {a.shape[0]}); scalar vs lattice max rel diff {err:.1e}")
+    print(
+        f"points {P}, wake rows {rows}, unique segments {n_unique} "
+        f"(ring segments incl. shared: {a.shape[0]}); scalar vs lattice max rel diff {err:.1e}"
+    )
     for k, t in res.items():
-        print(f"{k:18s} {1e3 * t:8.2f} ms  {work / t / 1e6:8.1f} M point-seg/s  "
-              f"{1e9 * t / work:6.2f} ns/point-seg  x{res['scalar'] / t:5.2f} vs scalar")
+        print(
+            f"{k:18s} {1e3 * t:8.2f} ms  {work / t / 1e6:8.1f} M point-seg/s  "
+            f"{1e9 * t / work:6.2f} ns/point-seg  x{res['scalar'] / t:5.2f} vs scalar"
+        )
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ Reports median ms per step, iterations per step, and the split per step: fluid p
 VortexLattice.timings, membrane force/stiffness and the Jacobian build + LU from the stepper
 (timed by wrapping the bound methods of this integrator only).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,9 +30,9 @@ import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from solver import Case  # noqa: E402
+from solver.fluid.lattice import VortexLattice  # noqa: E402
 from solver.membrane import Membrane  # noqa: E402
 from solver.stepper import Integrator  # noqa: E402
-from solver.fluid.lattice import VortexLattice  # noqa: E402
 
 
 def _wrap(obj, name, acc):
@@ -112,15 +113,33 @@ def main():
     ap.add_argument("--n-span", type=int, default=40)
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--wake-length", type=float, default=20.0)
-    ap.add_argument("--fluid-kw", type=json.loads, default={},
-                    help='JSON VortexLattice keywords, e.g. \'{"update":"iterate"}\'')
+    ap.add_argument(
+        "--fluid-kw",
+        type=json.loads,
+        default={},
+        help='JSON VortexLattice keywords, e.g. \'{"update":"iterate"}\'',
+    )
     ap.add_argument("--skip-early", action="store_true")
     args = ap.parse_args()
-    case = Case(bc="FFFF", ic="symmetric", R1=0.3, T0=0.3, n_chord=args.n_chord,
-                n_span=args.n_span, dt=args.dt, wake_length=args.wake_length, t_end=1000.0)
-    out = {"case": "FFFF symmetric R1=0.3 T0=0.3", "n_chord": case.n_chord,
-           "n_span": case.n_span, "dt": case.dt, "wake_length": case.wake_length,
-           "fluid_kw": args.fluid_kw}
+    case = Case(
+        bc="FFFF",
+        ic="symmetric",
+        R1=0.3,
+        T0=0.3,
+        n_chord=args.n_chord,
+        n_span=args.n_span,
+        dt=args.dt,
+        wake_length=args.wake_length,
+        t_end=1000.0,
+    )
+    out = {
+        "case": "FFFF symmetric R1=0.3 T0=0.3",
+        "n_chord": case.n_chord,
+        "n_span": case.n_span,
+        "dt": case.dt,
+        "wake_length": case.wake_length,
+        "fluid_kw": args.fluid_kw,
+    }
     with threadpool_limits(limits=1):
         integ, fl, acc = build(case, **args.fluid_kw)
         integ.start()

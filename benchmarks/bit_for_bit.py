@@ -19,14 +19,32 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 CASES = {
     "ffff_skewed_20x40": dict(bc="FFFF", ic="skewed", R1=10**-0.5, T0=10**-0.5, t_end=1.5),
-    "frfr_sym_8x16": dict(bc="FRFR", ic="symmetric", R1=0.1, T0=0.3, nu=0.5, chi=2.0, n_chord=8,
-                          n_span=16, t_end=6.0),
-    "ffff_iterate_6x6": dict(bc="FFFF", ic="skewed", R1=1.0, T0=0.2, n_chord=6, n_span=6, t_end=4.0,
-                             fluid_update="iterate", wake_coarsening=0.0),
-    "prescribed": dict(R1=1.0, T0=1.0, membrane="prescribed", kinematics="flat_plate",
-                       alpha_deg=5.0, chi=1.0, n_chord=6, n_span=8, t_end=3.0),
-    "vacuo": dict(R1=1.0, T0=1.0, fluid="none", bc="FRFR", ic="symmetric", n_chord=8, n_span=8,
-                  t_end=3.0),
+    "frfr_sym_8x16": dict(
+        bc="FRFR", ic="symmetric", R1=0.1, T0=0.3, nu=0.5, chi=2.0, n_chord=8, n_span=16, t_end=6.0
+    ),
+    "ffff_iterate_6x6": dict(
+        bc="FFFF",
+        ic="skewed",
+        R1=1.0,
+        T0=0.2,
+        n_chord=6,
+        n_span=6,
+        t_end=4.0,
+        fluid_update="iterate",
+        wake_coarsening=0.0,
+    ),
+    "prescribed": dict(
+        R1=1.0,
+        T0=1.0,
+        membrane="prescribed",
+        kinematics="flat_plate",
+        alpha_deg=5.0,
+        chi=1.0,
+        n_chord=6,
+        n_span=8,
+        t_end=3.0,
+    ),
+    "vacuo": dict(R1=1.0, T0=1.0, fluid="none", bc="FRFR", ic="symmetric", n_chord=8, n_span=8, t_end=3.0),
 }
 
 
@@ -55,8 +73,9 @@ def compare(a, b) -> int:
         keys = {k for k in set(A.attrs) | set(B.attrs) if "wall" not in k and "timings" not in k}
         for k in sorted(keys):
             va, vb = A.attrs.get(k), B.attrs.get(k)
-            if va != vb and not (isinstance(va, float) and isinstance(vb, float)
-                                 and np.isnan(va) and np.isnan(vb)):
+            if va != vb and not (
+                isinstance(va, float) and isinstance(vb, float) and np.isnan(va) and np.isnan(vb)
+            ):
                 bad += 1
                 print("ATTR DIFF", os.path.basename(pa), k)
     print("differences:", bad)

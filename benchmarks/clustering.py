@@ -24,6 +24,7 @@ import argparse
 import time
 
 from jsonl import emit, open_out
+
 from solver import Case
 from solver.linear import divergence_threshold
 from solver.stability import modes
@@ -31,25 +32,32 @@ from solver.stability import modes
 #: converged values: thresholds from docs/fidelity.md (Richardson of the finest linear-model
 #: grids), growth rates extrapolated from the c = 1 and c = 0 series to n = 48 (their limits
 #: agree to 0.2 %: 0.4893 / 0.4884, 2.253 / -; benchmarks/FIDELITY.md)
-CONVERGED = {("threshold", "FFFF"): 0.5256, ("threshold", "FRFR"): 0.8417,
-             ("growth", "FRFR smooth"): 0.4889, ("growth", "FFFF low T0"): 2.253}
-GROWTH = {"FRFR smooth": dict(bc="FRFR", R1=0.1, T0=0.6),
-          "FFFF low T0": dict(bc="FFFF", R1=0.1, T0=0.2)}
+CONVERGED = {
+    ("threshold", "FFFF"): 0.5256,
+    ("threshold", "FRFR"): 0.8417,
+    ("growth", "FRFR smooth"): 0.4889,
+    ("growth", "FFFF low T0"): 2.253,
+}
+GROWTH = {"FRFR smooth": dict(bc="FRFR", R1=0.1, T0=0.6), "FFFF low T0": dict(bc="FFFF", R1=0.1, T0=0.2)}
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("part", choices=("thresholds", "growth", "spectrum", "startups", "directions",
-                                         "quicklook", "table"))
+    ap.add_argument(
+        "part", choices=("thresholds", "growth", "spectrum", "startups", "directions", "quicklook", "table")
+    )
     ap.add_argument("--bc", nargs="*", default=["FFFF", "FRFR"])
     ap.add_argument("--chi", nargs="*", type=float, default=[1.0])
     ap.add_argument("--c", nargs="*", type=float, default=None)
     ap.add_argument("--n", nargs="*", type=int, default=None)
     ap.add_argument("--scheme", default="split_te")
     ap.add_argument("--out", default=None, help="JSON-lines file to append the results to")
-    ap.add_argument("--files", nargs="*", default=["benchmarks/clustering.jsonl",
-                                                   "benchmarks/clustering_growth.jsonl"],
-                    help="table: the JSON-lines files to read")
+    ap.add_argument(
+        "--files",
+        nargs="*",
+        default=["benchmarks/clustering.jsonl", "benchmarks/clustering_growth.jsonl"],
+        help="table: the JSON-lines files to read",
+    )
     a = ap.parse_args()
     if a.part == "table":
         return table(a.files)
@@ -57,12 +65,19 @@ def main():
     if a.part == "spectrum":
         return spectrum(a.c or [0.0, 0.5, 1.0], out, a.scheme)
     if a.part == "directions":
-        for nc, ns in ((32, 16), (32, 32), (32, 64), (32, 128), (12, 64), (16, 64), (24, 64),
-                       (48, 64)):
-            df = modes(Case(n_chord=nc, n_span=ns, chord_clustering=1.0, **GROWTH["FRFR smooth"]),
-                       k=2)
-            emit({"part": "directions", "case": "FRFR smooth", "c": 1.0, "n_chord": nc,
-                  "n_span": ns, "growth_rate": float(df.growth_rate.iloc[0])}, out)
+        for nc, ns in ((32, 16), (32, 32), (32, 64), (32, 128), (12, 64), (16, 64), (24, 64), (48, 64)):
+            df = modes(Case(n_chord=nc, n_span=ns, chord_clustering=1.0, **GROWTH["FRFR smooth"]), k=2)
+            emit(
+                {
+                    "part": "directions",
+                    "case": "FRFR smooth",
+                    "c": 1.0,
+                    "n_chord": nc,
+                    "n_span": ns,
+                    "growth_rate": float(df.growth_rate.iloc[0]),
+                },
+                out,
+            )
         return None
     if a.part == "startups":
         return startups(a.c or [0.0, 0.5, 1.0], out, a.scheme)
@@ -73,24 +88,52 @@ def main():
             for chi in a.chi:
                 for c in a.c or [0.0, 0.25, 0.5, 1.0]:
                     for n in a.n or [8, 12, 16, 20, 28]:
-                        case = Case(bc=bc, R1=1.0, T0=0.5, chi=chi, n_chord=n, n_span=2 * n,
-                                    chord_clustering=c, panel_scheme=a.scheme)
+                        case = Case(
+                            bc=bc,
+                            R1=1.0,
+                            T0=0.5,
+                            chi=chi,
+                            n_chord=n,
+                            n_span=2 * n,
+                            chord_clustering=c,
+                            panel_scheme=a.scheme,
+                        )
                         t = time.perf_counter()
                         T, _ = divergence_threshold(case)
-                        emit({"part": "threshold", "bc": bc, "chi": chi, "c": c, "n": n,
-                              "scheme": a.scheme, "T0_star": T,
-                              "wall_s": round(time.perf_counter() - t, 2)}, out)
+                        emit(
+                            {
+                                "part": "threshold",
+                                "bc": bc,
+                                "chi": chi,
+                                "c": c,
+                                "n": n,
+                                "scheme": a.scheme,
+                                "T0_star": T,
+                                "wall_s": round(time.perf_counter() - t, 2),
+                            },
+                            out,
+                        )
     else:
         for name, kw in GROWTH.items():
             for c in a.c or [0.0, 0.5, 1.0]:
                 for n in a.n or [8, 12, 16, 24, 32]:
                     t = time.perf_counter()
-                    df = modes(Case(n_chord=n, n_span=2 * n, chord_clustering=c,
-                                    panel_scheme=a.scheme, **kw), k=2)
-                    emit({"part": "growth", "case": name, "c": c, "n": n, "scheme": a.scheme,
-                          "growth_rate": float(df.growth_rate.iloc[0]),
-                          "frequency": float(df.frequency.iloc[0]),
-                          "wall_s": round(time.perf_counter() - t, 2)}, out)
+                    df = modes(
+                        Case(n_chord=n, n_span=2 * n, chord_clustering=c, panel_scheme=a.scheme, **kw), k=2
+                    )
+                    emit(
+                        {
+                            "part": "growth",
+                            "case": name,
+                            "c": c,
+                            "n": n,
+                            "scheme": a.scheme,
+                            "growth_rate": float(df.growth_rate.iloc[0]),
+                            "frequency": float(df.frequency.iloc[0]),
+                            "wall_s": round(time.perf_counter() - t, 2),
+                        },
+                        out,
+                    )
 
 
 def spectrum(cs, out, scheme="split_te") -> None:
@@ -103,25 +146,37 @@ def spectrum(cs, out, scheme="split_te") -> None:
 
     for n in (8, 16):
         for c in cs:
-            base = Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=n, chord_clustering=c,
-                        panel_scheme=scheme)
+            base = Case(
+                bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=n, chord_clustering=c, panel_scheme=scheme
+            )
             Ts = divergence_threshold(base)[0]
             for R1 in (1.0, 0.1):
                 for f in (1.25, 2.0, 4.0):
                     ds = mode_shapes(base.replace(R1=R1, T0=f * Ts), k=3)
                     for m in range(min(3, ds.sizes["mode"])):
                         z = (ds.z_real.values[m] + 1j * ds.z_imag.values[m])[:, n // 2]
-                        emit({"part": "spectrum", "n": n, "c": c, "scheme": scheme, "R1": R1,
-                              "T0_over_T0star": f,
-                              "mode": m, "growth_rate": float(ds.growth_rate[m]),
-                              "frequency": float(ds.frequency[m]),
-                              "roughness": float(np.abs(np.diff(z, 2)).max() / np.abs(z).max())},
-                             out)
+                        emit(
+                            {
+                                "part": "spectrum",
+                                "n": n,
+                                "c": c,
+                                "scheme": scheme,
+                                "R1": R1,
+                                "T0_over_T0star": f,
+                                "mode": m,
+                                "growth_rate": float(ds.growth_rate[m]),
+                                "frequency": float(ds.frequency[m]),
+                                "roughness": float(np.abs(np.diff(z, 2)).max() / np.abs(z).max()),
+                            },
+                            out,
+                        )
 
 
 #: the paper's start-ups that a sawtooth at the trailing edge once ended (docs/fidelity.md)
-STARTUPS = {"chi2 hump": dict(bc="FFFF", chi=2.0, R1=1.0, T0=10**-0.3),
-            "fig5 R1=10": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5)}
+STARTUPS = {
+    "chi2 hump": dict(bc="FFFF", chi=2.0, R1=1.0, T0=10**-0.3),
+    "fig5 R1=10": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5),
+}
 
 
 def startups(cs, out, scheme="split_te") -> None:
@@ -132,16 +187,34 @@ def startups(cs, out, scheme="split_te") -> None:
     for c in cs:
         for name, kw in STARTUPS.items():
             t = time.perf_counter()
-            ds = simulate(Case(ic="skewed", n_chord=20, n_span=40, t_end=12.0,
-                               chord_clustering=c, panel_scheme=scheme, **kw))
-            emit({"part": "startup", "case": name, "c": c, "scheme": scheme,
-                  "status": ds.attrs["status"],
-                  "t_reached": ds.attrs["t_reached"], "reason": ds.attrs.get("reason", ""),
-                  "compressed_time": ds.attrs.get("compressed_time"),
-                  "compressed_min": ds.attrs.get("compressed_min"),
-                  "zmax": float(np.abs(ds["r"].values[..., 2]).max()),
-                  "iterations_per_step": float(ds["iterations"].values.mean()),
-                  "wall_s": round(time.perf_counter() - t, 1)}, out)
+            ds = simulate(
+                Case(
+                    ic="skewed",
+                    n_chord=20,
+                    n_span=40,
+                    t_end=12.0,
+                    chord_clustering=c,
+                    panel_scheme=scheme,
+                    **kw,
+                )
+            )
+            emit(
+                {
+                    "part": "startup",
+                    "case": name,
+                    "c": c,
+                    "scheme": scheme,
+                    "status": ds.attrs["status"],
+                    "t_reached": ds.attrs["t_reached"],
+                    "reason": ds.attrs.get("reason", ""),
+                    "compressed_time": ds.attrs.get("compressed_time"),
+                    "compressed_min": ds.attrs.get("compressed_min"),
+                    "zmax": float(np.abs(ds["r"].values[..., 2]).max()),
+                    "iterations_per_step": float(ds["iterations"].values.mean()),
+                    "wall_s": round(time.perf_counter() - t, 1),
+                },
+                out,
+            )
 
 
 #: the cells of config/config.yaml's phase_mosaic (FFFF, chi = 1, nu = 0, symmetric start) with
@@ -157,19 +230,38 @@ def _quicklook_run(args):
 
     c, n, kw, scheme = args
     t = time.perf_counter()
-    ds = simulate(Case(bc="FFFF", chi=1.0, nu=0.0, ic="symmetric", n_chord=n,
-                       n_span=n if n <= 10 else 2 * n, t_end=80.0, tol=1e-4, output_every=4,
-                       chord_clustering=c, panel_scheme=scheme, **kw))
+    ds = simulate(
+        Case(
+            bc="FFFF",
+            chi=1.0,
+            nu=0.0,
+            ic="symmetric",
+            n_chord=n,
+            n_span=n if n <= 10 else 2 * n,
+            t_end=80.0,
+            tol=1e-4,
+            output_every=4,
+            chord_clustering=c,
+            panel_scheme=scheme,
+            **kw,
+        )
+    )
     row = classify(ds)
-    return {"part": "quicklook", "c": c, "scheme": scheme, "n_chord": n,
-            "n_span": n if n <= 10 else 2 * n,
-            "R1": kw["R1"], "log10_T0": round(float(np.log10(kw["T0"])), 6),
-            **{k: ds.attrs.get(k) for k in ("status", "reason", "t_reached", "compressed_time",
-                                            "compressed_min")},
-            **{k: row.get(k) for k in ("stability", "long_time", "symmetry", "sidedness",
-                                       "amplitude")},
-            "iterations_per_step": float(ds["iterations"].values.mean()),
-            "wall_s": round(time.perf_counter() - t, 1)}
+    return {
+        "part": "quicklook",
+        "c": c,
+        "scheme": scheme,
+        "n_chord": n,
+        "n_span": n if n <= 10 else 2 * n,
+        "R1": kw["R1"],
+        "log10_T0": round(float(np.log10(kw["T0"])), 6),
+        **{
+            k: ds.attrs.get(k) for k in ("status", "reason", "t_reached", "compressed_time", "compressed_min")
+        },
+        **{k: row.get(k) for k in ("stability", "long_time", "symmetry", "sidedness", "amplitude")},
+        "iterations_per_step": float(ds["iterations"].values.mean()),
+        "wall_s": round(time.perf_counter() - t, 1),
+    }
 
 
 def quicklook(cs, ns, out, scheme="split_te") -> None:

@@ -18,8 +18,17 @@ from pathlib import Path
 
 import pandas as pd
 
-COLUMNS = ["status", "stability", "instability", "long_time", "symmetry", "sidedness", "waves",
-           "amplitude", "z_center_mean"]
+COLUMNS = [
+    "status",
+    "stability",
+    "instability",
+    "long_time",
+    "symmetry",
+    "sidedness",
+    "waves",
+    "amplitude",
+    "z_center_mean",
+]
 
 
 def run_fine(args):
@@ -51,8 +60,11 @@ def main():
     runs = sorted({r.run_id for r in scene.runs})
     coarse = pd.read_csv(Path(a.results) / "tables" / "outcomes.csv", dtype={"run_id": str})
     coarse = coarse.set_index("run_id")
-    overrides = {"n_chord": a.n_chord, "n_span": a.n_span,
-                 "panel_scheme": a.panel_scheme or Case.__dataclass_fields__["panel_scheme"].default}
+    overrides = {
+        "n_chord": a.n_chord,
+        "n_span": a.n_span,
+        "panel_scheme": a.panel_scheme or Case.__dataclass_fields__["panel_scheme"].default,
+    }
     cases = [sw.runs[r] for r in runs]
     with ProcessPoolExecutor(a.jobs) as pool:
         fine = list(pool.map(run_fine, [(c, overrides) for c in cases]))
@@ -65,11 +77,17 @@ def main():
         rows.append(row)
     df = pd.DataFrame(rows)
     cls = ["stability", "long_time", "symmetry", "sidedness"]
-    df["classes_agree"] = [all(str(r[f"{k}_coarse"]) == str(r[f"{k}_fine"]) for k in cls)
-                           for _, r in df.iterrows()]
+    df["classes_agree"] = [
+        all(str(r[f"{k}_coarse"]) == str(r[f"{k}_fine"]) for k in cls) for _, r in df.iterrows()
+    ]
     pd.set_option("display.width", 250)
-    print(df[["R1", "T0", "ic"] + [f"{k}_{s}" for k in cls + ["amplitude"] for s in ("coarse", "fine")]
-             + ["classes_agree"]].to_string(index=False))
+    print(
+        df[
+            ["R1", "T0", "ic"]
+            + [f"{k}_{s}" for k in cls + ["amplitude"] for s in ("coarse", "fine")]
+            + ["classes_agree"]
+        ].to_string(index=False)
+    )
     print(f"classes agree in {int(df.classes_agree.sum())} of {len(df)} runs")
     if a.out:
         df.to_csv(a.out, index=False)

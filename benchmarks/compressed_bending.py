@@ -13,12 +13,17 @@ without bending (``--D 0``).
 import argparse
 import time
 
-from solver import Case, simulate
 from jsonl import emit, open_out
 
+from solver import Case, simulate
+
 # (bc, chi, R1, T0, nu, t at which the bending-free run failed), config/paper_check.yaml
-CASES = [("FFFF", 4.0, 1.0, 10**-0.3, 0.0, 16.75), ("FFFF", 2.0, 1.0, 10**-0.5, 0.0, 2.09),
-         ("FRFR", 2.0, 10**-0.5, 10**-0.5, 0.0, 6.23), ("FRFR", 2.0, 10**-0.5, 10**-0.5, 0.5, 1.73)]
+CASES = [
+    ("FFFF", 4.0, 1.0, 10**-0.3, 0.0, 16.75),
+    ("FFFF", 2.0, 1.0, 10**-0.5, 0.0, 2.09),
+    ("FRFR", 2.0, 10**-0.5, 10**-0.5, 0.0, 6.23),
+    ("FRFR", 2.0, 10**-0.5, 10**-0.5, 0.5, 1.73),
+]
 
 
 def main():
@@ -32,20 +37,41 @@ def main():
     out = open_out(a.out)
     for D, wr, k in ((D, wr, k) for D in a.D for wr in a.wrinkling for k in a.cases):
         bc, chi, R1, T0, nu, t_fail = CASES[k]
-        c = Case(bc=bc, ic="skewed", R1=R1, T0=T0, nu=nu, chi=chi, bending=D,
-                 wrinkling=wr, t_end=round(t_fail + a.extra, 1), output_every=10)
+        c = Case(
+            bc=bc,
+            ic="skewed",
+            R1=R1,
+            T0=T0,
+            nu=nu,
+            chi=chi,
+            bending=D,
+            wrinkling=wr,
+            t_end=round(t_fail + a.extra, 1),
+            output_every=10,
+        )
         t0 = time.perf_counter()
         ds = simulate(c)
         at = ds.attrs
-        res = {"bc": bc, "chi": chi, "R1": R1, "T0": T0, "nu": nu, "D": D, "wrinkling": wr,
-               "panel_scheme": c.panel_scheme, "chord_clustering": c.chord_clustering,
-               "t_fail_without": t_fail, "status": at.get("status"),
-               "t_reached": float(at.get("t_reached", float("nan"))),
-               "compressed_first_t": at.get("compressed_first_t"),
-               "compressed_time": at.get("compressed_time"),
-               "compressed_min": at.get("compressed_min"),
-               "max_abs_z": float(abs(ds.r.sel(xyz="z")).max()),
-               "reason": at.get("reason", ""), "wall_s": round(time.perf_counter() - t0, 1)}
+        res = {
+            "bc": bc,
+            "chi": chi,
+            "R1": R1,
+            "T0": T0,
+            "nu": nu,
+            "D": D,
+            "wrinkling": wr,
+            "panel_scheme": c.panel_scheme,
+            "chord_clustering": c.chord_clustering,
+            "t_fail_without": t_fail,
+            "status": at.get("status"),
+            "t_reached": float(at.get("t_reached", float("nan"))),
+            "compressed_first_t": at.get("compressed_first_t"),
+            "compressed_time": at.get("compressed_time"),
+            "compressed_min": at.get("compressed_min"),
+            "max_abs_z": float(abs(ds.r.sel(xyz="z")).max()),
+            "reason": at.get("reason", ""),
+            "wall_s": round(time.perf_counter() - t0, 1),
+        }
         emit(res, out)
 
 

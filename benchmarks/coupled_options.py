@@ -8,6 +8,7 @@ with the full wake, plus the wall time (single thread, one run after another).
   A: FFFF, R1 = 0.1, T0 = 0.25, 8 x 8, dt = 0.05, t in [0, 30] (linear growth, as the dt-order test)
   B: FFFF, R1 = T0 = 10^-0.5, 10 x 10, dt = 0.05, t in [0, 70] (large-amplitude steady hump)
 """
+
 from __future__ import annotations
 
 import os
@@ -43,10 +44,32 @@ def fit_rate(ds, t0=5.0, t1=30.0):
 
 
 CASES = {
-    "A": Case(bc="FFFF", R1=0.1, T0=0.25, n_chord=8, n_span=8, chi=1.0, ic="symmetric",
-              sigma=1e-5, stop="t_end", t_end=30.0, dt=0.05, output_every=4),
-    "B": Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric",
-              n_chord=10, n_span=10, t_end=70.0, output_every=10),
+    "A": Case(
+        bc="FFFF",
+        R1=0.1,
+        T0=0.25,
+        n_chord=8,
+        n_span=8,
+        chi=1.0,
+        ic="symmetric",
+        sigma=1e-5,
+        stop="t_end",
+        t_end=30.0,
+        dt=0.05,
+        output_every=4,
+    ),
+    "B": Case(
+        bc="FFFF",
+        R1=10**-0.5,
+        T0=10**-0.5,
+        nu=0.0,
+        chi=1.0,
+        ic="symmetric",
+        n_chord=10,
+        n_span=10,
+        t_end=70.0,
+        output_every=10,
+    ),
 }
 
 
@@ -62,9 +85,12 @@ def main(which):
             if ref is None:
                 ref = (rate, zc, ds)
             dz = np.max(np.abs(ds.z_center.values - ref[2].z_center.values))
-            print(f"{name} {vname:14s} status={ds.attrs['status']} rate={rate:.6f} "
-                  f"(d={rate - ref[0]:+.2e}) z_center_end={zc:.6e} (rel d={zc / ref[1] - 1:+.2e}) "
-                  f"max|dz_center|={dz:.2e} it/step={its:.2f} wall={wall:.1f}s", flush=True)
+            print(
+                f"{name} {vname:14s} status={ds.attrs['status']} rate={rate:.6f} "
+                f"(d={rate - ref[0]:+.2e}) z_center_end={zc:.6e} (rel d={zc / ref[1] - 1:+.2e}) "
+                f"max|dz_center|={dz:.2e} it/step={its:.2f} wall={wall:.1f}s",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -19,11 +19,17 @@ import math
 import time
 
 import numpy as np
-
 from jsonl import emit, open_out
 
-DISKS = [(0.5, 64, 2.316), (0.5, 32, 2.316), (0.25, 32, 2.316), (0.25, 16, 2.316),
-         (0.125, 16, 2.316), (0.5, 32, 1.2), (0.25, 32, 1.2)]
+DISKS = [
+    (0.5, 64, 2.316),
+    (0.5, 32, 2.316),
+    (0.25, 32, 2.316),
+    (0.25, 16, 2.316),
+    (0.125, 16, 2.316),
+    (0.5, 32, 1.2),
+    (0.25, 32, 1.2),
+]
 
 
 def main():
@@ -43,12 +49,24 @@ def main():
         r = rho / (abs(np.exp(complex(shift, freq) * m.dt)) * m.dt)
         half = math.sqrt(max(r * r - shift * shift, 0.0)) if r >= st.R_MIN * shift else 0.0
         s = np.log(mu.astype(complex)) / m.dt
-        emit({"what": "disk", "case": "FFFF chi=1 R1=10 T0=10^-0.625 20x40 symmetric parity",
-              "n_state": m.n, "shift": shift, "k": k, "centre_frequency": freq,
-              "radius": round(r, 4), "reaches_neutral_line": bool(r >= st.R_MIN * shift),
-              "half_width_on_line": round(half, 4), "decaying_in_disk": int((s.real < 0).sum()),
-              "solves": m.n_solves - n0, "wall_s": round(wall, 2),
-              "half_width_per_s": round(half / wall, 4)}, out)
+        emit(
+            {
+                "what": "disk",
+                "case": "FFFF chi=1 R1=10 T0=10^-0.625 20x40 symmetric parity",
+                "n_state": m.n,
+                "shift": shift,
+                "k": k,
+                "centre_frequency": freq,
+                "radius": round(r, 4),
+                "reaches_neutral_line": bool(r >= st.R_MIN * shift),
+                "half_width_on_line": round(half, 4),
+                "decaying_in_disk": int((s.real < 0).sum()),
+                "solves": m.n_solves - n0,
+                "wall_s": round(wall, 2),
+                "half_width_per_s": round(half / wall, 4),
+            },
+            out,
+        )
 
 
 if __name__ == "__main__":

@@ -11,9 +11,10 @@ import argparse
 import math
 import time
 
+from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import crossing, point
-from jsonl import emit, open_out
 
 SCAN = [10**-0.75, 10**-0.5, 10**-0.25, 1.0, 10**0.25, 10**0.5]
 
@@ -36,17 +37,26 @@ def main():
                     rec, flow = point(c.replace(T0=T0), flow)
                     recs.append(rec)
                 # the largest crossing: stable above it
-                res = {"bc": bc, "R1": R1, "n": n, "panels": f"{n} x {2 * n}",
-                       "scan_growth": [r["growth_rate"] for r in recs],
-                       "scan_type": [r["type"] for r in recs]}
+                res = {
+                    "bc": bc,
+                    "R1": R1,
+                    "n": n,
+                    "panels": f"{n} x {2 * n}",
+                    "scan_growth": [r["growth_rate"] for r in recs],
+                    "scan_type": [r["type"] for r in recs],
+                }
                 for lo, hi, rl, rh in reversed(list(zip(SCAN[:-1], SCAN[1:], recs[:-1], recs[1:]))):
                     if rl["growth_rate"] * rh["growth_rate"] <= 0:
                         cache = {math.log10(lo): rl, math.log10(hi): rh}
                         x = crossing(c, "T0", lo, hi, flow, xtol=1e-5, cache=cache)
                         x.pop("flow")
-                        res.update(critical=x["critical"], log10_critical=math.log10(x["critical"]),
-                                   crossing=x["crossing"], frequency=x["frequency"],
-                                   symmetric=x["symmetric"])
+                        res.update(
+                            critical=x["critical"],
+                            log10_critical=math.log10(x["critical"]),
+                            crossing=x["crossing"],
+                            frequency=x["frequency"],
+                            symmetric=x["symmetric"],
+                        )
                         break
                 res["wall_s"] = round(time.perf_counter() - t0, 1)
                 emit(res, out)

@@ -28,8 +28,7 @@ import numpy as np  # noqa: E402
 CELLS = (
     [("fig5", dict(bc="FFFF", chi=1.0, T0=10**-0.75, R1=10**e)) for e in (0.5, 1.0, 1.5)]
     + [("fig9", dict(bc="FRFR", chi=1.0, T0=10**-0.5, R1=10**e)) for e in (0.5, 1.0, 1.5, 2.0)]
-    + [("AR4", dict(bc=bc, chi=4.0, T0=10**-0.5, R1=R1)) for bc in ("FFFF", "FRFR")
-       for R1 in (1.0, 10.0)]
+    + [("AR4", dict(bc=bc, chi=4.0, T0=10**-0.5, R1=R1)) for bc in ("FFFF", "FRFR") for R1 in (1.0, 10.0)]
 )
 
 
@@ -46,11 +45,16 @@ def run(job):
     T0 = max(case.tensions)
     return {
         "cell": f"{label} {kw['bc']} chi={kw['chi']:g} R1=10^{np.log10(kw['R1']):.2g} "
-                f"T0=10^{np.log10(kw['T0']):.3g}",
-        "limit": limit, "status": ds.attrs["status"], "t_reached": ds.attrs["t_reached"],
-        "reason": ds.attrs["reason"][:70], "long_time": row.get("long_time"),
-        "amplitude": row.get("amplitude"), "min_tension_over_T0": float(np.nanmin(ds.min_tension)) / T0,
-        "rejections": int(ds.attrs["n_rejected"]), "it_per_step": row.get("iterations_per_step"),
+        f"T0=10^{np.log10(kw['T0']):.3g}",
+        "limit": limit,
+        "status": ds.attrs["status"],
+        "t_reached": ds.attrs["t_reached"],
+        "reason": ds.attrs["reason"][:70],
+        "long_time": row.get("long_time"),
+        "amplitude": row.get("amplitude"),
+        "min_tension_over_T0": float(np.nanmin(ds.min_tension)) / T0,
+        "rejections": int(ds.attrs["n_rejected"]),
+        "it_per_step": row.get("iterations_per_step"),
         "wall_s": wall,
     }
 
@@ -62,21 +66,29 @@ def main():
     ap.add_argument("--n-chord", type=int, default=20)
     ap.add_argument("--n-span", type=int, default=40)
     args = ap.parse_args()
-    common = dict(nu=0.0, ic="symmetric", sigma=1e-3, n_chord=args.n_chord, n_span=args.n_span,
-                  t_end=args.t_end, output_every=10)
+    common = dict(
+        nu=0.0,
+        ic="symmetric",
+        sigma=1e-3,
+        n_chord=args.n_chord,
+        n_span=args.n_span,
+        t_end=args.t_end,
+        output_every=10,
+    )
     rows = []
     with ProcessPoolExecutor(args.jobs) as pool:
         first = list(pool.map(run, [(lab, kw, common, 1.0) for lab, kw in CELLS]))
-        again = [(lab, kw, common, 1e9) for (lab, kw), r in zip(CELLS, first)
-                 if r["status"] == "compressed"]
+        again = [(lab, kw, common, 1e9) for (lab, kw), r in zip(CELLS, first) if r["status"] == "compressed"]
         second = list(pool.map(run, again))
     rows = first + second
     keys = list(rows[0])
     print("| " + " | ".join(keys) + " |")
     print("|" + "---|" * len(keys))
     for r in rows:
-        print("| " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in r.values())
-              + " |", flush=True)
+        print(
+            "| " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in r.values()) + " |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

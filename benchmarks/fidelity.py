@@ -34,27 +34,31 @@ VARIANTS = {
     "F cosine chord, today's rule": dict(chord="cosine"),
     "G cosine chord, bound": dict(chord="cosine", load="bound"),
     "H cosine chord, bound + cubic slope": dict(chord="cosine", load="bound", slope="lagrange:3"),
-    "I half-cosine chord, bound + cubic slope": dict(chord="cosine:0.5", load="bound",
-                                                     slope="lagrange:3"),
-    "J cosine chord, bound + quadratic slope": dict(chord="cosine", load="bound",
-                                                   slope="lagrange:2"),
-    "K cosine chord + half-cosine span, bound + cubic": dict(chord="cosine", span="cosine:0.5",
-                                                             load="bound", slope="lagrange:3"),
-    "L uniform, bound + cubic slope, tip inset 1/4": dict(load="bound", slope="lagrange:3",
-                                                          inset=0.25),
-    "M cosine chord, bound + cubic slope, tip inset 1/4": dict(chord="cosine", load="bound",
-                                                              slope="lagrange:3", inset=0.25),
-    "N half-cosine chord, bound + cubic, tip inset 1/4": dict(chord="cosine:0.5", load="bound",
-                                                             slope="lagrange:3", inset=0.25),
-    "O cosine chord, bound + quadratic slope, tip inset 1/4": dict(chord="cosine", load="bound",
-                                                                  slope="lagrange:2", inset=0.25),
+    "I half-cosine chord, bound + cubic slope": dict(chord="cosine:0.5", load="bound", slope="lagrange:3"),
+    "J cosine chord, bound + quadratic slope": dict(chord="cosine", load="bound", slope="lagrange:2"),
+    "K cosine chord + half-cosine span, bound + cubic": dict(
+        chord="cosine", span="cosine:0.5", load="bound", slope="lagrange:3"
+    ),
+    "L uniform, bound + cubic slope, tip inset 1/4": dict(load="bound", slope="lagrange:3", inset=0.25),
+    "M cosine chord, bound + cubic slope, tip inset 1/4": dict(
+        chord="cosine", load="bound", slope="lagrange:3", inset=0.25
+    ),
+    "N half-cosine chord, bound + cubic, tip inset 1/4": dict(
+        chord="cosine:0.5", load="bound", slope="lagrange:3", inset=0.25
+    ),
+    "O cosine chord, bound + quadratic slope, tip inset 1/4": dict(
+        chord="cosine", load="bound", slope="lagrange:2", inset=0.25
+    ),
     "P today's rule, tip inset 1/4": dict(inset=0.25),
-    "Q uniform, cubic at colloc for slope AND load (T = S), tip inset 1/4 [new default 'cubic']":
-        dict(load="colloc_lagrange:3", slope="lagrange:3", inset=0.25),
+    "Q uniform, cubic at colloc for slope AND load (T = S), tip inset 1/4 [new default 'cubic']": dict(
+        load="colloc_lagrange:3", slope="lagrange:3", inset=0.25
+    ),
     "R cosine chord, cubic T = S at colloc, tip inset 1/4": dict(
-        chord="cosine", load="colloc_lagrange:3", slope="lagrange:3", inset=0.25),
+        chord="cosine", load="colloc_lagrange:3", slope="lagrange:3", inset=0.25
+    ),
     "S uniform, filtered (1-2-1) slope and bound load, tip inset 1/4": dict(
-        load="bound", slope="lagrange:3", inset=0.25, filt="gt"),
+        load="bound", slope="lagrange:3", inset=0.25, filt="gt"
+    ),
 }
 BEST = "M cosine chord, bound + cubic slope, tip inset 1/4"
 
@@ -65,7 +69,7 @@ def order3(n, v):
     r = (a - b) / (b - c)
     if not (r > 0):
         return math.nan
-    f = lambda p: (n1 ** -p - n2 ** -p) / (n2 ** -p - n3 ** -p) - r  # noqa: E731
+    f = lambda p: (n1**-p - n2**-p) / (n2**-p - n3**-p) - r  # noqa: E731
     lo, hi = 0.05, 8.0
     if f(lo) * f(hi) > 0:
         return math.nan
@@ -92,8 +96,11 @@ def main(quick=False, variants=None):
     ns_ = [6, 8, 10, 12, 16, 20, 24, 32] if quick else [6, 8, 10, 12, 16, 20, 24, 32, 40]
     variants = variants or list(VARIANTS)
     show = [6, 10, 12, 20, ns_[-1]]
-    print("| bc | chi | variant | " + " | ".join(f"n={n}" for n in show)
-          + " | err 12x24 | err 20x40 | order | s at n=20 |")
+    print(
+        "| bc | chi | variant | "
+        + " | ".join(f"n={n}" for n in show)
+        + " | err 12x24 | err 20x40 | order | s at n=20 |"
+    )
     print("|---|---|---|" + "---|" * (len(show) + 4))
     for bc in ("FFFF", "FRFR"):
         for chi in (1.0, 2.0, 4.0):
@@ -108,15 +115,23 @@ def main(quick=False, variants=None):
             vb = res[BEST][0]
             pb = order3(ns_, vb)
             ref = richardson(ns_, vb, pb if pb == pb and 1 < pb < 6 else 2.0)
-            print(f"| {bc} | {chi:g} | converged (Richardson of {BEST[0]}, order {pb:.2f}) | "
-                  f"{ref:.5f} | | | | | | | | |")
+            print(
+                f"| {bc} | {chi:g} | converged (Richardson of {BEST[0]}, order {pb:.2f}) | "
+                f"{ref:.5f} | | | | | | | | |"
+            )
             for name in variants:
                 v, secs = res[name]
                 p = order3(ns_, v)
-                e = lambda n: 100 * (v[ns_.index(n)] / ref - 1)  # noqa: E731
+
+                def e(n, v=v, ref=ref):
+                    return 100 * (v[ns_.index(n)] / ref - 1)
+
                 cells = " | ".join(f"{v[ns_.index(n)]:.4f}" for n in show)
-                print(f"| {bc} | {chi:g} | {name} | {cells} | {e(12):+.2f} % | {e(20):+.2f} % | "
-                      f"{p:.2f} | {secs[ns_.index(20)]:.2f} |", flush=True)
+                print(
+                    f"| {bc} | {chi:g} | {name} | {cells} | {e(12):+.2f} % | {e(20):+.2f} % | "
+                    f"{p:.2f} | {secs[ns_.index(20)]:.2f} |",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

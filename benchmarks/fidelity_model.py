@@ -87,15 +87,34 @@ def fe_1d(x):
     K = sp.lil_matrix((n + 1, n + 1))
     M = sp.lil_matrix((n + 1, n + 1))
     for i in range(n):
-        K[i, i] += 1 / h[i]; K[i + 1, i + 1] += 1 / h[i]
-        K[i, i + 1] -= 1 / h[i]; K[i + 1, i] -= 1 / h[i]
-        M[i, i] += h[i] / 3; M[i + 1, i + 1] += h[i] / 3
-        M[i, i + 1] += h[i] / 6; M[i + 1, i] += h[i] / 6
+        K[i, i] += 1 / h[i]
+        K[i + 1, i + 1] += 1 / h[i]
+        K[i, i + 1] -= 1 / h[i]
+        K[i + 1, i] -= 1 / h[i]
+        M[i, i] += h[i] / 3
+        M[i + 1, i + 1] += h[i] / 3
+        M[i, i + 1] += h[i] / 6
+        M[i + 1, i] += h[i] / 6
     return K.tocsr(), M.tocsr()
 
 
-def threshold(nc, ns, chi=1.0, bc="FFFF", chord="uniform", span="uniform", slope="panel",
-              load="colloc", fb=0.25, fc=0.75, core=1e-3, far=1e5, return_mode=False, inset=0.0, filt=""):
+def threshold(
+    nc,
+    ns,
+    chi=1.0,
+    bc="FFFF",
+    chord="uniform",
+    span="uniform",
+    slope="panel",
+    load="colloc",
+    fb=0.25,
+    fc=0.75,
+    core=1e-3,
+    far=1e5,
+    return_mode=False,
+    inset=0.0,
+    filt="",
+):
     t0 = time.perf_counter()
     x = nodes_1d(nc, chord)
     y = nodes_1d(ns, span, chi)
@@ -121,7 +140,7 @@ def threshold(nc, ns, chi=1.0, bc="FFFF", chord="uniform", span="uniform", slope
     # ("g" in filt) and/or the load interpolation ("t" in filt)
     Pi = np.eye(nc + 1)
     for k in range(1, nc):
-        Pi[k, k - 1: k + 2] = (0.25, 0.5, 0.25)
+        Pi[k, k - 1 : k + 2] = (0.25, 0.5, 0.25)
     if "g" in filt:
         Gx = Gx @ Pi
     if "t" in filt:
@@ -184,5 +203,6 @@ def threshold(nc, ns, chi=1.0, bc="FFFF", chord="uniform", span="uniform", slope
 
 if __name__ == "__main__":
     import sys
+
     for n in (8, 12, 16):
         print(n, threshold(n, 2 * n, **dict(a.split("=") for a in sys.argv[1:])))

@@ -35,8 +35,11 @@ def _n(s):
 
 def _zc_series(ds, every=2.0):
     t, zc = ds.t.values, ds.z_center.values
-    return [(round(float(a), 1), round(float(b), 3)) for a, b in zip(t, zc)
-            if abs(a / every - round(a / every)) < 1e-6]
+    return [
+        (round(float(a), 1), round(float(b), 3))
+        for a, b in zip(t, zc)
+        if abs(a / every - round(a / every)) < 1e-6
+    ]
 
 
 def run(a, out):
@@ -50,11 +53,22 @@ def run(a, out):
             t0 = time.perf_counter()
             ds = simulate(c)
             row = classify(ds)
-            emit({"what": "run", "scheme": scheme, "n": n, "status": ds.attrs["status"],
-                  "t_reached": ds.attrs["t_reached"],
-                  **{k: row[k] for k in ("long_time", "sidedness", "symmetry", "amplitude",
-                                         "z_center_mean")},
-                  "z_center": _zc_series(ds), "wall_s": round(time.perf_counter() - t0, 1)}, out)
+            emit(
+                {
+                    "what": "run",
+                    "scheme": scheme,
+                    "n": n,
+                    "status": ds.attrs["status"],
+                    "t_reached": ds.attrs["t_reached"],
+                    **{
+                        k: row[k]
+                        for k in ("long_time", "sidedness", "symmetry", "amplitude", "z_center_mean")
+                    },
+                    "z_center": _zc_series(ds),
+                    "wall_s": round(time.perf_counter() - t0, 1),
+                },
+                out,
+            )
 
 
 def wake(a, out):
@@ -73,10 +87,19 @@ def wake(a, out):
             geometry.WAKE_OFFSET.update(saved)
         row = classify(ds)
         late = ds.z_center.values[ds.t.values > 75]
-        emit({"what": "wake", "load": scheme, "wake_line_behind_te": offset, "n": a.n[0],
-              "status": ds.attrs["status"], "long_time": row["long_time"],
-              "sidedness": row["sidedness"], "z_center_late": [round(float(late.min()), 4),
-                                                               round(float(late.max()), 4)]}, out)
+        emit(
+            {
+                "what": "wake",
+                "load": scheme,
+                "wake_line_behind_te": offset,
+                "n": a.n[0],
+                "status": ds.attrs["status"],
+                "long_time": row["long_time"],
+                "sidedness": row["sidedness"],
+                "z_center_late": [round(float(late.min()), 4), round(float(late.max()), 4)],
+            },
+            out,
+        )
 
 
 def switch(a, out):
@@ -102,8 +125,19 @@ def switch(a, out):
                     series.append((round(I.t, 1), round(zc(I), 4)))
         except Exception as e:  # a failed step ends the record
             status = f"failed: {e}"
-        emit({"what": "switch", "from": a.from_scheme, "at": a.switch_at, "to": scheme, "n": a.n[0],
-              "z_center_at_switch": round(zc(Ia), 4), "status": status, "z_center": series}, out)
+        emit(
+            {
+                "what": "switch",
+                "from": a.from_scheme,
+                "at": a.switch_at,
+                "to": scheme,
+                "n": a.n[0],
+                "z_center_at_switch": round(zc(Ia), 4),
+                "status": status,
+                "z_center": series,
+            },
+            out,
+        )
 
 
 def hump(nc, ns, t_end=120.0, base=BASE, scheme="cubic_te"):
@@ -129,21 +163,29 @@ def steady(a, out):
     nc0, ns0 = 14, 14
     r, _ = hump(nc0, ns0)
     chi = BASE["chi"]
-    spl = [RectBivariateSpline(np.linspace(-1, 1, nc0 + 1), np.linspace(-chi, chi, ns0 + 1),
-                               r[..., k], kx=3, ky=3) for k in range(3)]
+    spl = [
+        RectBivariateSpline(
+            np.linspace(-1, 1, nc0 + 1), np.linspace(-chi, chi, ns0 + 1), r[..., k], kx=3, ky=3
+        )
+        for k in range(3)
+    ]
     zmax = float(np.abs(r[..., 2]).max())
     for n in a.n:
         nc, ns = _n(n)
-        rn = np.stack([s(np.linspace(-1, 1, nc + 1), np.linspace(-chi, chi, ns + 1)) for s in spl],
-                      axis=-1)
+        rn = np.stack([s(np.linspace(-1, 1, nc + 1), np.linspace(-chi, chi, ns + 1)) for s in spl], axis=-1)
         phi = rn[..., 2] / zmax
-        res = {"what": "steady", "hump": f"cubic_te {nc0}x{ns0}, z_center {r[nc0 // 2, ns0 // 2, 2]:.4f}",
-               "n": n}
+        res = {
+            "what": "steady",
+            "hump": f"cubic_te {nc0}x{ns0}, z_center {r[nc0 // 2, ns0 // 2, 2]:.4f}",
+            "n": n,
+        }
         for scheme in a.scheme:
             F = VortexLattice(nc, ns, chi, 0.05, 20.0, scheme=scheme).solve_steady(rn).force
-            res[scheme] = {"lift": round(float(F[..., 2].sum()), 6),
-                           "generalized_force": round(float((F[..., 2] * phi).sum()), 6),
-                           "moment": round(float((F[..., 2] * rn[..., 0]).sum()), 6)}
+            res[scheme] = {
+                "lift": round(float(F[..., 2].sum()), 6),
+                "generalized_force": round(float((F[..., 2] * phi).sum()), 6),
+                "moment": round(float((F[..., 2] * rn[..., 0]).sum()), 6),
+            }
         emit(res, out)
 
 

@@ -19,8 +19,8 @@ import json
 import time
 
 import numpy as np
-
 from jsonl import commit, emit, open_out
+
 from solver import Case, simulate
 from solver.study.outcomes import classify
 
@@ -33,15 +33,22 @@ def main():
     ap.add_argument("log10_R1", type=float)
     ap.add_argument("t_end", type=float)
     ap.add_argument("case_kw", nargs="?", default="{}", help="extra Case fields as JSON")
-    ap.add_argument("--n", type=int, nargs=2, default=(20, 40), metavar=("N_CHORD", "N_SPAN"),
-                    help="panels (default: the paper's 20 x 40)")
+    ap.add_argument(
+        "--n",
+        type=int,
+        nargs=2,
+        default=(20, 40),
+        metavar=("N_CHORD", "N_SPAN"),
+        help="panels (default: the paper's 20 x 40)",
+    )
     ap.add_argument("--out", default=None)
     ap.add_argument("--store", default=None, help="Zarr store of the run (checkpointed, resumable)")
     a = ap.parse_args()
     kw = json.loads(a.case_kw)
     base = dict(bc="FFFF", chi=1.0, nu=0.0, ic="skewed")  # case_kw may change these too
-    case = Case(**{**base, **kw}, R1=10**a.log10_R1, T0=10**a.log10_T0,
-                n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end)
+    case = Case(
+        **{**base, **kw}, R1=10**a.log10_R1, T0=10**a.log10_T0, n_chord=a.n[0], n_span=a.n[1], t_end=a.t_end
+    )
     t0 = time.perf_counter()
     ds = simulate(case, store=a.store, progress=False)
     wall = time.perf_counter() - t0
@@ -52,18 +59,33 @@ def main():
         m = (t > lo) & (t <= hi)
         if m.any():
             zc, za = ds.z_center.values[m], ds.z_asymm.values[m]
-            windows.append({"t": [lo, hi], "z_center": [float(zc.min()), float(zc.max())],
-                            "z_asymm_median": float(np.median(za))})
-    emit({"log10_T0": a.log10_T0, "log10_R1": a.log10_R1, "n": list(a.n), "case_kw": kw,
-          "commit": commit(),
-          "status": at["status"], "reason": at.get("reason", ""), "t_reached": at["t_reached"],
-          "wall_s": round(float(at.get("wall_time", wall)), 1),  # resumed runs: all sittings
-          "resumed_from": at.get("resumed_from", "[]"),
-          "iterations": float(ds.iterations.values.mean()),
-          "compressed_time": at.get("compressed_time"),
-          "min_tension_over_T0": float(np.nanmin(ds.min_tension.values)) / case.tensions[0],
-          **{k: cls.get(k) for k in ("long_time", "symmetry", "sidedness", "amplitude")},
-          "windows": windows}, open_out(a.out))
+            windows.append(
+                {
+                    "t": [lo, hi],
+                    "z_center": [float(zc.min()), float(zc.max())],
+                    "z_asymm_median": float(np.median(za)),
+                }
+            )
+    emit(
+        {
+            "log10_T0": a.log10_T0,
+            "log10_R1": a.log10_R1,
+            "n": list(a.n),
+            "case_kw": kw,
+            "commit": commit(),
+            "status": at["status"],
+            "reason": at.get("reason", ""),
+            "t_reached": at["t_reached"],
+            "wall_s": round(float(at.get("wall_time", wall)), 1),  # resumed runs: all sittings
+            "resumed_from": at.get("resumed_from", "[]"),
+            "iterations": float(ds.iterations.values.mean()),
+            "compressed_time": at.get("compressed_time"),
+            "min_tension_over_T0": float(np.nanmin(ds.min_tension.values)) / case.tensions[0],
+            **{k: cls.get(k) for k in ("long_time", "symmetry", "sidedness", "amplitude")},
+            "windows": windows,
+        },
+        open_out(a.out),
+    )
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import math
 import time
 
 from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import crossing, point
 
@@ -28,8 +29,7 @@ def main():
     ap.add_argument("--hi", type=float, default=0.5)
     ap.add_argument("--step", type=float, default=0.125)
     ap.add_argument("--max-frequency", type=float, default=4.0)
-    ap.add_argument("--clustering", nargs="*", type=float, default=[0.0],
-                    help="Case.chord_clustering values")
+    ap.add_argument("--clustering", nargs="*", type=float, default=[0.0], help="Case.chord_clustering values")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
@@ -39,28 +39,44 @@ def main():
                 nc, ns = (int(x) for x in lat.split("x"))
                 for R1 in a.R1:
                     t0 = time.perf_counter()
-                    base = Case(bc=bc, R1=R1, T0=1.0, n_chord=nc, n_span=ns, panel_scheme=sch,
-                                chord_clustering=cl)
+                    base = Case(
+                        bc=bc, R1=R1, T0=1.0, n_chord=nc, n_span=ns, panel_scheme=sch, chord_clustering=cl
+                    )
                     k = round((a.hi - a.lo) / a.step)
                     grid = [a.hi - i * a.step for i in range(k + 1)]
                     flow, scan = None, []
                     for lt in grid:
-                        rec, flow = point(base.replace(T0=10**lt), flow,
-                                          max_frequency=a.max_frequency)
+                        rec, flow = point(base.replace(T0=10**lt), flow, max_frequency=a.max_frequency)
                         scan.append((lt, rec["growth_rate"], rec["type"]))
-                    res = {"bc": bc, "scheme": sch, "n": lat, "chord_clustering": cl, "R1": R1,
-                           "log10_R1": round(math.log10(R1), 3),
-                           "scan": [[round(x, 4), round(g, 5), t] for x, g, t in scan]}
-                    pair = next(((s0, s1) for s0, s1 in zip(scan[:-1], scan[1:])
-                                 if s0[1] < 0 <= s1[1]), None)
+                    res = {
+                        "bc": bc,
+                        "scheme": sch,
+                        "n": lat,
+                        "chord_clustering": cl,
+                        "R1": R1,
+                        "log10_R1": round(math.log10(R1), 3),
+                        "scan": [[round(x, 4), round(g, 5), t] for x, g, t in scan],
+                    }
+                    pair = next(((s0, s1) for s0, s1 in zip(scan[:-1], scan[1:]) if s0[1] < 0 <= s1[1]), None)
                     if pair is None:
                         res["reason"] = "no stable-to-unstable change in the scan"
                     else:
-                        x = crossing(base, "T0", 10**pair[1][0], 10**pair[0][0], flow,
-                                     xtol=1e-4, max_frequency=a.max_frequency)
-                        res.update(log10_T0_crit=math.log10(x["critical"]),
-                                   crossing=x["crossing"], frequency=x["frequency"],
-                                   type=x["type"], symmetric=x["symmetric"])
+                        x = crossing(
+                            base,
+                            "T0",
+                            10 ** pair[1][0],
+                            10 ** pair[0][0],
+                            flow,
+                            xtol=1e-4,
+                            max_frequency=a.max_frequency,
+                        )
+                        res.update(
+                            log10_T0_crit=math.log10(x["critical"]),
+                            crossing=x["crossing"],
+                            frequency=x["frequency"],
+                            type=x["type"],
+                            symmetric=x["symmetric"],
+                        )
                     res["wall_s"] = round(time.perf_counter() - t0, 1)
                     emit(res, out)
 

@@ -9,6 +9,7 @@ the default cubic_te and split_te.
 import argparse
 
 from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import modes
 
@@ -25,9 +26,16 @@ def main():
         for sch in ("cubic_te", "split_te"):
             for n in a.n:
                 df = modes(Case(n_chord=n, n_span=2 * n, panel_scheme=sch, **kw), k=2)
-                emit({"case": name, "scheme": sch, "n": f"{n} x {2 * n}",
-                      "growth_rate": float(df.growth_rate.iloc[0]),
-                      "frequency": float(df.frequency.iloc[0])}, out)
+                emit(
+                    {
+                        "case": name,
+                        "scheme": sch,
+                        "n": f"{n} x {2 * n}",
+                        "growth_rate": float(df.growth_rate.iloc[0]),
+                        "frequency": float(df.frequency.iloc[0]),
+                    },
+                    out,
+                )
 
 
 if __name__ == "__main__":

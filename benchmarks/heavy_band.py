@@ -15,6 +15,7 @@ import argparse
 import time
 
 from jsonl import commit, emit, open_out
+
 from solver import Case
 from solver.stability import MAX_FREQUENCY, SHIFT, _solve_modes
 
@@ -25,8 +26,7 @@ def main():
     ap.add_argument("--chi", type=float, default=1.0)
     ap.add_argument("--nu", type=float, default=0.0)
     ap.add_argument("--r1", type=float, nargs="+", default=[1.0, 1.5, 2.0], help="log10 R1")
-    ap.add_argument("--t0", type=float, nargs="+", default=[-1, -0.75, -0.5, -0.25, 0, 0.25],
-                    help="log10 T0")
+    ap.add_argument("--t0", type=float, nargs="+", default=[-1, -0.75, -0.5, -0.25, 0, 0.25], help="log10 T0")
     ap.add_argument("--n", type=int, default=20, help="chordwise panels (spanwise 2n)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
@@ -34,20 +34,35 @@ def main():
     for r1 in a.r1:
         flow = None
         for t0 in a.t0:
-            case = Case(bc=a.bc, chi=a.chi, nu=a.nu, R1=10**r1, T0=10**t0, ic="symmetric",
-                        n_chord=a.n, n_span=2 * a.n)
+            case = Case(
+                bc=a.bc, chi=a.chi, nu=a.nu, R1=10**r1, T0=10**t0, ic="symmetric", n_chord=a.n, n_span=2 * a.n
+            )
             w0 = time.perf_counter()
             # every mode found, not only the k leading (modes() and point() truncate); the
             # returned LinearStep's flow operators are reused at the next T0
             flow, rows, info = _solve_modes(case, 4, SHIFT, MAX_FREQUENCY, flow)
-            grow = [[round(r["growth_rate"], 5), round(r["frequency"], 4), bool(r["symmetric"])]
-                    for r in rows if r["growth_rate"] > 0]
-            emit({"bc": a.bc, "chi": a.chi, "nu": a.nu, "log10_R1": r1, "log10_T0": t0,
-                  "n": f"{a.n} x {2 * a.n}", "growing": grow,
-                  "max_growing_frequency": max((g[1] for g in grow), default=None),
-                  "complete_below_frequency": round(info["complete_below_frequency"], 3),
-                  "n_solves": info["n_solves"],
-                  "wall_s": round(time.perf_counter() - w0, 1), "commit": commit()}, out)
+            grow = [
+                [round(r["growth_rate"], 5), round(r["frequency"], 4), bool(r["symmetric"])]
+                for r in rows
+                if r["growth_rate"] > 0
+            ]
+            emit(
+                {
+                    "bc": a.bc,
+                    "chi": a.chi,
+                    "nu": a.nu,
+                    "log10_R1": r1,
+                    "log10_T0": t0,
+                    "n": f"{a.n} x {2 * a.n}",
+                    "growing": grow,
+                    "max_growing_frequency": max((g[1] for g in grow), default=None),
+                    "complete_below_frequency": round(info["complete_below_frequency"], 3),
+                    "n_solves": info["n_solves"],
+                    "wall_s": round(time.perf_counter() - w0, 1),
+                    "commit": commit(),
+                },
+                out,
+            )
 
 
 if __name__ == "__main__":

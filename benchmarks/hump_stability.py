@@ -29,7 +29,6 @@ import json
 import time
 
 import numpy as np
-
 from fig2_schemes import BASE
 from jsonl import emit, open_out
 from steady_hump import solve, start_shape
@@ -66,8 +65,13 @@ def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample=SAMPLE, case_kw=
     from solver import Case
     from solver.steady import integrator_at_rest
 
-    c = Case(**{**base, "ic": "symmetric", **(case_kw or {})}, n_chord=nc, n_span=ns,
-             panel_scheme=scheme, t_end=1e4)
+    c = Case(
+        **{**base, "ic": "symmetric", **(case_kw or {})},
+        n_chord=nc,
+        n_span=ns,
+        panel_scheme=scheme,
+        t_end=1e4,
+    )
     I, mem = integrator_at_rest(c, u_hump, dz)
     ref = mem.reference()
     t = I.t
@@ -80,8 +84,20 @@ def _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample=SAMPLE, case_kw=
     return out
 
 
-def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symmetric",
-            drift_free=False, sample=SAMPLE, case_kw=None):
+def on_hump(
+    base,
+    scheme,
+    nc,
+    ns,
+    u_hump,
+    t_run,
+    amp=1e-5,
+    seed=0,
+    parity="symmetric",
+    drift_free=False,
+    sample=SAMPLE,
+    case_kw=None,
+):
     """(growth rate of the deviation's envelope over the second half, [(t, deviation,
     z_center)] each time unit, dmd() of the deviation field over the last two thirds).
     drift_free (symmetric parity): the deviation from an unperturbed run on the same hump instead of from the Newton hump, which removes the slow drift to the stepper's
@@ -93,8 +109,7 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symme
     run = _trajectory(base, scheme, nc, ns, u_hump, t_run, dz, sample, case_kw)
     z_h = u_hump.reshape(nc + 1, ns + 1, 3)[..., 2]
     if parity == "symmetric" and drift_free:
-        ref = [z for _, z in _trajectory(base, scheme, nc, ns, u_hump, t_run, 0.0 * dz, sample,
-                                                 case_kw)]
+        ref = [z for _, z in _trajectory(base, scheme, nc, ns, u_hump, t_run, 0.0 * dz, sample, case_kw)]
     else:
         ref = [z_h] * len(run)
     series, fields = [], []
@@ -110,8 +125,8 @@ def on_hump(base, scheme, nc, ns, u_hump, t_run, amp=1e-5, seed=0, parity="symme
     # the envelope: the deviation's maximum over windows of WINDOW time units (longer than the
     # periods of the hump's least stable modes, ~10 or less), fitted over the second half
     k = int(round(WINDOW))
-    env_t = [tt[i:i + k].mean() for i in range(0, tt.size - k + 1, k)]
-    env = [dev[i:i + k].max() for i in range(0, tt.size - k + 1, k)]
+    env_t = [tt[i : i + k].mean() for i in range(0, tt.size - k + 1, k)]
+    env = [dev[i : i + k].max() for i in range(0, tt.size - k + 1, k)]
     env_t, env = np.array(env_t), np.array(env)
     half = env_t >= 0.5 * t_run
     rate = float(np.polyfit(env_t[half], np.log(env[half]), 1)[0])
@@ -123,19 +138,35 @@ def main():
     ap.add_argument("--scheme", nargs="*", default=["cubic_te", "split_te"])
     ap.add_argument("--n", nargs="*", default=["14x14", "20x20"])
     ap.add_argument("--t", type=float, default=96.0)
-    ap.add_argument("--amp", nargs="*", type=float, default=[1e-5],
-                    help="max|dz| of the perturbation (several: the basin of the hump)")
+    ap.add_argument(
+        "--amp",
+        nargs="*",
+        type=float,
+        default=[1e-5],
+        help="max|dz| of the perturbation (several: the basin of the hump)",
+    )
     ap.add_argument("--bc", default=BASE["bc"])
     ap.add_argument("--nu", type=float, default=BASE["nu"])
     ap.add_argument("--R1", nargs="*", type=float, default=[-0.5], help="log10 R1 (several)")
-    ap.add_argument("--parity", nargs="*", default=["symmetric"],
-                    choices=["symmetric", "antisymmetric"], help="of the perturbation")
-    ap.add_argument("--sample", type=float, default=SAMPLE,
-                    help="time between the deviation snapshots of the DMD (a multiple of dt)")
-    ap.add_argument("--case-kw", default="{}",
-                    help="other Case fields of the time-domain runs, as JSON")
-    ap.add_argument("--drift-free", action="store_true",
-                    help="symmetric deviation from an unperturbed run on the hump (2x cost)")
+    ap.add_argument(
+        "--parity",
+        nargs="*",
+        default=["symmetric"],
+        choices=["symmetric", "antisymmetric"],
+        help="of the perturbation",
+    )
+    ap.add_argument(
+        "--sample",
+        type=float,
+        default=SAMPLE,
+        help="time between the deviation snapshots of the DMD (a multiple of dt)",
+    )
+    ap.add_argument("--case-kw", default="{}", help="other Case fields of the time-domain runs, as JSON")
+    ap.add_argument(
+        "--drift-free",
+        action="store_true",
+        help="symmetric deviation from an unperturbed run on the hump (2x cost)",
+    )
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = open_out(a.out)
@@ -149,18 +180,42 @@ def main():
             rec, u_hump = solve(base, scheme, nc, ns, spl)
             for lr1, parity, amp in ((r, p, x) for r in a.R1 for p in a.parity for x in a.amp):
                 cell = {**base, "R1": 10**lr1}
-                rate, series, modes = on_hump(cell, scheme, nc, ns, u_hump, a.t, amp=amp,
-                                              parity=parity, drift_free=a.drift_free,
-                                              sample=a.sample, case_kw=case_kw)
-                emit({"what": "hump_stability", "scheme": scheme, "n": n, "amp": amp,
-                      **({} if a.bc == BASE["bc"] and a.nu == BASE["nu"] and lr1 == -0.5 else
-                         {"bc": a.bc, "nu": a.nu, "log10_R1": lr1, "log10_T0": -0.5}),
-                      "parity": parity, **({"drift_free": True} if a.drift_free else {}),
-                      **({"case_kw": case_kw} if case_kw else {}), "sample": a.sample,
-                      "z_center": rec["z_center"], "deviation_rate": rate,
-                      "dmd_modes": [(round(g, 5), round(w, 4), f"{x:.2e}") for g, w, x in modes],
-                      "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series],
-                      "wall_s": round(time.perf_counter() - t0, 1)}, out)
+                rate, series, modes = on_hump(
+                    cell,
+                    scheme,
+                    nc,
+                    ns,
+                    u_hump,
+                    a.t,
+                    amp=amp,
+                    parity=parity,
+                    drift_free=a.drift_free,
+                    sample=a.sample,
+                    case_kw=case_kw,
+                )
+                emit(
+                    {
+                        "what": "hump_stability",
+                        "scheme": scheme,
+                        "n": n,
+                        "amp": amp,
+                        **(
+                            {}
+                            if a.bc == BASE["bc"] and a.nu == BASE["nu"] and lr1 == -0.5
+                            else {"bc": a.bc, "nu": a.nu, "log10_R1": lr1, "log10_T0": -0.5}
+                        ),
+                        "parity": parity,
+                        **({"drift_free": True} if a.drift_free else {}),
+                        **({"case_kw": case_kw} if case_kw else {}),
+                        "sample": a.sample,
+                        "z_center": rec["z_center"],
+                        "deviation_rate": rate,
+                        "dmd_modes": [(round(g, 5), round(w, 4), f"{x:.2e}") for g, w, x in modes],
+                        "deviation": [(a_, f"{b:.3e}", round(c_, 4)) for a_, b, c_ in series],
+                        "wall_s": round(time.perf_counter() - t0, 1),
+                    },
+                    out,
+                )
 
 
 if __name__ == "__main__":

@@ -16,7 +16,6 @@ import argparse
 import math
 
 import numpy as np
-
 from jsonl import emit, open_out
 from real_runs import CASES
 
@@ -55,24 +54,41 @@ def main():
 
     S.Integrator.residual, S.Integrator._try_step = timed_residual, logged_step
     kw = {} if a.tol is None else {"tol": a.tol}
-    c = Case(**CASES[a.case], ic="skewed", n_chord=a.n, n_span=2 * a.n, t_end=a.t_end,
-             output_every=10, **kw)
+    c = Case(**CASES[a.case], ic="skewed", n_chord=a.n, n_span=2 * a.n, t_end=a.t_end, output_every=10, **kw)
     simulate(c)
     S.Integrator.residual, S.Integrator._try_step = residual, try_step
     k = max(1, int(round(a.every / c.dt)))
     for i, (t, refac, seq) in enumerate(steps):
         if (i + 1) % k == 0:
-            emit({"what": "step", "t": round(t, 4), "refactored": refac,
-                  "iterations": len(seq) - 1, "scaled_residual": [round(x[0], 4) for x in seq],
-                  "z": [round(x[1], 4) for x in seq], "in_plane": [round(x[2], 4) for x in seq]},
-                 out)
+            emit(
+                {
+                    "what": "step",
+                    "t": round(t, 4),
+                    "refactored": refac,
+                    "iterations": len(seq) - 1,
+                    "scaled_residual": [round(x[0], 4) for x in seq],
+                    "z": [round(x[1], 4) for x in seq],
+                    "in_plane": [round(x[2], 4) for x in seq],
+                },
+                out,
+            )
     late = [seq for t, _, seq in steps if t > 5.0 and len(seq) > 2]
     first = [math.log10(seq[0][0]) for seq in late]
     rates = [(math.log10(seq[0][0]) - math.log10(seq[-1][0])) / (len(seq) - 1) for seq in late]
-    emit({"what": "summary", "case": a.case, "n": f"{a.n} x {2 * a.n}", "tol": c.tol,
-          "t_end": a.t_end, "mean_iterations": round(float(np.mean([len(s) - 1 for _, _, s in steps])), 3),
-          "late_steps": len(late), "log10_predictor_residual": round(float(np.mean(first)), 2),
-          "log10_reduction_per_iteration": round(float(np.mean(rates)), 2)}, out)
+    emit(
+        {
+            "what": "summary",
+            "case": a.case,
+            "n": f"{a.n} x {2 * a.n}",
+            "tol": c.tol,
+            "t_end": a.t_end,
+            "mean_iterations": round(float(np.mean([len(s) - 1 for _, _, s in steps])), 3),
+            "late_steps": len(late),
+            "log10_predictor_residual": round(float(np.mean(first)), 2),
+            "log10_reduction_per_iteration": round(float(np.mean(rates)), 2),
+        },
+        out,
+    )
 
 
 if __name__ == "__main__":

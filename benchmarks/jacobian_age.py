@@ -49,7 +49,6 @@ import time
 
 import numpy as np
 import scipy.linalg as sla
-
 from jsonl import commit, emit, open_out
 from real_runs import CASES
 
@@ -57,8 +56,7 @@ from real_runs import CASES
 def _case(a, t_end, **kw):
     from solver import Case
 
-    return Case(**CASES[a.case], ic="skewed", n_chord=a.n, n_span=2 * a.n, t_end=t_end,
-                output_every=10, **kw)
+    return Case(**CASES[a.case], ic="skewed", n_chord=a.n, n_span=2 * a.n, t_end=t_end, output_every=10, **kw)
 
 
 def _scaled(self, u, gf):
@@ -70,8 +68,7 @@ def contraction(a, out):
     from solver import simulate
     from solver import stepper as S
 
-    residual, try_step, factorize = (S.Integrator.residual, S.Integrator._try_step,
-                                     S.Integrator._factorize)
+    residual, try_step, factorize = (S.Integrator.residual, S.Integrator._try_step, S.Integrator._factorize)
     seq, recording = [], [False]
 
     def rec_residual(self, u, t, U, wa):
@@ -90,8 +87,13 @@ def contraction(a, out):
     def probe(self, h):
         t = self.t + h
         if any(abs(t - p) < 1e-9 for p in a.probe):
-            res = {"what": "contraction", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t": round(t, 4),
-                   "commit": commit()}
+            res = {
+                "what": "contraction",
+                "case": a.case,
+                "n": f"{a.n} x {2 * a.n}",
+                "t": round(t, 4),
+                "commit": commit(),
+            }
             st, F0 = self.get_state(), self.factor
             for mode in ("carried", "fresh", "fd"):
                 self.set_state(copy.deepcopy(st))
@@ -144,15 +146,18 @@ def _timed_run(a, t_end, before_step=None, **case_kw):
 
 def _summary(rec, wall):
     late = [r for r in rec if r[0] > 5.0]
-    return {"wall_s": round(wall, 1),
-            "iterations": round(float(np.mean([r[1] for r in rec])), 3),
-            "iterations_after_5": round(float(np.mean([r[1] for r in late])), 3),
-            "refactor_per_step": round(float(np.mean([r[2] for r in rec])), 4),
-            "ms_per_step_after_5": round(1e3 * float(np.mean([r[3] for r in late])), 1)}
+    return {
+        "wall_s": round(wall, 1),
+        "iterations": round(float(np.mean([r[1] for r in rec])), 3),
+        "iterations_after_5": round(float(np.mean([r[1] for r in late])), 3),
+        "refactor_per_step": round(float(np.mean([r[2] for r in rec])), 4),
+        "ms_per_step_after_5": round(1e3 * float(np.mean([r[3] for r in late])), 1),
+    }
 
 
 def age(a, out):
     for M in a.every:
+
         def force(self, rec, M=M):
             # the factor's age: steps since the last refactored one (the first step factors)
             since = next((k for k, r in enumerate(reversed(rec)) if r[2]), len(rec))
@@ -166,11 +171,23 @@ def age(a, out):
             ages.append(state_age)
             if t > 5.0:
                 by_age.setdefault(min(state_age, 60), []).append(it)
-        emit({"what": "age", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t_end": a.t_end,
-              "refactor_every": M, "commit": commit(), **_summary(rec, wall),
-              "iterations_by_age": {k: round(float(np.mean(v)), 2)
-                                    for k, v in sorted(by_age.items())
-                                    if k in (0, 1, 2, 3, 5, 8, 12, 20, 30, 40, 60)}}, out)
+        emit(
+            {
+                "what": "age",
+                "case": a.case,
+                "n": f"{a.n} x {2 * a.n}",
+                "t_end": a.t_end,
+                "refactor_every": M,
+                "commit": commit(),
+                **_summary(rec, wall),
+                "iterations_by_age": {
+                    k: round(float(np.mean(v)), 2)
+                    for k, v in sorted(by_age.items())
+                    if k in (0, 1, 2, 3, 5, 8, 12, 20, 30, 40, 60)
+                },
+            },
+            out,
+        )
 
 
 def carry(a, out):
@@ -189,9 +206,19 @@ def carry(a, out):
         rec, wall = _timed_run(a, a.t_end)
     finally:
         S.Factor.reset, S.ELASTIC_REFRESH = reset, refresh
-    emit({"what": "carry", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t_end": a.t_end,
-          "cap": a.cap, "elastic_refresh": 0 if a.no_refresh else refresh, "commit": commit(),
-          **_summary(rec, wall)}, out)
+    emit(
+        {
+            "what": "carry",
+            "case": a.case,
+            "n": f"{a.n} x {2 * a.n}",
+            "t_end": a.t_end,
+            "cap": a.cap,
+            "elastic_refresh": 0 if a.no_refresh else refresh,
+            "commit": commit(),
+            **_summary(rec, wall),
+        },
+        out,
+    )
 
 
 def load_refresh(a, out):
@@ -207,9 +234,12 @@ def load_refresh(a, out):
 
     def factorize(self, u, U, t, wa):
         F = fac(self, u, U, t, wa)
-        F.ls = (F.K is not None and self.last_ev is not None
-                and self.last_ev.geometry is not None
-                and np.max(np.abs(u[self.z_dofs])) > S.JAC_FLAT_BELOW)
+        F.ls = (
+            F.K is not None
+            and self.last_ev is not None
+            and self.last_ev.geometry is not None
+            and np.max(np.abs(u[self.z_dofs])) > S.JAC_FLAT_BELOW
+        )
         if F.ls:  # J0 = K0 - (fluid incl. Ls0): the refreshed part is K - Ls
             F.K = (F.K - Ls(self)).tocsr()
         return F
@@ -228,8 +258,17 @@ def load_refresh(a, out):
         rec, wall = _timed_run(a, a.t_end)
     finally:
         S.Integrator._factorize, S.Factor.refresh, S.Integrator._try_step = fac, refresh, try_step
-    emit({"what": "load_refresh", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t_end": a.t_end,
-          "commit": commit(), **_summary(rec, wall)}, out)
+    emit(
+        {
+            "what": "load_refresh",
+            "case": a.case,
+            "n": f"{a.n} x {2 * a.n}",
+            "t_end": a.t_end,
+            "commit": commit(),
+            **_summary(rec, wall),
+        },
+        out,
+    )
 
 
 def _grab(a, times):
@@ -267,8 +306,9 @@ def _step_jacobian(I, state):
     wa = S.fd_weights(t, [t] + I.ts[:3], 2)
     cv = I._vel_weights(t)[0] * I.dt
     f = I.free
-    Jfl = -jacobians.jacobian(I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, U, c_vel=cv, c_gam=cv,
-                              dofs=f, dtype=np.float64)
+    Jfl = -jacobians.jacobian(
+        I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, U, c_vel=cv, c_gam=cv, dofs=f, dtype=np.float64
+    )
     J = Jfl + I.mem.stiffness(I.r_of(I.u[0]))[f][:, f].toarray()
     J[np.diag_indices_from(J)] += wa[0] * I.mass[f]
     return J, Jfl
@@ -294,11 +334,21 @@ def inplane_drop(a, out):
     drop[~z, :] = True
     drop[:, ~z] = True
     J_z = J - np.where(drop, Jfl, 0.0)
-    emit({"what": "inplane_drop", "case": a.case, "n": f"{a.n} x {2 * a.n}", "t": 20.0,
-          "dofs": int(I.free.size), "z_dofs": int(z.sum()), "commit": commit(),
-          "fluid_share_inplane_rows": round(float(np.linalg.norm(Jfl[~z]) / np.linalg.norm(Jfl)), 3),
-          "radius_inplane_fluid_dropped": round(_radius(J_z, J), 4),
-          "radius_10_steps_old": round(_radius(J_old, J), 4)}, out)
+    emit(
+        {
+            "what": "inplane_drop",
+            "case": a.case,
+            "n": f"{a.n} x {2 * a.n}",
+            "t": 20.0,
+            "dofs": int(I.free.size),
+            "z_dofs": int(z.sum()),
+            "commit": commit(),
+            "fluid_share_inplane_rows": round(float(np.linalg.norm(Jfl[~z]) / np.linalg.norm(Jfl)), 3),
+            "radius_inplane_fluid_dropped": round(_radius(J_z, J), 4),
+            "radius_10_steps_old": round(_radius(J_old, J), 4),
+        },
+        out,
+    )
 
 
 def z_only(a, out):
@@ -323,16 +373,35 @@ def z_only(a, out):
             rec, wall = _timed_run(a, a.t_end)
         finally:
             jacobians.jacobian = full
-        emit({"what": "z_only", "jacobian": label, "case": a.case, "n": f"{a.n} x {2 * a.n}",
-              "t_end": a.t_end, "commit": commit(), **_summary(rec, wall)}, out)
+        emit(
+            {
+                "what": "z_only",
+                "jacobian": label,
+                "case": a.case,
+                "n": f"{a.n} x {2 * a.n}",
+                "t_end": a.t_end,
+                "commit": commit(),
+                **_summary(rec, wall),
+            },
+            out,
+        )
 
 
 def predictor(a, out):
     for order in a.orders:
         rec, wall = _timed_run(a, a.t_end, predictor_order=order)
-        emit({"what": "predictor", "predictor_order": order, "case": a.case,
-              "n": f"{a.n} x {2 * a.n}", "t_end": a.t_end, "commit": commit(),
-              **_summary(rec, wall)}, out)
+        emit(
+            {
+                "what": "predictor",
+                "predictor_order": order,
+                "case": a.case,
+                "n": f"{a.n} x {2 * a.n}",
+                "t_end": a.t_end,
+                "commit": commit(),
+                **_summary(rec, wall),
+            },
+            out,
+        )
 
 
 def refactor(a, out):
@@ -347,8 +416,17 @@ def refactor(a, out):
     times = {"assembly": [], "lu": [], "whole": []}
     for _ in range(a.repeat):
         t0 = time.perf_counter()
-        J = jacobians.jacobian(I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, U, c_vel=cv, c_gam=cv,
-                               dofs=I.free, dtype=S.JACOBIAN_DTYPE)
+        J = jacobians.jacobian(
+            I.fluid,
+            I.r_of(I.u[0]),
+            I.last_ev,
+            I.dt,
+            U,
+            c_vel=cv,
+            c_gam=cv,
+            dofs=I.free,
+            dtype=S.JACOBIAN_DTYPE,
+        )
         t1 = time.perf_counter()
         sla.lu_factor(J, check_finite=False)
         t2 = time.perf_counter()
@@ -357,18 +435,41 @@ def refactor(a, out):
         times["assembly"].append(t1 - t0)
         times["lu"].append(t2 - t1)
         times["whole"].append(t3 - t2)
-    emit({"what": "refactor", "case": a.case, "n": f"{a.n} x {2 * a.n}", "dofs": int(I.free.size),
-          "commit": commit(),
-          **{f"{k}_ms": round(1e3 * float(np.median(v)), 1) for k, v in times.items()}}, out)
+    emit(
+        {
+            "what": "refactor",
+            "case": a.case,
+            "n": f"{a.n} x {2 * a.n}",
+            "dofs": int(I.free.size),
+            "commit": commit(),
+            **{f"{k}_ms": round(1e3 * float(np.median(v)), 1) for k, v in times.items()},
+        },
+        out,
+    )
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=("contraction", "age", "carry", "load-refresh", "inplane-drop",
-                                       "z-only", "predictor", "refactor"))
+    ap.add_argument(
+        "mode",
+        choices=(
+            "contraction",
+            "age",
+            "carry",
+            "load-refresh",
+            "inplane-drop",
+            "z-only",
+            "predictor",
+            "refactor",
+        ),
+    )
     ap.add_argument("--case", default="updown", choices=sorted(CASES))
-    ap.add_argument("--n", type=int, default=None, help="chordwise panels (span: 2n); "
-                    "default 10 for contraction, 20 otherwise")
+    ap.add_argument(
+        "--n",
+        type=int,
+        default=None,
+        help="chordwise panels (span: 2n); default 10 for contraction, 20 otherwise",
+    )
     ap.add_argument("--t-end", type=float, default=25.0)
     ap.add_argument("--probe", type=float, nargs="*", default=[5.0, 10.0, 20.0, 30.0])
     ap.add_argument("--every", type=int, nargs="*", default=[0, 10, 20])
@@ -381,9 +482,16 @@ def main():
     if a.n is None:
         a.n = 10 if a.mode in ("contraction", "z-only") else 20
     out = open_out(a.out)
-    {"contraction": contraction, "age": age, "carry": carry, "load-refresh": load_refresh,
-     "inplane-drop": inplane_drop, "z-only": z_only, "predictor": predictor,
-     "refactor": refactor}[a.mode](a, out)
+    {
+        "contraction": contraction,
+        "age": age,
+        "carry": carry,
+        "load-refresh": load_refresh,
+        "inplane-drop": inplane_drop,
+        "z-only": z_only,
+        "predictor": predictor,
+        "refactor": refactor,
+    }[a.mode](a, out)
 
 
 if __name__ == "__main__":

@@ -26,23 +26,44 @@ def run(lr1, order, n, t_end, case_kw, store=None, ic="skewed"):
     from solver import Case, simulate
 
     nc, ns = (int(x) for x in n.split("x"))
-    c = Case(bc="FRFR", ic=ic, R1=10**lr1, T0=10**-0.5, nu=0.5, chi=1.0, output_every=10,
-             n_chord=nc, n_span=ns, t_end=t_end, predictor_order=order, **case_kw)
+    c = Case(
+        bc="FRFR",
+        ic=ic,
+        R1=10**lr1,
+        T0=10**-0.5,
+        nu=0.5,
+        chi=1.0,
+        output_every=10,
+        n_chord=nc,
+        n_span=ns,
+        t_end=t_end,
+        predictor_order=order,
+        **case_kw,
+    )
     t0 = time.perf_counter()
     ds = simulate(c, store=store)
     it, ts = ds["iterations"].values, ds["t_step"].values
     t, zc, za = ds.t.values, ds["z_center"].values, ds["z_asymm"].values
     every = max(1, int(round(SERIES_EVERY / (c.dt * c.output_every))))
-    return {"what": "light_run", "ic": ic, "log10_R1": lr1, "predictor_order": order, "n": n,
-            "case_kw": case_kw, "status": ds.attrs["status"], "t_reached": ds.attrs["t_reached"],
-            "n_rejected": ds.attrs["n_rejected"], "reasons": json.loads(ds.attrs["rejection_reasons"]),
-            "first_rejection": float(ds["rejected_t"].values[0]) if ds.attrs["n_rejected"] else None,
-            "iters_per_step": round(float(it.mean()), 2),
-            "iters_t>20": round(float(it[ts > 20].mean()), 2) if (ts > 20).any() else None,
-            "n_fd": ds.attrs["n_fd_jacobians"],
-            "z_center": [(round(float(a)), round(float(b), 4)) for a, b in zip(t[::every], zc[::every])],
-            "z_asymm": [(round(float(a)), f"{b:.1e}") for a, b in zip(t[::every], za[::every])],
-            "wall_s": round(time.perf_counter() - t0, 1)}
+    return {
+        "what": "light_run",
+        "ic": ic,
+        "log10_R1": lr1,
+        "predictor_order": order,
+        "n": n,
+        "case_kw": case_kw,
+        "status": ds.attrs["status"],
+        "t_reached": ds.attrs["t_reached"],
+        "n_rejected": ds.attrs["n_rejected"],
+        "reasons": json.loads(ds.attrs["rejection_reasons"]),
+        "first_rejection": float(ds["rejected_t"].values[0]) if ds.attrs["n_rejected"] else None,
+        "iters_per_step": round(float(it.mean()), 2),
+        "iters_t>20": round(float(it[ts > 20].mean()), 2) if (ts > 20).any() else None,
+        "n_fd": ds.attrs["n_fd_jacobians"],
+        "z_center": [(round(float(a)), round(float(b), 4)) for a, b in zip(t[::every], zc[::every])],
+        "z_asymm": [(round(float(a)), f"{b:.1e}") for a, b in zip(t[::every], za[::every])],
+        "wall_s": round(time.perf_counter() - t0, 1),
+    }
 
 
 def main():

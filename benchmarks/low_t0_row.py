@@ -15,28 +15,56 @@ import json
 import sys
 import time
 
+import solver
 from solver import Case, simulate
 from solver.study.outcomes import classify
-
-import solver
 
 R1, nc, ns = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
 wrinkling = sys.argv[4] if len(sys.argv) > 4 else "none"
 bending = float(sys.argv[5]) if len(sys.argv) > 5 else 0.0
-c = Case(bc="FFFF", ic="symmetric", nu=0.0, chi=1.0, R1=R1, T0=10**-0.75, n_chord=nc, n_span=ns,
-         dt=0.05, t_end=80.0, tol=1e-4, output_every=4, R3=1.0, wrinkling=wrinkling,
-         bending=bending)
+c = Case(
+    bc="FFFF",
+    ic="symmetric",
+    nu=0.0,
+    chi=1.0,
+    R1=R1,
+    T0=10**-0.75,
+    n_chord=nc,
+    n_span=ns,
+    dt=0.05,
+    t_end=80.0,
+    tol=1e-4,
+    output_every=4,
+    R3=1.0,
+    wrinkling=wrinkling,
+    bending=bending,
+)
 t = time.perf_counter()
 ds = simulate(c)
 w = time.perf_counter() - t
 r = classify(ds)
-print(json.dumps({"R1": R1, "n": [nc, ns], "wrinkling": wrinkling, "bending": bending,
-                  "scheme": c.panel_scheme, "solver": solver.__version__, "wall_s": round(w, 1), "status": ds.attrs["status"],
-                  "t_reached": ds.attrs["t_reached"], "reason": ds.attrs.get("reason"),
-                  "iterations_per_step": r.get("iterations_per_step"),
-                  "compressed_time": ds.attrs.get("compressed_time"),
-                  "compressed_min_over_T0": ds.attrs.get("compressed_min", float("nan"))
-                  / c.tensions[0],
-                  **{k: r.get(k) for k in ("stability", "long_time", "symmetry", "sidedness",
-                                           "amplitude", "z_center_mean")}}, default=str),
-      flush=True)
+print(
+    json.dumps(
+        {
+            "R1": R1,
+            "n": [nc, ns],
+            "wrinkling": wrinkling,
+            "bending": bending,
+            "scheme": c.panel_scheme,
+            "solver": solver.__version__,
+            "wall_s": round(w, 1),
+            "status": ds.attrs["status"],
+            "t_reached": ds.attrs["t_reached"],
+            "reason": ds.attrs.get("reason"),
+            "iterations_per_step": r.get("iterations_per_step"),
+            "compressed_time": ds.attrs.get("compressed_time"),
+            "compressed_min_over_T0": ds.attrs.get("compressed_min", float("nan")) / c.tensions[0],
+            **{
+                k: r.get(k)
+                for k in ("stability", "long_time", "symmetry", "sidedness", "amplitude", "z_center_mean")
+            },
+        },
+        default=str,
+    ),
+    flush=True,
+)

@@ -23,21 +23,29 @@ def main():
     pts = []
     for i in range(13):
         t0 = 10 ** (-1 + 0.125 * i)
-        c = Case(bc=bc, R1=10**lr, T0=t0, nu=nu, chi=chi, n_chord=n, n_span=2 * n,
-                 panel_scheme="split_te")
+        c = Case(bc=bc, R1=10**lr, T0=t0, nu=nu, chi=chi, n_chord=n, n_span=2 * n, panel_scheme="split_te")
         pts.append([f"p{i}", {"T0": t0}, c.to_dict()])
     line = {"id": "line", "axis": "T0", "max_frequency": 4.0, "xtol": 1e-4, "points": pts}
     t = time.perf_counter()
     res = compute_line(line, progress=lambda s: print(s, flush=True))
-    print(json.dumps({
-        "bc": bc, "log10_R1": lr, "nu": nu, "chi": chi, "n": f"{n} x {2 * n}",
-        "wall": round(time.perf_counter() - t, 1),
-        "points_s": round(sum(p["wall_s"] for p in res["points"]), 1),
-        "crossings_s": round(sum(c["wall_s"] for c in res["crossings"]), 1),
-        "crossings": [c.get("critical") for c in res["crossings"]],
-        "types": [p.get("type") for p in res["points"]],
-        "solves": [p.get("n_solves") for p in res["points"]],
-        "complete": [round(p.get("complete_below_frequency", -1), 2) for p in res["points"]]}))
+    print(
+        json.dumps(
+            {
+                "bc": bc,
+                "log10_R1": lr,
+                "nu": nu,
+                "chi": chi,
+                "n": f"{n} x {2 * n}",
+                "wall": round(time.perf_counter() - t, 1),
+                "points_s": round(sum(p["wall_s"] for p in res["points"]), 1),
+                "crossings_s": round(sum(c["wall_s"] for c in res["crossings"]), 1),
+                "crossings": [c.get("critical") for c in res["crossings"]],
+                "types": [p.get("type") for p in res["points"]],
+                "solves": [p.get("n_solves") for p in res["points"]],
+                "complete": [round(p.get("complete_below_frequency", -1), 2) for p in res["points"]],
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -10,9 +10,10 @@ leading oscillatory mode of FFFF, chi = 1, nu = 0 at (R1, T0) on n x (span_facto
 import argparse
 import time
 
+from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import modes
-from jsonl import emit, open_out
 
 
 def main():
@@ -30,18 +31,36 @@ def main():
     a = ap.parse_args()
     out = open_out(a.out)
     for n in a.n:
-        c = Case(bc=a.bc, R1=a.R1, T0=10**a.log_T0, n_chord=n, n_span=a.n_span or int(round(a.span_factor * n)),
-                 chord_clustering=a.clustering, panel_scheme=a.scheme)
+        c = Case(
+            bc=a.bc,
+            R1=a.R1,
+            T0=10**a.log_T0,
+            n_chord=n,
+            n_span=a.n_span or int(round(a.span_factor * n)),
+            chord_clustering=a.clustering,
+            panel_scheme=a.scheme,
+        )
         t0 = time.perf_counter()
         df = modes(c, k=4, max_frequency=a.max_frequency)
         osc = df[~df.real]
-        res = {"bc": a.bc, "R1": a.R1, "log10_T0": a.log_T0, "n": f"{c.n_chord} x {c.n_span}",
-               "chord_clustering": a.clustering, "scheme": a.scheme,
-               "leading": [float(df.growth_rate.iloc[0]), float(df.frequency.iloc[0])],
-               "oscillatory": [float(osc.growth_rate.iloc[0]), float(osc.frequency.iloc[0]),
-                               bool(osc.symmetric.iloc[0])] if len(osc) else None,
-               "modes": df[["growth_rate", "frequency"]].round(5).values.tolist(),
-               "wall_s": round(time.perf_counter() - t0, 1)}
+        res = {
+            "bc": a.bc,
+            "R1": a.R1,
+            "log10_T0": a.log_T0,
+            "n": f"{c.n_chord} x {c.n_span}",
+            "chord_clustering": a.clustering,
+            "scheme": a.scheme,
+            "leading": [float(df.growth_rate.iloc[0]), float(df.frequency.iloc[0])],
+            "oscillatory": [
+                float(osc.growth_rate.iloc[0]),
+                float(osc.frequency.iloc[0]),
+                bool(osc.symmetric.iloc[0]),
+            ]
+            if len(osc)
+            else None,
+            "modes": df[["growth_rate", "frequency"]].round(5).values.tolist(),
+            "wall_s": round(time.perf_counter() - t0, 1),
+        }
         emit(res, out)
 
 

@@ -46,11 +46,20 @@ def main() -> None:
     cfg = {
         "defaults": {"n_chord": 8, "n_span": 8, "t_end": 20.0, "output_every": 2, "R1": 1.0, "T0": 0.3},
         "scenes": {
-            "grid": {"kind": "phase_mosaic", "axes": {
-                "R1": list(np.round(np.logspace(-2, 2, n_r1), 6)),
-                "T0": list(np.round(np.linspace(0.2, 0.6, n_t0), 6))}},
-            "rest": {"kind": "detail", "fixed": {"R1": 1.0, "T0": 0.3}, "axes": {"sigma": list(np.round(np.linspace(1e-4, 1e-2, extra), 8))}}
-            if extra else {"kind": "detail", "points": [{"R1": 1.0, "T0": 0.3}]},
+            "grid": {
+                "kind": "phase_mosaic",
+                "axes": {
+                    "R1": list(np.round(np.logspace(-2, 2, n_r1), 6)),
+                    "T0": list(np.round(np.linspace(0.2, 0.6, n_t0), 6)),
+                },
+            },
+            "rest": {
+                "kind": "detail",
+                "fixed": {"R1": 1.0, "T0": 0.3},
+                "axes": {"sigma": list(np.round(np.linspace(1e-4, 1e-2, extra), 8))},
+            }
+            if extra
+            else {"kind": "detail", "points": [{"R1": 1.0, "T0": 0.3}]},
         },
     }
     sweep = Sweep(cfg)
@@ -68,8 +77,10 @@ def main() -> None:
         t0 = time.perf_counter()
         ds = open_sweep(res)
         t_sweep = time.perf_counter() - t0
-        print(f"open_sweep: {ds.sizes['run']} runs in {t_sweep:.1f} s, peak RSS {rss_mb():.0f} MB "
-              f"(before: {rss0:.0f} MB); r is lazy: {ds.r.chunks is not None}")
+        print(
+            f"open_sweep: {ds.sizes['run']} runs in {t_sweep:.1f} s, peak RSS {rss_mb():.0f} MB "
+            f"(before: {rss0:.0f} MB); r is lazy: {ds.r.chunks is not None}"
+        )
         t0 = time.perf_counter()
         sc = open_scene("grid", results=res, config=cfg)
         t_scene = time.perf_counter() - t0
@@ -80,10 +91,13 @@ def main() -> None:
         vals = late.compute()
         t_red = time.perf_counter() - t0
         n_chunks = int(np.prod([len(c) for c in sc.r.chunks]))
-        print(f"open_scene: {sc.sizes['R1']} x {sc.sizes['T0']} runs in {t_scene:.2f} s; late-time "
-              f"amplitude: {len(graph)} dask tasks, {t_red:.2f} s, reading {n_chunks} chunks of r "
-              f"({sc.r.nbytes / 1e6:.0f} MB: z shares its chunks with x, y); finite cells: "
-              f"{int(np.isfinite(vals.values).sum())}; peak RSS {rss_mb():.0f} MB")
+        print(
+            f"open_scene: {sc.sizes['R1']} x {sc.sizes['T0']} runs in {t_scene:.2f} s; late-time "
+            f"amplitude: {len(graph)} dask tasks, {t_red:.2f} s, reading {n_chunks} chunks of r "
+            f"({sc.r.nbytes / 1e6:.0f} MB: z shares its chunks with x, y); finite cells: "
+            f"{int(np.isfinite(vals.values).sum())}; peak RSS {rss_mb():.0f} MB"
+        )
+
 
 if __name__ == "__main__":
     main()

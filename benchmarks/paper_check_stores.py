@@ -39,16 +39,25 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("stores", nargs="+")
     ap.add_argument("--config", default="config/paper_check.yaml")
-    ap.add_argument("--free", nargs="*", default=(), metavar="FIELD",
-                    help="further Case fields a store may change (e.g. panel_scheme)")
+    ap.add_argument(
+        "--free",
+        nargs="*",
+        default=(),
+        metavar="FIELD",
+        help="further Case fields a store may change (e.g. panel_scheme)",
+    )
     ap.add_argument("--out", default=None, help="CSV (default: print the table)")
     a = ap.parse_args()
     unknown = [f for f in a.free if f not in Case.__dataclass_fields__]
     if unknown:
         ap.error(f"--free: not Case fields: {', '.join(unknown)}")
     sweep = Sweep.from_config(a.config)
-    points = [(sc, entry, run) for sc in sweep.scenes.values() if sc.kind == "paper_check"
-              for entry, run in zip(sc.claims, sc.runs)]
+    points = [
+        (sc, entry, run)
+        for sc in sweep.scenes.values()
+        if sc.kind == "paper_check"
+        for entry, run in zip(sc.claims, sc.runs)
+    ]
     rows = []
     for path in a.stores:
         ds = open_run(path)
@@ -62,18 +71,30 @@ def main():
         if not hits:
             print(f"{path}: matches no checked point of {a.config}", file=sys.stderr)
             continue
-        for sc, entry, run in hits:
-            spec = {"name": sc.name, "claims": [{**entry, "run_id": case.run_id,
-                                                 "case": case_summary(case)}]}
-            rows += [{**r, "panel_scheme": case.panel_scheme,
-                      "chord_clustering": case.chord_clustering}
-                     for r in check_scene(spec, pd.DataFrame([row]), lambda rid, p=path: p)]
+        for sc, entry, _run in hits:
+            spec = {"name": sc.name, "claims": [{**entry, "run_id": case.run_id, "case": case_summary(case)}]}
+            rows += [
+                {**r, "panel_scheme": case.panel_scheme, "chord_clustering": case.chord_clustering}
+                for r in check_scene(spec, pd.DataFrame([row]), lambda rid, p=path: p)
+            ]
     df = pd.DataFrame(rows, columns=[*TABLE_COLUMNS, "panel_scheme", "chord_clustering"])
     if a.out:
         df.to_csv(a.out, index=False)
     with pd.option_context("display.width", 200, "display.max_colwidth", 48):
-        print(df[["claim_id", "panel_scheme", "resolution", "expected", "measured", "verdict",
-                  "status", "t_reached"]].to_string(index=False))
+        print(
+            df[
+                [
+                    "claim_id",
+                    "panel_scheme",
+                    "resolution",
+                    "expected",
+                    "measured",
+                    "verdict",
+                    "status",
+                    "t_reached",
+                ]
+            ].to_string(index=False)
+        )
 
 
 if __name__ == "__main__":

@@ -29,8 +29,6 @@ SCHEME = "cubic_te"
 LONG = [10**-2, 10**-1.5, 10**-1]
 
 
-
-
 def steady(a, out):
     from solver.fluid.geometry import flat_nodes
     from solver.fluid.lattice import VortexLattice
@@ -59,8 +57,7 @@ def thresholds(a, out):
         for n in (8, 12, 16, 20):
             res = {"what": "T0_star", "bc": bc, "n": f"{n} x {2 * n}"}
             for pr in FORMS:
-                c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, pressure=pr,
-                         panel_scheme=SCHEME)
+                c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, pressure=pr, panel_scheme=SCHEME)
                 res[pr] = divergence_threshold(c)[0]
                 A, free = steady_aero_stiffness(c)
                 w = sla.eigvals(A, laplacian_stiffness(c, free))
@@ -77,12 +74,22 @@ def engine(a, out):
     for pr in FORMS:
         for T0 in (1.0, 0.6):
             for n in (8, 12, 16, 20, 28):
-                c = Case(bc="FFFF", R1=1.0, T0=T0, n_chord=n, n_span=2 * n, pressure=pr,
-                         panel_scheme=SCHEME)
+                c = Case(bc="FFFF", R1=1.0, T0=T0, n_chord=n, n_span=2 * n, pressure=pr, panel_scheme=SCHEME)
                 rec, _ = point(c)
-                emit({"what": "leading_mode", "pressure": pr, "bc": "FFFF", "R1": 1.0, "T0": T0,
-                      "n": f"{n} x {2 * n}", "type": rec["type"],
-                      "growth_rate": rec["growth_rate"], "frequency": rec["frequency"]}, out)
+                emit(
+                    {
+                        "what": "leading_mode",
+                        "pressure": pr,
+                        "bc": "FFFF",
+                        "R1": 1.0,
+                        "T0": T0,
+                        "n": f"{n} x {2 * n}",
+                        "type": rec["type"],
+                        "growth_rate": rec["growth_rate"],
+                        "frequency": rec["frequency"],
+                    },
+                    out,
+                )
 
 
 def long(a, out):
@@ -90,22 +97,55 @@ def long(a, out):
     from solver.study.outcomes import classify
 
     for k in a.cases:
-        c = Case(bc="FRFR", ic="skewed", R1=LONG[k], T0=10**-0.5, nu=0.5, chi=1.0,
-                 t_end=a.t_end, output_every=10, pressure=a.pressure, panel_scheme=a.scheme,
-                 asymmetry_seed=a.seed)
+        c = Case(
+            bc="FRFR",
+            ic="skewed",
+            R1=LONG[k],
+            T0=10**-0.5,
+            nu=0.5,
+            chi=1.0,
+            t_end=a.t_end,
+            output_every=10,
+            pressure=a.pressure,
+            panel_scheme=a.scheme,
+            asymmetry_seed=a.seed,
+        )
         t0 = time.perf_counter()
         ds = simulate(c, store=f"{a.store}/{c.run_id}.zarr" if a.store else None)
         row = classify(ds)
-        keep = ("status", "t_reached", "stability", "long_time", "frequency", "symmetry",
-                "sidedness", "z_center_mean", "z_center_amp", "waves", "amplitude",
-                "iterations_per_step")
-        emit({"what": "long", "pressure": a.pressure, "panel_scheme": c.panel_scheme,
-              "asymmetry_seed": c.asymmetry_seed, "z_asymm_last": float(ds["z_asymm"][-1]),
-              "chord_clustering": c.chord_clustering, "bc": "FRFR", "nu": 0.5,
-              "log10_R1": round(math.log10(LONG[k]), 2), "log10_T0": -0.5,
-              **{x: row[x] for x in keep}, "reason": ds.attrs["reason"],
-              "n_fd_jacobians": ds.attrs["n_fd_jacobians"],
-              "wall_s": round(time.perf_counter() - t0, 1)}, out)
+        keep = (
+            "status",
+            "t_reached",
+            "stability",
+            "long_time",
+            "frequency",
+            "symmetry",
+            "sidedness",
+            "z_center_mean",
+            "z_center_amp",
+            "waves",
+            "amplitude",
+            "iterations_per_step",
+        )
+        emit(
+            {
+                "what": "long",
+                "pressure": a.pressure,
+                "panel_scheme": c.panel_scheme,
+                "asymmetry_seed": c.asymmetry_seed,
+                "z_asymm_last": float(ds["z_asymm"][-1]),
+                "chord_clustering": c.chord_clustering,
+                "bc": "FRFR",
+                "nu": 0.5,
+                "log10_R1": round(math.log10(LONG[k]), 2),
+                "log10_T0": -0.5,
+                **{x: row[x] for x in keep},
+                "reason": ds.attrs["reason"],
+                "n_fd_jacobians": ds.attrs["n_fd_jacobians"],
+                "wall_s": round(time.perf_counter() - t0, 1),
+            },
+            out,
+        )
 
 
 def main():
@@ -114,8 +154,7 @@ def main():
     ap.add_argument("--t-end", type=float, default=400.0)
     ap.add_argument("--cases", nargs="*", type=int, default=[0, 1, 2])
     ap.add_argument("--pressure", default="te_zero", choices=FORMS)
-    ap.add_argument("--scheme", default=SCHEME,
-                    help="panel_scheme (split_te only with --pressure bernoulli)")
+    ap.add_argument("--scheme", default=SCHEME, help="panel_scheme (split_te only with --pressure bernoulli)")
     ap.add_argument("--seed", type=float, default=0.0, help="Case.asymmetry_seed")
     ap.add_argument("--store", default=None, help="directory for the trajectories")
     ap.add_argument("--out", default=None)

@@ -72,15 +72,23 @@ OUR_CORE = 1e-3  # our default Rankine core, half-chords
 # PteraSoftware (runs under PTERA_PYTHON)
 # --------------------------------------------------------------------------------------------
 
+
 def _ptera_plate(ps, n_chord, n_span):
     root = ps.geometry.wing_cross_section.WingCrossSection(
-        airfoil=ps.geometry.airfoil.Airfoil(name="naca0012"), num_spanwise_panels=n_span,
-        chord=CHORD, spanwise_spacing="uniform")
+        airfoil=ps.geometry.airfoil.Airfoil(name="naca0012"),
+        num_spanwise_panels=n_span,
+        chord=CHORD,
+        spanwise_spacing="uniform",
+    )
     tip = ps.geometry.wing_cross_section.WingCrossSection(
-        airfoil=ps.geometry.airfoil.Airfoil(name="naca0012"), num_spanwise_panels=None,
-        chord=CHORD, Lp_Wcsp_Lpp=(0.0, SPAN, 0.0))
-    wing = ps.geometry.wing.Wing(wing_cross_sections=[root, tip], num_chordwise_panels=n_chord,
-                                 chordwise_spacing="uniform")
+        airfoil=ps.geometry.airfoil.Airfoil(name="naca0012"),
+        num_spanwise_panels=None,
+        chord=CHORD,
+        Lp_Wcsp_Lpp=(0.0, SPAN, 0.0),
+    )
+    wing = ps.geometry.wing.Wing(
+        wing_cross_sections=[root, tip], num_chordwise_panels=n_chord, chordwise_spacing="uniform"
+    )
     return ps.geometry.airplane.Airplane(wings=[wing])
 
 
@@ -94,19 +102,32 @@ def _ptera_unsteady_problem(ps, n_chord, n_span, steps, rows):
     wm = ps.movements.wing_movement.WingMovement(
         base_wing=wing,
         wing_cross_section_movements=[
-            ps.movements.wing_cross_section_movement.WingCrossSectionMovement(
-                base_wing_cross_section=x) for x in wing.wing_cross_sections])
+            ps.movements.wing_cross_section_movement.WingCrossSectionMovement(base_wing_cross_section=x)
+            for x in wing.wing_cross_sections
+        ],
+    )
     am = ps.movements.airplane_movement.AirplaneMovement(base_airplane=plane, wing_movements=[wm])
     om = ps.movements.operating_point_movement.OperatingPointMovement(
-        base_operating_point=_ptera_operating_point(ps))
-    mv = ps.movements.movement.Movement(airplane_movements=[am], operating_point_movement=om,
-                                        delta_time=DT, num_steps=steps, max_wake_rows=rows)
+        base_operating_point=_ptera_operating_point(ps)
+    )
+    mv = ps.movements.movement.Movement(
+        airplane_movements=[am],
+        operating_point_movement=om,
+        delta_time=DT,
+        num_steps=steps,
+        max_wake_rows=rows,
+    )
     return ps.problems.UnsteadyProblem(movement=mv)
 
 
-PTERA_PHASES = ("_collapse_geometry", "_calculate_wing_wing_influences",
-                "_calculate_wake_wing_influences", "_calculate_vortex_strengths",
-                "_calculate_loads", "_populate_next_airplanes_wake")
+PTERA_PHASES = (
+    "_collapse_geometry",
+    "_calculate_wing_wing_influences",
+    "_calculate_wake_wing_influences",
+    "_calculate_vortex_strengths",
+    "_calculate_loads",
+    "_populate_next_airplanes_wake",
+)
 
 
 def _timed_solver_class(ps):
@@ -142,6 +163,7 @@ def _timed_solver_class(ps):
                 self.r_c0_used = float(self._currentStackBoundRc0s[0])
             self.phase_s[name].append(time.perf_counter() - t0)
             return out
+
         method.__name__ = name
         return method
 
@@ -167,8 +189,7 @@ def _ptera_unsteady(ps, steps, core_scale=1.0):
         "steps": steps,
         "core_scale": core_scale,
         "r_c0_bound_m": solver.r_c0_used,
-        "standard_mean_chord_m": float(problem.steady_problems[0].airplanes[0]
-                                       .wings[0].standard_mean_chord),
+        "standard_mean_chord_m": float(problem.steady_problems[0].airplanes[0].wings[0].standard_mean_chord),
         "s_ref_m2": float(problem.steady_problems[0].airplanes[0].s_ref),
         "nu_m2_s": float(problem.steady_problems[0].operating_point.nu),
         "problem_build_s": t1 - t0,
@@ -180,39 +201,54 @@ def _ptera_unsteady(ps, steps, core_scale=1.0):
         "median_full_wake_step_s": float(np.median(full)) if full.size else None,
         "n_full_wake_steps": int(full.size),
         "phase_s_per_step": {k: sum(v) / steps for k, v in solver.phase_s.items()},
-        "phase_median_full_wake_s": {k: float(np.median(np.asarray(v)[rows == WAKE_ROWS]))
-                                     for k, v in solver.phase_s.items() if len(v) == steps},
+        "phase_median_full_wake_s": {
+            k: float(np.median(np.asarray(v)[rows == WAKE_ROWS]))
+            for k, v in solver.phase_s.items()
+            if len(v) == steps
+        },
         "t": ((np.arange(steps) + 1) * DT).tolist(),  # step k sees the wake shed by k steps
         "cl": cl,
     }
 
 
 def run_ptera(steps, core_variant):
-    import numba
-    import pterasoftware as ps
     from importlib.metadata import version
 
-    out = {"pterasoftware": version("pterasoftware"), "numpy": np.__version__,
-           "numba": numba.__version__, "python": platform.python_version(),
-           "numba_threads": numba.get_num_threads()}
+    import numba
+    import pterasoftware as ps
+
+    out = {
+        "pterasoftware": version("pterasoftware"),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "python": platform.python_version(),
+        "numba_threads": numba.get_num_threads(),
+    }
     # warm-up: compile / load the numba cache of every kernel the timed run uses
     t0 = time.perf_counter()
     warm = _ptera_unsteady_problem(ps, 4, 8, 6, 4)
-    _timed_solver_class(ps)(warm).run(prescribed_wake=True, calculate_streamlines=False,
-                                      show_progress=False)
+    _timed_solver_class(ps)(warm).run(prescribed_wake=True, calculate_streamlines=False, show_progress=False)
     out["warmup_s"] = time.perf_counter() - t0
     # steady references (zero core)
-    for key, mod, cls in (("steady_horseshoe", "steady_horseshoe_vortex_lattice_method",
-                           "SteadyHorseshoeVortexLatticeMethodSolver"),
-                          ("steady_ring", "steady_ring_vortex_lattice_method",
-                           "SteadyRingVortexLatticeMethodSolver")):
-        solver = getattr(getattr(ps, mod), cls)(ps.problems.SteadyProblem(
-            airplanes=[_ptera_plate(ps, N_CHORD, N_SPAN)],
-            operating_point=_ptera_operating_point(ps)))
+    for key, mod, cls in (
+        (
+            "steady_horseshoe",
+            "steady_horseshoe_vortex_lattice_method",
+            "SteadyHorseshoeVortexLatticeMethodSolver",
+        ),
+        ("steady_ring", "steady_ring_vortex_lattice_method", "SteadyRingVortexLatticeMethodSolver"),
+    ):
+        solver = getattr(getattr(ps, mod), cls)(
+            ps.problems.SteadyProblem(
+                airplanes=[_ptera_plate(ps, N_CHORD, N_SPAN)], operating_point=_ptera_operating_point(ps)
+            )
+        )
         t0 = time.perf_counter()
         solver.run()
-        out[key] = {"cl": -float(solver.airplanes[0].forceCoefficients_W[2]),
-                    "run_s": time.perf_counter() - t0}
+        out[key] = {
+            "cl": -float(solver.airplanes[0].forceCoefficients_W[2]),
+            "run_s": time.perf_counter() - t0,
+        }
     out["unsteady"] = _ptera_unsteady(ps, steps)
     if core_variant:
         # r_c0 = 0.03 c = 0.06 m -> OUR_CORE half-chords (= metres here)
@@ -235,9 +271,17 @@ OURS_DEFAULTS = {"wake_mode": "truncate"}
 def _ours_case(steps):
     from solver import Case
 
-    case = Case(membrane="prescribed", kinematics="flat_plate", alpha_deg=ALPHA_DEG,
-                chi=SPAN / CHORD, n_chord=N_CHORD, n_span=N_SPAN, dt=DT, t_end=steps * DT,
-                wake_length=WAKE_ROWS * DT)
+    case = Case(
+        membrane="prescribed",
+        kinematics="flat_plate",
+        alpha_deg=ALPHA_DEG,
+        chi=SPAN / CHORD,
+        n_chord=N_CHORD,
+        n_span=N_SPAN,
+        dt=DT,
+        t_end=steps * DT,
+        wake_length=WAKE_ROWS * DT,
+    )
     assert case.n_steps == steps
     return case
 
@@ -245,8 +289,8 @@ def _ours_case(steps):
 def _ours_timed_run(case, fluid_kw):
     """run_prescribed with a timestamp (and a snapshot of the fluid's phase timers) after
     every commit."""
-    from solver.fluid.prescribed import run_prescribed
     from solver.fluid.lattice import VortexLattice
+    from solver.fluid.prescribed import run_prescribed
 
     fluid = VortexLattice.from_case(case, U0=1.0, **fluid_kw)
     stamps, phases = [], []
@@ -256,6 +300,7 @@ def _ours_timed_run(case, fluid_kw):
         commit(*a, **k)
         stamps.append(time.perf_counter())
         phases.append(dict(fluid.timings))
+
     fluid.commit = timed_commit
     stamps.append(time.perf_counter())
     ds = run_prescribed(case, fluid=fluid)
@@ -265,9 +310,14 @@ def _ours_timed_run(case, fluid_kw):
     full = np.minimum(np.arange(case.n_steps), WAKE_ROWS) == WAKE_ROWS
     nan = float("nan")
     return {
-        "fluid": {"wake_mode": fluid.wake_mode, "wake_coarsening": fluid.wake_coarsening,
-                  "wake_near": fluid.wake_near, "update": fluid.update, "core": fluid.core,
-                  "shed": fluid.shed},
+        "fluid": {
+            "wake_mode": fluid.wake_mode,
+            "wake_coarsening": fluid.wake_coarsening,
+            "wake_near": fluid.wake_near,
+            "update": fluid.update,
+            "core": fluid.core,
+            "shed": fluid.shed,
+        },
         "run_s": float(ds.attrs["wall_time_s"]),
         "step_s": step_s.tolist(),
         "median_step_s": float(np.median(step_s[1:])),
@@ -276,21 +326,21 @@ def _ours_timed_run(case, fluid_kw):
         "final_wake_rows": fluid.n_wake_rows,
         "n_factorizations": getattr(fluid, "n_factorizations", None),
         "phase_s_per_step": {k: float(v.sum()) / case.n_steps for k, v in phase_steps.items()},
-        "phase_median_full_wake_s": {k: float(np.median(v[full])) if full.any() else nan
-                                     for k, v in phase_steps.items()},
+        "phase_median_full_wake_s": {
+            k: float(np.median(v[full])) if full.any() else nan for k, v in phase_steps.items()
+        },
         "t": ds.t.values.tolist(),
         "cl": ds.cl.values.tolist(),
     }
 
 
 def run_ours(steps):
-    from threadpoolctl import threadpool_limits
-
     import numba
     import scipy
+    from threadpoolctl import threadpool_limits
 
-    from solver.fluid.prescribed import flat_plate
     from solver.fluid.lattice import VortexLattice
+    from solver.fluid.prescribed import flat_plate
 
     case = _ours_case(steps)
     with threadpool_limits(1):
@@ -303,18 +353,25 @@ def run_ours(steps):
         t0 = time.perf_counter()
         steady = VortexLattice.from_case(case).solve_steady(r, U=1.0)
         steady_s = time.perf_counter() - t0
-    out.update({
-        "numpy": np.__version__, "numba": numba.__version__, "scipy": scipy.__version__,
-        "python": platform.python_version(), "numba_threads": numba.get_num_threads(),
-        "steps": steps, "first_run_s": first_s,
-        "steady": {"cl": float(steady.cl), "run_s": steady_s},
-    })
+    out.update(
+        {
+            "numpy": np.__version__,
+            "numba": numba.__version__,
+            "scipy": scipy.__version__,
+            "python": platform.python_version(),
+            "numba_threads": numba.get_num_threads(),
+            "steps": steps,
+            "first_run_s": first_s,
+            "steady": {"cl": float(steady.cl), "run_s": steady_s},
+        }
+    )
     return out
 
 
 # --------------------------------------------------------------------------------------------
 # driver
 # --------------------------------------------------------------------------------------------
+
 
 def _report(ours, pt):
     ref = ours["steady"]["cl"]
@@ -327,39 +384,52 @@ def _report(ours, pt):
         "",
         f"{'':34s}{'ours':>12s}{'ptera':>12s}{'ratio':>9s}",
     ]
-    for key, label in (("median_step_s", "median step, steps >= 1 [ms]"),
-                       ("median_full_wake_step_s", "median step, 200-row wake [ms]")):
+    for key, label in (
+        ("median_step_s", "median step, steps >= 1 [ms]"),
+        ("median_full_wake_step_s", "median step, 200-row wake [ms]"),
+    ):
         a, b = (float("nan") if v is None else v for v in (ours[key], pu[key]))
         lines.append(f"{label:34s}{1e3 * a:12.1f}{1e3 * b:12.1f}{b / a:9.1f}")
-    lines.append(f"{'solver loop total [s]':34s}{ours['run_s']:12.2f}{pu['run_s']:12.2f}"
-                 f"{pu['run_s'] / ours['run_s']:9.1f}")
+    lines.append(
+        f"{'solver loop total [s]':34s}{ours['run_s']:12.2f}{pu['run_s']:12.2f}"
+        f"{pu['run_s'] / ours['run_s']:9.1f}"
+    )
     od = ours["defaults"]
     nan = float("nan")
     od_full = od["median_full_wake_step_s"] or nan
     pu_full = pu["median_full_wake_step_s"] or nan
     lines.append(f"ours = plain lattice {ours['fluid']}")
     lines.append(f"ours with the Case defaults {od['fluid']}:")
-    lines.append(f"  median step {1e3 * od['median_step_s']:.1f} ms, 200-row wake "
-                 f"{1e3 * od_full:.1f} ms (ratio {pu_full / od_full:.1f}), "
-                 f"{od['n_factorizations']} LU factorizations, last CL {od['cl'][-1]:.5f}")
-    lines.append(f"ptera setup: problem {pu['problem_build_s']:.2f} s, solver init "
-                 f"{pu['solver_init_s']:.2f} s, step 0 {pu['step0_s']:.2f} s; warm-up "
-                 f"{pt['warmup_s']:.1f} s; ours first (JIT) run {ours['first_run_s']:.1f} s")
+    lines.append(
+        f"  median step {1e3 * od['median_step_s']:.1f} ms, 200-row wake "
+        f"{1e3 * od_full:.1f} ms (ratio {pu_full / od_full:.1f}), "
+        f"{od['n_factorizations']} LU factorizations, last CL {od['cl'][-1]:.5f}"
+    )
+    lines.append(
+        f"ptera setup: problem {pu['problem_build_s']:.2f} s, solver init "
+        f"{pu['solver_init_s']:.2f} s, step 0 {pu['step0_s']:.2f} s; warm-up "
+        f"{pt['warmup_s']:.1f} s; ours first (JIT) run {ours['first_run_s']:.1f} s"
+    )
     lines.append("")
     lines.append(f"steady reference (ours, solve_steady): CL = {ref:.5f}")
-    rows = [("ours, unsteady last step", ours["cl"][-1]),
-            ("ours with the Case defaults, last step", ours["defaults"]["cl"][-1]),
-            ("ptera unsteady last step (r_c0 = 0.03 c)", pu["cl"][-1])]
+    rows = [
+        ("ours, unsteady last step", ours["cl"][-1]),
+        ("ours with the Case defaults, last step", ours["defaults"]["cl"][-1]),
+        ("ptera unsteady last step (r_c0 = 0.03 c)", pu["cl"][-1]),
+    ]
     if "unsteady_small_core" in pt:
-        rows.append((f"ptera unsteady last step (r_c0 = {OUR_CORE:g})",
-                     pt["unsteady_small_core"]["cl"][-1]))
-    rows += [("ptera steady ring VLM", pt["steady_ring"]["cl"]),
-             ("ptera steady horseshoe VLM", pt["steady_horseshoe"]["cl"])]
+        rows.append((f"ptera unsteady last step (r_c0 = {OUR_CORE:g})", pt["unsteady_small_core"]["cl"][-1]))
+    rows += [
+        ("ptera steady ring VLM", pt["steady_ring"]["cl"]),
+        ("ptera steady horseshoe VLM", pt["steady_horseshoe"]["cl"]),
+    ]
     for label, v in rows:
         lines.append(f"  {label:44s} CL = {v:.5f}  ({100 * (v / ref - 1):+.2f} % vs steady ref)")
     lines.append("")
-    lines.append("CL history (t = k dt):  t     ours      ptera" +
-                 ("     ptera(small core)" if "unsteady_small_core" in pt else ""))
+    lines.append(
+        "CL history (t = k dt):  t     ours      ptera"
+        + ("     ptera(small core)" if "unsteady_small_core" in pt else "")
+    )
     for k in (0, 1, 2, 4, 9, 19, 39, 79, 119, 159, 199, ours["steps"] - 1):
         if k < ours["steps"]:
             s = f"{ours['t'][k]:28.2f}{ours['cl'][k]:10.5f}{pu['cl'][k]:10.5f}"
@@ -367,21 +437,24 @@ def _report(ours, pt):
                 s += f"{pt['unsteady_small_core']['cl'][k]:10.5f}"
             lines.append(s)
     lines.append("")
-    for key, label in (("phase_s_per_step", "mean over all steps"),
-                       ("phase_median_full_wake_s", "median, 200-row wake")):
+    for key, label in (
+        ("phase_s_per_step", "mean over all steps"),
+        ("phase_median_full_wake_s", "median, 200-row wake"),
+    ):
         lines.append(f"per-step phases [ms], {label}:")
         lines.append("  ours:  " + ", ".join(f"{k} {1e3 * v:.1f}" for k, v in ours[key].items()))
-        lines.append("  ptera: " + ", ".join(f"{k.strip('_')} {1e3 * v:.1f}"
-                                              for k, v in pu[key].items()))
+        lines.append("  ptera: " + ", ".join(f"{k.strip('_')} {1e3 * v:.1f}" for k, v in pu[key].items()))
     return "\n".join(lines)
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--steps", type=int, default=220,
-                   help="time steps (>= 201 fills the 200 wake rows); default 220")
-    p.add_argument("--no-core-variant", action="store_true",
-                   help="skip the PteraSoftware rerun with a small core radius")
+    p.add_argument(
+        "--steps", type=int, default=220, help="time steps (>= 201 fills the 200 wake rows); default 220"
+    )
+    p.add_argument(
+        "--no-core-variant", action="store_true", help="skip the PteraSoftware rerun with a small core radius"
+    )
     p.add_argument("--ptera", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--json", help="also write all results (histories included) to this file")
     a = p.parse_args()

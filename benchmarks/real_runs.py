@@ -46,9 +46,10 @@ CASES = {
 #: six cells of the paper's fig. 5 mosaic (FFFF, chi = 1, nu = 0, skewed IC; config/paper.yaml
 #: scene fig05_mosaic), for whole runs to the paper's t = 1000 (``--cases f5 --t-end 1000``):
 #: "f5_T<log10 T0>_R<log10 R1>"
-FIG5 = {f"f5_T{t:g}_R{r:g}": dict(bc="FFFF", chi=1.0, nu=0.0, R1=10.0**r, T0=10.0**t)
-        for t, r in ((-0.3, -1.0), (-0.3, 1.0), (-0.5, -1.5), (-0.5, 0.5), (-0.75, -1.0),
-                     (-0.75, 0.5))}
+FIG5 = {
+    f"f5_T{t:g}_R{r:g}": dict(bc="FFFF", chi=1.0, nu=0.0, R1=10.0**r, T0=10.0**t)
+    for t, r in ((-0.3, -1.0), (-0.3, 1.0), (-0.5, -1.5), (-0.5, 0.5), (-0.75, -1.0), (-0.75, 0.5))
+}
 CASES.update(FIG5)
 WINDOWS = (0.0, 2.0, 5.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)
 
@@ -157,9 +158,15 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
     for a, b in zip(WINDOWS[:-1], WINDOWS[1:]):
         m = (t > a + 1e-9) & (t <= b + 1e-9)
         if m.any():
-            windows.append({"t": [a, b], "mean_ms": 1e3 * float(w[m].mean()),
-                            "max_ms": 1e3 * float(w[m].max()),
-                            "iterations": float(it[m].mean()), "refactor": float(refac[m].mean())})
+            windows.append(
+                {
+                    "t": [a, b],
+                    "mean_ms": 1e3 * float(w[m].mean()),
+                    "max_ms": 1e3 * float(w[m].max()),
+                    "iterations": float(it[m].mean()),
+                    "refactor": float(refac[m].mean()),
+                }
+            )
     s = dict(timers.seconds)
     # exclusive times (Timers): the residual's own part is the membrane and the assembly
     split = {
@@ -172,13 +179,24 @@ def run_case(name: str, t_end: float, n_chord: int, n_span: int, extra: dict) ->
     split["other"] = float(w.sum()) - sum(split.values())
     zc = ds.z_center.values
     return {
-        "case": name, "params": CASES[name], "extra": extra, "n_chord": n_chord, "n_span": n_span,
-        "t_end": t_end, "status": ds.attrs["status"], "t_reached": float(t[-1]) if t.size else 0.0,
-        "wall_s": wall, "steps": int(t.size), "mean_ms": 1e3 * float(w.mean()),
-        "iterations": float(it.mean()), "refactor_per_step": float(refac.mean()),
-        "windows": windows, "split_s": split,
+        "case": name,
+        "params": CASES[name],
+        "extra": extra,
+        "n_chord": n_chord,
+        "n_span": n_span,
+        "t_end": t_end,
+        "status": ds.attrs["status"],
+        "t_reached": float(t[-1]) if t.size else 0.0,
+        "wall_s": wall,
+        "steps": int(t.size),
+        "mean_ms": 1e3 * float(w.mean()),
+        "iterations": float(it.mean()),
+        "refactor_per_step": float(refac.mean()),
+        "windows": windows,
+        "split_s": split,
         "predicted_s": 60.0 * estimate_runtime_minutes(case),
-        "z_center_end": float(zc[-1]), "z_center_rms_last": float(np.sqrt(np.mean(zc[-200:] ** 2))),
+        "z_center_end": float(zc[-1]),
+        "z_center_rms_last": float(np.sqrt(np.mean(zc[-200:] ** 2))),
         # the process's peak resident memory so far (Linux: ru_maxrss in kB)
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
@@ -189,8 +207,9 @@ def predicted_seconds(r: dict) -> float:
     from solver import Case
     from solver.study.cost import estimate_runtime_minutes
 
-    case = Case(ic="skewed", n_chord=r["n_chord"], n_span=r["n_span"], t_end=r["t_end"],
-                **r["params"], **r["extra"])
+    case = Case(
+        ic="skewed", n_chord=r["n_chord"], n_span=r["n_span"], t_end=r["t_end"], **r["params"], **r["extra"]
+    )
     return 60.0 * estimate_runtime_minutes(case)
 
 
@@ -199,30 +218,52 @@ def table(path: Path, labels: list[str]) -> str:
     rows = [r for r in rows if not labels or r["label"] in labels]
     for r in rows:  # the cost model as it is now (the stored predicted_s: as it was then)
         r["predicted_s"] = predicted_seconds(r)
-    out = ["| case | label | commit | status, t reached | wall (min) | mean ms/step | max window "
-           "mean / run mean | iterations / step | refactor / step | predicted / measured | peak RSS (MB) |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| case | label | commit | status, t reached | wall (min) | mean ms/step | max window "
+        "mean / run mean | iterations / step | refactor / step | predicted / measured | peak RSS (MB) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         worst = max(wd["mean_ms"] for wd in r["windows"]) / r["mean_ms"]
         ratio = f"{r['predicted_s'] / r['wall_s']:.2f}" if r["status"] == "ok" else "-"
-        out.append(f"| {r['case']} | {r['label']} | {r['commit']} | {r['status']}, {r['t_reached']:.0f} "
-                   f"| {r['wall_s'] / 60:.1f} | {r['mean_ms']:.1f} | {worst:.2f} | "
-                   f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | {ratio} | "
-                   + (f"{r['peak_rss_mb']:.0f} |" if "peak_rss_mb" in r else "- |"))
-    out += ["", "| case | label | " + " | ".join(f"({a:g}, {b:g}]" for a, b in zip(WINDOWS[:-1], WINDOWS[1:]))
-            + " |", "|---|---|" + "---|" * (len(WINDOWS) - 1)]
+        out.append(
+            f"| {r['case']} | {r['label']} | {r['commit']} | {r['status']}, {r['t_reached']:.0f} "
+            f"| {r['wall_s'] / 60:.1f} | {r['mean_ms']:.1f} | {worst:.2f} | "
+            f"{r['iterations']:.2f} | {r['refactor_per_step']:.3f} | {ratio} | "
+            + (f"{r['peak_rss_mb']:.0f} |" if "peak_rss_mb" in r else "- |")
+        )
+    out += [
+        "",
+        "| case | label | " + " | ".join(f"({a:g}, {b:g}]" for a, b in zip(WINDOWS[:-1], WINDOWS[1:])) + " |",
+        "|---|---|" + "---|" * (len(WINDOWS) - 1),
+    ]
     for r in rows:
         cells = {tuple(wd["t"]): wd for wd in r["windows"]}
-        out.append(f"| {r['case']} | {r['label']} | " + " | ".join(
-            (f"{cells[(a, b)]['mean_ms']:.0f} ({cells[(a, b)]['iterations']:.1f} it, "
-             f"{cells[(a, b)]['refactor']:.2f} LU)") if (a, b) in cells else "" for a, b in
-            zip(WINDOWS[:-1], WINDOWS[1:])) + " |")
-    out += ["", "| case | label | " + " | ".join(rows[0]["split_s"]) + " |",
-            "|---|---|" + "---|" * len(rows[0]["split_s"])]
+        out.append(
+            f"| {r['case']} | {r['label']} | "
+            + " | ".join(
+                (
+                    f"{cells[(a, b)]['mean_ms']:.0f} ({cells[(a, b)]['iterations']:.1f} it, "
+                    f"{cells[(a, b)]['refactor']:.2f} LU)"
+                )
+                if (a, b) in cells
+                else ""
+                for a, b in zip(WINDOWS[:-1], WINDOWS[1:])
+            )
+            + " |"
+        )
+    out += [
+        "",
+        "| case | label | " + " | ".join(rows[0]["split_s"]) + " |",
+        "|---|---|" + "---|" * len(rows[0]["split_s"]),
+    ]
     for r in rows:
         tot = sum(r["split_s"].values())
-        out.append(f"| {r['case']} | {r['label']} | " + " | ".join(
-            f"{100 * v / tot:.0f} %" for v in r["split_s"].values()) + " |")
+        out.append(
+            f"| {r['case']} | {r['label']} | "
+            + " | ".join(f"{100 * v / tot:.0f} %" for v in r["split_s"].values())
+            + " |"
+        )
     return "\n".join(out)
 
 
@@ -243,39 +284,51 @@ def fit(path: Path, labels: list[str]) -> str:
                 y.append(wd["mean_ms"] * 1e-3)
     (fixed, per_it, per_lu), *_ = np.linalg.lstsq(np.array(X), np.array(y), rcond=None)
     r0 = rows[0]
-    case = Case(ic="skewed", n_chord=r0["n_chord"], n_span=r0["n_span"], t_end=r0["t_end"],
-                **r0["params"])
+    case = Case(ic="skewed", n_chord=r0["n_chord"], n_span=r0["n_span"], t_end=r0["t_end"], **r0["params"])
     w = work_estimate(case)
     rel = np.array(X) @ [fixed, per_it, per_lu] / np.array(y) - 1
     pts = w["points"]
-    return "\n".join([
-        f"{len(y)} windows of {len(rows)} runs; fit residuals {100 * rel.min():+.0f} % .. "
-        f"{100 * rel.max():+.0f} %",
-        f"fixed {1e3 * fixed:.1f} ms/step, per iteration {1e3 * per_it:.2f} ms, per "
-        f"refactorization {1e3 * per_lu:.0f} ms",
-        f"-> seconds_per_interaction {fixed / (pts * (w['body_segments'] + w['wake_segments'])):.3g}, "
-        f"seconds_per_point2 {(per_it - COST['seconds_per_iteration']) / pts**2:.3g}, "
-        f"seconds_per_point3 {per_lu / pts**3:.3g}",
-        f"mean iterations/step {np.mean([r['iterations'] for r in rows]):.2f}, refactorizations "
-        f"per run {np.mean([r['refactor_per_step'] * r['steps'] for r in rows]):.0f}",
-    ])
+    return "\n".join(
+        [
+            f"{len(y)} windows of {len(rows)} runs; fit residuals {100 * rel.min():+.0f} % .. "
+            f"{100 * rel.max():+.0f} %",
+            f"fixed {1e3 * fixed:.1f} ms/step, per iteration {1e3 * per_it:.2f} ms, per "
+            f"refactorization {1e3 * per_lu:.0f} ms",
+            f"-> seconds_per_interaction {fixed / (pts * (w['body_segments'] + w['wake_segments'])):.3g}, "
+            f"seconds_per_point2 {(per_it - COST['seconds_per_iteration']) / pts**2:.3g}, "
+            f"seconds_per_point3 {per_lu / pts**3:.3g}",
+            f"mean iterations/step {np.mean([r['iterations'] for r in rows]):.2f}, refactorizations "
+            f"per run {np.mean([r['refactor_per_step'] * r['steps'] for r in rows]):.0f}",
+        ]
+    )
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="*", default=["hump", "updown", "heavy", "frfr"],
-                    help=f"cases to run; 'f5' = the six fig. 5 cells; all: {', '.join(CASES)}")
+    ap.add_argument(
+        "--cases",
+        nargs="*",
+        default=["hump", "updown", "heavy", "frfr"],
+        help=f"cases to run; 'f5' = the six fig. 5 cells; all: {', '.join(CASES)}",
+    )
     ap.add_argument("--t-end", type=float, default=200.0)
     ap.add_argument("--n-chord", type=int, default=20)
     ap.add_argument("--n-span", type=int, default=40)
     ap.add_argument("--label", default="current")
     ap.add_argument("--case-kw", default="{}", help="extra Case fields as JSON")
-    ap.add_argument("--stepper-kw", default="{}",
-                    help='solver.stepper module constants to set, as JSON (e.g. {"REFACTOR_ITERS": 4})')
+    ap.add_argument(
+        "--stepper-kw",
+        default="{}",
+        help='solver.stepper module constants to set, as JSON (e.g. {"REFACTOR_ITERS": 4})',
+    )
     ap.add_argument("--out", default=str(Path(__file__).with_name("real_runs.jsonl")))
     ap.add_argument("--table", nargs="*", default=None, help="print the tables for these labels")
-    ap.add_argument("--fit", nargs="*", default=None,
-                    help="fit the cost model's per-step constants to the runs of these labels")
+    ap.add_argument(
+        "--fit",
+        nargs="*",
+        default=None,
+        help="fit the cost model's per-step constants to the runs of these labels",
+    )
     a = ap.parse_args()
     if a.table is not None:
         print(table(Path(a.out), a.table))
@@ -283,9 +336,8 @@ def main():
     if a.fit is not None:
         print(fit(Path(a.out), a.fit))
         return
-    from threadpoolctl import threadpool_limits
-
     from jsonl import commit as checkout
+    from threadpoolctl import threadpool_limits
 
     commit = checkout()
     from solver import stepper
@@ -304,11 +356,30 @@ def main():
         warm_up()  # JIT outside the timings
         for name in cases:
             r = run_case(name, a.t_end, a.n_chord, a.n_span, json.loads(a.case_kw))
-            r.update(label=a.label, commit=commit, date=time.strftime("%Y-%m-%d %H:%M"),
-                     stepper_kw=json.loads(a.stepper_kw))
-            print(json.dumps({k: r[k] for k in ("case", "label", "status", "t_reached", "wall_s",
-                                                "mean_ms", "iterations", "refactor_per_step")}),
-                  flush=True)
+            r.update(
+                label=a.label,
+                commit=commit,
+                date=time.strftime("%Y-%m-%d %H:%M"),
+                stepper_kw=json.loads(a.stepper_kw),
+            )
+            print(
+                json.dumps(
+                    {
+                        k: r[k]
+                        for k in (
+                            "case",
+                            "label",
+                            "status",
+                            "t_reached",
+                            "wall_s",
+                            "mean_ms",
+                            "iterations",
+                            "refactor_per_step",
+                        )
+                    }
+                ),
+                flush=True,
+            )
             with open(a.out, "a") as f:
                 f.write(json.dumps(r) + "\n")
 

@@ -28,22 +28,25 @@ import math
 import time
 
 import numpy as np
-
 from jsonl import emit, open_out
+
 from solver import Case
 
 SCHEMES = ("split_te", "split_ring")
-CASES = {"smooth": (dict(bc="FRFR", R1=0.1, T0=0.6), 2.0, None),
-         "te": (dict(bc="FFFF", R1=0.1, T0=0.2), 2.0, None),
-         "flutter": (dict(bc="FFFF", R1=1.0, T0=10**-0.25), None, 16)}
+CASES = {
+    "smooth": (dict(bc="FRFR", R1=0.1, T0=0.6), 2.0, None),
+    "te": (dict(bc="FFFF", R1=0.1, T0=0.2), 2.0, None),
+    "flutter": (dict(bc="FFFF", R1=1.0, T0=10**-0.25), None, 16),
+}
 
 
 def generalized_force(nc: int, ns: int, s: complex, c: float, scheme: str):
     """(Qa, Qc) of the mode phi at exp(s t) (module doc; LinearStep.aero_force)."""
     from solver.stability import LinearStep
 
-    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=nc, n_span=ns, panel_scheme=scheme,
-                        chord_clustering=c))
+    m = LinearStep(
+        Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=nc, n_span=ns, panel_scheme=scheme, chord_clustering=c)
+    )
     X, Y = np.meshgrid(m.mem.alpha1, m.mem.alpha2, indexing="ij")
     phi = (np.sin(np.pi * (X + 1) / 2) * np.cos(np.pi * Y / 2)).ravel()[m.free_z]
     return m.aero_force(phi, s)
@@ -54,7 +57,10 @@ def observed_order(n, v):
     d1, d2 = v[0] - v[1], v[1] - v[2]
     if d1 == 0 or d2 == 0 or d1 * d2 < 0:
         return math.nan
-    f = lambda p: (n[0] ** -p - n[1] ** -p) / (n[1] ** -p - n[2] ** -p) - d1 / d2
+
+    def f(p):
+        return (n[0] ** -p - n[1] ** -p) / (n[1] ** -p - n[2] ** -p) - d1 / d2
+
     lo, hi = 0.05, 8.0
     if f(lo) * f(hi) > 0:
         return math.nan
@@ -86,10 +92,20 @@ def main():
                     for n in a.n or [8, 16, 32, 64, 128]:
                         t = time.perf_counter()
                         qa, qc = generalized_force(n, a.n_span, complex(s), c, sch)
-                        emit({"part": "force", "scheme": sch, "c": c, "s": s, "n": n,
-                              "n_span": a.n_span, "Qa": [qa.real, qa.imag],
-                              "Qc": [qc.real, qc.imag],
-                              "wall_s": round(time.perf_counter() - t, 2)}, out)
+                        emit(
+                            {
+                                "part": "force",
+                                "scheme": sch,
+                                "c": c,
+                                "s": s,
+                                "n": n,
+                                "n_span": a.n_span,
+                                "Qa": [qa.real, qa.imag],
+                                "Qc": [qc.real, qc.imag],
+                                "wall_s": round(time.perf_counter() - t, 2),
+                            },
+                            out,
+                        )
         return None
     from solver.stability import modes
 
@@ -103,11 +119,20 @@ def main():
                     t = time.perf_counter()
                     df = modes(case, k=4, max_frequency=2.0)
                     pick = df[~df.real] if name == "flutter" else df
-                    emit({"part": "growth", "case": name, "scheme": sch, "c": c,
-                          "n": f"{n} x {ns}", "n_chord": n,
-                          "growth_rate": float(pick.growth_rate.iloc[0]),
-                          "frequency": float(pick.frequency.iloc[0]),
-                          "wall_s": round(time.perf_counter() - t, 2)}, out)
+                    emit(
+                        {
+                            "part": "growth",
+                            "case": name,
+                            "scheme": sch,
+                            "c": c,
+                            "n": f"{n} x {ns}",
+                            "n_chord": n,
+                            "growth_rate": float(pick.growth_rate.iloc[0]),
+                            "frequency": float(pick.frequency.iloc[0]),
+                            "wall_s": round(time.perf_counter() - t, 2),
+                        },
+                        out,
+                    )
 
 
 def table(paths) -> None:
@@ -115,36 +140,58 @@ def table(paths) -> None:
     force = [r for r in rows if r["part"] == "force"]
     keys = sorted({(r["s"], r["c"], r["scheme"]) for r in force})
     if keys:
-        print("| s | c | scheme | part | " + " | ".join(
-            f"n = {n}" for n in sorted({r["n"] for r in force})) + " | observed orders |")
+        print(
+            "| s | c | scheme | part | "
+            + " | ".join(f"n = {n}" for n in sorted({r["n"] for r in force}))
+            + " | observed orders |"
+        )
         print("|---" * 5 + "|---" * len({r["n"] for r in force}) + "|")
     for s, c, sch in keys:
-        sel = sorted((r for r in force if (r["s"], r["c"], r["scheme"]) == (s, c, sch)),
-                     key=lambda r: r["n"])
+        sel = sorted((r for r in force if (r["s"], r["c"], r["scheme"]) == (s, c, sch)), key=lambda r: r["n"])
         n = [r["n"] for r in sel]
-        for part, idx in (("Re Qa", ("Qa", 0)), ("Im Qa", ("Qa", 1)), ("Re Qc", ("Qc", 0)),
-                          ("Im Qc", ("Qc", 1))):
+        for part, idx in (
+            ("Re Qa", ("Qa", 0)),
+            ("Im Qa", ("Qa", 1)),
+            ("Re Qc", ("Qc", 0)),
+            ("Im Qc", ("Qc", 1)),
+        ):
             v = [r[idx[0]][idx[1]] for r in sel]
             if max(abs(x) for x in v) < 1e-14:
                 continue
-            orders = [observed_order(n[i:i + 3], v[i:i + 3]) for i in range(len(v) - 2)]
-            print(f"| {s} | {c} | {sch} | {part} | " + " | ".join(f"{x:.6f}" for x in v)
-                  + " | " + ", ".join(f"{p:.2f}" for p in orders) + " |")
+            orders = [observed_order(n[i : i + 3], v[i : i + 3]) for i in range(len(v) - 2)]
+            print(
+                f"| {s} | {c} | {sch} | {part} | "
+                + " | ".join(f"{x:.6f}" for x in v)
+                + " | "
+                + ", ".join(f"{p:.2f}" for p in orders)
+                + " |"
+            )
     growth = [r for r in rows if r["part"] == "growth"]
     for name in sorted({r["case"] for r in growth}):
-        print(f"\n{name}:\n\n| scheme | c | " + " | ".join(
-            sorted({r["n"] for r in growth if r["case"] == name},
-                   key=lambda x: int(x.split()[0]))) + " | observed orders | wall s (finest) |")
+        print(
+            f"\n{name}:\n\n| scheme | c | "
+            + " | ".join(
+                sorted({r["n"] for r in growth if r["case"] == name}, key=lambda x: int(x.split()[0]))
+            )
+            + " | observed orders | wall s (finest) |"
+        )
         n_cols = len({r["n"] for r in growth if r["case"] == name})
         print("|---" * (n_cols + 4) + "|")
         for sch, c in sorted({(r["scheme"], r["c"]) for r in growth if r["case"] == name}):
-            sel = sorted((r for r in growth if (r["case"], r["scheme"], r["c"]) == (name, sch, c)),
-                         key=lambda r: r["n_chord"])
+            sel = sorted(
+                (r for r in growth if (r["case"], r["scheme"], r["c"]) == (name, sch, c)),
+                key=lambda r: r["n_chord"],
+            )
             n = [r["n_chord"] for r in sel]
             v = [r["growth_rate"] for r in sel]
-            orders = [observed_order(n[i:i + 3], v[i:i + 3]) for i in range(len(v) - 2)]
-            print(f"| {sch} | {c} | " + " | ".join(f"{x:.5f}" for x in v) + " | "
-                  + ", ".join(f"{p:.2f}" for p in orders) + f" | {sel[-1]['wall_s']} |")
+            orders = [observed_order(n[i : i + 3], v[i : i + 3]) for i in range(len(v) - 2)]
+            print(
+                f"| {sch} | {c} | "
+                + " | ".join(f"{x:.5f}" for x in v)
+                + " | "
+                + ", ".join(f"{p:.2f}" for p in orders)
+                + f" | {sel[-1]['wall_s']} |"
+            )
 
 
 if __name__ == "__main__":

@@ -35,13 +35,31 @@ def main():
     a = ap.parse_args()
     nc, ns = (int(x) for x in a.n.split("x"))
     for s in a.seeds:
-        c = Case(bc="FFFF", ic="skewed", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0,
-                 n_chord=nc, n_span=ns, t_end=a.t_end, output_every=4, asymmetry_seed=s)
+        c = Case(
+            bc="FFFF",
+            ic="skewed",
+            R1=10**-0.5,
+            T0=10**-0.5,
+            nu=0.0,
+            chi=1.0,
+            n_chord=nc,
+            n_span=ns,
+            t_end=a.t_end,
+            output_every=4,
+            asymmetry_seed=s,
+        )
         t0 = time.perf_counter()
         ds = simulate(c)
-        row = {"seed": s, "n": a.n, "status": ds.attrs["status"], "t_reached": ds.attrs["t_reached"],
-               "switch_t": switch_time(ds), "z_center_end": float(ds.z_center[-1]),
-               "z_asymm_end": float(ds.z_asymm[-1]), "wall_s": round(time.perf_counter() - t0, 1)}
+        row = {
+            "seed": s,
+            "n": a.n,
+            "status": ds.attrs["status"],
+            "t_reached": ds.attrs["t_reached"],
+            "switch_t": switch_time(ds),
+            "z_center_end": float(ds.z_center[-1]),
+            "z_asymm_end": float(ds.z_asymm[-1]),
+            "wall_s": round(time.perf_counter() - t0, 1),
+        }
         print(json.dumps(row), flush=True)
 
 

@@ -19,11 +19,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from jsonl import emit, open_out  # noqa: E402
+
 from solver import Case  # noqa: E402
 
 SCHEMES = ("cubic_te", "split_te")
-
-
 
 
 def main():
@@ -42,8 +41,7 @@ def main():
                 for n in a.n or (8, 12, 16, 20):
                     res = {"what": "T0_star", "bc": bc, "chi": chi, "n": f"{n} x {2 * n}"}
                     for sch in SCHEMES:
-                        c = Case(bc=bc, chi=chi, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n,
-                                 panel_scheme=sch)
+                        c = Case(bc=bc, chi=chi, R1=1.0, T0=0.3, n_chord=n, n_span=2 * n, panel_scheme=sch)
                         res[sch] = divergence_threshold(c)[0]
                     emit(res, out)
     elif a.what == "aero":
@@ -54,17 +52,36 @@ def main():
             for n in a.n or (16, 32, 64):
                 q0 = generalized_aero_force(n, 0.0, sch)
                 q = generalized_aero_force(n, 0.23, sch)
-                emit({"what": "aero", "scheme": sch, "n": f"{n} x 16", "stiffness": q0.real,
-                      "damping_0.23": q.imag}, out)
+                emit(
+                    {
+                        "what": "aero",
+                        "scheme": sch,
+                        "n": f"{n} x 16",
+                        "stiffness": q0.real,
+                        "damping_0.23": q.imag,
+                    },
+                    out,
+                )
     elif a.what == "mode":
         from solver.stability import modes
 
         for sch in SCHEMES:
             for n in a.n or (12, 20, 32, 48):
-                df = modes(Case(bc="FFFF", R1=a.R1, T0=10**-0.25, n_chord=n, n_span=16,
-                                panel_scheme=sch), k=3, max_frequency=2.0)
-                emit({"what": "mode", "scheme": sch, "R1": a.R1, "n": f"{n} x 16",
-                      "modes": df[["growth_rate", "frequency"]].values.tolist()}, out)
+                df = modes(
+                    Case(bc="FFFF", R1=a.R1, T0=10**-0.25, n_chord=n, n_span=16, panel_scheme=sch),
+                    k=3,
+                    max_frequency=2.0,
+                )
+                emit(
+                    {
+                        "what": "mode",
+                        "scheme": sch,
+                        "R1": a.R1,
+                        "n": f"{n} x 16",
+                        "modes": df[["growth_rate", "frequency"]].values.tolist(),
+                    },
+                    out,
+                )
     else:
         from solver.stability import crossing
 
@@ -75,12 +92,24 @@ def main():
                 try:
                     r = crossing(c, "T0", 10**-0.25, 10**0.3, xtol=1e-4, max_frequency=2.0)
                     r.pop("flow")
-                    res = {"log10_T0_crit": math.log10(r["critical"]), "crossing": r["crossing"],
-                           "frequency": r["frequency"]}
+                    res = {
+                        "log10_T0_crit": math.log10(r["critical"]),
+                        "crossing": r["crossing"],
+                        "frequency": r["frequency"],
+                    }
                 except ValueError as err:  # no sign change in the bracket
                     res = {"log10_T0_crit": None, "reason": str(err)}
-                emit({"what": "boundary", "scheme": sch, "R1": a.R1, "n": f"{n} x 16", **res,
-                      "wall_s": round(time.perf_counter() - t0, 1)}, out)
+                emit(
+                    {
+                        "what": "boundary",
+                        "scheme": sch,
+                        "R1": a.R1,
+                        "n": f"{n} x 16",
+                        **res,
+                        "wall_s": round(time.perf_counter() - t0, 1),
+                    },
+                    out,
+                )
 
 
 if __name__ == "__main__":

@@ -17,20 +17,28 @@ process, once searching the whole map and once the symmetric and antisymmetric m
 import argparse
 import time
 
+from jsonl import emit, open_out
+
 from solver import Case, simulate
 from solver.stability import point
 from solver.study.outcomes import classify
-from jsonl import emit, open_out
 
 POINTS = [  # bc, chi, nu, R1, log10 T0
-    ("FFFF", 1.0, 0.0, 1.0, -0.25), ("FFFF", 1.0, 0.0, 1.0, -0.3), ("FFFF", 1.0, 0.0, 10**-1.5, -0.5),
-    ("FFFF", 1.0, 0.0, 1.0, -0.75), ("FFFF", 1.0, 0.0, 1.0, 0.0), ("FFFF", 1.0, 0.5, 10**0.5, -0.3),
-    ("FRFR", 1.0, 0.0, 0.1, -0.375), ("FRFR", 1.0, 0.5, 1.0, -0.1), ("FFFF", 2.0, 0.0, 1.0, -0.5),
-    ("FRFR", 2.0, 0.5, 1.0, -0.375), ("FFFF", 4.0, 0.5, 10**-0.5, -0.3), ("FRFR", 4.0, 0.0, 1.0, -0.25),
+    ("FFFF", 1.0, 0.0, 1.0, -0.25),
+    ("FFFF", 1.0, 0.0, 1.0, -0.3),
+    ("FFFF", 1.0, 0.0, 10**-1.5, -0.5),
+    ("FFFF", 1.0, 0.0, 1.0, -0.75),
+    ("FFFF", 1.0, 0.0, 1.0, 0.0),
+    ("FFFF", 1.0, 0.5, 10**0.5, -0.3),
+    ("FRFR", 1.0, 0.0, 0.1, -0.375),
+    ("FRFR", 1.0, 0.5, 1.0, -0.1),
+    ("FFFF", 2.0, 0.0, 1.0, -0.5),
+    ("FRFR", 2.0, 0.5, 1.0, -0.375),
+    ("FFFF", 4.0, 0.5, 10**-0.5, -0.3),
+    ("FRFR", 4.0, 0.0, 1.0, -0.25),
 ]
 QUICK = [0, 1, 6, 8]
-HEAVY = [("FFFF", 1.0, 0.0, 10.0, -0.25), ("FRFR", 1.0, 0.0, 10**1.5, 0.0),
-         ("FFFF", 1.0, 0.0, 100.0, -0.5)]
+HEAVY = [("FFFF", 1.0, 0.0, 10.0, -0.25), ("FRFR", 1.0, 0.0, 10**1.5, 0.0), ("FFFF", 1.0, 0.0, 100.0, -0.5)]
 
 
 def parity_ab(c, res: dict) -> dict:
@@ -43,10 +51,16 @@ def parity_ab(c, res: dict) -> dict:
             st.SPLIT_PARITY = split
             t0 = time.perf_counter()
             rec, _ = point(c)
-            res.update({f"{name}_s": round(time.perf_counter() - t0, 2),
-                        f"{name}_type": rec["type"], f"{name}_growth_rate": rec["growth_rate"],
-                        f"{name}_frequency": rec["frequency"], f"{name}_n_solves": rec["n_solves"],
-                        f"{name}_complete_below": rec["complete_below_frequency"]})
+            res.update(
+                {
+                    f"{name}_s": round(time.perf_counter() - t0, 2),
+                    f"{name}_type": rec["type"],
+                    f"{name}_growth_rate": rec["growth_rate"],
+                    f"{name}_frequency": rec["frequency"],
+                    f"{name}_n_solves": rec["n_solves"],
+                    f"{name}_complete_below": rec["complete_below_frequency"],
+                }
+            )
     finally:
         st.SPLIT_PARITY = keep
     res["split_over_whole"] = round(res["split_s"] / res["whole_s"], 3)
@@ -69,20 +83,56 @@ def main():
     out = open_out(a.out)
     points = [POINTS[k] for k in (QUICK if a.quick else range(len(POINTS)))]
     for bc, chi, nu, R1, lt in points + (HEAVY if a.heavy else []):
-        c = Case(bc=bc, chi=chi, nu=nu, R1=R1, T0=10.0**lt, n_chord=n, n_span=2 * n, ic="symmetric",
-                 sigma=1e-5, stop="growth_measured", stop_growth=100.0, t_end=a.t_end, output_every=2)
+        c = Case(
+            bc=bc,
+            chi=chi,
+            nu=nu,
+            R1=R1,
+            T0=10.0**lt,
+            n_chord=n,
+            n_span=2 * n,
+            ic="symmetric",
+            sigma=1e-5,
+            stop="growth_measured",
+            stop_growth=100.0,
+            t_end=a.t_end,
+            output_every=2,
+        )
         if a.parity_ab:
-            emit(parity_ab(c, {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1,
-                               "log10_T0": lt, "n": f"{n} x {2 * n}"}), out)
+            emit(
+                parity_ab(
+                    c,
+                    {
+                        "label": a.label,
+                        "bc": bc,
+                        "chi": chi,
+                        "nu": nu,
+                        "R1": R1,
+                        "log10_T0": lt,
+                        "n": f"{n} x {2 * n}",
+                    },
+                ),
+                out,
+            )
             continue
         t0 = time.perf_counter()
         rec, _ = point(c)
         t_eig = time.perf_counter() - t0
-        res = {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt,
-               "n": f"{n} x {2 * n}", "eigen_s": round(t_eig, 2), "eigen_type": rec["type"],
-               "eigen_growth_rate": rec["growth_rate"], "eigen_frequency": rec["frequency"],
-               "complete_below_frequency": rec["complete_below_frequency"],
-               "n_solves": rec["n_solves"]}
+        res = {
+            "label": a.label,
+            "bc": bc,
+            "chi": chi,
+            "nu": nu,
+            "R1": R1,
+            "log10_T0": lt,
+            "n": f"{n} x {2 * n}",
+            "eigen_s": round(t_eig, 2),
+            "eigen_type": rec["type"],
+            "eigen_growth_rate": rec["growth_rate"],
+            "eigen_frequency": rec["frequency"],
+            "complete_below_frequency": rec["complete_below_frequency"],
+            "n_solves": rec["n_solves"],
+        }
         if a.eigen_only:
             emit(res, out)
             continue
@@ -90,14 +140,27 @@ def main():
         ds = simulate(c)
         t_td = time.perf_counter() - t0
         row = classify(ds)
-        res = {"label": a.label, "bc": bc, "chi": chi, "nu": nu, "R1": R1, "log10_T0": lt, "n": f"{n} x {2 * n}",
-               "eigen_s": round(t_eig, 2), "eigen_type": rec["type"],
-               "eigen_growth_rate": rec["growth_rate"], "eigen_frequency": rec["frequency"],
-               "complete_below_frequency": rec["complete_below_frequency"],
-               "n_solves": rec["n_solves"], "td_s": round(t_td, 2),
-               "td_t_reached": float(ds.attrs.get("t_reached", float("nan"))),
-               "td_stability": row["stability"], "td_instability": row["instability"],
-               "td_growth_rate": row["growth_rate"], "ratio": round(t_eig / t_td, 3)}
+        res = {
+            "label": a.label,
+            "bc": bc,
+            "chi": chi,
+            "nu": nu,
+            "R1": R1,
+            "log10_T0": lt,
+            "n": f"{n} x {2 * n}",
+            "eigen_s": round(t_eig, 2),
+            "eigen_type": rec["type"],
+            "eigen_growth_rate": rec["growth_rate"],
+            "eigen_frequency": rec["frequency"],
+            "complete_below_frequency": rec["complete_below_frequency"],
+            "n_solves": rec["n_solves"],
+            "td_s": round(t_td, 2),
+            "td_t_reached": float(ds.attrs.get("t_reached", float("nan"))),
+            "td_stability": row["stability"],
+            "td_instability": row["instability"],
+            "td_growth_rate": row["growth_rate"],
+            "ratio": round(t_eig / t_td, 3),
+        }
         emit(res, out)
 
 

@@ -17,7 +17,6 @@ import argparse
 import time
 
 import numpy as np
-
 from fig2_schemes import BASE, hump
 from jsonl import emit, open_out
 
@@ -58,9 +57,14 @@ def solve(base, scheme, nc, ns, spl, max_iter=12, tol=1e-10):
             return f
 
     st = steady_state(c, u0, tol=tol, max_iter=max_iter, fluid_force=force)
-    return {"scheme": scheme, "n": f"{nc}x{ns}", "z_center": st.z_center,
-            "zmax": float(np.abs(st.u[..., 2]).max()), "iterations": st.iterations,
-            "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in st.history]}, st.u.reshape(-1)
+    return {
+        "scheme": scheme,
+        "n": f"{nc}x{ns}",
+        "z_center": st.z_center,
+        "zmax": float(np.abs(st.u[..., 2]).max()),
+        "iterations": st.iterations,
+        "residual_history": [f"{a:.2e}/{b:.2e}" for a, b in st.history],
+    }, st.u.reshape(-1)
 
 
 def main():
@@ -78,8 +82,16 @@ def main():
         nc, ns = (int(x) for x in n.split("x"))
         for scheme in a.scheme:
             t0 = time.perf_counter()
-            emit({"what": "steady_hump", "bc": a.bc, "nu": a.nu, **solve(base, scheme, nc, ns, spl)[0],
-                  "wall_s": round(time.perf_counter() - t0, 1)}, out)
+            emit(
+                {
+                    "what": "steady_hump",
+                    "bc": a.bc,
+                    "nu": a.nu,
+                    **solve(base, scheme, nc, ns, spl)[0],
+                    "wall_s": round(time.perf_counter() - t0, 1),
+                },
+                out,
+            )
 
 
 if __name__ == "__main__":

@@ -52,8 +52,10 @@ def state(name: str, t_stop: float, out: str) -> None:
     t0 = time.perf_counter()
     while I.t < t_stop - 1e-9:
         I.step()
-    print(f"{name}: t = {I.t:.4g} in {time.perf_counter() - t0:.0f} s, "
-          f"max|z| = {np.abs(I.u[0][I.z_dofs]).max():.4g}")
+    print(
+        f"{name}: t = {I.t:.4g} in {time.perf_counter() - t0:.0f} s, "
+        f"max|z| = {np.abs(I.u[0][I.z_dofs]).max():.4g}"
+    )
     pickle.dump({"case": case, "state": I.get_state()}, open(out, "wb"))
 
 
@@ -80,8 +82,10 @@ def ab(path: str, configs: list[dict], blocks: int = 8) -> None:
             wall[i] += time.perf_counter() - t0
     n = 5 * blocks
     for c, w, it, I in zip(configs, wall, its, runs):
-        print(f"{json.dumps(c):60s} {1e3 * w / n:6.1f} ms/step  {it / n:.2f} it/step  "
-              f"max|z| {np.abs(I.u[0][I.z_dofs]).max():.6f}")
+        print(
+            f"{json.dumps(c):60s} {1e3 * w / n:6.1f} ms/step  {it / n:.2f} it/step  "
+            f"max|z| {np.abs(I.u[0][I.z_dofs]).max():.6f}"
+        )
 
 
 def age(path: str, ages: list[int]) -> None:
@@ -121,12 +125,15 @@ def age(path: str, ages: list[int]) -> None:
         I._factorize(u, U, t, wa)
         J_fresh = captured["J"]
 
-        def q(J):
+        def q(J, J_fd=J_fd):
             return np.linalg.norm(np.linalg.solve(J, J_fd) - np.eye(f.size), 2)
 
-        print(f"{n_steps} steps after the factorization (max|z| "
-              f"{np.abs(I.u[0][I.z_dofs]).max():.3g}): J0 {q(J0):.3g}, J0 with the current "
-              f"elastic stiffness {q(J0 + K - K0):.3g}, fresh {q(J_fresh):.3g}", flush=True)
+        print(
+            f"{n_steps} steps after the factorization (max|z| "
+            f"{np.abs(I.u[0][I.z_dofs]).max():.3g}): J0 {q(J0):.3g}, J0 with the current "
+            f"elastic stiffness {q(J0 + K - K0):.3g}, fresh {q(J_fresh):.3g}",
+            flush=True,
+        )
 
 
 def main(argv):

@@ -13,19 +13,20 @@ import argparse
 import time
 
 import numpy as np
+from jsonl import emit, open_out
 
 from solver import Case
 from solver.linear import divergence_threshold
 from solver.stability import mode_shapes
-from jsonl import emit, open_out
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", nargs="*", type=int, default=[12, 16, 24, 32])
     ap.add_argument("--D", nargs="*", type=float, default=[0.0, 1e-4, 1e-3, 1e-2])
-    ap.add_argument("--n-span", type=int, default=None,
-                    help="fixed spanwise panels (then --n refines the chord only)")
+    ap.add_argument(
+        "--n-span", type=int, default=None, help="fixed spanwise panels (then --n refines the chord only)"
+    )
     ap.add_argument("--R1", type=float, default=0.1)
     ap.add_argument("--T0", type=float, default=0.2)
     ap.add_argument("--out", default=None)
@@ -40,12 +41,17 @@ def main():
             z = np.abs(ds.z_real.values[0] + 1j * ds.z_imag.values[0])
             a1 = ds.alpha1.values
             mid = z[:, z.shape[1] // 2]
-            res = {"D": D, "n": n, "n_span": ns, "growth_rate": float(ds.growth_rate.values[0]),
-                   "frequency": float(ds.frequency.values[0]),
-                   "peak_alpha1": float(a1[np.argmax(mid)]),
-                   "last_quarter_share": float((z[a1 > 0.5] ** 2).sum() / (z**2).sum()),
-                   "T0_star": divergence_threshold(c)[0],
-                   "wall_s": round(time.perf_counter() - t0, 1)}
+            res = {
+                "D": D,
+                "n": n,
+                "n_span": ns,
+                "growth_rate": float(ds.growth_rate.values[0]),
+                "frequency": float(ds.frequency.values[0]),
+                "peak_alpha1": float(a1[np.argmax(mid)]),
+                "last_quarter_share": float((z[a1 > 0.5] ** 2).sum() / (z**2).sum()),
+                "T0_star": divergence_threshold(c)[0],
+                "wall_s": round(time.perf_counter() - t0, 1),
+            }
             emit(res, out)
 
 

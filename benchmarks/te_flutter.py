@@ -31,14 +31,23 @@ def main():
         prof = z.max(axis=1)
         x = ds.alpha1.values
         e = (z**2).sum(axis=1)
-        print(json.dumps({"n_chord": nc, "n_span": a.n_span, "R1": a.R1, "T0": a.T0,
-                          "growth_rate": float(ds.growth_rate.values[0]),
-                          "frequency": float(ds.frequency.values[0]),
-                          "symmetric": bool(ds.symmetric.values[0]),
-                          "x_of_max": float(x[np.argmax(prof)]),
-                          "last_quarter_energy": float(e[x >= 0.5].sum() / e.sum()),
-                          "complete_below_frequency": ds.attrs["complete_below_frequency"]}),
-              flush=True)
+        print(
+            json.dumps(
+                {
+                    "n_chord": nc,
+                    "n_span": a.n_span,
+                    "R1": a.R1,
+                    "T0": a.T0,
+                    "growth_rate": float(ds.growth_rate.values[0]),
+                    "frequency": float(ds.frequency.values[0]),
+                    "symmetric": bool(ds.symmetric.values[0]),
+                    "x_of_max": float(x[np.argmax(prof)]),
+                    "last_quarter_energy": float(e[x >= 0.5].sum() / e.sum()),
+                    "complete_below_frequency": ds.attrs["complete_below_frequency"],
+                }
+            ),
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ import argparse
 import time
 
 from jsonl import emit, open_out
+
 from solver import Case
 from solver.stability import modes
 
@@ -34,18 +35,40 @@ def main():
     for T0c in a.T0c:
         for D in a.D:
             for nc in a.n:
-                c = Case(bc="FFFF", ic="symmetric", R1=1.0, T0c=T0c, T0s=10**-0.75, nu=0.0,
-                         chi=1.0, n_chord=nc, n_span=8, bending=D)
+                c = Case(
+                    bc="FFFF",
+                    ic="symmetric",
+                    R1=1.0,
+                    T0c=T0c,
+                    T0s=10**-0.75,
+                    nu=0.0,
+                    chi=1.0,
+                    n_chord=nc,
+                    n_span=8,
+                    bending=D,
+                )
                 t = time.perf_counter()
-                df = modes(c, k=3, shift=SHIFTS.get(nc, 8.0) if D == 0 else 8.0,
-                           max_frequency=60.0)
-                emit({"T0c": T0c, "T0s": 10**-0.75, "bending": D, "n_chord": nc, "n_span": 8,
-                      "R1": 1.0, "growth_rate": float(df.growth_rate[0]),
-                      "frequency": float(df.frequency[0]),
-                      "modes": [[round(float(g), 4), round(float(w), 3)]
-                                for g, w in zip(df.growth_rate, df.frequency)],
-                      "scheme": c.panel_scheme, "chord_clustering": c.chord_clustering,
-                      "wall_s": round(time.perf_counter() - t, 1)}, out)
+                df = modes(c, k=3, shift=SHIFTS.get(nc, 8.0) if D == 0 else 8.0, max_frequency=60.0)
+                emit(
+                    {
+                        "T0c": T0c,
+                        "T0s": 10**-0.75,
+                        "bending": D,
+                        "n_chord": nc,
+                        "n_span": 8,
+                        "R1": 1.0,
+                        "growth_rate": float(df.growth_rate[0]),
+                        "frequency": float(df.frequency[0]),
+                        "modes": [
+                            [round(float(g), 4), round(float(w), 3)]
+                            for g, w in zip(df.growth_rate, df.frequency)
+                        ],
+                        "scheme": c.panel_scheme,
+                        "chord_clustering": c.chord_clustering,
+                        "wall_s": round(time.perf_counter() - t, 1),
+                    },
+                    out,
+                )
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ wake rows per strip as the paper-size case) with the exact wake vs coarsened var
     t in [25, 40] relative to max |CL_exact| there.
 Reports the evaluated wake rows per strip (at the end) and the error of each variant.
 """
+
 from __future__ import annotations
 
 import os
@@ -19,9 +20,9 @@ import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from solver import Case  # noqa: E402
-from solver.fluid.prescribed import run_prescribed  # noqa: E402
 from solver.fluid.geometry import flat_nodes  # noqa: E402
 from solver.fluid.lattice import VortexLattice  # noqa: E402
+from solver.fluid.prescribed import run_prescribed  # noqa: E402
 from solver.fluid.wake import coarsen_wake  # noqa: E402
 
 NC, NS, CHI, DT, L, T_END = 8, 16, 1.0, 0.05, 20.0, 40.0
@@ -40,15 +41,24 @@ def heave(k, amp=0.05):
 
 
 def rows_after(ratio, near):
-    f = VortexLattice(NC, NS, CHI, DT, L)
+    VortexLattice(NC, NS, CHI, DT, L)
     off = np.concatenate([[0.0], DT * (0.5 + np.arange(400)), [L + 1000.0]])
     st = np.zeros((401, NS))
     return coarsen_wake(off, st, ratio, near, keep_last=True)[1].shape[0] if ratio else 401
 
 
 def main():
-    c = Case(membrane="prescribed", chi=CHI, n_chord=NC, n_span=NS, dt=DT, t_end=T_END,
-             wake_length=L, alpha_deg=5.0, output_every=1)
+    c = Case(
+        membrane="prescribed",
+        chi=CHI,
+        n_chord=NC,
+        n_span=NS,
+        dt=DT,
+        t_end=T_END,
+        wake_length=L,
+        alpha_deg=5.0,
+        output_every=1,
+    )
     res = {}
     for ratio, near in VARIANTS:
         row = {}
@@ -62,13 +72,19 @@ def main():
         row["rows"] = rows_after(ratio, near)
         res[ratio, near] = row
     ex = res[0.0, 0.0]
-    print(f"{'ratio':>6} {'near':>5} {'rows':>5} {'steady CL err %':>16} "
-          f"{'heave k=2 err %':>16} {'heave k=1 err %':>16} {'heave k=0.5 err %':>18}")
+    print(
+        f"{'ratio':>6} {'near':>5} {'rows':>5} {'steady CL err %':>16} "
+        f"{'heave k=2 err %':>16} {'heave k=1 err %':>16} {'heave k=0.5 err %':>18}"
+    )
     for (ratio, near), row in res.items():
         es = 100 * (row["steady"] / ex["steady"] - 1)
-        eh = [100 * np.max(np.abs(row[h] - ex[h])) / np.max(np.abs(ex[h]))
-              for h in ("heave2.0", "heave1.0", "heave0.5")]
-        print(f"{ratio:6.2f} {near:5.1f} {row['rows']:5d} {es:16.4f} {eh[0]:16.4f} {eh[1]:16.4f} {eh[2]:18.4f}")
+        eh = [
+            100 * np.max(np.abs(row[h] - ex[h])) / np.max(np.abs(ex[h]))
+            for h in ("heave2.0", "heave1.0", "heave0.5")
+        ]
+        print(
+            f"{ratio:6.2f} {near:5.1f} {row['rows']:5d} {es:16.4f} {eh[0]:16.4f} {eh[1]:16.4f} {eh[2]:18.4f}"
+        )
 
 
 if __name__ == "__main__":

@@ -27,7 +27,8 @@ import json
 import math
 from dataclasses import dataclass, fields
 
-from .fluid.geometry import SCHEMES as PANEL_SCHEMES, SPLIT_SCHEMES
+from .fluid.geometry import SCHEMES as PANEL_SCHEMES
+from .fluid.geometry import SPLIT_SCHEMES
 from .membrane import WRINKLING as WRINKLINGS
 
 BCS = ("FFFF", "FRFR")
@@ -264,26 +265,23 @@ class Case:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Case":
+    def from_dict(cls, d: dict) -> Case:
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(d) - known)
         if unknown:
-            raise ValueError(
-                f"unknown Case field(s) {unknown}; allowed fields are {sorted(known)}"
-            )
+            raise ValueError(f"unknown Case field(s) {unknown}; allowed fields are {sorted(known)}")
         d = dict(d)
         if d.get("mode") is not None:
             d["mode"] = tuple(d["mode"])
         return cls(**d)
 
-    def replace(self, **changes) -> "Case":
+    def replace(self, **changes) -> Case:
         return dataclasses.replace(self, **changes)
 
     @property
     def run_id(self) -> str:
         canon = {
-            k: (_sig(v) if isinstance(v, float) else v)
-            for k, v in self.to_dict(drop_defaults=True).items()
+            k: (_sig(v) if isinstance(v, float) else v) for k, v in self.to_dict(drop_defaults=True).items()
         }
         blob = json.dumps(canon, sort_keys=True, separators=(",", ":"))
         blob = f"defaults-{DEFAULTS_REVISION}:{blob}"  # (revision 1 hashed the fields alone)
@@ -351,9 +349,13 @@ def _validate(c: Case) -> None:
     _choice(c, "panel_scheme", PANEL_SCHEMES)
     _choice(c, "pressure", PRESSURE_FORMS)
     if c.pressure == "te_zero" and c.panel_scheme in SPLIT_SCHEMES:
-        _fail("pressure", c.pressure, f"'bernoulli' with panel_scheme {c.panel_scheme!r} (which "
-              "applies the pressure's two parts at two points; use e.g. panel_scheme='cubic_te' "
-              "for 'te_zero')")
+        _fail(
+            "pressure",
+            c.pressure,
+            f"'bernoulli' with panel_scheme {c.panel_scheme!r} (which "
+            "applies the pressure's two parts at two points; use e.g. panel_scheme='cubic_te' "
+            "for 'te_zero')",
+        )
     if not isinstance(c.inplane, bool):
         _fail("inplane", c.inplane, "True or False")
     if c.membrane == "dynamic":
@@ -427,7 +429,7 @@ def _validate(c: Case) -> None:
         try:
             prestrain_from_tension(Tc, Ts, c.nu, c.Ks, c.strain)
         except ValueError as err:
-            raise ValueError(f"Case pretension (T0c, T0s) = ({Tc}, {Ts}) is invalid: {err}")
+            raise ValueError(f"Case pretension (T0c, T0s) = ({Tc}, {Ts}) is invalid: {err}") from err
 
 
 def prestrain_from_tension(

@@ -62,8 +62,9 @@ def case_from_args(pairs: list[str]) -> Case:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m solver", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        prog="python -m solver", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = ap.add_subparsers(dest="cmd", required=True)
     run = sub.add_parser("run", help="run one case")
     run.add_argument("params", nargs="*", help="Case fields as key=value")
@@ -108,9 +109,11 @@ def main(argv=None) -> int:
 
     ds = simulate(case, store=args.out, progress=not args.quiet)
     a = ds.attrs
-    print(f"run {a['run_id']}: status={a['status']} t_reached={a['t_reached']:.4g} "
-          f"steps={a.get('n_steps')} iterations={a.get('n_iterations')} wall={a.get('wall_time', 0):.1f}s"
-          + (f" reason: {a['reason']}" if a.get("reason") else ""))
+    print(
+        f"run {a['run_id']}: status={a['status']} t_reached={a['t_reached']:.4g} "
+        f"steps={a.get('n_steps')} iterations={a.get('n_iterations')} wall={a.get('wall_time', 0):.1f}s"
+        + (f" reason: {a['reason']}" if a.get("reason") else "")
+    )
     return 0 if a["status"] == "ok" else 1
 
 
@@ -144,7 +147,8 @@ def show_run(store, as_json: bool = False) -> int:
     lines = [
         f"run {a.get('run_id')}  ({store})",
         "  case: " + (" ".join(f"{k}={_fmt(v)}" for k, v in diff.items()) or "the defaults"),
-        f"  status: {a.get('status')}" + (f" ({a['stop_reason']})" if a.get("stop_reason") else "")
+        f"  status: {a.get('status')}"
+        + (f" ({a['stop_reason']})" if a.get("stop_reason") else "")
         + (f"; reason: {a['reason']}" if a.get("reason") else ""),
         f"  t_reached {_fmt(float(a.get('t_reached', 0.0)))}, steps {n_steps}, iterations {n_it}{per}, "
         f"rejected steps {a.get('n_rejected', 0)}, wall {float(a.get('wall_time', 0.0)):.1f} s, "
@@ -153,13 +157,23 @@ def show_run(store, as_json: bool = False) -> int:
     outcome = Path(store).resolve().parent.parent / "outcomes" / f"{a.get('run_id')}.json"
     if outcome.exists():
         row = json.loads(outcome.read_text())
-        keys = ("stability", "growth_rate", "instability", "long_time", "frequency", "symmetry",
-                "sidedness", "waves", "amplitude")
-        lines.append("  outcome: " + ", ".join(f"{k} {_fmt(row[k])}" for k in keys
-                                               if row.get(k) is not None))
+        keys = (
+            "stability",
+            "growth_rate",
+            "instability",
+            "long_time",
+            "frequency",
+            "symmetry",
+            "sidedness",
+            "waves",
+            "amplitude",
+        )
+        lines.append("  outcome: " + ", ".join(f"{k} {_fmt(row[k])}" for k in keys if row.get(k) is not None))
     else:
-        lines.append("  outcome: not classified (python -c 'from solver.study.outcomes import "
-                     "classify; print(classify(PATH))')")
+        lines.append(
+            "  outcome: not classified (python -c 'from solver.study.outcomes import "
+            "classify; print(classify(PATH))')"
+        )
     print("\n".join(lines))
     return 0
 

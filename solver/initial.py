@@ -64,8 +64,9 @@ def asymmetry_seed(case: Case, alpha1: np.ndarray, alpha2: np.ndarray) -> np.nda
     factor), and so does its rotation (y, z) -> (-y, -z) (it has no sign change), so it breaks
     both symmetries at first order; it is smooth, so it seeds the lowest modes, not the grid."""
     s = alpha2 / case.chi
-    z = case.asymmetry_seed * np.outer(np.cos(0.5 * np.pi * alpha1),
-                                       np.cos(0.5 * np.pi * s) * 0.5 * (1.0 + s))
+    z = case.asymmetry_seed * np.outer(
+        np.cos(0.5 * np.pi * alpha1), np.cos(0.5 * np.pi * s) * 0.5 * (1.0 + s)
+    )
     z[0, :] = z[-1, :] = 0.0
     z[:, 0] = z[:, -1] = 0.0
     return z

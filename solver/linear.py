@@ -28,17 +28,23 @@ import scipy.linalg as sla
 from .case import Case
 
 
-def steady_aero_stiffness(case: Case, eps: float = 1e-6,
-                          far: float = 1e5) -> tuple[np.ndarray, np.ndarray]:
+def steady_aero_stiffness(case: Case, eps: float = 1e-6, far: float = 1e5) -> tuple[np.ndarray, np.ndarray]:
     """A_s restricted to the free z nodes of ``case.bc`` and those node indices (flattened);
     ``far``: length of the steady wake behind the trailing edge (half-chords)."""
-    from .membrane import Membrane
     from .fluid.lattice import VortexLattice
+    from .membrane import Membrane
 
     mem = Membrane.from_case(case)
-    fluid = VortexLattice(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length,
-                          scheme=case.panel_scheme, pressure=case.pressure,
-                          chord_clustering=case.chord_clustering)
+    fluid = VortexLattice(
+        case.n_chord,
+        case.n_span,
+        case.chi,
+        case.dt,
+        case.wake_length,
+        scheme=case.panel_scheme,
+        pressure=case.pressure,
+        chord_clustering=case.chord_clustering,
+    )
     free = np.flatnonzero(mem.free_mask(case.bc, inplane=False)[..., 2].reshape(-1))
     r0 = mem.reference()
     A = np.empty((free.size, free.size))

@@ -117,15 +117,32 @@ def _energy_kernel(r, D1, D2, wq, mat):
                 e22 = -a2
                 e12 = 0.0
                 for k in range(3):
-                    g1 = (D1[i, g, 0] * r[i, j, k] + D1[i, g, 1] * r[i + 1, j, k]
-                          + D1[i, g, 2] * r[i, j + 1, k] + D1[i, g, 3] * r[i + 1, j + 1, k])
-                    g2 = (D2[i, g, 0] * r[i, j, k] + D2[i, g, 1] * r[i + 1, j, k]
-                          + D2[i, g, 2] * r[i, j + 1, k] + D2[i, g, 3] * r[i + 1, j + 1, k])
+                    g1 = (
+                        D1[i, g, 0] * r[i, j, k]
+                        + D1[i, g, 1] * r[i + 1, j, k]
+                        + D1[i, g, 2] * r[i, j + 1, k]
+                        + D1[i, g, 3] * r[i + 1, j + 1, k]
+                    )
+                    g2 = (
+                        D2[i, g, 0] * r[i, j, k]
+                        + D2[i, g, 1] * r[i + 1, j, k]
+                        + D2[i, g, 2] * r[i, j + 1, k]
+                        + D2[i, g, 3] * r[i + 1, j + 1, k]
+                    )
                     e11 += 0.5 * g1 * g1
                     e22 += 0.5 * g2 * g2
                     e12 += 0.5 * g1 * g2
-                W += wq[i] * 0.5 * Ks * (A * e11 * e11 + B * e22 * e22 + 2.0 * nu * C * e11 * e22
-                                      + 2.0 * (1.0 - nu) * C * e12 * e12)
+                W += (
+                    wq[i]
+                    * 0.5
+                    * Ks
+                    * (
+                        A * e11 * e11
+                        + B * e22 * e22
+                        + 2.0 * nu * C * e11 * e22
+                        + 2.0 * (1.0 - nu) * C * e12 * e12
+                    )
+                )
     return W
 
 
@@ -213,14 +230,17 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
                 for k in range(3):
                     for x in range(2):
                         # R1[q] = sum_p wq dw/dg1_k at (p, q); R2[p] = sum_q wq dw/dg2_k at (p, q)
-                        R1[x] = wq * ((S11[0, x] + S11[1, x]) * g1[x, k]
-                                      + S12[0, x] * g2[0, k] + S12[1, x] * g2[1, k])
-                        R2[x] = wq * ((S22[x, 0] + S22[x, 1]) * g2[x, k]
-                                      + S12[x, 0] * g1[0, k] + S12[x, 1] * g1[1, k])
+                        R1[x] = wq * (
+                            (S11[0, x] + S11[1, x]) * g1[x, k] + S12[0, x] * g2[0, k] + S12[1, x] * g2[1, k]
+                        )
+                        R2[x] = wq * (
+                            (S22[x, 0] + S22[x, 1]) * g2[x, k] + S12[x, 0] * g1[0, k] + S12[x, 1] * g1[1, k]
+                        )
                     for ja in range(2):
                         for ia in range(2):
-                            f[i + ia, j + ja, k] -= (sg[ia] / h1i * (Wt[0, ja] * R1[0] + Wt[1, ja] * R1[1])
-                                                     + sg[ja] / h2 * (Wt[0, ia] * R2[0] + Wt[1, ia] * R2[1]))
+                            f[i + ia, j + ja, k] -= sg[ia] / h1i * (
+                                Wt[0, ja] * R1[0] + Wt[1, ja] * R1[1]
+                            ) + sg[ja] / h2 * (Wt[0, ia] * R2[0] + Wt[1, ia] * R2[1])
             if not want_stiffness:
                 continue
             for m in range(2):
@@ -238,8 +258,9 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
             c3 = wq / (h1i * h2)
             for m in range(2):
                 for n in range(2):
-                    s3 = (Wt[0, m] * (Wt[0, n] * S12[0, 0] + Wt[1, n] * S12[1, 0])
-                          + Wt[1, m] * (Wt[0, n] * S12[0, 1] + Wt[1, n] * S12[1, 1]))
+                    s3 = Wt[0, m] * (Wt[0, n] * S12[0, 0] + Wt[1, n] * S12[1, 0]) + Wt[1, m] * (
+                        Wt[0, n] * S12[0, 1] + Wt[1, n] * S12[1, 1]
+                    )
                     for k in range(3):
                         for l in range(3):
                             M12[m, n, k, l] = c3 * (cN * u[m, k] * v[n, l] + mu * v[n, k] * u[m, l])
@@ -254,10 +275,14 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
                     s2 = w0 * (S22[0, 0] + S22[0, 1]) + w1 * (S22[1, 0] + S22[1, 1])
                     for k in range(3):
                         for l in range(3):
-                            M11[m, n, k, l] = c1 * (2.0 * cA * (w0 * Q1[0, k, l] + w1 * Q1[1, k, l])
-                                                    + mu * (w0 + w1) * (Q2[0, k, l] + Q2[1, k, l]))
-                            M22[m, n, k, l] = c2 * (2.0 * cB * (w0 * Q2[0, k, l] + w1 * Q2[1, k, l])
-                                                    + mu * (w0 + w1) * (Q1[0, k, l] + Q1[1, k, l]))
+                            M11[m, n, k, l] = c1 * (
+                                2.0 * cA * (w0 * Q1[0, k, l] + w1 * Q1[1, k, l])
+                                + mu * (w0 + w1) * (Q2[0, k, l] + Q2[1, k, l])
+                            )
+                            M22[m, n, k, l] = c2 * (
+                                2.0 * cB * (w0 * Q2[0, k, l] + w1 * Q2[1, k, l])
+                                + mu * (w0 + w1) * (Q1[0, k, l] + Q1[1, k, l])
+                            )
                         M11[m, n, k, k] += c1 * s1
                         M22[m, n, k, k] += c2 * s2
             for a in range(4):
@@ -271,8 +296,11 @@ def _force_stiffness_kernel(r, Wt, h1, h2, mat, pos, f, data, want_force, want_s
                     for k in range(3):
                         for l in range(3):
                             Ke[3 * a + k, 3 * b + l] = (
-                                c11 * M11[ja, jb, k, l] + c22 * M22[ia, ib, k, l]
-                                + c12 * M12[ja, ib, k, l] + c21 * M12[jb, ia, l, k])
+                                c11 * M11[ja, jb, k, l]
+                                + c22 * M22[ia, ib, k, l]
+                                + c12 * M12[ja, ib, k, l]
+                                + c21 * M12[jb, ia, l, k]
+                            )
             for p in range(12):
                 for q in range(p + 1, 12):
                     Ke[q, p] = Ke[p, q]
@@ -402,8 +430,7 @@ def _relaxed_kernel(r, D1, D2, wq, mat, pos, f, data, want_force, want_stiffness
                         t1 = S11 * g1[k] + S12 * g2[k]
                         t2 = S22 * g2[k] + S12 * g1[k]
                         for n in range(4):
-                            f[i + ii[n], j + jj[n], k] -= wq[i] * (D1[i, g, n] * t1
-                                                                   + D2[i, g, n] * t2)
+                            f[i + ii[n], j + jj[n], k] -= wq[i] * (D1[i, g, n] * t1 + D2[i, g, n] * t2)
                 if not want_stiffness:
                     continue
                 caa = hess[0, 0] * P * P
@@ -414,12 +441,18 @@ def _relaxed_kernel(r, D1, D2, wq, mat, pos, f, data, want_force, want_stiffness
                 cbc = 0.5 * hess[1, 2] * Q * H
                 for k in range(3):
                     for l in range(3):
-                        H11[k, l] = (caa * g1[k] * g1[l] + ccc * g2[k] * g2[l]
-                                     + cac * (g1[k] * g2[l] + g2[k] * g1[l]))
-                        H22[k, l] = (cbb * g2[k] * g2[l] + ccc * g1[k] * g1[l]
-                                     + cbc * (g1[k] * g2[l] + g2[k] * g1[l]))
-                        H12[k, l] = (cab * g1[k] * g2[l] + cac * g1[k] * g1[l]
-                                     + cbc * g2[k] * g2[l] + ccc * g2[k] * g1[l])
+                        H11[k, l] = (
+                            caa * g1[k] * g1[l] + ccc * g2[k] * g2[l] + cac * (g1[k] * g2[l] + g2[k] * g1[l])
+                        )
+                        H22[k, l] = (
+                            cbb * g2[k] * g2[l] + ccc * g1[k] * g1[l] + cbc * (g1[k] * g2[l] + g2[k] * g1[l])
+                        )
+                        H12[k, l] = (
+                            cab * g1[k] * g2[l]
+                            + cac * g1[k] * g1[l]
+                            + cbc * g2[k] * g2[l]
+                            + ccc * g2[k] * g1[l]
+                        )
                     H11[k, k] += S11
                     H22[k, k] += S22
                     H12[k, k] += S12
@@ -430,8 +463,11 @@ def _relaxed_kernel(r, D1, D2, wq, mat, pos, f, data, want_force, want_stiffness
                         for k in range(3):
                             for l in range(3):
                                 Ke[3 * n + k, 3 * m + l] += wq[i] * (
-                                    p1 * q1 * H11[k, l] + p2 * q2 * H22[k, l]
-                                    + p1 * q2 * H12[k, l] + p2 * q1 * H12[l, k])
+                                    p1 * q1 * H11[k, l]
+                                    + p2 * q2 * H22[k, l]
+                                    + p1 * q2 * H12[k, l]
+                                    + p2 * q1 * H12[l, k]
+                                )
             if want_stiffness:
                 for p in range(12):
                     for q in range(p + 1, 12):  # exactly symmetric (round-off of the two halves)
@@ -462,9 +498,20 @@ class Membrane:
     implied by (e_c, e_s) and the strain law; ``nnz`` of the stiffness pattern.
     """
 
-    def __init__(self, n_chord: int, n_span: int, chi: float, e_c: float, e_s: float,
-                 nu: float, Ks: float, strain: str = "green_lagrange", bending: float = 0.0,
-                 chord_clustering: float = 0.0, wrinkling: str = "none"):
+    def __init__(
+        self,
+        n_chord: int,
+        n_span: int,
+        chi: float,
+        e_c: float,
+        e_s: float,
+        nu: float,
+        Ks: float,
+        strain: str = "green_lagrange",
+        bending: float = 0.0,
+        chord_clustering: float = 0.0,
+        wrinkling: str = "none",
+    ):
         if strain not in STRAIN_LAWS:
             raise ValueError(f"strain = {strain!r}: allowed {STRAIN_LAWS}")
         if wrinkling not in WRINKLING:
@@ -532,11 +579,21 @@ class Membrane:
         self.Kb_z, self._Kb_dof = self._bending_operator() if bending > 0 else (None, None)
 
     @classmethod
-    def from_case(cls, case) -> "Membrane":
+    def from_case(cls, case) -> Membrane:
         e_c, e_s = case.prestrain
-        return cls(case.n_chord, case.n_span, case.chi, e_c, e_s, case.nu, case.Ks, case.strain,
-                   bending=case.bending, chord_clustering=case.chord_clustering,
-                   wrinkling=case.wrinkling)
+        return cls(
+            case.n_chord,
+            case.n_span,
+            case.chi,
+            e_c,
+            e_s,
+            case.nu,
+            case.Ks,
+            case.strain,
+            bending=case.bending,
+            chord_clustering=case.chord_clustering,
+            wrinkling=case.wrinkling,
+        )
 
     def _bending_operator(self):
         """(K_b on the nodes' z, the same scattered on the 3N DOFs): D h1 h2 L^T L (module doc)."""
@@ -547,19 +604,24 @@ class Membrane:
 
         def second_difference_nonuniform(h):  # the three-point d2/dx2 on cells h (n,)
             a, b = h[:-1], h[1:]
-            return sp.diags([2.0 / (a * (a + b)), -2.0 / (a * b), 2.0 / (b * (a + b))],
-                            [0, 1, 2], shape=(h.size - 1, h.size + 1))
+            return sp.diags(
+                [2.0 / (a * (a + b)), -2.0 / (a * b), 2.0 / (b * (a + b))],
+                [0, 1, 2],
+                shape=(h.size - 1, h.size + 1),
+            )
 
         def interior(n):
             return sp.eye(n + 1, format="csr")[1:-1]
 
         if self.chord_clustering == 0.0:
-            L = (sp.kron(second_difference(nc, 2.0 / nc), interior(ns))
-                 + sp.kron(interior(nc), second_difference(ns, self.h2)))
+            L = sp.kron(second_difference(nc, 2.0 / nc), interior(ns)) + sp.kron(
+                interior(nc), second_difference(ns, self.h2)
+            )
             Kb = (self.bending * (2.0 / nc) * self.h2 * (L.T @ L)).tocsr()
         else:  # weighted by each interior node's area (its share of the adjacent cells)
-            L = (sp.kron(second_difference_nonuniform(self.h1), interior(ns))
-                 + sp.kron(interior(nc), second_difference(ns, self.h2)))
+            L = sp.kron(second_difference_nonuniform(self.h1), interior(ns)) + sp.kron(
+                interior(nc), second_difference(ns, self.h2)
+            )
             w = self.lumped_area[1:-1, 1:-1].reshape(-1)
             Kb = (self.bending * (L.T @ sp.diags(w) @ L)).tocsr()
         z = 3 * np.arange((nc + 1) * (ns + 1)) + 2
@@ -572,8 +634,10 @@ class Membrane:
         nc, ns = self.n_chord, self.n_span
         i, j = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
         i, j = i.ravel(), j.ravel()  # cells in the kernel's loop order (i outer, j inner)
-        nodes = np.stack([i * (ns + 1) + j, (i + 1) * (ns + 1) + j,
-                          i * (ns + 1) + j + 1, (i + 1) * (ns + 1) + j + 1], axis=1)
+        nodes = np.stack(
+            [i * (ns + 1) + j, (i + 1) * (ns + 1) + j, i * (ns + 1) + j + 1, (i + 1) * (ns + 1) + j + 1],
+            axis=1,
+        )
         dofs = (3 * nodes[:, :, None] + np.arange(3)).reshape(-1, 12)  # (cells, 12)
         rows = np.broadcast_to(dofs[:, :, None], (len(dofs), 12, 12)).ravel()
         cols = np.broadcast_to(dofs[:, None, :], (len(dofs), 12, 12)).ravel()
@@ -613,8 +677,20 @@ class Membrane:
         """Total discrete elastic energy W(r)."""
         r = self._check(r)
         if self.wrinkling == "tension_field":
-            w = float(_relaxed_kernel(r, self._D1, self._D2, self._wq, self._mat, self._pos,
-                                      self._no_force, self._no_data, False, False))
+            w = float(
+                _relaxed_kernel(
+                    r,
+                    self._D1,
+                    self._D2,
+                    self._wq,
+                    self._mat,
+                    self._pos,
+                    self._no_force,
+                    self._no_data,
+                    False,
+                    False,
+                )
+            )
         else:
             w = float(_energy_kernel(r, self._D1, self._D2, self._wq, self._mat))
         if self.Kb_z is not None:
@@ -642,16 +718,35 @@ class Membrane:
 
     def _run(self, r, f, data, want_force, want_stiffness) -> None:
         if self.wrinkling == "tension_field":
-            _relaxed_kernel(self._check(r), self._D1, self._D2, self._wq, self._mat, self._pos,
-                            f, data, want_force, want_stiffness)
+            _relaxed_kernel(
+                self._check(r),
+                self._D1,
+                self._D2,
+                self._wq,
+                self._mat,
+                self._pos,
+                f,
+                data,
+                want_force,
+                want_stiffness,
+            )
             return
-        _force_stiffness_kernel(self._check(r), self._Wt, self.h1, self.h2, self._mat, self._pos,
-                                f, data, want_force, want_stiffness)
+        _force_stiffness_kernel(
+            self._check(r),
+            self._Wt,
+            self.h1,
+            self.h2,
+            self._mat,
+            self._pos,
+            f,
+            data,
+            want_force,
+            want_stiffness,
+        )
 
     def _csr(self, data: np.ndarray) -> sp.csr_matrix:
         # fresh index arrays: a caller that edits the structure in place cannot corrupt the pattern
-        K = sp.csr_matrix((data, self._indices.copy(), self._indptr.copy()),
-                          shape=(self.n_dof, self.n_dof))
+        K = sp.csr_matrix((data, self._indices.copy(), self._indptr.copy()), shape=(self.n_dof, self.n_dof))
         K.has_sorted_indices = True
         return K
 
@@ -692,7 +787,7 @@ class Membrane:
         return m
 
 
-def min_principal_tension(mem: "Membrane", r) -> float:
+def min_principal_tension(mem: Membrane, r) -> float:
     """Smallest principal in-plane stress over the cell centres (per unit reference length).
 
     The second Piola-Kirchhoff stress S^{ab} = dw/d(eps_ab) is evaluated at each cell centre

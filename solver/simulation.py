@@ -113,8 +113,21 @@ class _Run:
         # the trapezoidal weights of the membrane's own (possibly clustered) nodes
         self.w1, self.w2 = self.mem.w1, self.mem.w2
         self.W_flat = self.mem.energy(self.mem.reference())
-        self.out = {k: [] for k in ("t", "r", "z_center", "z_asymm", "zc_mean", "zmax",
-                                    "energy_kinetic", "energy_elastic", "lift", "min_tension")}
+        self.out = {
+            k: []
+            for k in (
+                "t",
+                "r",
+                "z_center",
+                "z_asymm",
+                "zc_mean",
+                "zmax",
+                "energy_kinetic",
+                "energy_elastic",
+                "lift",
+                "min_tension",
+            )
+        }
         self.steps = {k: [] for k in ("t_step", "iterations", "residual", "dt", "wall")}
         self.status, self.reason, self.stop_reason = "ok", "", "t_end"
         self.wall_before = 0.0
@@ -226,8 +239,7 @@ class _Run:
         if progress:
             from tqdm.auto import tqdm
 
-            bar = tqdm(total=n_total, initial=self.nominal(I.t), unit="step",
-                       desc=f"run {c.run_id[:8]}")
+            bar = tqdm(total=n_total, initial=self.nominal(I.t), unit="step", desc=f"run {c.run_id[:8]}")
         try:
             while self.nominal(I.t) < n_total:
                 ts = time.perf_counter()
@@ -250,14 +262,19 @@ class _Run:
                 # compression is checked at every step (~0.1 ms), not only at the stored ones:
                 # between two outputs a compressed membrane can wrinkle and blow up, and the
                 # run would then be reported as blew_up instead of compressed
-                T = (self.out["min_tension"][-1] if recorded
-                     else min_principal_tension(self.mem, I.r_of(I.u[0])))
+                T = (
+                    self.out["min_tension"][-1]
+                    if recorded
+                    else min_principal_tension(self.mem, I.r_of(I.u[0]))
+                )
                 if T < -c.compression_limit * max(c.tensions):
                     self.note_compression(T, I.t, st.dt)
                     if c.on_compression == "stop":
                         self.status = "compressed"
-                        self.reason = (f"principal tension {T:.3g} < -{c.compression_limit:g} x "
-                                       f"pretension at t = {I.t:.4g}: {self.compression_note()}")
+                        self.reason = (
+                            f"principal tension {T:.3g} < -{c.compression_limit:g} x "
+                            f"pretension at t = {I.t:.4g}: {self.compression_note()}"
+                        )
                         break
                 if bar is not None and on_grid:
                     bar.update(k - bar.n)
@@ -265,8 +282,7 @@ class _Run:
                         bar.set_postfix(t=f"{I.t:.2f}", it=st.iterations, zmax=f"{self.out['zmax'][-1]:.2e}")
                 if stop:
                     break
-                if (self.store is not None and on_grid and k % c.checkpoint_every == 0
-                        and k < n_total):
+                if self.store is not None and on_grid and k % c.checkpoint_every == 0 and k < n_total:
                     self.save_checkpoint(self.wall_before + time.perf_counter() - t0)
         except Exception as err:  # a bug or a linear-algebra breakdown: still data, not a crash
             self.status, self.reason = "error", f"{type(err).__name__}: {err}"
@@ -293,8 +309,7 @@ class _Run:
         if self.case.wrinkling == "tension_field":
             return "the tension-field membrane failed while wrinkled (compressive strain relaxed)"
         if self.case.bending > 0:
-            return (f"the membrane (bending rigidity {self.case.bending:g}) failed under "
-                    "compression")
+            return f"the membrane (bending rigidity {self.case.bending:g}) failed under compression"
         return "the bending-free membrane is ill-posed under compression"
 
     def blame_compression(self) -> None:
@@ -303,11 +318,12 @@ class _Run:
         if self.status in ("compressed", "error") or cp["last_t"] is None:
             return
         ago = float(self.integ.t) - cp["last_t"]
-        note = (f"the membrane was compressed (principal tension down to {cp['min']:.3g} at "
-                f"t = {cp['min_t']:.4g}; last compressed at t = {cp['last_t']:.4g})")
+        note = (
+            f"the membrane was compressed (principal tension down to {cp['min']:.3g} at "
+            f"t = {cp['min_t']:.4g}; last compressed at t = {cp['last_t']:.4g})"
+        )
         if ago <= COMPRESSION_BLAME:
-            self.reason = (f"{self.status} after compression: {self.reason}; {note}: "
-                           f"{self.compression_note()}")
+            self.reason = f"{self.status} after compression: {self.reason}; {note}: {self.compression_note()}"
             self.status = "compressed"
         else:
             self.reason = f"{self.reason}; earlier {note}"

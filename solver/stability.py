@@ -121,17 +121,32 @@ def _parity(mirror: np.ndarray, sign: int):
     cols = np.arange(reps.size)
     rows = np.concatenate([reps, mirror[reps][pair]])
     vals = np.concatenate([np.ones(reps.size), np.full(int(pair.sum()), float(sign))])
-    E = sp.csr_matrix((vals, (rows, np.concatenate([cols, cols[pair]]))),
-                      shape=(mirror.size, reps.size))
+    E = sp.csr_matrix((vals, (rows, np.concatenate([cols, cols[pair]]))), shape=(mirror.size, reps.size))
     return reps, E
 
 
 def _fluid_key(case: Case) -> Case:
     """The case with its membrane parameters normalized: equal keys share flow operators."""
-    return dataclasses.replace(case, R1=1.0, R3=1.0, T0=1.0, T0c=None, T0s=None, nu=0.0,
-                               bending=0.0, strain="green_lagrange", ic="symmetric", sigma=1e-5,
-                               t_end=1.0, stop="t_end", stop_growth=100.0, output_every=1, tol=1e-6,
-                               max_iter=40, predictor_order=2)
+    return dataclasses.replace(
+        case,
+        R1=1.0,
+        R3=1.0,
+        T0=1.0,
+        T0c=None,
+        T0s=None,
+        nu=0.0,
+        bending=0.0,
+        strain="green_lagrange",
+        ic="symmetric",
+        sigma=1e-5,
+        t_end=1.0,
+        stop="t_end",
+        stop_growth=100.0,
+        output_every=1,
+        tol=1e-6,
+        max_iter=40,
+        predictor_order=2,
+    )
 
 
 class _MapState:
@@ -141,7 +156,7 @@ class _MapState:
     def split(self, x) -> dict:
         out, k = {}, 0
         for (name, shape), size in zip(self.parts, self.sizes):
-            out[name] = np.asarray(x[k:k + size]).reshape(shape)
+            out[name] = np.asarray(x[k : k + size]).reshape(shape)
             k += size
         return out
 
@@ -178,8 +193,9 @@ class StepMap(_MapState):
         # the numerics matter (the IC never enters: the state is written directly). The map's
         # state is the BDF's four levels: the order-2 predictor keeps no more (at TOL the
         # converged step does not depend on where the iteration started)
-        c = dataclasses.replace(case, ic="symmetric", tol=tol, max_iter=max(case.max_iter, 60),
-                                stop="t_end", predictor_order=2)
+        c = dataclasses.replace(
+            case, ic="symmetric", tol=tol, max_iter=max(case.max_iter, 60), stop="t_end", predictor_order=2
+        )
         self.case, self.eps = c, float(eps)
         self.dt = c.dt
         self.mem = Membrane.from_case(c)
@@ -213,8 +229,7 @@ class StepMap(_MapState):
             fs = st["fluid"]
             self.n_g = len(fs["hist_gamma"])
             self.wake_rows = fs["wake_gamma"].shape[0]
-            parts += [("gamma", (self.n_g, c.n_chord, c.n_span)),
-                      ("wake", (self.wake_rows, c.n_span))]
+            parts += [("gamma", (self.n_g, c.n_chord, c.n_span)), ("wake", (self.wake_rows, c.n_span))]
         self.parts = parts
         self.sizes = [int(np.prod(s)) for _, s in parts]
         self.n = int(sum(self.sizes))
@@ -277,7 +292,6 @@ class StepMap(_MapState):
         return self._read() / s
 
 
-
 class LinearStep(_MapState):
     """The linearized one-step map of ``case`` about the flat state, ASSEMBLED from the flat-state
     operators of the membrane and the lattice (the fast engine; :class:`StepMap` is its
@@ -315,7 +329,7 @@ class LinearStep(_MapState):
     strain): its flow operators (and B(sigma)) are reused (a boundary search varies T0 or R1).
     """
 
-    def __init__(self, case: Case, flow: "LinearStep | None" = None):
+    def __init__(self, case: Case, flow: LinearStep | None = None):
         from .membrane import Membrane
 
         if flow is not None and _fluid_key(flow.case) == _fluid_key(case):
@@ -362,8 +376,9 @@ class LinearStep(_MapState):
         # the lattice's wake_velocity as a matrix (one kernel call instead of one per solve)
         from .fluid import biot_savart as bs
 
-        self.Wz = np.ascontiguousarray(bs.lattice_influence(
-            self.pts, fl._wake_nodes(self.r, offsets), fl.core)[..., 2].reshape(N, -1))
+        self.Wz = np.ascontiguousarray(
+            bs.lattice_influence(self.pts, fl._wake_nodes(self.r, offsets), fl.core)[..., 2].reshape(N, -1)
+        )
         self.A0 = np.ascontiguousarray(fl.body_influence(geo, newest)[..., 2].reshape(N, N))
         # the layout's ring strengths as a matrix on the committed rows (far ring last), applied
         # to ns unit rows at a time (the layout treats every strip alike)
@@ -399,14 +414,13 @@ class LinearStep(_MapState):
         # the steady limit of this map is a steady wake of this length (linear.divergence_threshold)
         self.wake_extent = float(offsets[-1 - self._far_rows])
 
-
     # ----- the linear step ----------------------------------------------------------------------
     def wake_w(self, W: np.ndarray) -> np.ndarray:
         """z velocity (N,) at the collocation points of the committed wake rows W (rows, ns):
         the lattice's wake layout (midpoint lines, coarsening: linear in W and the same for
         every strip, so a matrix ``Cw`` on the rows) and the rings' influence matrix ``Wz``
         (the kernel of ``VortexLattice.wake_velocity``, per ring)."""
-        rings = self.Cw[:, :W.shape[0]] @ W  # the far ring (last column of Cw) at zero strength
+        rings = self.Cw[:, : W.shape[0]] @ W  # the far ring (last column of Cw) at zero strength
         return _dense_mv(self.Wz, rings.ravel())
 
     def residual(self, Zp, Z0, Z1, Z2, Gp=None, G0=None, G1=None, W=None) -> np.ndarray:
@@ -416,8 +430,12 @@ class LinearStep(_MapState):
         if self.fluid is None:
             return rm
         rm = rm - self.Pa @ (b[0] * Gp + b[1] * G0 + b[2] * G1) - self.Pc @ (self.Dc @ Gp)
-        rf = (_dense_mv(self.A0, Gp) - self.G1 @ Zp - self.S @ (b[0] * Zp + b[1] * Z0 + b[2] * Z1)
-              + self.wake_w(W))
+        rf = (
+            _dense_mv(self.A0, Gp)
+            - self.G1 @ Zp
+            - self.S @ (b[0] * Zp + b[1] * Z0 + b[2] * Z1)
+            + self.wake_w(W)
+        )
         return np.concatenate([rm, rf])
 
     def _blocks(self, sigma=None):
@@ -454,7 +472,7 @@ class LinearStep(_MapState):
         key = complex(sigma)
         if key not in self._B:
             powers = sigma ** -np.arange(self.wake_rows, dtype=float)
-            c = self.Cw[:, :self.wake_rows] @ powers  # the rings' strengths per unit Gamma_TE
+            c = self.Cw[:, : self.wake_rows] @ powers  # the rings' strengths per unit Gamma_TE
             self._B[key] = np.einsum("prj,r->pj", self.Wz.reshape(self.N, -1, self.ns), c)
         return self._B[key]
 
@@ -580,7 +598,7 @@ class LinearStep(_MapState):
             out["ring"] = (np.arange(rings)[:, None] * ns + strip[None, :]).ravel()
         return out
 
-    def fold(self, sign: int) -> "LinearStep":
+    def fold(self, sign: int) -> LinearStep:
         """The map restricted to the modes of one spanwise parity: ``sign`` +1 the symmetric ones
         (z(alpha2) = z(-alpha2), Gamma and the wake likewise), -1 the antisymmetric ones. The
         lattice and both BCs are symmetric under the reflection P, so Phi commutes with P and is
@@ -606,11 +624,14 @@ class LinearStep(_MapState):
                 rp, Ep = E["panel"]
                 Er = E["ring"][1]
                 self._fold_flow[sign] = {
-                    "S": (self.S[rp] @ Ez).tocsr(), "G1": (self.G1[rp] @ Ez).tocsr(),
-                    "Pa": (self.Pa[rz] @ Ep).tocsr(), "Pc": (self.Pc[rz] @ Ep).tocsr(),
+                    "S": (self.S[rp] @ Ez).tocsr(),
+                    "G1": (self.G1[rp] @ Ez).tocsr(),
+                    "Pa": (self.Pa[rz] @ Ep).tocsr(),
+                    "Pc": (self.Pc[rz] @ Ep).tocsr(),
                     "Dc": (self.Dc[rp] @ Ep).tocsr(),
                     "A0": np.ascontiguousarray((Ep.T @ self.A0[rp].T).T),
-                    "Wz": np.ascontiguousarray((Er.T @ self.Wz[rp].T).T)}
+                    "Wz": np.ascontiguousarray((Er.T @ self.Wz[rp].T).T),
+                }
             f.__dict__.update(self._fold_flow[sign])
             f.N, f.ns = E["panel"][0].size, E["strip"][0].size
             f.te = np.arange(f.N - f.ns, f.N)  # representatives are row-major: the last row
@@ -628,8 +649,10 @@ class LinearStep(_MapState):
         p = self.split(y)
         out = [(self._E["z"][1] @ p["z"].T).T.ravel()]
         if self.fluid is not None:
-            out += [(self._E["panel"][1] @ p["gamma"].T).T.ravel(),
-                    (self._E["strip"][1] @ p["wake"].T).T.ravel()]
+            out += [
+                (self._E["panel"][1] @ p["gamma"].T).T.ravel(),
+                (self._E["strip"][1] @ p["wake"].T).T.ravel(),
+            ]
         return np.concatenate(out)
 
     def symmetric_lattice(self, rtol: float = 1e-12) -> bool:
@@ -659,8 +682,15 @@ class LinearStep(_MapState):
         return complex(z @ (self.Pa @ G)) * cb / ck, complex(z @ (self.Pc @ (self.Dc @ G)))
 
     # ----- eigenvalues --------------------------------------------------------------------------
-    def eigs(self, k: int = K_EIGS, shift: float = SHIFT, frequency: float = 0.0,
-             tol: float = 1e-7, ncv: int | None = None, maxiter: int = 5000):
+    def eigs(
+        self,
+        k: int = K_EIGS,
+        shift: float = SHIFT,
+        frequency: float = 0.0,
+        tol: float = 1e-7,
+        ncv: int | None = None,
+        maxiter: int = 5000,
+    ):
         """The k eigenvalues mu of Phi nearest sigma = exp((shift + i frequency) dt) and their
         eigenvectors (columns), by ARPACK on (Phi - sigma I)^-1; and the radius |mu - sigma|
         within which every eigenvalue is among them."""
@@ -694,19 +724,23 @@ def _rows(m: LinearStep, mu, V):
         z = m.z_shape(V[:, idx])
         ang = abs(np.angle(w))
         freq = ang / dt if ang > FREQ_ZERO else 0.0
-        rows.append({
-            "growth_rate": float(np.log(abs(w)) / dt) if w != 0 else -np.inf,
-            "frequency": float(freq),
-            "frequency_cycles": float(freq / (2 * np.pi)),
-            "symmetric": _symmetric(z.real if np.linalg.norm(z.real) >= np.linalg.norm(z.imag)
-                                    else z.imag),
-            "real": bool(freq == 0.0),
-            "mu": complex(w),
-            "abs_mu": float(abs(w)),
-            "z_fraction": float(np.linalg.norm(m.split(V[:, idx])["z"][0])
-                                / max(np.linalg.norm(V[:, idx]), 1e-300)),
-            "_z": z,
-        })
+        rows.append(
+            {
+                "growth_rate": float(np.log(abs(w)) / dt) if w != 0 else -np.inf,
+                "frequency": float(freq),
+                "frequency_cycles": float(freq / (2 * np.pi)),
+                "symmetric": _symmetric(
+                    z.real if np.linalg.norm(z.real) >= np.linalg.norm(z.imag) else z.imag
+                ),
+                "real": bool(freq == 0.0),
+                "mu": complex(w),
+                "abs_mu": float(abs(w)),
+                "z_fraction": float(
+                    np.linalg.norm(m.split(V[:, idx])["z"][0]) / max(np.linalg.norm(V[:, idx]), 1e-300)
+                ),
+                "_z": z,
+            }
+        )
     return rows
 
 
@@ -718,8 +752,7 @@ def _coverage(shift: float, centres, radii, step: float = 1e-3) -> float:
     w = 0.0
     top = max(c + r for c, r in zip(centres, radii))
     while w <= top:
-        h = max((math.sqrt(r * r - (w - c) ** 2) if abs(w - c) < r else -1.0)
-                for c, r in zip(centres, radii))
+        h = max((math.sqrt(r * r - (w - c) ** 2) if abs(w - c) < r else -1.0) for c, r in zip(centres, radii))
         if h < shift:
             return w
         w += step
@@ -738,7 +771,7 @@ def _collect(found: list, vecs: list, mu, V) -> None:
             vecs.append(v)
 
 
-def _search(m: "LinearStep", k: int, shift: float, max_frequency: float):
+def _search(m: LinearStep, k: int, shift: float, max_frequency: float):
     """Shift-invert Arnoldi of the map ``m`` (whole or folded to one parity) at centres
     shift + i c, c = 0 < c1 < c2 < ..., placed so that their disks cover the strip
     0 <= Re s <= shift, 0 <= Im s <= max_frequency (see _coverage), then one disk about
@@ -776,21 +809,25 @@ def _search(m: "LinearStep", k: int, shift: float, max_frequency: float):
     # strongly growing modes, beyond the strip's disks: one more disk about s = FAR_SHIFT
     mu, V, rho = m.eigs(K_FAR, FAR_SHIFT, 0.0, ncv=NCV_FAR, tol=FAR_TOL)
     s_far = np.log(mu.astype(complex)) / m.dt
-    outside = [j for j in range(mu.size)
-               if all(abs(complex(s_far[j].real, abs(s_far[j].imag)) - complex(shift, c_)) >= r_
-                      for c_, r_ in zip(centres, radii))]
+    outside = [
+        j
+        for j in range(mu.size)
+        if all(
+            abs(complex(s_far[j].real, abs(s_far[j].imag)) - complex(shift, c_)) >= r_
+            for c_, r_ in zip(centres, radii)
+        )
+    ]
     _collect(found, vecs, mu[outside], V[:, outside])
     far_radius = rho / (math.exp(FAR_SHIFT * m.dt) * m.dt)
     return found, vecs, centres, radii, cover, far_radius
 
 
-def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
-                 flow: "LinearStep | None" = None):
+def _solve_modes(case: Case, k: int, shift: float, max_frequency: float, flow: LinearStep | None = None):
     """The disks of :func:`_search`, for the symmetric and the antisymmetric modes apart
     (SPLIT_PARITY, LinearStep.fold) or for the whole map; returns (LinearStep, rows sorted by
     growth rate, info)."""
     m = LinearStep(case, flow)
-    subs = ([m.fold(+1), m.fold(-1)] if SPLIT_PARITY and m.symmetric_lattice() else [m])
+    subs = [m.fold(+1), m.fold(-1)] if SPLIT_PARITY and m.symmetric_lattice() else [m]
     found, vecs, centres, radii, covers, fars, n_disks = [], [], [], [], [], [], []
     for sub in subs:
         f, v, c_, r_, cover, far = _search(sub, k, shift, max_frequency)
@@ -803,15 +840,28 @@ def _solve_modes(case: Case, k: int, shift: float, max_frequency: float,
         n_disks.append(len(c_))
     rows = _rows(m, np.array(found), np.array(vecs).T)
     rows.sort(key=lambda r_: -r_["growth_rate"])
-    info = {"dt": m.dt, "n_state": m.n, "n_solves": int(sum(sub.n_solves for sub in subs)),
-            "shift": shift, "parities": len(subs), "disks_per_parity": n_disks,
-            "centres": [float(x) for x in centres], "search_radius": [float(x) for x in radii],
-            "complete_below_frequency": float(min(covers)), "far_radius": float(min(fars))}
+    info = {
+        "dt": m.dt,
+        "n_state": m.n,
+        "n_solves": int(sum(sub.n_solves for sub in subs)),
+        "shift": shift,
+        "parities": len(subs),
+        "disks_per_parity": n_disks,
+        "centres": [float(x) for x in centres],
+        "search_radius": [float(x) for x in radii],
+        "complete_below_frequency": float(min(covers)),
+        "far_radius": float(min(fars)),
+    }
     return m, rows, info
 
 
-def modes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY,
-          flow: "LinearStep | None" = None):
+def modes(
+    case: Case,
+    k: int = 6,
+    shift: float = SHIFT,
+    max_frequency: float = MAX_FREQUENCY,
+    flow: LinearStep | None = None,
+):
     """The k leading modes of the flat state of ``case`` (one row per real eigenvalue or per
     complex-conjugate pair), as a pandas DataFrame sorted by growth rate (descending).
 
@@ -844,12 +894,16 @@ def mode_shapes(case: Case, k: int = 6, shift: float = SHIFT, max_frequency: flo
     mem = m.mem
     return xr.Dataset(
         {"z_real": (("mode", "i", "j"), Z.real), "z_imag": (("mode", "i", "j"), Z.imag)},
-        coords={"mode": np.arange(len(rows)), "alpha1": ("i", mem.alpha1),
-                "alpha2": ("j", mem.alpha2),
-                "growth_rate": ("mode", [r["growth_rate"] for r in rows]),
-                "frequency": ("mode", [r["frequency"] for r in rows]),
-                "symmetric": ("mode", [r["symmetric"] for r in rows])},
-        attrs={**info, "case": str(case.to_dict(drop_defaults=True))})
+        coords={
+            "mode": np.arange(len(rows)),
+            "alpha1": ("i", mem.alpha1),
+            "alpha2": ("j", mem.alpha2),
+            "growth_rate": ("mode", [r["growth_rate"] for r in rows]),
+            "frequency": ("mode", [r["frequency"] for r in rows]),
+            "symmetric": ("mode", [r["symmetric"] for r in rows]),
+        },
+        attrs={**info, "case": str(case.to_dict(drop_defaults=True))},
+    )
 
 
 def point_type(df) -> str:
@@ -864,8 +918,13 @@ def point_type(df) -> str:
     return "flutter_divergence" if real and osc else ("divergence" if real else "flutter")
 
 
-def point(case: Case, flow: "LinearStep | None" = None, k: int = 4, shift: float = SHIFT,
-          max_frequency: float = MAX_FREQUENCY):
+def point(
+    case: Case,
+    flow: LinearStep | None = None,
+    k: int = 4,
+    shift: float = SHIFT,
+    max_frequency: float = MAX_FREQUENCY,
+):
     """(record, LinearStep) of one parameter point: the leading mode (growth_rate, frequency,
     frequency_cycles, symmetric, real), the point's type (stable / divergence / flutter /
     flutter_divergence), stability (stable / unstable), instability (the type, None if
@@ -879,18 +938,33 @@ def point(case: Case, flow: "LinearStep | None" = None, k: int = 4, shift: float
     top = rows[0]
     kind = point_type(df)
     rows = rows[:k]
-    rec = {"growth_rate": top["growth_rate"], "frequency": top["frequency"],
-           "frequency_cycles": top["frequency_cycles"], "symmetric": top["symmetric"],
-           "real": top["real"], "type": kind, "stability": "stable" if kind == "stable" else "unstable",
-           "instability": None if kind == "stable" else kind,
-           "complete_below_frequency": info["complete_below_frequency"],
-           "n_solves": info["n_solves"],
-           "modes": [[r["growth_rate"], r["frequency"], r["symmetric"]] for r in rows]}
+    rec = {
+        "growth_rate": top["growth_rate"],
+        "frequency": top["frequency"],
+        "frequency_cycles": top["frequency_cycles"],
+        "symmetric": top["symmetric"],
+        "real": top["real"],
+        "type": kind,
+        "stability": "stable" if kind == "stable" else "unstable",
+        "instability": None if kind == "stable" else kind,
+        "complete_below_frequency": info["complete_below_frequency"],
+        "n_solves": info["n_solves"],
+        "modes": [[r["growth_rate"], r["frequency"], r["symmetric"]] for r in rows],
+    }
     return rec, m
 
 
-def crossing(case: Case, axis: str, lo: float, hi: float, flow: "LinearStep | None" = None,
-             xtol: float = 1e-6, log: bool = True, cache: dict | None = None, **kw) -> dict:
+def crossing(
+    case: Case,
+    axis: str,
+    lo: float,
+    hi: float,
+    flow: LinearStep | None = None,
+    xtol: float = 1e-6,
+    log: bool = True,
+    cache: dict | None = None,
+    **kw,
+) -> dict:
     """The value of ``axis`` in (lo, hi) where the leading growth rate changes sign (brentq, in
     log10 of the value with ``log``): critical, the crossing mode's kind (divergence: real,
     flutter: oscillatory), its frequency and symmetry, and the point type just on the unstable
@@ -914,18 +988,28 @@ def crossing(case: Case, axis: str, lo: float, hi: float, flow: "LinearStep | No
     a, b = (math.log10(lo), math.log10(hi)) if log else (lo, hi)
     g_a, g_b = lead(a)["growth_rate"], lead(b)["growth_rate"]
     if g_a * g_b > 0:
-        raise ValueError(f"the leading growth rate has the same sign at both ends of ({lo}, {hi}): "
-                         f"{g_a:.4g}, {g_b:.4g}")
+        raise ValueError(
+            f"the leading growth rate has the same sign at both ends of ({lo}, {hi}): {g_a:.4g}, {g_b:.4g}"
+        )
     n0 = len(cache)
     s = brentq(lambda s: lead(s)["growth_rate"], a, b, xtol=xtol)
     at = lead(s)
     unstable = a if g_a > 0 else b
     d = min(1e-3, 0.5 * abs(unstable - s)) * math.copysign(1.0, unstable - s)
     side = lead(s + d)
-    return {"axis": axis, "critical": 10.0**s if log else s, "growth_rate": at["growth_rate"],
-            "frequency": at["frequency"], "crossing": "divergence" if at["real"] else "flutter",
-            "type": side["type"], "symmetric": at["symmetric"], "lo": lo, "hi": hi,
-            "evaluations": len(cache) - n0 + 2, "flow": holder["flow"]}
+    return {
+        "axis": axis,
+        "critical": 10.0**s if log else s,
+        "growth_rate": at["growth_rate"],
+        "frequency": at["frequency"],
+        "crossing": "divergence" if at["real"] else "flutter",
+        "type": side["type"],
+        "symmetric": at["symmetric"],
+        "lo": lo,
+        "hi": hi,
+        "evaluations": len(cache) - n0 + 2,
+        "flow": holder["flow"],
+    }
 
 
 def _with(case: Case, axis: str, value: float) -> Case:
@@ -935,11 +1019,18 @@ def _with(case: Case, axis: str, value: float) -> Case:
     return dataclasses.replace(case, **kw)
 
 
-def boundary(case: Case, axis: str = "T0", bracket=(0.05, 1.0), k: int = 4, xtol: float = 1e-6,
-             log: bool = True, shift: float = SHIFT, max_frequency: float = MAX_FREQUENCY) -> dict:
+def boundary(
+    case: Case,
+    axis: str = "T0",
+    bracket=(0.05, 1.0),
+    k: int = 4,
+    xtol: float = 1e-6,
+    log: bool = True,
+    shift: float = SHIFT,
+    max_frequency: float = MAX_FREQUENCY,
+) -> dict:
     """The critical value of ``axis`` in ``bracket`` where the leading growth rate crosses zero
     (see :func:`crossing`; the flow operators are built once)."""
-    out = crossing(case, axis, *bracket, xtol=xtol, log=log, k=k, shift=shift,
-                   max_frequency=max_frequency)
+    out = crossing(case, axis, *bracket, xtol=xtol, log=log, k=k, shift=shift, max_frequency=max_frequency)
     out.pop("flow")
     return out

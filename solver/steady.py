@@ -51,8 +51,9 @@ class SteadyState:
         return float(self.u[nc // 2, ns // 2, 2])
 
 
-def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: float = 1e5,
-                 fluid_force=None) -> SteadyState:
+def steady_state(
+    case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: float = 1e5, fluid_force=None
+) -> SteadyState:
     """Newton's method on the steady problem of ``case`` from the displacements ``u0``
     ((nc+1, ns+1, 3); the fixed DOFs are set to 0) until a full Newton step is below tol (max
     |update|), with a backtracking line search on the residual norm for starts far from the
@@ -111,8 +112,9 @@ def steady_state(case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: fl
         if small or not np.all(np.isfinite(u)):
             converged = bool(small)
             break
-    return SteadyState(u=u.reshape(ref.shape), r=position(u), iterations=len(history),
-                       converged=converged, history=history)
+    return SteadyState(
+        u=u.reshape(ref.shape), r=position(u), iterations=len(history), converged=converged, history=history
+    )
 
 
 def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):
@@ -148,8 +150,14 @@ def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):
     return integ, mem
 
 
-def resample(u, chi: float, n_chord: int, n_span: int, clustering: float | None = None,
-             to_clustering: float | None = None) -> np.ndarray:
+def resample(
+    u,
+    chi: float,
+    n_chord: int,
+    n_span: int,
+    clustering: float | None = None,
+    to_clustering: float | None = None,
+) -> np.ndarray:
     """Displacements u (nc+1, ns+1, 3) of a lattice on [-1, 1] x [-chi, chi] (chordwise nodes
     of ``clustering``, solver.grid; default the Case default) on another lattice (n_chord+1,
     n_span+1, 3; chordwise nodes of ``to_clustering``, default the same), by bicubic splines
@@ -167,5 +175,4 @@ def resample(u, chi: float, n_chord: int, n_span: int, clustering: float | None 
     b1 = chord_nodes(n_chord, clustering if to_clustering is None else to_clustering)
     b2 = np.linspace(-chi, chi, n_span + 1)
     kx, ky = min(3, u.shape[0] - 1), min(3, u.shape[1] - 1)
-    return np.stack([RectBivariateSpline(a1, a2, u[..., k], kx=kx, ky=ky)(b1, b2)
-                     for k in range(3)], axis=-1)
+    return np.stack([RectBivariateSpline(a1, a2, u[..., k], kx=kx, ky=ky)(b1, b2) for k in range(3)], axis=-1)

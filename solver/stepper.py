@@ -50,8 +50,8 @@ import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
 from . import initial
-from .fluid import jacobians
 from .case import Case
+from .fluid import jacobians
 
 #: deflection beyond which a run is declared blown up (half-chords)
 Z_LIMIT = 5.0
@@ -354,8 +354,7 @@ class Integrator:
         the guess, orders 3 and 4 make light membranes unstable (Case.predictor_order)."""
         k = self.case.predictor_order + 1
         ts = self.ts
-        equal = len(ts) >= k and all(abs((a - b) - h) <= 1e-9 * h
-                                     for a, b in zip([t] + ts[: k - 1], ts[:k]))
+        equal = len(ts) >= k and all(abs((a - b) - h) <= 1e-9 * h for a, b in zip([t] + ts[: k - 1], ts[:k]))
         if not equal or self.n - PRESCRIBED_STEPS < k - 1:
             k = 3
         w = fd_weights(t, ts[:k], 0)
@@ -394,8 +393,9 @@ class Integrator:
         if ev is not None and ev.geometry is not None and zmax > JAC_FLAT_BELOW:
             # large deflection: all force components about the last evaluated surface, built on
             # the free DOFs in the factorization's precision; the sparse stiffness scattered in
-            J = jacobians.jacobian(self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv,
-                                   c_gam=cv, dofs=f, dtype=JACOBIAN_DTYPE)
+            J = jacobians.jacobian(
+                self.fluid, self.r_of(self.u[0]), ev, h, U, c_vel=cv, c_gam=cv, dofs=f, dtype=JACOBIAN_DTYPE
+            )
             J *= -1.0
             Kf = K[f][:, f]
             Kc = Kf.tocoo()
@@ -403,8 +403,9 @@ class Integrator:
             J[Kc.row, Kc.col] += Kc.data.astype(J.dtype)
             J[np.diag_indices_from(J)] += diag.astype(J.dtype)
             # J is a temporary in Fortran order (jacobians.jacobian): factored in place
-            return Factor(sla.lu_factor(J, overwrite_a=True, check_finite=False), sparse=False,
-                          U=U, dt=h, K=Kf)
+            return Factor(
+                sla.lu_factor(J, overwrite_a=True, check_finite=False), sparse=False, U=U, dt=h, K=Kf
+            )
         # near the flat state: the exact flat-state z-z fluid Jacobian
         Kf = K[f][:, f]
         J = Kf.toarray()
@@ -431,8 +432,9 @@ class Integrator:
         """LU of :meth:`fd_jacobian`, for steps that the approximate Jacobian could not take."""
         J = self.fd_jacobian(u, U, t, wa)
         self.n_fd_jacobians += 1
-        return Factor(sla.lu_factor(J.astype(JACOBIAN_DTYPE), check_finite=False), sparse=False,
-                      U=U, dt=t - self.ts[0])
+        return Factor(
+            sla.lu_factor(J.astype(JACOBIAN_DTYPE), check_finite=False), sparse=False, U=U, dt=t - self.ts[0]
+        )
 
     def step(self) -> StepStats:
         """Advance by one (possibly reduced) step, rejecting and halving dt on failure.
@@ -450,7 +452,7 @@ class Integrator:
                     raise StepFailure(
                         fail.status,
                         f"{fail.reason}; still failing at the minimum step dt = {h:.3g}",
-                    )
+                    ) from fail
                 self.dt_cur = h / 2
                 self.good_steps = 0
                 self.force_refactor = True
@@ -575,9 +577,16 @@ class Integrator:
 
     # ----- state for checkpoints -------------------------------------------------------------
     def get_state(self) -> dict:
-        st = {"u": np.array(self.u), "ts": np.array(self.ts), "n": self.n,
-              "last_iters": self.last_iters, "dt_cur": self.dt_cur, "good_steps": self.good_steps,
-              "rejections": list(self.rejections), "n_fd_jacobians": self.n_fd_jacobians}
+        st = {
+            "u": np.array(self.u),
+            "ts": np.array(self.ts),
+            "n": self.n,
+            "last_iters": self.last_iters,
+            "dt_cur": self.dt_cur,
+            "good_steps": self.good_steps,
+            "rejections": list(self.rejections),
+            "n_fd_jacobians": self.n_fd_jacobians,
+        }
         if self.fluid is not None:
             st["fluid"] = self.fluid.get_state()
             # the refactored Jacobian at large deflection is built about the last evaluation:

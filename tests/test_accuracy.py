@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-
-from solver.study.accuracy import error_table, pareto, shape_error
-from solver.case import Case
 from synthetic import synthetic_dataset
+
+from solver.case import Case
+from solver.study.accuracy import error_table, pareto, shape_error
 
 
 def hump(amp):
@@ -34,18 +34,28 @@ def test_pareto_front():
 def test_error_table_per_point_and_measure():
     base = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, t_end=1.0)
     ref = Case(R1=1.0, T0=0.3, n_chord=16, n_span=16, t_end=1.0)
-    stores = {"ref": synthetic_dataset(ref, hump(0.1)), "a": synthetic_dataset(base, hump(0.11)),
-              "b": synthetic_dataset(base, hump(0.099))}
-    runs = [["ref", {"R1": 1.0, "variant": "fine"}], ["a", {"R1": 1.0, "variant": "base"}],
-            ["b", {"R1": 1.0, "variant": "dt=0.1"}], ["c", {"R1": 1.0, "variant": "tol=1e-4"}]]
+    stores = {
+        "ref": synthetic_dataset(ref, hump(0.1)),
+        "a": synthetic_dataset(base, hump(0.11)),
+        "b": synthetic_dataset(base, hump(0.099)),
+    }
+    runs = [
+        ["ref", {"R1": 1.0, "variant": "fine"}],
+        ["a", {"R1": 1.0, "variant": "base"}],
+        ["b", {"R1": 1.0, "variant": "dt=0.1"}],
+        ["c", {"R1": 1.0, "variant": "tol=1e-4"}],
+    ]
     spec = {"variants": ["fine", "base", "dt=0.1", "tol=1e-4"], "plot": {"reference": 0}, "runs": runs}
-    table = pd.DataFrame([
-        dict(run_id="ref", status="ok", long_time="steady", growth_rate=0.2, wall_time=10.0, n_steps=100),
-        dict(run_id="a", status="ok", long_time="steady", growth_rate=0.22, wall_time=1.0, n_steps=20),
-        dict(run_id="b", status="ok", long_time="steady", growth_rate=0.21, wall_time=2.0, n_steps=10),
-        dict(run_id="c", status="not_converged", long_time=None, growth_rate=0.3, wall_time=0.5,
-             n_steps=10),
-    ])
+    table = pd.DataFrame(
+        [
+            dict(run_id="ref", status="ok", long_time="steady", growth_rate=0.2, wall_time=10.0, n_steps=100),
+            dict(run_id="a", status="ok", long_time="steady", growth_rate=0.22, wall_time=1.0, n_steps=20),
+            dict(run_id="b", status="ok", long_time="steady", growth_rate=0.21, wall_time=2.0, n_steps=10),
+            dict(
+                run_id="c", status="not_converged", long_time=None, growth_rate=0.3, wall_time=0.5, n_steps=10
+            ),
+        ]
+    )
     df = error_table(spec, table, lambda rid: stores.get(rid)).set_index("run_id")
     assert df.loc["ref", "reference"] and np.isnan(df.loc["ref", "err_z_center"])
     assert df.loc["a", "err_z_center"] == pytest.approx(0.1, rel=1e-9)

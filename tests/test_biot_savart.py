@@ -94,8 +94,7 @@ def test_small_ring_far_field_is_a_dipole():
 def test_long_filament_tends_to_point_vortex():
     h, gamma = 0.3, 2.0
     for half_length, tol in ((1e2, 1e-5), (1e4, 1e-9)):
-        u = bs.segments_velocity([[0.0, h, 0.0]], [[-half_length, 0, 0]], [[half_length, 0, 0]],
-                                 [gamma])[0]
+        u = bs.segments_velocity([[0.0, h, 0.0]], [[-half_length, 0, 0]], [[half_length, 0, 0]], [gamma])[0]
         two_d = gamma / (2 * np.pi * h)
         # finite-length exact: two_d * L / sqrt(L^2 + h^2); the 2-D limit within h^2/(2 L^2)
         np.testing.assert_allclose(u[2], two_d * half_length / np.hypot(half_length, h), rtol=1e-13)
@@ -112,8 +111,7 @@ def test_reversal_and_translation():
     np.testing.assert_allclose(bs.segments_velocity(p, b, a, g), -u, rtol=1e-13, atol=1e-15)
     np.testing.assert_allclose(bs.segments_velocity(p, a, b, -g), -u, rtol=1e-13, atol=1e-15)
     s = np.array([0.3, -1.2, 2.5])
-    np.testing.assert_allclose(bs.segments_velocity(p + s, a + s, b + s, g), u, rtol=1e-11,
-                               atol=1e-13)
+    np.testing.assert_allclose(bs.segments_velocity(p + s, a + s, b + s, g), u, rtol=1e-11, atol=1e-13)
 
 
 def test_mirror_symmetry_pseudovector():
@@ -164,16 +162,18 @@ def test_lattice_kernels_match_segment_sums():
     a, b = bs.ring_segments(nodes)
     seg = bs.segments_influence(pts, a, b).reshape(11, 3, 5, 4, 3).sum(axis=3)
     np.testing.assert_allclose(infl, seg, rtol=1e-11, atol=1e-13)
-    np.testing.assert_allclose(bs.lattice_velocity(pts, nodes, g),
-                               np.einsum("pijk,ij->pk", infl, g), rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(
+        bs.lattice_velocity(pts, nodes, g), np.einsum("pijk,ij->pk", infl, g), rtol=1e-11, atol=1e-13
+    )
 
 
 def test_induced_velocity_is_the_influence_tensor_times_the_strengths():
     # the numba pass of the fluid's evaluate (u_b = K gamma) against the plain tensor contraction
     infl = RNG.normal(size=(13, 9, 3))
     g = RNG.normal(size=9)
-    np.testing.assert_allclose(bs.induced_velocity(infl, g), np.einsum("pqk,q->pk", infl, g),
-                               rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(
+        bs.induced_velocity(infl, g), np.einsum("pqk,q->pk", infl, g), rtol=1e-13, atol=1e-14
+    )
 
 
 def test_parallel_variants_agree():
@@ -182,8 +182,12 @@ def test_parallel_variants_agree():
     g = RNG.normal(size=(4, 6))
     a, b = bs.ring_segments(nodes)
     gs = np.repeat(g.reshape(-1), 4)
-    for fn, args in ((bs.lattice_influence, (pts, nodes)), (bs.lattice_velocity, (pts, nodes, g)),
-                     (bs.segments_influence, (pts, a, b)), (bs.segments_velocity, (pts, a, b, gs))):
+    for fn, args in (
+        (bs.lattice_influence, (pts, nodes)),
+        (bs.lattice_velocity, (pts, nodes, g)),
+        (bs.segments_influence, (pts, a, b)),
+        (bs.segments_velocity, (pts, a, b, gs)),
+    ):
         np.testing.assert_allclose(fn(*args, parallel=True), fn(*args), rtol=1e-14, atol=1e-15)
 
 
@@ -193,14 +197,18 @@ def test_rankine_core_regularization():
     # exact outside the core cylinder
     for h in (0.011, 0.1, 1.0):
         p = np.array([[0.4, h, 0.0]])
-        np.testing.assert_allclose(bs.segments_velocity(p, a, b, [1.0], core),
-                                   bs.segments_velocity(p, a, b, [1.0], 1e-12), rtol=1e-14)
+        np.testing.assert_allclose(
+            bs.segments_velocity(p, a, b, [1.0], core),
+            bs.segments_velocity(p, a, b, [1.0], 1e-12),
+            rtol=1e-14,
+        )
     # inside: the exact value times h^2 / core^2 (solid-body core)
     for h in (0.001, 0.005, 0.0099):
         p = np.array([[0.4, h, 0.0]])
         exact = closed_form_segment(p[0], a[0], b[0], 1.0)
-        np.testing.assert_allclose(bs.segments_velocity(p, a, b, [1.0], core)[0],
-                                   exact * h * h / core**2, rtol=1e-12)
+        np.testing.assert_allclose(
+            bs.segments_velocity(p, a, b, [1.0], core)[0], exact * h * h / core**2, rtol=1e-12
+        )
     # the singular cases are finite (zero): on the segment, at an end point, beyond an end on
     # the line, and for a zero-length segment
     for p in ([0.4, 0, 0], [0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]):
@@ -216,5 +224,4 @@ def test_normal_component_is_the_normal_projection_of_the_influence_tensor():
     rng = np.random.default_rng(7)
     K = rng.standard_normal((13, 11, 3))
     n = rng.standard_normal((13, 3))
-    np.testing.assert_allclose(normal_component(n, K), np.einsum("pk,pqk->pq", n, K),
-                               rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(normal_component(n, K), np.einsum("pk,pqk->pq", n, K), rtol=1e-14, atol=1e-14)

@@ -78,7 +78,7 @@ def test_run_id_leaves_defaults_out_and_is_stable():
     assert a.run_id == Case(R1=0.31622776601683794, T0=0.316227766016838).run_id  # 12 digits
     assert a.run_id != a.replace(nu=0.5).run_id
     assert "dt" not in a.to_dict(drop_defaults=True)
-    assert len(a.run_id) == 16 and a.run_id == "%s" % Case(**a.to_dict()).run_id
+    assert len(a.run_id) == 16 and a.run_id == str(Case(**a.to_dict()).run_id)
 
 
 def test_round_trip_and_unknown_fields():
@@ -90,18 +90,22 @@ def test_round_trip_and_unknown_fields():
 
 
 def test_cli_parses_types_and_powers():
-    c = case_from_args(["bc=FRFR", "R1=10^-0.5", "T0=0.3", "n_span=12", "inplane=false",
-                        "fluid=none", "mode=1,2", "ic=flat"])
+    c = case_from_args(
+        ["bc=FRFR", "R1=10^-0.5", "T0=0.3", "n_span=12", "inplane=false", "fluid=none", "mode=1,2", "ic=flat"]
+    )
     assert c.bc == "FRFR" and c.R1 == pytest.approx(10**-0.5) and c.n_span == 12
     assert c.inplane is False and c.fluid == "none" and c.mode == (1, 2)
 
 
-@pytest.mark.parametrize("args,text", [
-    (["R_1=0.3", "T0=0.3"], "unknown Case field 'R_1'"),
-    (["R1=abc", "T0=0.3"], "cannot parse 'abc'"),
-    (["R1=0.3", "T0=0.3", "n_chord=1"], "'n_chord'"),
-    (["R1"], "expected key=value"),
-])
+@pytest.mark.parametrize(
+    "args,text",
+    [
+        (["R_1=0.3", "T0=0.3"], "unknown Case field 'R_1'"),
+        (["R1=abc", "T0=0.3"], "cannot parse 'abc'"),
+        (["R1=0.3", "T0=0.3", "n_chord=1"], "'n_chord'"),
+        (["R1"], "expected key=value"),
+    ],
+)
 def test_cli_bad_input_is_a_clear_error(args, text, capsys):
     assert main(["run", *args, "--quiet"]) == 2
     assert text in capsys.readouterr().err

@@ -81,8 +81,9 @@ def test_stencils_are_exact_on_clustered_nodes_and_the_transfer_is_their_adjoint
 
 
 def test_membrane_force_is_the_energy_gradient_and_the_flat_state_is_in_equilibrium():
-    case = Case(bc="FFFF", R1=1.0, T0c=0.4, T0s=0.2, nu=0.3, chi=1.3, n_chord=7, n_span=5,
-                chord_clustering=1.0)
+    case = Case(
+        bc="FFFF", R1=1.0, T0c=0.4, T0s=0.2, nu=0.3, chi=1.3, n_chord=7, n_span=5, chord_clustering=1.0
+    )
     mem = Membrane.from_case(case)
     assert mem.lumped_area.sum() == pytest.approx(4 * case.chi, rel=1e-14)
     rng = np.random.default_rng(2)
@@ -121,8 +122,7 @@ def test_clustered_invacuo_frequencies_converge_at_second_order_to_the_uniform_l
     for c in (0.0, 1.0):
         lam = []
         for nc in (16, 32, 64):
-            mem = Membrane.from_case(Case(bc="FFFF", R1=R1, T0=T0, n_chord=nc, n_span=16,
-                                          chord_clustering=c))
+            mem = Membrane.from_case(Case(bc="FFFF", R1=R1, T0=T0, n_chord=nc, n_span=16, chord_clustering=c))
             z = mem.free_mask("FFFF", inplane=False).reshape(-1)
             K = mem.stiffness(mem.reference())[z][:, z].toarray()
             M = R1 * np.repeat(mem.lumped_area.reshape(-1), 3)[z]
@@ -137,8 +137,18 @@ def test_clustered_invacuo_frequencies_converge_at_second_order_to_the_uniform_l
 
 @pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
 def test_assembled_map_equals_the_actual_step_on_clustered_nodes(bc):
-    c = Case(bc=bc, R1=1.0, T0=0.3, n_chord=6, n_span=6, ic="symmetric", sigma=1e-5,
-             t_end=40.0, output_every=1, chord_clustering=1.0)
+    c = Case(
+        bc=bc,
+        R1=1.0,
+        T0=0.3,
+        n_chord=6,
+        n_span=6,
+        ic="symmetric",
+        sigma=1e-5,
+        t_end=40.0,
+        output_every=1,
+        chord_clustering=1.0,
+    )
     sm, ls = StepMap(c), LinearStep(c)
     x = np.random.default_rng(1).standard_normal(sm.n)
     y_ref, y = sm.apply(x), ls.apply(x)
@@ -148,16 +158,27 @@ def test_assembled_map_equals_the_actual_step_on_clustered_nodes(bc):
 def test_clustering_brings_the_coarse_threshold_to_the_converged_one():
     # measured (benchmarks/clustering.jsonl), 8 x 16, converged 0.5256 / 0.8417: uniform
     # 0.53911 (+2.57 %) / 0.84834 (+0.79 %); c = 0.5: 0.52840 (+0.53 %) / 0.83896 (-0.33 %)
-    got = {bc: divergence_threshold(Case(bc=bc, R1=1.0, T0=0.5, n_chord=8, n_span=16,
-                                         chord_clustering=0.5))[0] for bc in ("FFFF", "FRFR")}
+    got = {
+        bc: divergence_threshold(Case(bc=bc, R1=1.0, T0=0.5, n_chord=8, n_span=16, chord_clustering=0.5))[0]
+        for bc in ("FFFF", "FRFR")
+    }
     print("T0* at 8 x 16, c = 0.5:", got)
     assert got["FFFF"] == pytest.approx(0.52840, rel=2e-4)
     assert got["FRFR"] == pytest.approx(0.83896, rel=2e-4)
 
 
 def test_a_clustered_run_keeps_the_spanwise_symmetry_to_round_off():
-    c = Case(bc="FFFF", R1=1.0, T0=0.3, n_chord=8, n_span=8, ic="symmetric", sigma=1e-3,
-             t_end=3.0, chord_clustering=1.0)
+    c = Case(
+        bc="FFFF",
+        R1=1.0,
+        T0=0.3,
+        n_chord=8,
+        n_span=8,
+        ic="symmetric",
+        sigma=1e-3,
+        t_end=3.0,
+        chord_clustering=1.0,
+    )
     ds = simulate(c)
     assert ds.attrs["status"] == "ok"
     z = ds["r"].values[..., 2]
@@ -170,8 +191,18 @@ def test_a_clustered_runs_diagnostics_integrate_on_its_own_nodes():
     # (clustered) nodes, as diagnostics.series computes them from the stored trajectory
     from solver.diagnostics import series
 
-    c = Case(bc="FFFF", R1=1.0, T0=0.3, n_chord=8, n_span=8, ic="skewed", t_end=1.0,
-             output_every=4, chord_clustering=1.0, asymmetry_seed=1e-3)
+    c = Case(
+        bc="FFFF",
+        R1=1.0,
+        T0=0.3,
+        n_chord=8,
+        n_span=8,
+        ic="skewed",
+        t_end=1.0,
+        output_every=4,
+        chord_clustering=1.0,
+        asymmetry_seed=1e-3,
+    )
     ds = simulate(c)
     zcen, zasy, zc = series(ds["r"].values[..., 2], ds["alpha1"].values, ds["alpha2"].values)
     np.testing.assert_allclose(ds["z_asymm"].values, zasy, rtol=1e-6)  # r is stored in float32
@@ -208,8 +239,9 @@ def test_bending_on_clustered_nodes_converges_like_the_uniform_lattice():
     for c in (0.0, 1.0):
         lam = []
         for nc in (16, 32, 64):
-            mem = Membrane.from_case(Case(bc="FFFF", R1=R1, T0=T0, n_chord=nc, n_span=32,
-                                          bending=D, chord_clustering=c))
+            mem = Membrane.from_case(
+                Case(bc="FFFF", R1=R1, T0=T0, n_chord=nc, n_span=32, bending=D, chord_clustering=c)
+            )
             z = mem.free_mask("FFFF", inplane=False).reshape(-1)
             K = mem.stiffness(mem.reference())[z][:, z].toarray()
             M = R1 * np.repeat(mem.lumped_area.reshape(-1), 3)[z]

@@ -38,8 +38,19 @@ def fit_rate(ds, t0=5.0, t1=None):
 
 
 def small(bc, **kw):
-    base = dict(bc=bc, R1=1.0, T0=0.3, n_chord=8, n_span=8, chi=1.0, ic="symmetric",
-                sigma=1e-5, stop="growth_measured", t_end=60.0, output_every=4)
+    base = dict(
+        bc=bc,
+        R1=1.0,
+        T0=0.3,
+        n_chord=8,
+        n_span=8,
+        chi=1.0,
+        ic="symmetric",
+        sigma=1e-5,
+        stop="growth_measured",
+        t_end=60.0,
+        output_every=4,
+    )
     base.update(kw)
     return Case(**base)
 
@@ -92,8 +103,10 @@ def test_decay_above_the_flutter_boundary(thresholds, bc, R1):
 
 def test_growth_rate_independent_of_nu_and_R3():
     # linear theory: the flat-state z problem involves only T0 (not nu, not R3)
-    rates = [fit_rate(simulate(linear_phase(nu=nu, R3=R3)), 8.0, 18.0)
-             for nu, R3 in ((0.0, 1.0), (0.5, 1.0), (0.0, 4.0))]
+    rates = [
+        fit_rate(simulate(linear_phase(nu=nu, R3=R3)), 8.0, 18.0)
+        for nu, R3 in ((0.0, 1.0), (0.5, 1.0), (0.0, 4.0))
+    ]
     print("rates", rates)
     # measured agreement 1e-8: the in-plane coupling enters at second order in the amplitude
     np.testing.assert_allclose(rates[1:], rates[0], rtol=1e-6)
@@ -120,8 +133,19 @@ def test_steady_symmetric_single_hump_ffff():
     # up-down from this start at every resolution tried, to a periodic state, although its own
     # (more accurate) hump is a stable state: an open disagreement with the paper
     # (docs/fidelity.md, "The bound vortex where it is"; benchmarks/fig2_schemes.py)
-    c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric",
-             n_chord=14, n_span=14, t_end=90.0, output_every=10, panel_scheme="cubic_te")
+    c = Case(
+        bc="FFFF",
+        R1=10**-0.5,
+        T0=10**-0.5,
+        nu=0.0,
+        chi=1.0,
+        ic="symmetric",
+        n_chord=14,
+        n_span=14,
+        t_end=90.0,
+        output_every=10,
+        panel_scheme="cubic_te",
+    )
     ds = simulate(c)
     assert ds.attrs["status"] == "ok"
     late = ds.sel(t=slice(75, None))
@@ -142,8 +166,10 @@ def test_steady_symmetric_single_hump_ffff():
     assert classify(ds)["long_time"] == "steady"
 
 
-@pytest.mark.parametrize("kw,bound", [(dict(R1=0.01, T0=0.5), 6.0), (dict(R1=100.0, T0=0.5), 3.0),
-                                      (dict(R1=1.0, T0=0.45, sigma=0.05), 7.5)])
+@pytest.mark.parametrize(
+    "kw,bound",
+    [(dict(R1=0.01, T0=0.5), 6.0), (dict(R1=100.0, T0=0.5), 3.0), (dict(R1=1.0, T0=0.45, sigma=0.05), 7.5)],
+)
 def test_nonlinear_solve_does_not_stall_at_extremes(kw, bound):
     c = Case(bc="FFFF", ic="symmetric", n_chord=8, n_span=8, t_end=20.0, output_every=10, **kw)
     ds = simulate(c)
@@ -154,12 +180,11 @@ def test_nonlinear_solve_does_not_stall_at_extremes(kw, bound):
 
 
 def test_prescribed_kinematics_through_simulate(tmp_path):
-    c = Case(membrane="prescribed", chi=1.0, n_chord=4, n_span=8, dt=0.1, t_end=6.0,
-             alpha_deg=5.0)
+    c = Case(membrane="prescribed", chi=1.0, n_chord=4, n_span=8, dt=0.1, t_end=6.0, alpha_deg=5.0)
     ds = simulate(c, store=tmp_path / "p.zarr")
     assert ds.attrs["status"] == "ok" and "cl" in ds
-    from solver.fluid.prescribed import flat_plate
     from solver.fluid.lattice import VortexLattice
+    from solver.fluid.prescribed import flat_plate
 
     steady = VortexLattice.from_case(c).solve_steady(flat_plate(c).r(0.0)).cl
     ratio = float(ds.cl.values[-1]) / steady
@@ -174,8 +199,17 @@ def test_skewed_ic_reaches_the_same_steady_state():
     # lattice, whose symmetric start settles on the hump, previous test)
     out = {}
     for ic in ("symmetric", "skewed"):
-        c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, ic=ic, n_chord=14, n_span=14,
-                 t_end=400.0, output_every=20, panel_scheme="cubic_te")
+        c = Case(
+            bc="FFFF",
+            R1=10**-0.5,
+            T0=10**-0.5,
+            ic=ic,
+            n_chord=14,
+            n_span=14,
+            t_end=400.0,
+            output_every=20,
+            panel_scheme="cubic_te",
+        )
         out[ic] = simulate(c)
     a, b = (out[k].z_center.values[-1] for k in ("symmetric", "skewed"))
     # the same state up to the reflection z -> -z (a symmetry of the problem); measured
@@ -185,8 +219,9 @@ def test_skewed_ic_reaches_the_same_steady_state():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("scheme, max_err, side", [("split_te", 0.01, 1), ("cubic_te", 0.015, -1),
-                                                   ("cubic", 0.01, -1)])
+@pytest.mark.parametrize(
+    "scheme, max_err, side", [("split_te", 0.01, 1), ("cubic_te", 0.015, -1), ("cubic", 0.01, -1)]
+)
 def test_threshold_converges_under_refinement(scheme, max_err, side):
     # uniform nodes (the measured values below; the default clustered lattice: next test)
     # measured (n x n panels, n = 10, 16, 20): split_te 0.53502, 0.52978, 0.52835,
@@ -194,14 +229,17 @@ def test_threshold_converges_under_refinement(scheme, max_err, side):
     # docs/fidelity.md); default cubic_te 0.48493, 0.51333, 0.51899, order 2.39, -1.26 % (from below);
     # one-sided cubic 0.50895, 0.51933, 0.52210, order 1.61, -0.67 % (bilinear: 0.3226, 0.4480,
     # 0.4757, order 2.1, 9 % low)
-    vals = [divergence_threshold(small("FFFF", n_chord=n, n_span=n, panel_scheme=scheme,
-                                       chord_clustering=0.0))[0]
-            for n in (10, 16, 20)]
+    vals = [
+        divergence_threshold(small("FFFF", n_chord=n, n_span=n, panel_scheme=scheme, chord_clustering=0.0))[0]
+        for n in (10, 16, 20)
+    ]
     d = np.diff(vals)
     # unequal ratios 10 -> 16 -> 20: solve (16^-p - 10^-p)/(20^-p - 16^-p) = d0/d1 for p
     from scipy.optimize import brentq
 
-    f = lambda p: (10.0**-p - 16.0**-p) / (16.0**-p - 20.0**-p) - d[0] / d[1]
+    def f(p):
+        return (10.0**-p - 16.0**-p) / (16.0**-p - 20.0**-p) - d[0] / d[1]
+
     order = brentq(f, 0.2, 5.0)
     print(scheme, "FFFF thresholds", vals, "order", order)
     assert 1.4 < order < 2.6
@@ -239,8 +277,19 @@ def test_growth_rate_converges_under_panel_refinement():
     ns = (12, 16, 20, 24)
     rates = []
     for n in ns:
-        c = Case(bc="FRFR", R1=0.1, T0=0.6, n_chord=n, n_span=n, ic="symmetric", sigma=1e-5,
-                 t_end=60.0, stop="growth_measured", stop_growth=1000.0, output_every=4)
+        c = Case(
+            bc="FRFR",
+            R1=0.1,
+            T0=0.6,
+            n_chord=n,
+            n_span=n,
+            ic="symmetric",
+            sigma=1e-5,
+            t_end=60.0,
+            stop="growth_measured",
+            stop_growth=1000.0,
+            output_every=4,
+        )
         rates.append(classify(simulate(c))["growth_rate"])
     d = np.diff(rates)
     print("rates", rates)
@@ -255,12 +304,16 @@ def test_growth_rate_converges_under_panel_refinement():
 # instead of 4 iterations at this state); split_te 0.043 (uniform nodes: 0.0076, 0.20, 0.030;
 # split_te 0.036 before the convective load moved to the bound vortex's own line, normal and
 # q1); split_ring 0.037 (its unsteady load on the rings' areas); bounds twice the measured
-@pytest.mark.parametrize("pressure,scheme,bound", [("bernoulli", "cubic_te", 0.037),
-                                                   ("te_zero", "cubic_te", 0.4),
-                                                   ("bernoulli", "split_te", 0.09),
-                                                   ("bernoulli", "split_ring", 0.075)])
-def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme,
-                                                                              bound):
+@pytest.mark.parametrize(
+    "pressure,scheme,bound",
+    [
+        ("bernoulli", "cubic_te", 0.037),
+        ("te_zero", "cubic_te", 0.4),
+        ("bernoulli", "split_te", 0.09),
+        ("bernoulli", "split_ring", 0.075),
+    ],
+)
+def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pressure, scheme, bound):
     # The initial Jacobian (membrane stiffness + the fluid's frozen-geometry linearization, incl.
     # the follower load and the turning of the normal in n . Q) against a finite-difference
     # Jacobian of the full coupled residual at a large-deflection state (max|z| = 0.17, t <= 15;
@@ -272,8 +325,18 @@ def test_quasi_newton_jacobian_at_large_deflection_matches_finite_differences(pr
     from solver.simulation import _Run
     from solver.stepper import fd_weights
 
-    c = Case(R1=10**-0.5, T0=0.41, bc="FFFF", ic="symmetric", sigma=0.05, n_chord=8, n_span=8,
-             t_end=40.0, pressure=pressure, panel_scheme=scheme)
+    c = Case(
+        R1=10**-0.5,
+        T0=0.41,
+        bc="FFFF",
+        ic="symmetric",
+        sigma=0.05,
+        n_chord=8,
+        n_span=8,
+        t_end=40.0,
+        pressure=pressure,
+        panel_scheme=scheme,
+    )
     I = _Run(c, None).integ
     I.start()
     while I.t < 15.0 and np.max(np.abs(I.u[0][I.z_dofs])) < 0.17:  # te_zero grows faster
@@ -314,9 +377,12 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     base = dict(R1=0.3, T0=0.45, sigma=1e-3, stop="t_end", t_end=12.0, tol=1e-8)
     exact = dict(fluid_update="iterate", wake_coarsening=0.0)
     zc = {}
-    for name, kw in [("exact", exact), ("per_step", dict(exact, fluid_update="per_step")),
-                     ("coarsened", dict(fluid_update="per_step")),
-                     ("half_dt", dict(exact, fluid_update="per_step", dt=0.025, output_every=8))]:
+    for name, kw in [
+        ("exact", exact),
+        ("per_step", dict(exact, fluid_update="per_step")),
+        ("coarsened", dict(fluid_update="per_step")),
+        ("half_dt", dict(exact, fluid_update="per_step", dt=0.025, output_every=8)),
+    ]:
         ds = simulate(small("FFFF", **base, **kw))
         assert ds.attrs["status"] == "ok"
         zc[name] = float(ds.z_center[-1])
@@ -326,8 +392,9 @@ def test_per_step_fluid_update_and_wake_coarsening_errors_are_below_the_dt_error
     assert rel["per_step"] < 1e-4 * rel["half_dt"]  # measured ratio 4.3e-5 (order 4: 3.5e-7)
     assert rel["coarsened"] < 0.1 * rel["half_dt"]  # measured ratio 0.0058
     loose = {**base, "tol": 1e-4}
-    zc_loose = float(simulate(small("FFFF", **loose, fluid_update="per_step",
-                                    wake_coarsening=0.0)).z_center[-1])
+    zc_loose = float(
+        simulate(small("FFFF", **loose, fluid_update="per_step", wake_coarsening=0.0)).z_center[-1]
+    )
     assert abs(zc_loose / zc["exact"] - 1) < 3e-5  # measured 1.44e-5 (order 4: 6.0e-6)
 
 
@@ -371,8 +438,7 @@ def test_large_deflection_jacobian_on_the_free_dofs_is_the_full_one_restricted()
     from solver.fluid import jacobians
 
     for scheme in ("split_te", "cubic_te"):
-        I = _started(small("FFFF", R1=0.3, T0=0.3, sigma=0.05, t_end=20.0, panel_scheme=scheme),
-                     1.0)
+        I = _started(small("FFFF", R1=0.3, T0=0.3, sigma=0.05, t_end=20.0, panel_scheme=scheme), 1.0)
         args = (I.fluid, I.r_of(I.u[0]), I.last_ev, I.dt, 1.0)
         ref = jacobians.jacobian(*args)[np.ix_(I.free, I.free)]
         sub = jacobians.jacobian(*args, dofs=I.free)

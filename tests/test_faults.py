@@ -4,11 +4,11 @@ import os
 from pathlib import Path
 
 import pytest
+from synthetic import synthetic_simulate
+from test_workflow import snakemake
 
 from solver import Case
-from synthetic import synthetic_simulate
 from solver.store import quarantine_store, verify_store
-from test_workflow import snakemake
 
 CASE = Case(R1=0.1, T0=0.2, n_chord=4, n_span=4, t_end=10.0, output_every=2)
 
@@ -36,8 +36,11 @@ def test_missing_metadata_is_detected(store):
 
 
 def test_damaged_chunk_is_detected_by_the_deep_check(store):
-    chunks = [f for f in (store / "r").rglob("*") if f.is_file() and not f.name.startswith(".")
-              and f.name != "zarr.json"]
+    chunks = [
+        f
+        for f in (store / "r").rglob("*")
+        if f.is_file() and not f.name.startswith(".") and f.name != "zarr.json"
+    ]
     assert chunks
     chunks[0].write_bytes(b"garbage")
     assert "unreadable" in verify_store(store, CASE.run_id, deep=True)
@@ -76,25 +79,42 @@ def test_killed_workflow_restarts_without_redoing_finished_runs(tmp_path):
     import sys
     import time
 
-    from test_workflow import SNAKEFILE
     import yaml
+    from test_workflow import SNAKEFILE
 
     cfg = {
-        "defaults": {"n_chord": 4, "n_span": 4, "t_end": 40.0, "output_every": 10,
-                     "checkpoint_every": 200},
-        "scenes": {"z": {"kind": "zcenter_mosaic", "fixed": {"ic": "symmetric"},
-                         "axes": {"R1": [0.1, 1.0], "T0": [0.1, 0.2]}}},
+        "defaults": {"n_chord": 4, "n_span": 4, "t_end": 40.0, "output_every": 10, "checkpoint_every": 200},
+        "scenes": {
+            "z": {
+                "kind": "zcenter_mosaic",
+                "fixed": {"ic": "symmetric"},
+                "axes": {"R1": [0.1, 1.0], "T0": [0.1, 0.2]},
+            }
+        },
     }
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "--directory", str(tmp_path),
-           "--configfile", str(tmp_path / "config.yaml"), "--cores", "1"]
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         start_new_session=True)
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(SNAKEFILE),
+        "--directory",
+        str(tmp_path),
+        "--configfile",
+        str(tmp_path / "config.yaml"),
+        "--cores",
+        "1",
+    ]
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     runs = tmp_path / "results" / "runs"
     deadline = time.time() + 300
     while time.time() < deadline and p.poll() is None:
-        if runs.is_dir() and list(runs.glob("*.zarr")) and list(runs.glob("*.partial-*")) + list(
-                runs.glob("*.ckpt")):
+        if (
+            runs.is_dir()
+            and list(runs.glob("*.zarr"))
+            and list(runs.glob("*.partial-*")) + list(runs.glob("*.ckpt"))
+        ):
             break
         time.sleep(0.05)
     assert p.poll() is None, "the workflow finished before it could be killed"

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
+from synthetic import synthetic_dataset  # noqa: E402
 
 from solver.store import write_store  # noqa: E402
 from solver.study.figures import (  # noqa: E402
@@ -26,7 +27,6 @@ from solver.study.figures import (  # noqa: E402
 )
 from solver.study.outcomes import classify  # noqa: E402
 from solver.study.scenes import Sweep  # noqa: E402
-from synthetic import synthetic_dataset  # noqa: E402
 
 DEFAULTS = {"n_chord": 4, "n_span": 4, "t_end": 20.0, "output_every": 4}  # 51 stored times
 GRID = {"R1": [0.1, 1.0], "T0": [0.3, 0.5]}
@@ -35,11 +35,23 @@ SCENES = {
     "zasymm": {"kind": "zasymm_mosaic", "axes": {**GRID, "ic": ["skewed", "symmetric"]}},
     "zasymm_one": {"kind": "zasymm_mosaic", "fixed": {"ic": "symmetric"}, "axes": GRID},
     "zcenter": {"kind": "zcenter_mosaic", "fixed": {"ic": "skewed"}, "axes": GRID},
-    "detail": {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.3}], "axes": {"ic": ["skewed", "symmetric"]},
-               "plot": {"n_snapshots": 3, "n_overlay": 4, "colour_windows": 2}},
-    "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.3}, "axes": {"ic": ["skewed", "symmetric"]},
-           "plot": {"times": [0.0, 5.0, 10.0]}},
-    "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], **GRID}, "plot": {"method": "time_domain"}},
+    "detail": {
+        "kind": "detail",
+        "points": [{"R1": 0.1, "T0": 0.3}],
+        "axes": {"ic": ["skewed", "symmetric"]},
+        "plot": {"n_snapshots": 3, "n_overlay": 4, "colour_windows": 2},
+    },
+    "ic": {
+        "kind": "ic_comparison",
+        "fixed": {"R1": 0.1, "T0": 0.3},
+        "axes": {"ic": ["skewed", "symmetric"]},
+        "plot": {"times": [0.0, 5.0, 10.0]},
+    },
+    "stability": {
+        "kind": "stability_map",
+        "axes": {"bc": ["FFFF"], **GRID},
+        "plot": {"method": "time_domain"},
+    },
 }
 CONFIG = {"defaults": DEFAULTS, "scenes": SCENES}
 FAILED = {"R1": 1.0, "T0": 0.5, "ic": "skewed"}  # this run stops early: blank cells with its status
@@ -71,8 +83,13 @@ def study(tmp_path_factory):
         failed = all(getattr(case, k) == v for k, v in FAILED.items())
         if failed:
             t = t[: len(t) // 3]
-        ds = synthetic_dataset(case, zfunc(case), t=t, status="not_converged" if failed else "ok",
-                               stop_reason="failed" if failed else "t_end")
+        ds = synthetic_dataset(
+            case,
+            zfunc(case),
+            t=t,
+            status="not_converged" if failed else "ok",
+            stop_reason="failed" if failed else "t_end",
+        )
         path = str(wd / f"{rid}.zarr")
         write_store(ds, path)
         rows.append(classify(path))
@@ -90,7 +107,9 @@ def texts(fig):
 
 
 def lines(fig, gid_prefix):
-    return [ln for ln in fig.findobj(matplotlib.lines.Line2D) if str(ln.get_gid() or "").startswith(gid_prefix)]
+    return [
+        ln for ln in fig.findobj(matplotlib.lines.Line2D) if str(ln.get_gid() or "").startswith(gid_prefix)
+    ]
 
 
 def same_colour(a, b):
@@ -116,7 +135,9 @@ def test_zasymm_mosaic_pairs_colours_and_hash_marks(study, tmp_path):
     for level, col in ((-7, "green"), (0, "orange")):
         marks = lines(fig, f"hash:{level}")
         assert len(marks) == 4 and all(same_colour(m.get_color(), col) for m in marks)
-        assert all(np.allclose(m.get_ydata(), level) and min(m.get_xdata()) < 0 < max(m.get_xdata()) for m in marks)
+        assert all(
+            np.allclose(m.get_ydata(), level) and min(m.get_xdata()) < 0 < max(m.get_xdata()) for m in marks
+        )
     axes = [ax for ax in fig.axes if ax.lines]
     lo, hi = axes[0].get_ylim()
     assert lo < -7 and hi > 0 and all(ax.get_ylim() == (lo, hi) for ax in axes)  # one scale
@@ -243,11 +264,16 @@ def test_seed_switch_figure_reads_the_seed_table(tmp_path):
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     md = tmp_path / "SEED.md"
-    md.write_text("# t\n\ntext\n\n| switch time | asymmetry_seed | z_center(120) |\n|---|---|---|\n"
-                  "| 30.4 | 0 (round-off) | \u22120.32 |\n| 12.4 | 1e-4 | +0.32 |\n\nafter\n| x |\n",
-                  encoding="utf-8")
+    md.write_text(
+        "# t\n\ntext\n\n| switch time | asymmetry_seed | z_center(120) |\n|---|---|---|\n"
+        "| 30.4 | 0 (round-off) | \u22120.32 |\n| 12.4 | 1e-4 | +0.32 |\n\nafter\n| x |\n",
+        encoding="utf-8",
+    )
     rows = mod.read_table(md)
-    assert [(r["seed"], r["switch"], r["z_center_end"]) for r in rows] == [(0.0, 30.4, -0.32), (1e-4, 12.4, 0.32)]
+    assert [(r["seed"], r["switch"], r["z_center_end"]) for r in rows] == [
+        (0.0, 30.4, -0.32),
+        (1e-4, 12.4, 0.32),
+    ]
     out = mod.draw(rows, tmp_path / "seed.png")
     assert_not_blank(out)
     real = mod.read_table(path.parent / "SEED.md")  # the committed table parses

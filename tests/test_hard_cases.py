@@ -80,15 +80,15 @@ def test_a_compression_is_recorded_and_the_run_goes_on(name):
 
 @pytest.mark.parametrize("name", sorted(COMPRESSED))
 def test_on_compression_stop_ends_the_run_at_the_first_compressed_step(name):
-    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, **COMPRESSING,
-                       on_compression="stop"))
+    ds = simulate(Case(**{**BASE, **FAMILIES[name]}, **COMPRESSING, on_compression="stop"))
     assert ds.attrs["status"] == "compressed" and "ill-posed" in ds.attrs["reason"]
     assert ds.attrs["t_reached"] == pytest.approx(COMPRESSED[name], abs=0.2)
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=() if n == "fig9_lower_right" else pytest.mark.slow)
-    for n in sorted(FAMILIES)])
+@pytest.mark.parametrize(
+    "name",
+    [pytest.param(n, marks=() if n == "fig9_lower_right" else pytest.mark.slow) for n in sorted(FAMILIES)],
+)
 def test_hard_case_converges_under_dt_halving(name):
     # the light membrane (R1 = 1e-2) with split_te is asymptotic only from dt = 0.025: measured
     # zmax differences 0.0172, 0.0138, 0.0081 (ratios 0.80, 0.59) and z_center 0.032, 0.020, 0.013
@@ -97,8 +97,7 @@ def test_hard_case_converges_under_dt_halving(name):
     runs = []
     for k in range(3):
         dt = dt0 / 2**k
-        ds = simulate(Case(**{**BASE, **FAMILIES[name], "dt": dt,
-                              "output_every": int(round(0.25 / dt))}))
+        ds = simulate(Case(**{**BASE, **FAMILIES[name], "dt": dt, "output_every": int(round(0.25 / dt))}))
         assert ds.attrs["status"] == "ok", ds.attrs["reason"]
         runs.append(ds)
     np.testing.assert_allclose(runs[2].t.values, runs[0].t.values)

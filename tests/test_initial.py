@@ -28,6 +28,7 @@ def test_seed_breaks_mirror_and_rotation_symmetry(ic):
         assert np.abs(d - d[:, ::-1]).max() > 0.3e-6 and np.abs(d + d[:, ::-1]).max() > 0.3e-6
         assert (d[0] == 0).all() and (d[-1] == 0).all() and (d[:, 0] == 0).all() and (d[:, -1] == 0).all()
 
+
 def test_seed_zero_is_the_default_and_keeps_the_run_id():
     assert Case(**BASE).replace(asymmetry_seed=0.0).run_id == Case(**BASE).run_id
     with pytest.raises(ValueError, match="asymmetry_seed"):

@@ -36,13 +36,24 @@ ANISO = (10**-0.3, 10**-0.75)
 G = 1.0 / math.sqrt(3.0)
 
 
-def membrane(strain="green_lagrange", nu=0.3, T=ANISO, R3=1.0, chi=1.3, nc=5, ns=7, bc="FFFF",
-             bending=0.0):
+def membrane(strain="green_lagrange", nu=0.3, T=ANISO, R3=1.0, chi=1.3, nc=5, ns=7, bc="FFFF", bending=0.0):
     # uniform nodes (chord_clustering 0): the tensor-product lattice whose discrete modes are
     # the sampled analytic ones and whose Gauss strains the helpers below rebuild with one h1;
     # the same properties on clustered nodes (the Case default) are tests/test_clustering.py's
-    case = Case(bc=bc, R1=1.0, R3=R3, T0c=T[0], T0s=T[1], nu=nu, chi=chi, n_chord=nc,
-                n_span=ns, strain=strain, bending=bending, chord_clustering=0.0)
+    case = Case(
+        bc=bc,
+        R1=1.0,
+        R3=R3,
+        T0c=T[0],
+        T0s=T[1],
+        nu=nu,
+        chi=chi,
+        n_chord=nc,
+        n_span=ns,
+        strain=strain,
+        bending=bending,
+        chord_clustering=0.0,
+    )
     return Membrane.from_case(case), case
 
 
@@ -70,8 +81,9 @@ def gauss_strains(mem, r):
         for eta in (-G, G):
             g1 = ((1 - eta) / 2 * (r10 - r00) + (1 + eta) / 2 * (r11 - r01)) / h1
             g2 = ((1 - xi) / 2 * (r01 - r00) + (1 + xi) / 2 * (r11 - r10)) / h2
-            out.append((0.5 * ((g1 * g1).sum(-1) - ab1), 0.5 * ((g2 * g2).sum(-1) - ab2),
-                        0.5 * (g1 * g2).sum(-1)))
+            out.append(
+                (0.5 * ((g1 * g1).sum(-1) - ab1), 0.5 * ((g2 * g2).sum(-1) - ab2), 0.5 * (g1 * g2).sum(-1))
+            )
     e = np.array(out)  # (4 gauss points, 3 components, cells...)
     return e[:, 0], e[:, 1], e[:, 2], h1 * h2 / 4
 
@@ -103,8 +115,11 @@ def test_energy_matches_paper_formula(strain):
     e11, e22, e12, wq = gauss_strains(mem, r)
     A, B, C = material(mem)
     nu, Eh = case.nu, case.R3
-    ws = Eh / (2 * (1 + nu)) * (1 / (1 - nu) * (A * e11**2 + B * e22**2)
-                                 + C * (2 * nu / (1 - nu) * e11 * e22 + 2 * e12**2))
+    ws = (
+        Eh
+        / (2 * (1 + nu))
+        * (1 / (1 - nu) * (A * e11**2 + B * e22**2) + C * (2 * nu / (1 - nu) * e11 * e22 + 2 * e12**2))
+    )
     W = wq * ws.sum()
     assert abs(mem.energy(r) - W) <= 64 * U * wq * np.abs(ws).sum()
 
@@ -126,7 +141,7 @@ def fd_columns(fun, x, eps):
     for n in range(x.size):
         e = np.zeros_like(x)
         e[n] = 1.0
-        cols.append(richardson(lambda t: fun(x + t * e), eps))
+        cols.append(richardson(lambda t, e=e: fun(x + t * e), eps))
     return np.array(cols).T
 
 
@@ -137,8 +152,10 @@ def check_against_fd(fun, x, exact, label):
     fd1, fd2 = fd_columns(fun, x, 1e-2), fd_columns(fun, x, 0.6e-2)
     floor = np.abs(fd1 - fd2).max()
     err = max(np.abs(fd1 - exact).max(), np.abs(fd2 - exact).max())
-    print(f"\n{label}: max|FD - exact| = {err:.2e}, round-off floor {floor:.2e}, "
-          f"max|exact| = {np.abs(exact).max():.2e}")
+    print(
+        f"\n{label}: max|FD - exact| = {err:.2e}, round-off floor {floor:.2e}, "
+        f"max|exact| = {np.abs(exact).max():.2e}"
+    )
     assert err <= 4 * floor
     assert floor <= 1e-11 * np.abs(exact).max()  # the floor itself is round-off sized
     return fd1
@@ -164,8 +181,7 @@ def test_stiffness_is_force_jacobian_and_symmetric(strain, nu):
     assert np.array_equal(K.toarray(), mem.stiffness(r).toarray())
     Kd = K.toarray()
     assert np.array_equal(Kd, Kd.T)  # exactly symmetric by construction
-    J = check_against_fd(lambda x: -mem.force(x).reshape(-1), r.reshape(-1), Kd,
-                         f"{strain} nu={nu} Jacobian")
+    J = check_against_fd(lambda x: -mem.force(x).reshape(-1), r.reshape(-1), Kd, f"{strain} nu={nu} Jacobian")
     # entries outside the sparsity pattern are zero (to the same floor)
     assert np.abs(J[Kd == 0]).max() <= 1e-11 * np.abs(Kd).max()
 
@@ -301,8 +317,10 @@ def test_invacuo_convergence_order(bc, chi, T):
         keep = [i for i, (_, m, n) in enumerate(modes) if direction == "chord" or n > 0]
         d1, d2 = np.abs(lams[0] - lams[1])[keep], np.abs(lams[1] - lams[2])[keep]
         orders[direction] = np.log2(d1 / d2)
-        print(f"\n{bc} chi={chi} T={T} {direction}: modes "
-              f"{[modes[i][1:] for i in keep]} orders {np.round(orders[direction], 3)}")
+        print(
+            f"\n{bc} chi={chi} T={T} {direction}: modes "
+            f"{[modes[i][1:] for i in keep]} orders {np.round(orders[direction], 3)}"
+        )
     for p in orders.values():
         assert np.all((1.9 <= p) & (p <= 2.1))
 
@@ -337,7 +355,7 @@ def test_bending_force_and_stiffness_are_the_energy_derivatives():
     plain, _ = membrane()
     r = large_state(plain, seed=3)
     bent, _ = membrane(bending=0.05)
-    d = (bent.force(r) - plain.force(r))
+    d = bent.force(r) - plain.force(r)
     assert np.all(d[..., :2] == 0) and np.abs(d[..., 2]).max() > 0
     assert np.array_equal(membrane(bending=0.0)[0].force(r), plain.force(r))
     with pytest.raises(ValueError, match="bending"):
@@ -412,7 +430,7 @@ def test_energy_nonnegative_and_zero_only_without_strain(strain, nu):
         assert np.abs([e11, e22, e12]).max() <= emax
         assert 0.0 <= mem.energy(s) <= W_bound
     rng = np.random.default_rng(5)
-    for k in range(20):
+    for _ in range(20):
         amp = 10.0 ** rng.uniform(-4, 0)
         s = r0 + amp * mem.h1.min() * rng.standard_normal(r0.shape)
         e11, e22, e12, wq = gauss_strains(mem, s)

@@ -5,12 +5,12 @@ import math
 
 import numpy as np
 import pytest
+from synthetic import synthetic_dataset, synthetic_simulate
 
-from solver.study import outcomes as O
 from solver.case import Case
 from solver.diagnostics import series
 from solver.store import error_dataset
-from synthetic import synthetic_dataset, synthetic_simulate
+from solver.study import outcomes as O
 
 CASE = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, t_end=200.0, output_every=4)
 
@@ -58,7 +58,9 @@ def test_stable_decay_rate_and_frequency():
 
 
 def test_stable_decay_into_noise_floor():
-    f = noisy(lambda t, a1, a2: 1e-3 * np.exp(-0.1 * t) * np.cos(2 * np.pi * 0.1 * t) * hump(a1, a2), absn=1e-10)
+    f = noisy(
+        lambda t, a1, a2: 1e-3 * np.exp(-0.1 * t) * np.cos(2 * np.pi * 0.1 * t) * hump(a1, a2), absn=1e-10
+    )
     row = classify(f)
     assert row["stability"] == "stable"
     assert row["growth_rate"] == pytest.approx(-0.1, rel=0.05)
@@ -166,14 +168,18 @@ def test_periodic_travelling_wave(rel):
 
 
 def test_travelling_wave_negative_direction():
-    row = classify(lambda t, a1, a2: sat(t) * (hump(a1, a2) + 0.3 * np.sin(np.pi * a2 + 2 * np.pi * 0.1 * t) * chord(a1)))
+    row = classify(
+        lambda t, a1, a2: sat(t) * (hump(a1, a2) + 0.3 * np.sin(np.pi * a2 + 2 * np.pi * 0.1 * t) * chord(a1))
+    )
     assert row["waves"] == "travelling"
     assert row["wave_direction"] == "-"
 
 
 def test_inward_travelling_waves_are_symmetric():
     def f(t, a1, a2):
-        return sat(t) * (hump(a1, a2) + 0.3 * np.sin(2 * np.pi * np.abs(a2) + 2 * np.pi * 0.1 * t) * chord(a1))
+        return sat(t) * (
+            hump(a1, a2) + 0.3 * np.sin(2 * np.pi * np.abs(a2) + 2 * np.pi * 0.1 * t) * chord(a1)
+        )
 
     row = classify(f, case=CASE.replace(n_span=16))
     assert row["waves"] == "travelling"
@@ -197,7 +203,9 @@ def test_standing_wave(rel):
 
 def test_standing_wave_four_nodes():
     def f(t, a1, a2):
-        return sat(t) * (hump(a1, a2) + 0.3 * np.cos(2 * np.pi * a2) * np.cos(2 * np.pi * 0.1 * t) * chord(a1))
+        return sat(t) * (
+            hump(a1, a2) + 0.3 * np.cos(2 * np.pi * a2) * np.cos(2 * np.pi * 0.1 * t) * chord(a1)
+        )
 
     row = classify(f, case=CASE.replace(n_span=16))
     assert row["waves"] == "standing"
@@ -214,12 +222,18 @@ def test_in_phase_oscillation():
 @pytest.mark.parametrize("rel", [0.0, 0.01])
 def test_nonperiodic_quasiperiodic(rel):
     def f(t, a1, a2):
-        return sat(t) * hump(a1, a2) * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t) + 0.3 * np.sin(2 * np.pi * 0.1 * math.sqrt(5) * t))
+        return (
+            sat(t)
+            * hump(a1, a2)
+            * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t) + 0.3 * np.sin(2 * np.pi * 0.1 * math.sqrt(5) * t))
+        )
 
     row = classify(noisy(f, rel=rel))
     assert row["long_time"] == "nonperiodic"
     assert row["period"] is None
-    assert row["frequency"] == pytest.approx(0.1 * math.sqrt(5), rel=0.02) or row["frequency"] == pytest.approx(0.1, rel=0.02)
+    assert row["frequency"] == pytest.approx(0.1 * math.sqrt(5), rel=0.02) or row[
+        "frequency"
+    ] == pytest.approx(0.1, rel=0.02)
 
 
 def test_nonperiodic_chaotic():
@@ -241,7 +255,11 @@ def test_nonperiodic_chaotic():
 def test_periodic_with_harmonics_and_subharmonic():
     # period-2 waveform: the fundamental is the subharmonic 0.05, the strongest line is 0.1
     def f(t, a1, a2):
-        w = np.sin(2 * np.pi * 0.1 * t) + 0.3 * np.sin(2 * np.pi * 0.05 * t) + 0.2 * np.sin(2 * np.pi * 0.3 * t)
+        w = (
+            np.sin(2 * np.pi * 0.1 * t)
+            + 0.3 * np.sin(2 * np.pi * 0.05 * t)
+            + 0.2 * np.sin(2 * np.pi * 0.3 * t)
+        )
         return sat(t) * hump(a1, a2) * (1 + 0.2 * w)
 
     row = classify(f)
@@ -264,7 +282,9 @@ def test_small_noise_keeps_symmetry():
 
 
 def test_asymmetric_side_to_side_shape():
-    row = classify(lambda t, a1, a2: sat(t) * chord(a1) * np.sin(np.pi * a2) * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t)))
+    row = classify(
+        lambda t, a1, a2: sat(t) * chord(a1) * np.sin(np.pi * a2) * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t))
+    )
     assert row["symmetry"] == "asymmetric"
     assert row["z_asymm_late"] > 1.0
 
@@ -290,8 +310,13 @@ def test_waves_none_for_tiny_fluctuation():
 
 def test_failed_run_status_passthrough():
     t = np.arange(0, 80.0, 0.2)
-    row = classify(lambda t, a1, a2: sat(t) * hump(a1, a2), t=t, status="not_converged",
-                   reason="quasi-Newton did not converge", stop_reason="failed")
+    row = classify(
+        lambda t, a1, a2: sat(t) * hump(a1, a2),
+        t=t,
+        status="not_converged",
+        reason="quasi-Newton did not converge",
+        stop_reason="failed",
+    )
     assert row["status"] == "not_converged"
     assert row["reason"] == "quasi-Newton did not converge"
     assert row["stop_reason"] == "failed"
@@ -410,7 +435,9 @@ def test_slow_growth_in_linear_range_is_growing():
 
 
 def test_large_amplitude_from_the_start_is_unstable_without_rate():
-    row = classify(lambda t, a1, a2: 0.15 * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t)) * hump(a1, a2) * (t > 0.5))
+    row = classify(
+        lambda t, a1, a2: 0.15 * (1 + 0.3 * np.sin(2 * np.pi * 0.1 * t)) * hump(a1, a2) * (t > 0.5)
+    )
     assert row["stability"] == "unstable"
     assert row["growth_rate"] is None and row["instability"] is None
     assert row["long_time"] == "periodic"

@@ -11,6 +11,8 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from snakemake.exceptions import WorkflowError
+from synthetic import synthetic_dataset
 
 from solver.case import Case
 from solver.study.cost import estimate_runtime_minutes
@@ -25,7 +27,6 @@ from solver.study.paper_check import (
     turning_points,
 )
 from solver.study.scenes import ConfigError, Sweep, load_config
-from synthetic import synthetic_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -33,27 +34,30 @@ A = np.linspace(-1.0, 1.0, 41)
 
 
 def gauss(x0, w=0.15):
-    return np.exp(-((A - x0) / w) ** 2)
+    return np.exp(-(((A - x0) / w) ** 2))
 
 
 # ----- the shape classifier ----------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("profile, shape, signs", [
-    (np.cos(0.5 * np.pi * A), "single_hump", "+"),                         # FFFF single hump
-    (-0.3 * np.cos(0.5 * np.pi * A), "single_hump", "-"),                  # downward hump
-    (0.4 + 0.0 * A, "single_hump", "+"),                                   # uniform (FRFR, chi large)
-    (0.4 + 0.01 * A, "single_hump", "+"),                                  # nearly uniform: 1 extremum
-    (np.sin(np.pi * A), "two_bumps", "-+"),                                # trough and peak (fig. 2(c))
-    (-np.sin(np.pi * A), "two_bumps", "+-"),
-    (A, "two_bumps", "-+"),                                                # side-to-side tilt, free edges
-    (gauss(-0.5) + gauss(0.5), "two_peaks", "++"),                         # dip that stays positive
-    (0.2 * gauss(-0.6) - 0.2 * gauss(-0.25) + gauss(0.5), "three_extrema", "+-+"),  # fig. 2(b) chord
-    (np.sin(1.5 * np.pi * (A + 1)) * np.cos(0.5 * np.pi * A), "three_extrema", "+-+"),
-    (np.sin(2 * np.pi * (A + 1)) * np.cos(0.5 * np.pi * A), "multi_extrema", "+-+-"),
-    (np.zeros_like(A), "flat", ""),
-    (1e-8 * np.cos(0.5 * np.pi * A), "flat", ""),
-])
+@pytest.mark.parametrize(
+    "profile, shape, signs",
+    [
+        (np.cos(0.5 * np.pi * A), "single_hump", "+"),  # FFFF single hump
+        (-0.3 * np.cos(0.5 * np.pi * A), "single_hump", "-"),  # downward hump
+        (0.4 + 0.0 * A, "single_hump", "+"),  # uniform (FRFR, chi large)
+        (0.4 + 0.01 * A, "single_hump", "+"),  # nearly uniform: 1 extremum
+        (np.sin(np.pi * A), "two_bumps", "-+"),  # trough and peak (fig. 2(c))
+        (-np.sin(np.pi * A), "two_bumps", "+-"),
+        (A, "two_bumps", "-+"),  # side-to-side tilt, free edges
+        (gauss(-0.5) + gauss(0.5), "two_peaks", "++"),  # dip that stays positive
+        (0.2 * gauss(-0.6) - 0.2 * gauss(-0.25) + gauss(0.5), "three_extrema", "+-+"),  # fig. 2(b) chord
+        (np.sin(1.5 * np.pi * (A + 1)) * np.cos(0.5 * np.pi * A), "three_extrema", "+-+"),
+        (np.sin(2 * np.pi * (A + 1)) * np.cos(0.5 * np.pi * A), "multi_extrema", "+-+-"),
+        (np.zeros_like(A), "flat", ""),
+        (1e-8 * np.cos(0.5 * np.pi * A), "flat", ""),
+    ],
+)
 def test_shape_classifier_on_analytic_profiles(profile, shape, signs):
     out = profile_shape(profile)
     assert out["shape"] == shape and out["signs"] == signs and out["n_extrema"] == len(signs)
@@ -98,29 +102,43 @@ CASE = Case(R1=0.1, T0=0.2, n_chord=8, n_span=8, t_end=100.0)
 
 
 def checks(expect, case=CASE):
-    (claim,) = parse_claims("scene 'x': points[0]", {"id": "c", "figure": "5", "quote": "q", "expect": expect}, case)
+    (claim,) = parse_claims(
+        "scene 'x': points[0]", {"id": "c", "figure": "5", "quote": "q", "expect": expect}, case
+    )
     return claim["checks"]
 
 
-OK_ROW = {"status": "ok", "stability": "unstable", "instability": "divergence", "long_time": "periodic",
-          "symmetry": "asymmetric", "sidedness": "one_sided_down", "waves": "travelling",
-          "z_center_mean": -0.45, "frequency": 0.12, "wave_nodes": 3}
+OK_ROW = {
+    "status": "ok",
+    "stability": "unstable",
+    "instability": "divergence",
+    "long_time": "periodic",
+    "symmetry": "asymmetric",
+    "sidedness": "one_sided_down",
+    "waves": "travelling",
+    "z_center_mean": -0.45,
+    "frequency": 0.12,
+    "wave_nodes": 3,
+}
 
 
-@pytest.mark.parametrize("expect, verdict, measured", [
-    ({"stability": "unstable"}, "agree", "unstable"),
-    ({"stability": "stable"}, "disagree", "unstable"),
-    ({"long_time": ["periodic", "nonperiodic"]}, "agree", "periodic"),
-    ({"sidedness": "up_down"}, "disagree", "one_sided_down"),
-    ({"sidedness": ["one_sided_up", "one_sided_down"]}, "agree", "one_sided_down"),
-    ({"z_center_mean": {"min": 0.4, "max": 0.6, "abs": True}}, "agree", "-0.45"),
-    ({"z_center_mean": {"min": 0.4, "max": 0.6}}, "disagree", "-0.45"),
-    ({"frequency": {"value": 0.1, "tol": 0.03}}, "agree", "0.12"),
-    ({"wave_nodes": {"value": 3, "tol": 0}}, "agree", "3"),
-    ({"growth_rate": {"min": 0.0}}, "disagree", "none"),  # not in the row: measured none
-    ({"wave_direction": "inward"}, "disagree", "none (long_time periodic)"),
-    ({"instability": "divergence"}, "agree", "divergence"),
-])
+@pytest.mark.parametrize(
+    "expect, verdict, measured",
+    [
+        ({"stability": "unstable"}, "agree", "unstable"),
+        ({"stability": "stable"}, "disagree", "unstable"),
+        ({"long_time": ["periodic", "nonperiodic"]}, "agree", "periodic"),
+        ({"sidedness": "up_down"}, "disagree", "one_sided_down"),
+        ({"sidedness": ["one_sided_up", "one_sided_down"]}, "agree", "one_sided_down"),
+        ({"z_center_mean": {"min": 0.4, "max": 0.6, "abs": True}}, "agree", "-0.45"),
+        ({"z_center_mean": {"min": 0.4, "max": 0.6}}, "disagree", "-0.45"),
+        ({"frequency": {"value": 0.1, "tol": 0.03}}, "agree", "0.12"),
+        ({"wave_nodes": {"value": 3, "tol": 0}}, "agree", "3"),
+        ({"growth_rate": {"min": 0.0}}, "disagree", "none"),  # not in the row: measured none
+        ({"wave_direction": "inward"}, "disagree", "none (long_time periodic)"),
+        ({"instability": "divergence"}, "agree", "divergence"),
+    ],
+)
 def test_claim_checks_agree_and_disagree(expect, verdict, measured):
     (ch,) = checks(expect)
     res = evaluate(ch, OK_ROW)
@@ -135,8 +153,15 @@ def test_empty_class_names_why():
     assert evaluate(ch, {"status": "ok", "long_time": "flat"})["measured"] == "none (long_time flat)"
 
 
-@pytest.mark.parametrize("row", [None, {"status": "compressed", "t_reached": 4.3, "stability": "unstable"},
-                                 {"status": "not_converged"}, {"status": "error"}])
+@pytest.mark.parametrize(
+    "row",
+    [
+        None,
+        {"status": "compressed", "t_reached": 4.3, "stability": "unstable"},
+        {"status": "not_converged"},
+        {"status": "error"},
+    ],
+)
 def test_claims_of_failed_or_missing_runs_are_not_computed(row):
     for ch in checks({"stability": "unstable", "shape": "single_hump"}):
         assert evaluate(ch, row)["verdict"] == "not computed"
@@ -145,12 +170,27 @@ def test_claims_of_failed_or_missing_runs_are_not_computed(row):
 def test_expected_text_is_readable():
     from solver.study.paper_check import expected_text
 
-    texts = [expected_text(c) for c in checks({
-        "long_time": ["steady", "periodic"], "z_center_mean": {"min": 0.4, "max": 0.6, "abs": True},
-        "shape": {"is": "two_bumps", "at": 50}, "growth_rate": {"min": 0}, "wave_nodes": {"value": 3, "tol": 0},
-        "switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "max": 45}})]
-    assert texts == ["steady | periodic", "|value| [0.4, 0.6]", "two_bumps (span, t = 50)", ">= 0", "= 3",
-                     "first z_asymm < 0.1 at t <= 45"]
+    texts = [
+        expected_text(c)
+        for c in checks(
+            {
+                "long_time": ["steady", "periodic"],
+                "z_center_mean": {"min": 0.4, "max": 0.6, "abs": True},
+                "shape": {"is": "two_bumps", "at": 50},
+                "growth_rate": {"min": 0},
+                "wave_nodes": {"value": 3, "tol": 0},
+                "switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "max": 45},
+            }
+        )
+    ]
+    assert texts == [
+        "steady | periodic",
+        "|value| [0.4, 0.6]",
+        "two_bumps (span, t = 50)",
+        ">= 0",
+        "= 3",
+        "first z_asymm < 0.1 at t <= 45",
+    ]
 
 
 # ----- claims on synthetic stores ----------------------------------------------------------------
@@ -159,7 +199,11 @@ def test_expected_text_is_readable():
 def hump_then_switch(t, a1, a2, chi=1.0, t_switch=30.0):
     """Antisymmetric two bumps along the span, switching to a symmetric single hump at t_switch."""
     s = 1.0 / (1.0 + np.exp(-(t - t_switch)))
-    return 0.3 * np.cos(0.5 * np.pi * a1) * ((1 - s) * np.sin(np.pi * a2 / chi) + s * np.cos(0.5 * np.pi * a2 / chi))
+    return (
+        0.3
+        * np.cos(0.5 * np.pi * a1)
+        * ((1 - s) * np.sin(np.pi * a2 / chi) + s * np.cos(0.5 * np.pi * a2 / chi))
+    )
 
 
 def scene_spec(points, name="pc"):
@@ -168,28 +212,58 @@ def scene_spec(points, name="pc"):
 
 
 def test_check_scene_on_synthetic_stores(tmp_path):
-    claim = {"id": "sw", "figure": "2", "panel": "(a)", "quote": "switches near t = 29",
-             "expect": {"switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "min": 23, "max": 35},
-                        "shape": {"is": "single_hump", "at": "last"}}}
-    early = {"id": "early", "figure": "2", "quote": "two bumps first",
-             "expect": {"shape": {"is": "two_bumps", "at": 10.0}, "symmetry": "symmetric",
-                        "switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "max": 20}}}
-    spec = scene_spec([
-        {"R1": 0.1, "T0": 0.2, "n_chord": 6, "n_span": 8, "t_end": 60.0, "claim": [claim, early]},
-        {"R1": 0.1, "T0": 0.3, "n_chord": 6, "n_span": 8, "t_end": 60.0,
-         "claim": {"id": "failed", "figure": "5", "quote": "q", "expect": {"symmetry": "symmetric"}}},
-        {"R1": 0.1, "T0": 0.4, "n_chord": 6, "n_span": 8, "t_end": 60.0,
-         "claim": {"id": "missing", "figure": "5", "quote": "q", "expect": {"stability": "stable"}}},
-    ])
+    claim = {
+        "id": "sw",
+        "figure": "2",
+        "panel": "(a)",
+        "quote": "switches near t = 29",
+        "expect": {
+            "switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "min": 23, "max": 35},
+            "shape": {"is": "single_hump", "at": "last"},
+        },
+    }
+    early = {
+        "id": "early",
+        "figure": "2",
+        "quote": "two bumps first",
+        "expect": {
+            "shape": {"is": "two_bumps", "at": 10.0},
+            "symmetry": "symmetric",
+            "switch_time": {"series": "z_asymm", "level": 0.1, "direction": "down", "max": 20},
+        },
+    }
+    spec = scene_spec(
+        [
+            {"R1": 0.1, "T0": 0.2, "n_chord": 6, "n_span": 8, "t_end": 60.0, "claim": [claim, early]},
+            {
+                "R1": 0.1,
+                "T0": 0.3,
+                "n_chord": 6,
+                "n_span": 8,
+                "t_end": 60.0,
+                "claim": {"id": "failed", "figure": "5", "quote": "q", "expect": {"symmetry": "symmetric"}},
+            },
+            {
+                "R1": 0.1,
+                "T0": 0.4,
+                "n_chord": 6,
+                "n_span": 8,
+                "t_end": 60.0,
+                "claim": {"id": "missing", "figure": "5", "quote": "q", "expect": {"stability": "stable"}},
+            },
+        ]
+    )
     (rid0, _), (rid1, _), (rid2, _) = spec["runs"]
     case0 = Case.from_dict({"R1": 0.1, "T0": 0.2, "n_chord": 6, "n_span": 8, "t_end": 60.0})
     ds = synthetic_dataset(case0, hump_then_switch)
     store = tmp_path / f"{rid0}.zarr"
     ds.to_zarr(store)
-    table = pd.DataFrame([
-        {"run_id": rid0, "status": "ok", "symmetry": "symmetric", "t_reached": 60.0},
-        {"run_id": rid1, "status": "compressed", "t_reached": 4.3, "reason": "tension -0.4 at t = 4.3"},
-    ])
+    table = pd.DataFrame(
+        [
+            {"run_id": rid0, "status": "ok", "symmetry": "symmetric", "t_reached": 60.0},
+            {"run_id": rid1, "status": "compressed", "t_reached": 4.3, "reason": "tension -0.4 at t = 4.3"},
+        ]
+    )
     rows = pd.DataFrame(check_scene(spec, table, lambda r: str(tmp_path / f"{r}.zarr")))
     assert list(rows.columns) == TABLE_COLUMNS
     got = {(r.claim_id, r.quantity): (r.verdict, r.measured) for r in rows.itertuples()}
@@ -216,12 +290,20 @@ def test_shape_sections_of_a_store(tmp_path):
     case = Case(R1=0.1, T0=0.2, n_chord=8, n_span=10, t_end=20.0)
 
     def z(t, a1, a2):  # chordwise +-+ (three extrema), spanwise single hump, steady
-        chord = 0.2 * np.exp(-((a1 + 0.6) / 0.15) ** 2) - 0.2 * np.exp(-((a1 + 0.2) / 0.15) ** 2) + np.exp(-((a1 - 0.5) / 0.2) ** 2)
+        chord = (
+            0.2 * np.exp(-(((a1 + 0.6) / 0.15) ** 2))
+            - 0.2 * np.exp(-(((a1 + 0.2) / 0.15) ** 2))
+            + np.exp(-(((a1 - 0.5) / 0.2) ** 2))
+        )
         return 0.1 * chord * np.cos(0.5 * np.pi * a2) + 0 * t
 
     ds = synthetic_dataset(case, z)
     row = {"status": "ok"}
-    for section, shape in (("midspan", "three_extrema"), ("span", "single_hump"), ("midchord", "single_hump")):
+    for section, shape in (
+        ("midspan", "three_extrema"),
+        ("span", "single_hump"),
+        ("midchord", "single_hump"),
+    ):
         for at in ("mean", "last", 10.0):
             (ch,) = checks({"shape": {"is": shape, "section": section, "at": at}}, case)
             assert evaluate(ch, row, ds)["verdict"] == "agree", (section, at)
@@ -229,15 +311,22 @@ def test_shape_sections_of_a_store(tmp_path):
 
 # ----- config validation -------------------------------------------------------------------------
 
-GOOD_CLAIM = {"id": "fig05-a", "figure": "5", "panel": "(a)", "quote": "up-down oscillation",
-              "expect": {"sidedness": "up_down", "symmetry": "symmetric"}}
+GOOD_CLAIM = {
+    "id": "fig05-a",
+    "figure": "5",
+    "panel": "(a)",
+    "quote": "up-down oscillation",
+    "expect": {"sidedness": "up_down", "symmetry": "symmetric"},
+}
 
 
 def pc_config(**point_changes):
     point = {"R1": 0.1, "T0": 0.2, "claim": copy.deepcopy(GOOD_CLAIM)}
     point.update(point_changes)
-    return {"defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0},
-            "scenes": {"pc": {"kind": "paper_check", "fixed": {"bc": "FFFF"}, "points": [point]}}}
+    return {
+        "defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0},
+        "scenes": {"pc": {"kind": "paper_check", "fixed": {"bc": "FFFF"}, "points": [point]}},
+    }
 
 
 def with_claim(**changes):
@@ -252,26 +341,55 @@ def with_claim(**changes):
 
 BAD = [
     pytest.param(pc_config(claim=None) | {}, ["scene 'pc'", "points[0]"], id="null-claim"),
-    pytest.param(with_claim(quote=None), ["scene 'pc': points[0]: claim", "'quote' is required"], id="no-quote"),
-    pytest.param(with_claim(expect={"symetry": "symmetric"}),
-                 ["scene 'pc': points[0]: claim.expect", "unknown quantity 'symetry'", "did you mean 'symmetry'"],
-                 id="quantity-typo"),
-    pytest.param(with_claim(expect={"sidedness": "updown"}),
-                 ["points[0]: claim.expect.sidedness", "'updown' is not allowed", "up_down"], id="bad-class"),
-    pytest.param(with_claim(expect={"frequency": {"min": 2, "max": 1}}),
-                 ["claim.expect.frequency", "min = 2 > max = 1"], id="empty-window"),
-    pytest.param(with_claim(expect={"frequency": 0.1}), ["claim.expect.frequency", "{min: a, max: b}"],
-                 id="numeric-not-window"),
-    pytest.param(with_claim(expect={"shape": {"is": "hump"}}), ["claim.expect.shape.is", "'hump' is not allowed",
-                 "single_hump"], id="bad-shape"),
-    pytest.param(with_claim(expect={"shape": {"is": "single_hump", "at": 80.0}}),
-                 ["claim.expect.shape.at = 80.0 is after the point's t_end = 60"], id="shape-after-t_end"),
-    pytest.param(with_claim(expect={"switch_time": {"series": "z_asymm", "level": 0.1, "max": 45}}),
-                 ["claim.expect.switch_time", "'direction' is required"], id="switch-no-direction"),
-    pytest.param(with_claim(expect={"switch_time": {"series": "zasym", "level": 0.1, "direction": "down"}}),
-                 ["claim.expect.switch_time.series = 'zasym'", "z_asymm"], id="switch-bad-series"),
+    pytest.param(
+        with_claim(quote=None), ["scene 'pc': points[0]: claim", "'quote' is required"], id="no-quote"
+    ),
+    pytest.param(
+        with_claim(expect={"symetry": "symmetric"}),
+        ["scene 'pc': points[0]: claim.expect", "unknown quantity 'symetry'", "did you mean 'symmetry'"],
+        id="quantity-typo",
+    ),
+    pytest.param(
+        with_claim(expect={"sidedness": "updown"}),
+        ["points[0]: claim.expect.sidedness", "'updown' is not allowed", "up_down"],
+        id="bad-class",
+    ),
+    pytest.param(
+        with_claim(expect={"frequency": {"min": 2, "max": 1}}),
+        ["claim.expect.frequency", "min = 2 > max = 1"],
+        id="empty-window",
+    ),
+    pytest.param(
+        with_claim(expect={"frequency": 0.1}),
+        ["claim.expect.frequency", "{min: a, max: b}"],
+        id="numeric-not-window",
+    ),
+    pytest.param(
+        with_claim(expect={"shape": {"is": "hump"}}),
+        ["claim.expect.shape.is", "'hump' is not allowed", "single_hump"],
+        id="bad-shape",
+    ),
+    pytest.param(
+        with_claim(expect={"shape": {"is": "single_hump", "at": 80.0}}),
+        ["claim.expect.shape.at = 80.0 is after the point's t_end = 60"],
+        id="shape-after-t_end",
+    ),
+    pytest.param(
+        with_claim(expect={"switch_time": {"series": "z_asymm", "level": 0.1, "max": 45}}),
+        ["claim.expect.switch_time", "'direction' is required"],
+        id="switch-no-direction",
+    ),
+    pytest.param(
+        with_claim(expect={"switch_time": {"series": "zasym", "level": 0.1, "direction": "down"}}),
+        ["claim.expect.switch_time.series = 'zasym'", "z_asymm"],
+        id="switch-bad-series",
+    ),
     pytest.param(with_claim(id="has space"), ["claim.id = 'has space' is invalid"], id="bad-id"),
-    pytest.param(with_claim(fig="5"), ["points[0]: claim: unknown key 'fig'", "did you mean 'figure'"], id="claim-key-typo"),
+    pytest.param(
+        with_claim(fig="5"),
+        ["points[0]: claim: unknown key 'fig'", "did you mean 'figure'"],
+        id="claim-key-typo",
+    ),
     pytest.param(with_claim(expect={}), ["claim.expect must be a non-empty mapping"], id="empty-expect"),
 ]
 
@@ -299,19 +417,27 @@ def test_scene_level_errors():
         Sweep(cfg)
     cfg = pc_config()
     cfg["scenes"]["d"] = {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.2, "claim": GOOD_CLAIM}]}
-    with pytest.raises(ConfigError, match=r"scene 'd': points\[0\]: 'claim' is allowed only in scenes of kind 'paper_check'"):
+    with pytest.raises(
+        ConfigError, match=r"scene 'd': points\[0\]: 'claim' is allowed only in scenes of kind 'paper_check'"
+    ):
         Sweep(cfg)
     cfg = pc_config()
     cfg["scenes"]["pc2"] = copy.deepcopy(cfg["scenes"]["pc"])
     cfg["scenes"]["pc2"]["points"][0]["T0"] = 0.3
-    with pytest.raises(ConfigError, match=r"scene 'pc2': points\[0\]: claim id 'fig05-a' is used twice \(first in scene 'pc'"):
+    with pytest.raises(
+        ConfigError, match=r"scene 'pc2': points\[0\]: claim id 'fig05-a' is used twice \(first in scene 'pc'"
+    ):
         Sweep(cfg)
     cfg = pc_config()
     cfg["scenes"]["pc"]["points"].append(copy.deepcopy(cfg["scenes"]["pc"]["points"][0]))
     cfg["scenes"]["pc"]["points"][1]["claim"]["id"] = "other"
     with pytest.raises(ConfigError, match="appears twice.*a list under 'claim'"):
         Sweep(cfg)
-    cfg = {"scenes": {"paper_check": {"kind": "paper_check", "points": [{"R1": 0.1, "T0": 0.2, "claim": GOOD_CLAIM}]}}}
+    cfg = {
+        "scenes": {
+            "paper_check": {"kind": "paper_check", "points": [{"R1": 0.1, "T0": 0.2, "claim": GOOD_CLAIM}]}
+        }
+    }
     with pytest.raises(ConfigError, match="reserved"):
         Sweep(cfg)
 
@@ -327,17 +453,21 @@ def test_schema_accepts_claims_and_rejects_malformed_ones():
     cfg = pc_config()
     cfg["scenes"]["pc"]["points"][0]["claim"] = [GOOD_CLAIM, {**GOOD_CLAIM, "id": "b"}]
     schema_validate(cfg)
-    for bad in (with_claim(quote=None), with_claim(expect={"symetry": "x"}), with_claim(fig="5"),
-                pc_config(R_1=0.3)):
-        with pytest.raises(Exception):
+    for bad in (
+        with_claim(quote=None),
+        with_claim(expect={"symetry": "x"}),
+        with_claim(fig="5"),
+        pc_config(R_1=0.3),
+    ):
+        with pytest.raises(WorkflowError):
             schema_validate(bad)
     cfg = pc_config()
     cfg["scenes"]["pc"]["axes"] = {"T0": [0.2]}
-    with pytest.raises(Exception):
+    with pytest.raises(WorkflowError):
         schema_validate(cfg)
     cfg = pc_config()
     cfg["scenes"]["d"] = {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.2, "claim": GOOD_CLAIM}]}
-    with pytest.raises(Exception):
+    with pytest.raises(WorkflowError):
         schema_validate(cfg)
     schema = yaml.safe_load(open(SCHEMA))
     from solver.study.paper_check import QUANTITIES
@@ -370,7 +500,9 @@ def test_paper_check_config_covers_the_paper_and_states_its_cost():
             assert k["ic"] == "symmetric" and k["sigma"] == 1e-5
     # the header's cost is the cost model's
     header = (ROOT / "config" / "paper_check.yaml").read_text().split("\n\n")[0]
-    m = re.search(r"(\d+) runs, (\d+) CPU minutes \(([\d.]+) CPU hours\), about (\d+) minutes on 2 cores", header)
+    m = re.search(
+        r"(\d+) runs, (\d+) CPU minutes \(([\d.]+) CPU hours\), about (\d+) minutes on 2 cores", header
+    )
     assert m, header
     minutes = sum(estimate_runtime_minutes(c, sw.cost) for c in sw.runs.values())
     assert int(m.group(1)) == len(sw.runs)
@@ -405,19 +537,67 @@ E2E = {
             "description": "synthetic claims",
             "fixed": {"bc": "FFFF", "R1": 0.1},
             "points": [
-                {"T0": 0.2, "claim": [
-                    {"id": "grows", "figure": "5", "panel": "(a)", "quote": "grows and oscillates",
-                     "expect": {"stability": "unstable", "long_time": "periodic", "waves": "travelling",
-                                "sidedness": "up_down", "shape": "single_hump"}},
-                    {"id": "asym", "figure": "9", "quote": "asymmetry rises",
-                     "expect": {"switch_time": {"series": "z_asymm", "level": 0.01, "direction": "up",
-                                                "min": 0.0, "max": 60.0}}}]},
-                {"T0": 0.5, "claim": {"id": "decays", "figure": "19", "quote": "stable",
-                                      "expect": {"stability": "stable", "instability": "divergence"}}},
-                {"T0": 0.2, "max_iter": 1, "claim": {"id": "fails", "figure": "6", "quote": "q",
-                                                    "expect": {"long_time": "periodic"}}},
-                {"T0": 0.2, "max_iter": 2, "claim": {"id": "crashes", "figure": "6", "quote": "q",
-                                                    "expect": {"stability": "unstable"}}},
+                {
+                    "T0": 0.2,
+                    "claim": [
+                        {
+                            "id": "grows",
+                            "figure": "5",
+                            "panel": "(a)",
+                            "quote": "grows and oscillates",
+                            "expect": {
+                                "stability": "unstable",
+                                "long_time": "periodic",
+                                "waves": "travelling",
+                                "sidedness": "up_down",
+                                "shape": "single_hump",
+                            },
+                        },
+                        {
+                            "id": "asym",
+                            "figure": "9",
+                            "quote": "asymmetry rises",
+                            "expect": {
+                                "switch_time": {
+                                    "series": "z_asymm",
+                                    "level": 0.01,
+                                    "direction": "up",
+                                    "min": 0.0,
+                                    "max": 60.0,
+                                }
+                            },
+                        },
+                    ],
+                },
+                {
+                    "T0": 0.5,
+                    "claim": {
+                        "id": "decays",
+                        "figure": "19",
+                        "quote": "stable",
+                        "expect": {"stability": "stable", "instability": "divergence"},
+                    },
+                },
+                {
+                    "T0": 0.2,
+                    "max_iter": 1,
+                    "claim": {
+                        "id": "fails",
+                        "figure": "6",
+                        "quote": "q",
+                        "expect": {"long_time": "periodic"},
+                    },
+                },
+                {
+                    "T0": 0.2,
+                    "max_iter": 2,
+                    "claim": {
+                        "id": "crashes",
+                        "figure": "6",
+                        "quote": "q",
+                        "expect": {"stability": "unstable"},
+                    },
+                },
             ],
         },
     },
@@ -436,11 +616,16 @@ def test_synthetic_end_to_end_paper_check_table(tmp_path):
     assert list(df.columns) == TABLE_COLUMNS
     got = {(r.claim_id, r.quantity): r.verdict for r in df.itertuples()}
     assert got == {
-        ("grows", "stability"): "agree", ("grows", "long_time"): "agree", ("grows", "waves"): "agree",
-        ("grows", "sidedness"): "disagree", ("grows", "shape"): "agree",
+        ("grows", "stability"): "agree",
+        ("grows", "long_time"): "agree",
+        ("grows", "waves"): "agree",
+        ("grows", "sidedness"): "disagree",
+        ("grows", "shape"): "agree",
         ("asym", "switch_time"): "agree",
-        ("decays", "stability"): "agree", ("decays", "instability"): "disagree",
-        ("fails", "long_time"): "not computed", ("crashes", "stability"): "not computed",
+        ("decays", "stability"): "agree",
+        ("decays", "instability"): "disagree",
+        ("fails", "long_time"): "not computed",
+        ("crashes", "stability"): "not computed",
     }
     st = dict(zip(df.claim_id, df.status))
     assert st["fails"] == "not_converged" and st["crashes"] == "error" and st["grows"] == "ok"
@@ -458,7 +643,9 @@ def test_paper_check_config_dag(tmp_path):
     """Dry run of config/paper_check.yaml: one run per point, one table, one figure per scene."""
     from test_workflow import job_counts, snakemake
 
-    res = snakemake(tmp_path, "-n", "--quiet", "rules", "--configfile", str(ROOT / "config" / "paper_check.yaml"))
+    res = snakemake(
+        tmp_path, "-n", "--quiet", "rules", "--configfile", str(ROOT / "config" / "paper_check.yaml")
+    )
     counts = job_counts(res.stdout + res.stderr)
     sw = Sweep.from_config(ROOT / "config" / "paper_check.yaml")
     assert counts["simulate"] == counts["classify"] == len(sw.runs)

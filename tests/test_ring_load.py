@@ -42,8 +42,9 @@ def test_steady_thresholds_are_those_of_split_te(bc):
 
 
 def _unsteady_force(n, scheme, s=0.5, c=0.5, ns=16):
-    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=ns, chord_clustering=c,
-                        panel_scheme=scheme))
+    m = LinearStep(
+        Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=ns, chord_clustering=c, panel_scheme=scheme)
+    )
     X, Y = np.meshgrid(m.mem.alpha1, m.mem.alpha2, indexing="ij")
     phi = (np.sin(np.pi * (X + 1) / 2) * np.cos(np.pi * Y / 2)).ravel()[m.free_z]
     return m.aero_force(phi, s)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from snakemake.exceptions import WorkflowError
 
 from solver.case import Case
 from solver.study.cost import COST, estimate_mem_mb, estimate_runtime_minutes, work_estimate
@@ -43,77 +44,207 @@ def schema_validate(cfg):
 
 BAD = [
     # (config, fragments the message must contain, also rejected by the schema?)
-    pytest.param({**BASE, "scenez": {}}, ["config", "'scenez'", "did you mean 'scenes'", "allowed keys"], True,
-                 id="unknown-top-key"),
-    pytest.param(cfg_with(axes={"R_1": [0.1, 1.0]}), ["scene 'mosaic'", "'R_1' is not a Case field",
-                 "did you mean 'R1'", "allowed Case fields are", "T0c", "wake_length"], True, id="axis-typo"),
-    pytest.param(cfg_with(fixed={"bc": "FFFF", "Nu": 0.5}), ["scene 'mosaic': fixed", "'Nu' is not a Case field",
-                 "did you mean 'nu'"], True, id="fixed-typo"),
-    pytest.param({**BASE, "defaults": {"n_chord": 8.5}}, ["defaults.n_chord", "'n_chord' = 8.5",
-                 "wrong type", "allowed an integer"], True, id="wrong-type-int"),
-    pytest.param(cfg_with(fixed={"bc": 3}), ["scene 'mosaic': fixed.bc", "'bc' = 3", "wrong type", "string"], True,
-                 id="wrong-type-str"),
-    pytest.param(cfg_with(fixed={"bc": "FRRF"}), ["'bc' = 'FRRF'", "allowed one of FFFF, FRFR"], True,
-                 id="bad-choice"),
-    pytest.param(cfg_with(fixed={"bc": "FFFF", "wrinkling": "stein"}),
-                 ["'wrinkling' = 'stein'", "allowed one of none, tension_field"], True,
-                 id="bad-wrinkling"),
-    pytest.param(cfg_with(fixed={"sigma": "1e-5"}), ["'sigma' = '1e-5'", "wrong type", "write 1.0e-5"], True,
-                 id="yaml-number-as-text"),
-    pytest.param(cfg_with(axes={"R1": [-1.0, 1.0], "T0": [0.3]}), ["scene 'mosaic'", "R1=-1.0",
-                 "'R1' = -1.0 is invalid", "> 0"], False, id="negative-mass-axis"),
-    pytest.param(cfg_with(fixed={"R1": -0.1}, axes={"T0": [0.3]}), ["scene 'mosaic'", "'R1' = -0.1 is invalid", "> 0"], True,
-                 id="negative-mass-fixed"),
-    pytest.param(cfg_with(axes={"R1": [], "T0": [0.3]}), ["scene 'mosaic'", "axis 'R1' is empty"], True,
-                 id="empty-axis"),
-    pytest.param(cfg_with(axes={"R1": {"log10": []}, "T0": [0.3]}), ["axis 'R1' is empty"], True,
-                 id="empty-log10-axis"),
-    pytest.param(cfg_with(axes={"R1": {"log10_range": [1, -1, 0.5]}, "T0": [0.3]}), ["log10_range",
-                 "is empty", "towards stop"], False, id="empty-range"),
-    pytest.param(cfg_with(axes={"R1": [0.1, 0.1], "T0": [0.3]}), ["axis 'R1' has duplicated value 0.1"], True,
-                 id="duplicated-values"),
-    pytest.param(cfg_with(axes={"R1": {"log10": [-0.5, -0.5]}, "T0": [0.3]}), ["duplicated value"], True,
-                 id="duplicated-log10"),
-    pytest.param(cfg_with(axes={"R1": [0.1, {"log10": -1}], "T0": [0.3]}), ["duplicated value"], False,
-                 id="duplicated-mixed-forms"),
-    pytest.param(cfg_with(axes={}, points=[{"R1": 0.1, "T0": 0.3}, {"R1": 0.1, "T0": 0.3}]),
-                 ["appears twice"], False, id="duplicated-points"),
-    pytest.param(cfg_with(kind="mosiac"), ["scene 'mosaic'", "kind 'mosiac' is unknown", "phase_mosaic",
-                 "stability_map"], True, id="unknown-kind"),
-    pytest.param(cfg_with(plot={"n_snapshot": 5}), ["plot (kind phase_mosaic)", "'n_snapshot'",
-                 "did you mean 'n_snapshots'"], False, id="unknown-plot-option"),
-    pytest.param(cfg_with(plot={"x": "chi"}), ["plot.x = 'chi'", "allowed: R1, T0"], False, id="plot-x-not-axis"),
-    pytest.param(cfg_with(fixed={"R1": 0.1}), ["'R1' is given both in fixed and in axes"], False,
-                 id="fixed-and-axis"),
-    pytest.param(cfg_with(axez={}), ["scene 'mosaic'", "unknown key 'axez'", "did you mean 'axes'"], True,
-                 id="unknown-scene-key"),
-    pytest.param({"scenes": {"runs": BASE["scenes"]["mosaic"]}}, ["scene name 'runs' is reserved"], True,
-                 id="reserved-name"),
+    pytest.param(
+        {**BASE, "scenez": {}},
+        ["config", "'scenez'", "did you mean 'scenes'", "allowed keys"],
+        True,
+        id="unknown-top-key",
+    ),
+    pytest.param(
+        cfg_with(axes={"R_1": [0.1, 1.0]}),
+        [
+            "scene 'mosaic'",
+            "'R_1' is not a Case field",
+            "did you mean 'R1'",
+            "allowed Case fields are",
+            "T0c",
+            "wake_length",
+        ],
+        True,
+        id="axis-typo",
+    ),
+    pytest.param(
+        cfg_with(fixed={"bc": "FFFF", "Nu": 0.5}),
+        ["scene 'mosaic': fixed", "'Nu' is not a Case field", "did you mean 'nu'"],
+        True,
+        id="fixed-typo",
+    ),
+    pytest.param(
+        {**BASE, "defaults": {"n_chord": 8.5}},
+        ["defaults.n_chord", "'n_chord' = 8.5", "wrong type", "allowed an integer"],
+        True,
+        id="wrong-type-int",
+    ),
+    pytest.param(
+        cfg_with(fixed={"bc": 3}),
+        ["scene 'mosaic': fixed.bc", "'bc' = 3", "wrong type", "string"],
+        True,
+        id="wrong-type-str",
+    ),
+    pytest.param(
+        cfg_with(fixed={"bc": "FRRF"}), ["'bc' = 'FRRF'", "allowed one of FFFF, FRFR"], True, id="bad-choice"
+    ),
+    pytest.param(
+        cfg_with(fixed={"bc": "FFFF", "wrinkling": "stein"}),
+        ["'wrinkling' = 'stein'", "allowed one of none, tension_field"],
+        True,
+        id="bad-wrinkling",
+    ),
+    pytest.param(
+        cfg_with(fixed={"sigma": "1e-5"}),
+        ["'sigma' = '1e-5'", "wrong type", "write 1.0e-5"],
+        True,
+        id="yaml-number-as-text",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": [-1.0, 1.0], "T0": [0.3]}),
+        ["scene 'mosaic'", "R1=-1.0", "'R1' = -1.0 is invalid", "> 0"],
+        False,
+        id="negative-mass-axis",
+    ),
+    pytest.param(
+        cfg_with(fixed={"R1": -0.1}, axes={"T0": [0.3]}),
+        ["scene 'mosaic'", "'R1' = -0.1 is invalid", "> 0"],
+        True,
+        id="negative-mass-fixed",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": [], "T0": [0.3]}),
+        ["scene 'mosaic'", "axis 'R1' is empty"],
+        True,
+        id="empty-axis",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": {"log10": []}, "T0": [0.3]}), ["axis 'R1' is empty"], True, id="empty-log10-axis"
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": {"log10_range": [1, -1, 0.5]}, "T0": [0.3]}),
+        ["log10_range", "is empty", "towards stop"],
+        False,
+        id="empty-range",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": [0.1, 0.1], "T0": [0.3]}),
+        ["axis 'R1' has duplicated value 0.1"],
+        True,
+        id="duplicated-values",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": {"log10": [-0.5, -0.5]}, "T0": [0.3]}),
+        ["duplicated value"],
+        True,
+        id="duplicated-log10",
+    ),
+    pytest.param(
+        cfg_with(axes={"R1": [0.1, {"log10": -1}], "T0": [0.3]}),
+        ["duplicated value"],
+        False,
+        id="duplicated-mixed-forms",
+    ),
+    pytest.param(
+        cfg_with(axes={}, points=[{"R1": 0.1, "T0": 0.3}, {"R1": 0.1, "T0": 0.3}]),
+        ["appears twice"],
+        False,
+        id="duplicated-points",
+    ),
+    pytest.param(
+        cfg_with(kind="mosiac"),
+        ["scene 'mosaic'", "kind 'mosiac' is unknown", "phase_mosaic", "stability_map"],
+        True,
+        id="unknown-kind",
+    ),
+    pytest.param(
+        cfg_with(plot={"n_snapshot": 5}),
+        ["plot (kind phase_mosaic)", "'n_snapshot'", "did you mean 'n_snapshots'"],
+        False,
+        id="unknown-plot-option",
+    ),
+    pytest.param(
+        cfg_with(plot={"x": "chi"}), ["plot.x = 'chi'", "allowed: R1, T0"], False, id="plot-x-not-axis"
+    ),
+    pytest.param(
+        cfg_with(fixed={"R1": 0.1}), ["'R1' is given both in fixed and in axes"], False, id="fixed-and-axis"
+    ),
+    pytest.param(
+        cfg_with(axez={}),
+        ["scene 'mosaic'", "unknown key 'axez'", "did you mean 'axes'"],
+        True,
+        id="unknown-scene-key",
+    ),
+    pytest.param(
+        {"scenes": {"runs": BASE["scenes"]["mosaic"]}},
+        ["scene name 'runs' is reserved"],
+        True,
+        id="reserved-name",
+    ),
     pytest.param({"scenes": {}}, ["'scenes' is required", "non-empty"], True, id="no-scenes"),
-    pytest.param({**BASE, "classify": {"late_fractoin": 0.2}}, ["classify", "'late_fractoin'",
-                 "did you mean 'late_fraction'"], False, id="classify-typo"),
-    pytest.param({**BASE, "cost": {"seconds_per_interaction": -1}}, ["cost.seconds_per_interaction", ">= 0"],
-                 True, id="negative-cost"),
-    pytest.param(cfg_with(fixed={"T0c": 0.3}, axes={"R1": [0.1]}), ["T0s", "must be given together"], False,
-                 id="half-anisotropic-pretension"),
-    pytest.param(cfg_with(variants=[{}, {"R1": 2.0}]), ["'R1' is given both in variants and in axes"], False,
-                 id="variant-and-axis"),
+    pytest.param(
+        {**BASE, "classify": {"late_fractoin": 0.2}},
+        ["classify", "'late_fractoin'", "did you mean 'late_fraction'"],
+        False,
+        id="classify-typo",
+    ),
+    pytest.param(
+        {**BASE, "cost": {"seconds_per_interaction": -1}},
+        ["cost.seconds_per_interaction", ">= 0"],
+        True,
+        id="negative-cost",
+    ),
+    pytest.param(
+        cfg_with(fixed={"T0c": 0.3}, axes={"R1": [0.1]}),
+        ["T0s", "must be given together"],
+        False,
+        id="half-anisotropic-pretension",
+    ),
+    pytest.param(
+        cfg_with(variants=[{}, {"R1": 2.0}]),
+        ["'R1' is given both in variants and in axes"],
+        False,
+        id="variant-and-axis",
+    ),
     pytest.param(cfg_with(variants=[{}, {"dt": 0.05}]), ["appears twice"], False, id="duplicated-variant"),
     pytest.param(cfg_with(variants=[]), ["variants must be a non-empty list"], True, id="empty-variants"),
-    pytest.param(cfg_with(kind="stability_map", plot={"method": "eigne"}), ["plot.method = 'eigne'",
-                 "allowed 'eigen'", "'time_domain'"], False, id="stability-method"),
-    pytest.param(cfg_with(kind="stability_map", fixed={"fluid": "none"}),
-                 ["linear stability engine needs", "'vortex_lattice'"], False, id="eigen-in-vacuo"),
-    pytest.param(cfg_with(kind="stability_boundary", axes={"R1": [0.1, 1.0], "T0": [0.3]}),
-                 ["'stability_boundary' needs at least two values of 'T0'"], False, id="boundary-one-T0"),
-    pytest.param(cfg_with(kind="stability_boundary", plot={"y": "chi"}, axes={"R1": [0.1], "chi": [1.0, 2.0], "T0": [0.3]}),
-                 ["plot.y = 'chi'", "scans a membrane parameter"], False, id="boundary-scan-chi"),
-    pytest.param(cfg_with(variants=[{"dtt": 0.1}]), ["variants[0]", "'dtt' is not a Case field",
-                 "did you mean 'dt'"], True, id="variant-typo"),
-    pytest.param(cfg_with(kind="accuracy"), ["kind 'accuracy' needs 'variants'"], False,
-                 id="accuracy-without-variants"),
-    pytest.param(cfg_with(kind="accuracy", variants=[{}, {"dt": 0.1}], plot={"reference": 2}),
-                 ["plot.reference = 2 is invalid", "0 .. 1"], False, id="accuracy-reference-out-of-range"),
+    pytest.param(
+        cfg_with(kind="stability_map", plot={"method": "eigne"}),
+        ["plot.method = 'eigne'", "allowed 'eigen'", "'time_domain'"],
+        False,
+        id="stability-method",
+    ),
+    pytest.param(
+        cfg_with(kind="stability_map", fixed={"fluid": "none"}),
+        ["linear stability engine needs", "'vortex_lattice'"],
+        False,
+        id="eigen-in-vacuo",
+    ),
+    pytest.param(
+        cfg_with(kind="stability_boundary", axes={"R1": [0.1, 1.0], "T0": [0.3]}),
+        ["'stability_boundary' needs at least two values of 'T0'"],
+        False,
+        id="boundary-one-T0",
+    ),
+    pytest.param(
+        cfg_with(
+            kind="stability_boundary", plot={"y": "chi"}, axes={"R1": [0.1], "chi": [1.0, 2.0], "T0": [0.3]}
+        ),
+        ["plot.y = 'chi'", "scans a membrane parameter"],
+        False,
+        id="boundary-scan-chi",
+    ),
+    pytest.param(
+        cfg_with(variants=[{"dtt": 0.1}]),
+        ["variants[0]", "'dtt' is not a Case field", "did you mean 'dt'"],
+        True,
+        id="variant-typo",
+    ),
+    pytest.param(
+        cfg_with(kind="accuracy"), ["kind 'accuracy' needs 'variants'"], False, id="accuracy-without-variants"
+    ),
+    pytest.param(
+        cfg_with(kind="accuracy", variants=[{}, {"dt": 0.1}], plot={"reference": 2}),
+        ["plot.reference = 2 is invalid", "0 .. 1"],
+        False,
+        id="accuracy-reference-out-of-range",
+    ),
 ]
 
 
@@ -125,7 +256,7 @@ def test_bad_config_is_rejected_with_clear_message(cfg, fragments, schema_reject
     for frag in fragments:
         assert frag in msg, f"{frag!r} not in message: {msg}"
     if schema_rejects:
-        with pytest.raises(Exception):
+        with pytest.raises(WorkflowError):
             schema_validate(cfg)
 
 
@@ -147,7 +278,13 @@ def test_schema_lists_exactly_the_case_fields():
 
 
 def test_log10_axes_and_product():
-    cfg = cfg_with(axes={"R1": {"log10_range": [-2, 2, 0.5]}, "T0": {"log10": [-0.3, -0.75]}, "ic": ["skewed", "symmetric"]})
+    cfg = cfg_with(
+        axes={
+            "R1": {"log10_range": [-2, 2, 0.5]},
+            "T0": {"log10": [-0.3, -0.75]},
+            "ic": ["skewed", "symmetric"],
+        }
+    )
     sc = Sweep(cfg).scenes["mosaic"]
     assert sc.axes["R1"] == pytest.approx([10.0**k for k in (-2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2)])
     assert sc.axes["R1"][0] == 0.01 and sc.axes["R1"][-1] == 100.0
@@ -165,21 +302,33 @@ def test_log10_range_non_integer_steps():
 
 
 def test_points_times_axes_and_scalar_log10():
-    cfg = cfg_with(axes={"chi": [1.0, 2.0]}, points=[{"R1": {"log10": 0.5}, "T0": {"log10": -0.3}}, {"R1": 1, "T0": 0.3}])
+    cfg = cfg_with(
+        axes={"chi": [1.0, 2.0]}, points=[{"R1": {"log10": 0.5}, "T0": {"log10": -0.3}}, {"R1": 1, "T0": 0.3}]
+    )
     sc = Sweep(cfg).scenes["mosaic"]
     assert [r.case.R1 for r in sc.runs] == pytest.approx([10**0.5, 10**0.5, 1, 1])
     assert [r.case.chi for r in sc.runs] == [1, 2, 1, 2]
     assert sc.coord_names == ["R1", "T0", "chi"]
     assert isinstance(sc.runs[2].case.R1, float)  # YAML int normalized: same id as 1.0
-    assert sc.runs[2].run_id == Case(bc="FFFF", R1=1.0, T0=0.3, chi=1.0, n_chord=8, n_span=8, t_end=20.0).run_id
+    assert (
+        sc.runs[2].run_id == Case(bc="FFFF", R1=1.0, T0=0.3, chi=1.0, n_chord=8, n_span=8, t_end=20.0).run_id
+    )
 
 
 def test_variants_cross_points_and_override_fixed():
-    cfg = cfg_with(axes={"T0": [0.3]}, fixed={"bc": "FFFF", "dt": 0.05},
-                   points=[{"R1": 0.1}, {"R1": 1.0}], variants=[{}, {"dt": 0.025, "n_chord": 12}])
+    cfg = cfg_with(
+        axes={"T0": [0.3]},
+        fixed={"bc": "FFFF", "dt": 0.05},
+        points=[{"R1": 0.1}, {"R1": 1.0}],
+        variants=[{}, {"dt": 0.025, "n_chord": 12}],
+    )
     sc = Sweep(cfg).scenes["mosaic"]
     assert [(r.case.R1, r.case.dt, r.case.n_chord) for r in sc.runs] == [
-        (0.1, 0.05, 8), (0.1, 0.025, 12), (1.0, 0.05, 8), (1.0, 0.025, 12)]
+        (0.1, 0.05, 8),
+        (0.1, 0.025, 12),
+        (1.0, 0.05, 8),
+        (1.0, 0.025, 12),
+    ]
     assert [r.coords["variant"] for r in sc.runs[:2]] == ["base", "dt=0.025, n_chord=12"]
     assert sc.coord_names == ["R1", "variant", "T0"]
     assert sc.spec()["variants"] == ["base", "dt=0.025, n_chord=12"]
@@ -191,8 +340,11 @@ def test_layers_defaults_fixed_point_axis():
     cfg = {
         "defaults": {"n_chord": 8, "T0": 0.3, "t_end": 50.0},
         "scenes": {
-            "a": {"kind": "detail", "fixed": {"t_end": 10.0, "R1": 1.0},
-                  "points": [{"T0c": 0.5, "T0s": 0.2}, {"T0": 0.4}]},
+            "a": {
+                "kind": "detail",
+                "fixed": {"t_end": 10.0, "R1": 1.0},
+                "points": [{"T0c": 0.5, "T0s": 0.2}, {"T0": 0.4}],
+            },
         },
     }
     runs = Sweep(cfg).scenes["a"].runs
@@ -209,8 +361,11 @@ def test_shared_runs_are_deduplicated():
         "fixed": {"bc": "FFFF", "nu": 0.0},
         "axes": {"R1": {"log10": [-1, 1]}, "T0": {"log10": [-0.3, -0.75]}, "ic": ["skewed", "symmetric"]},
     }
-    cfg["scenes"]["detail"] = {"kind": "detail", "fixed": {"bc": "FFFF"},
-                               "points": [{"R1": 0.1, "T0": {"log10": -0.3}}]}
+    cfg["scenes"]["detail"] = {
+        "kind": "detail",
+        "fixed": {"bc": "FFFF"},
+        "points": [{"R1": 0.1, "T0": {"log10": -0.3}}],
+    }
     sw = Sweep(cfg)
     assert sum(len(s.runs) for s in sw.scenes.values()) == 4 + 8 + 1
     assert len(sw.runs) == 8  # mosaic (skewed) and detail runs are part of zasymm
@@ -314,23 +469,35 @@ def test_cost_model_formula_and_monotonicity():
     full = work_estimate(c.replace(wake_coarsening=0.0))["wake_segments"]
     assert full == pytest.approx((200 * (1 - 10 / 80) + 1) * 17, rel=1e-3)
     assert w["wake_segments"] < 0.5 * full
-    per_step = (81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"]
-                + COST["iterations_per_step"] * (81**2 * COST["seconds_per_point2"] + COST["seconds_per_iteration"]))
-    refactor = ((COST["refactorizations"] + COST["refactorizations_per_step"] * 800) * 81**3
-                * COST["seconds_per_point3"])
+    per_step = 81 * (144 + w["wake_segments"]) * COST["seconds_per_interaction"] + COST[
+        "iterations_per_step"
+    ] * (81**2 * COST["seconds_per_point2"] + COST["seconds_per_iteration"])
+    refactor = (
+        (COST["refactorizations"] + COST["refactorizations_per_step"] * 800)
+        * 81**3
+        * COST["seconds_per_point3"]
+    )
     expect = COST["overhead_minutes"] + (800 * per_step + refactor) / 60
     assert estimate_runtime_minutes(c) == pytest.approx(expect)
     assert estimate_runtime_minutes(c.replace(n_span=16)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(t_end=80.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(wake_length=20.0)) > estimate_runtime_minutes(c)
     assert estimate_runtime_minutes(c.replace(fluid="none")) < estimate_runtime_minutes(c)
-    zero = {"seconds_per_interaction": 0.0, "seconds_per_point2": 0.0, "seconds_per_iteration": 0.0,
-            "seconds_per_point3": 0.0}
+    zero = {
+        "seconds_per_interaction": 0.0,
+        "seconds_per_point2": 0.0,
+        "seconds_per_iteration": 0.0,
+        "seconds_per_point3": 0.0,
+    }
     assert estimate_runtime_minutes(c, zero) == COST["overhead_minutes"]
-    assert estimate_runtime_minutes(c.replace(fluid_update="iterate")) > \
-        estimate_runtime_minutes(c.replace(fluid_update="wake_per_step")) > estimate_runtime_minutes(c)
-    assert estimate_runtime_minutes(c.replace(wake_coarsening=0.0, wake_length=20.0)) > \
-        estimate_runtime_minutes(c.replace(wake_length=20.0))
+    assert (
+        estimate_runtime_minutes(c.replace(fluid_update="iterate"))
+        > estimate_runtime_minutes(c.replace(fluid_update="wake_per_step"))
+        > estimate_runtime_minutes(c)
+    )
+    assert estimate_runtime_minutes(
+        c.replace(wake_coarsening=0.0, wake_length=20.0)
+    ) > estimate_runtime_minutes(c.replace(wake_length=20.0))
     assert estimate_mem_mb(c) >= COST["mem_mb_base"]
 
 
@@ -344,13 +511,15 @@ def test_scheduler_runtime_safety_and_cap():
     assert sw.runtime_minutes(rid, attempt=10_000) == 100
 
 
-@pytest.mark.parametrize("ratio,near,length", [(0.1, 2.0, 20.0), (0.3, 2.0, 20.0), (0.1, 2.0, 8.0),
-                                               (0.05, 2.0, 20.0), (0.0, 2.0, 20.0)])
+@pytest.mark.parametrize(
+    "ratio,near,length",
+    [(0.1, 2.0, 20.0), (0.3, 2.0, 20.0), (0.1, 2.0, 8.0), (0.05, 2.0, 20.0), (0.0, 2.0, 20.0)],
+)
 def test_cost_model_wake_rows_match_the_coarsened_wake(ratio, near, length):
     import numpy as np
 
-    from solver.study.cost import wake_rows
     from solver.fluid.wake import coarsen_wake
+    from solver.study.cost import wake_rows
 
     c = Case(R1=1.0, T0=0.3, wake_coarsening=ratio, wake_near=near, wake_length=length)
     n = int(round(length / c.dt))

@@ -28,19 +28,38 @@ from solver.stepper import Integrator
 
 
 def case8(bc="FFFF", **kw):
-    base = dict(bc=bc, R1=0.1, T0=0.08, n_chord=8, n_span=8, chi=1.0, ic="symmetric",
-                sigma=1e-5, stop="t_end", t_end=40.0, output_every=1)
+    base = dict(
+        bc=bc,
+        R1=0.1,
+        T0=0.08,
+        n_chord=8,
+        n_span=8,
+        chi=1.0,
+        ic="symmetric",
+        sigma=1e-5,
+        stop="t_end",
+        t_end=40.0,
+        output_every=1,
+    )
     base.update(kw)
     return Case(**base)
 
 
-@pytest.mark.parametrize("bc,bending,pressure,scheme", [
-    ("FFFF", 0.0, "bernoulli", "cubic_te"), ("FRFR", 0.0, "bernoulli", "cubic_te"),
-    ("FFFF", 0.01, "bernoulli", "cubic_te"), ("FFFF", 0.0, "te_zero", "cubic_te"),
-    ("FRFR", 0.0, "bernoulli", "split_te"), ("FFFF", 0.0, "bernoulli", "split_ring")])
+@pytest.mark.parametrize(
+    "bc,bending,pressure,scheme",
+    [
+        ("FFFF", 0.0, "bernoulli", "cubic_te"),
+        ("FRFR", 0.0, "bernoulli", "cubic_te"),
+        ("FFFF", 0.01, "bernoulli", "cubic_te"),
+        ("FFFF", 0.0, "te_zero", "cubic_te"),
+        ("FRFR", 0.0, "bernoulli", "split_te"),
+        ("FFFF", 0.0, "bernoulli", "split_ring"),
+    ],
+)
 def test_assembled_map_equals_the_actual_step(bc, bending, pressure, scheme):
-    c = case8(bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure,
-              panel_scheme=scheme)
+    c = case8(
+        bc, n_chord=6, n_span=6, R1=1.0, T0=0.3, bending=bending, pressure=pressure, panel_scheme=scheme
+    )
     sm, ls = StepMap(c), LinearStep(c)
     assert ls.n == sm.n
     x = np.random.default_rng(1).standard_normal(sm.n)
@@ -69,12 +88,14 @@ def test_shift_invert_inverts_phi_minus_sigma(sigma):
     ls = LinearStep(case8(n_chord=6, n_span=6, R1=1.0, T0=0.3))
     b = np.random.default_rng(2).standard_normal(ls.n)
     x = ls.shift_invert(sigma).matvec(b)
-    assert np.max(np.abs(ls.apply(x.real) + 1j * ls.apply(x.imag) - sigma * x - b)) \
-        <= 1e-11 * np.max(np.abs(b))
+    assert np.max(np.abs(ls.apply(x.real) + 1j * ls.apply(x.imag) - sigma * x - b)) <= 1e-11 * np.max(
+        np.abs(b)
+    )
 
 
-@pytest.mark.parametrize("bc,fluid", [("FFFF", "vortex_lattice"), ("FRFR", "vortex_lattice"),
-                                      ("FFFF", "none")])
+@pytest.mark.parametrize(
+    "bc,fluid", [("FFFF", "vortex_lattice"), ("FRFR", "vortex_lattice"), ("FFFF", "none")]
+)
 @pytest.mark.parametrize("sigma", [np.exp(0.5 * 0.05), np.exp(complex(0.5, 2.0) * 0.05)])
 def test_block_factorization_solves_the_reduced_system(bc, fluid, sigma):
     """The z block eliminated (sparse) and the flow's Schur complement factored dense equal a
@@ -168,7 +189,7 @@ def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
     X = Z[sel][::every]
     h = (t[sel][1] - t[sel][0]) * every
     X = X / np.abs(X).max()
-    H = np.hstack([X[delays - q:len(X) - q] for q in range(delays + 1)]).T
+    H = np.hstack([X[delays - q : len(X) - q] for q in range(delays + 1)]).T
     X0, X1 = H[:, :-1], H[:, 1:]
     U, S, Vt = np.linalg.svd(X0, full_matrices=False)
     r = int(np.sum(S > 1e-9 * S[0]))
@@ -181,22 +202,25 @@ def _dmd_dominant(t, Z, t0, t1, every=4, delays=6):
     return s.real, abs(s.imag)
 
 
-@pytest.mark.parametrize("kw, window, wake_mode", [
-    # growth next to the divergence threshold, FFFF (T0* = 0.5387 at 8 x 8): a slow
-    # oscillation, 0.05100 at angular frequency 0.0643 (split_te 0.05828 at 0.0570), next
-    # symmetric +0.0390 at 2.80
-    (dict(bc="FFFF", R1=3.0, T0=0.535), (5.0, 28.0), "lumped"),
-    # growing divergence, FRFR (T0* = 0.8420 at 8 x 8; split_ring: 0.12221, next symmetric
-    # +0.0290 at 3.63; at T0 = 0.83 the leading 0.0496 (split_te 0.0578) is too close to that
-    # weakly growing mode for the window)
-    (dict(bc="FRFR", R1=3.0, T0=0.81), (10.0, 35.0), "lumped"),
-    # an oscillatory mode (light membrane above its flutter boundary: -0.03171 at 2.0626, next
-    # symmetric -0.45). It decays, so the time
-    # domain runs with the far ring truncated: with the lumped far ring, the ring carries the
-    # early, larger history as a near-neutral mode that dominates the decayed signal; the map
-    # holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
-    (dict(bc="FFFF", R1=10**-1.5, T0=10**0.25), (20.0, 45.0), "truncate"),
-])
+@pytest.mark.parametrize(
+    "kw, window, wake_mode",
+    [
+        # growth next to the divergence threshold, FFFF (T0* = 0.5387 at 8 x 8): a slow
+        # oscillation, 0.05100 at angular frequency 0.0643 (split_te 0.05828 at 0.0570), next
+        # symmetric +0.0390 at 2.80
+        (dict(bc="FFFF", R1=3.0, T0=0.535), (5.0, 28.0), "lumped"),
+        # growing divergence, FRFR (T0* = 0.8420 at 8 x 8; split_ring: 0.12221, next symmetric
+        # +0.0290 at 3.63; at T0 = 0.83 the leading 0.0496 (split_te 0.0578) is too close to that
+        # weakly growing mode for the window)
+        (dict(bc="FRFR", R1=3.0, T0=0.81), (10.0, 35.0), "lumped"),
+        # an oscillatory mode (light membrane above its flutter boundary: -0.03171 at 2.0626, next
+        # symmetric -0.45). It decays, so the time
+        # domain runs with the far ring truncated: with the lumped far ring, the ring carries the
+        # early, larger history as a near-neutral mode that dominates the decayed signal; the map
+        # holds the far ring at zero (module doc), i.e. it IS the truncated wake's map
+        (dict(bc="FFFF", R1=10**-1.5, T0=10**0.25), (20.0, 45.0), "truncate"),
+    ],
+)
 def test_leading_mode_equals_the_time_domain_growth(kw, window, wake_mode):
     c = case8(**kw, t_end=window[1])
     df = modes(c, 2)
@@ -295,8 +319,10 @@ def test_a_failed_point_is_a_row_and_the_line_goes_on(monkeypatch):
     # bookkeeping only: the former default scheme, whose 4 x 4 lattice has one crossing in the
     # line (split_te's 4 x 4 lattice still flutters weakly at T0 = 3)
     c = case8(n_chord=4, n_span=4, R1=1.0, wake_length=4.0, panel_scheme="cubic_te")
-    pts = [[f"p{i}", {"T0": T0}, c.replace(T0=T0).to_dict(drop_defaults=True)]
-           for i, T0 in enumerate((0.1, 0.3, 1.5))]
+    pts = [
+        [f"p{i}", {"T0": T0}, c.replace(T0=T0).to_dict(drop_defaults=True)]
+        for i, T0 in enumerate((0.1, 0.3, 1.5))
+    ]
     line = {"id": "0" * 16, "axis": "T0", "max_frequency": 2.0, "xtol": 1e-4, "points": pts}
     real = stab.point
 
@@ -321,8 +347,9 @@ def generalized_aero_force(n, omega, scheme):
     (FFFF, chi = 1, n x 16 panels) oscillating at angular frequency omega (the map's own
     reduced flow rows at sigma = exp(i omega dt)): real part the aerodynamic stiffness, imaginary
     part the aerodynamic damping."""
-    m = LinearStep(Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=16, panel_scheme=scheme,
-                        chord_clustering=0.0))  # uniform nodes: phi below is sampled on them
+    m = LinearStep(
+        Case(bc="FFFF", R1=1.0, T0=0.5, n_chord=n, n_span=16, panel_scheme=scheme, chord_clustering=0.0)
+    )  # uniform nodes: phi below is sampled on them
     i, j = np.unravel_index(m.free_z, m.shape_nodes)
     phi = np.sin(np.pi * i / n) * np.sin(np.pi * j / 16)
     s = np.exp(1j * omega * m.dt)
@@ -341,6 +368,7 @@ def test_split_te_places_both_parts_of_the_pressure_at_second_order():
     vortex and the wake's first line on the trailing edge: stiffness order 1.9 (2.0450, 2.0507,
     2.0522), damping order 1.4 (-0.0447, -0.0476, -0.0487), both to the same limits (2.053,
     -0.049) (docs/fidelity.md)."""
+
     def order(v):
         return math.log2(abs(v[1] - v[0]) / abs(v[2] - v[1]))
 

@@ -70,7 +70,9 @@ def test_split_te_hump_converges_at_second_order_to_the_common_limit():
     assert np.all(d > 0)  # monotone, from above
     from scipy.optimize import brentq
 
-    f = lambda p: (10.0**-p - 14.0**-p) / (14.0**-p - 20.0**-p) - d[1] / d[2]
+    def f(p):
+        return (10.0**-p - 14.0**-p) / (14.0**-p - 20.0**-p) - d[1] / d[2]
+
     order = brentq(f, 0.2, 5.0)
     print("order (10, 14, 20)", order)
     assert 1.3 < order < 2.5  # measured 1.5 (1.66 from 14, 20, 28)

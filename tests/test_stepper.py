@@ -30,8 +30,9 @@ def crossings(t, z):
 
 
 def mode_case(**kw):
-    base = dict(R1=1.0, T0=0.3, ic="flat", mode=(1, 1), fluid="none", n_chord=8, n_span=8,
-                t_end=30.0, output_every=1)
+    base = dict(
+        R1=1.0, T0=0.3, ic="flat", mode=(1, 1), fluid="none", n_chord=8, n_span=8, t_end=30.0, output_every=1
+    )
     base.update(kw)
     return Case(**base)
 
@@ -50,7 +51,7 @@ def test_time_step_convergence_order_is_two():
 
 
 def energy_loss(ds, t0=5.0):
-    E = (ds.energy_kinetic + ds.energy_elastic)
+    E = ds.energy_kinetic + ds.energy_elastic
     return float(1.0 - E.sel(t=slice(t0, None)).values[-1] / E.sel(t=t0, method="nearest").values)
 
 
@@ -68,8 +69,19 @@ def test_small_amplitude_energy_bound():
 
 
 def test_symmetric_state_stays_symmetric_in_vacuo():
-    ds = simulate(Case(R1=0.5, T0=0.3, ic="symmetric", sigma=0.05, fluid="none", n_chord=8,
-                       n_span=10, t_end=10.0, output_every=5))
+    ds = simulate(
+        Case(
+            R1=0.5,
+            T0=0.3,
+            ic="symmetric",
+            sigma=0.05,
+            fluid="none",
+            n_chord=8,
+            n_span=10,
+            t_end=10.0,
+            output_every=5,
+        )
+    )
     assert ds.attrs["status"] == "ok"
     assert np.max(np.abs(ds.r.sel(xyz="z").values)) > 1e-3  # it does move
     assert np.max(ds.z_asymm.values) < 1e-12
@@ -77,8 +89,9 @@ def test_symmetric_state_stays_symmetric_in_vacuo():
 
 @pytest.mark.parametrize("bc", ["FFFF", "FRFR"])
 def test_skewed_edge_shape_at_first_step(bc):
-    ds = simulate(Case(bc=bc, R1=0.5, T0=0.3, ic="skewed", fluid="none", n_chord=6, n_span=6,
-                       t_end=1.0, output_every=1))
+    ds = simulate(
+        Case(bc=bc, R1=0.5, T0=0.3, ic="skewed", fluid="none", n_chord=6, n_span=6, t_end=1.0, output_every=1)
+    )
     z = ds.r.sel(xyz="z").isel(t=1).values.astype(float)
     a1, a2 = ds.alpha1.values, ds.alpha2.values
     assert ds.t.values[1] == pytest.approx(0.05)
@@ -104,8 +117,19 @@ def test_nonconvergence_is_data(tmp_path):
 
 
 def test_checkpoint_resume_after_sigkill_is_bit_for_bit(tmp_path):
-    params = ["R1=1", "T0=0.3", "ic=flat", "mode=1,1", "mode_amplitude=0.3", "fluid=none",
-              "n_chord=8", "n_span=8", "t_end=1000", "output_every=20", "checkpoint_every=500"]
+    params = [
+        "R1=1",
+        "T0=0.3",
+        "ic=flat",
+        "mode=1,1",
+        "mode_amplitude=0.3",
+        "fluid=none",
+        "n_chord=8",
+        "n_span=8",
+        "t_end=1000",
+        "output_every=20",
+        "checkpoint_every=500",
+    ]
     killed, clean = tmp_path / "killed.zarr", tmp_path / "clean.zarr"
     cmd = [sys.executable, "-m", "solver", "run", *params, "--quiet"]
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
@@ -150,8 +174,18 @@ def test_coupled_resume_at_large_deflection_is_bit_for_bit(tmp_path, monkeypatch
     from solver.simulation import _Run
     from solver.stepper import JAC_FLAT_BELOW
 
-    c = Case(bc="FFFF", ic="symmetric", sigma=0.05, R1=1.0, T0=0.3, n_chord=6, n_span=6,
-             t_end=3.0, output_every=5, checkpoint_every=30)
+    c = Case(
+        bc="FFFF",
+        ic="symmetric",
+        sigma=0.05,
+        R1=1.0,
+        T0=0.3,
+        n_chord=6,
+        n_span=6,
+        t_end=3.0,
+        output_every=5,
+        checkpoint_every=30,
+    )
     clean = simulate(c, store=tmp_path / "clean.zarr")
     assert float(clean.zmax.sel(t=1.5, method="nearest")) > 10 * JAC_FLAT_BELOW
 
@@ -273,8 +307,9 @@ def test_higher_order_predictor_changes_only_where_the_iteration_starts():
     that freezing's own error, which the better guess makes smaller (measured max|z - z_iterate|
     3.3e-5 with order 2, 4.0e-6 with order 4, max|z| 0.16). At the default tol 1e-4 it takes
     fewer iterations (measured 3.0 against 3.9 a step for t > 2; 4.0 before solver 0.6)."""
-    base = dict(bc="FFFF", ic="skewed", R1=10**0.5, T0=10**-0.3, n_chord=8, n_span=8,
-                t_end=6.0, output_every=5)
+    base = dict(
+        bc="FFFF", ic="skewed", R1=10**0.5, T0=10**-0.3, n_chord=8, n_span=8, t_end=6.0, output_every=5
+    )
     assert Case(**base).predictor_order == 2
     z, it = {}, {}
     for po in (2, 4):

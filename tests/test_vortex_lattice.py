@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from solver import Case
-from solver.fluid.prescribed import Kinematics, flat_plate, run_prescribed
 from solver.fluid.geometry import flat_nodes, panel_geometry
 from solver.fluid.jacobians import flat_z_jacobian
 from solver.fluid.lattice import VortexLattice
+from solver.fluid.prescribed import Kinematics, flat_plate, run_prescribed
 
 
 def inclined_plate(nc, ns, chi, alpha_deg):
@@ -109,8 +109,9 @@ def test_te_zero_pressure_vanishes_at_the_trailing_edge_and_costs_half_an_order(
     from solver.fluid.lattice import te_weights
 
     s = math.sin(math.radians(5.0))
-    ref = VortexLattice(8, 16, 1.0, 0.05, 20.0).solve_steady(
-        flat_nodes(8, 16, 1.0), v=[0.0, 0.0, -s]).cl / s  # bernoulli: converged chordwise
+    ref = (
+        VortexLattice(8, 16, 1.0, 0.05, 20.0).solve_steady(flat_nodes(8, 16, 1.0), v=[0.0, 0.0, -s]).cl / s
+    )  # bernoulli: converged chordwise
     err = []
     for nc in (8, 16, 32):
         f = VortexLattice(nc, 16, 1.0, 0.05, 20.0, pressure="te_zero")
@@ -168,8 +169,16 @@ def test_impulsive_start_lift_history():
     # half-cosine nodes: split_te 7.45, -2.25, dip 0.813 at t = 0.7; split_ring (the unsteady
     # load on the rings' areas) 7.13, -2.23, dip 0.779 at t = 0.5; both 0.998 at t = 40. The
     # dip lies above the 2-D (Wagner) value, as a finite span's start does (next tests).
-    c = Case(membrane="prescribed", chi=8.0, n_chord=4, n_span=16, dt=0.1, t_end=40.0,
-             wake_length=40.0, alpha_deg=5.0)
+    c = Case(
+        membrane="prescribed",
+        chi=8.0,
+        n_chord=4,
+        n_span=16,
+        dt=0.1,
+        t_end=40.0,
+        wake_length=40.0,
+        alpha_deg=5.0,
+    )
     ds = run_prescribed(c)
     steady = VortexLattice.from_case(c).solve_steady(flat_plate(c).r(0.0)).cl
     r, t = ds.cl.values / steady, ds.t.values
@@ -250,8 +259,16 @@ def test_finite_span_start_approaches_wagner_with_aspect_ratio():
     # 0.885, 0.810, decreasing towards the 2-D discrete value (0.76 at nc = 4) and Wagner 0.666.
     vals = []
     for chi in (2.0, 8.0, 32.0):
-        c = Case(membrane="prescribed", chi=chi, n_chord=4, n_span=16, dt=0.1, t_end=2.0,
-                 wake_length=20.0, alpha_deg=2.0)
+        c = Case(
+            membrane="prescribed",
+            chi=chi,
+            n_chord=4,
+            n_span=16,
+            dt=0.1,
+            t_end=2.0,
+            wake_length=20.0,
+            alpha_deg=2.0,
+        )
         ds = run_prescribed(c)
         steady = VortexLattice.from_case(c).solve_steady(flat_plate(c).r(0.0)).cl
         vals.append(float(ds.cl.values[-1] / steady))
@@ -272,8 +289,7 @@ def test_wake_truncation_cost():
     # -0.072; bilinear: -7.65 -3.12 -0.984 -0.273 and -0.30 -0.17 -0.11 -0.076)
     # (midpoint shedding; with the classic end-of-step lines lumped gave -0.17 ... -0.037 %)
     errs = {}
-    c0 = Case(membrane="prescribed", chi=4.0, n_chord=4, n_span=16, dt=0.2, t_end=60.0,
-              alpha_deg=5.0)
+    c0 = Case(membrane="prescribed", chi=4.0, n_chord=4, n_span=16, dt=0.2, t_end=60.0, alpha_deg=5.0)
     steady = VortexLattice.from_case(c0).solve_steady(flat_plate(c0).r(0.0)).cl
     for mode in ("truncate", "lumped"):
         for L in (2.5, 5.0, 10.0, 20.0):
@@ -308,8 +324,7 @@ def test_wake_bookkeeping_ramped_stream():
             offsets, strengths = f.wake()
             kept = f.sheet.count
             # kept rings: newest first, their upstream lines at D - D(t_s) < L
-            np.testing.assert_allclose(offsets[:kept], [D - d for d, _ in shed[::-1][:kept]],
-                                       atol=1e-13)
+            np.testing.assert_allclose(offsets[:kept], [D - d for d, _ in shed[::-1][:kept]], atol=1e-13)
             assert offsets[kept - 1] < L and (len(shed) == kept or D - shed[-kept - 1][0] >= L * (1 - 1e-9))
             np.testing.assert_array_equal(strengths[:kept], [g for _, g in shed[::-1][:kept]])
             if mode == "lumped" and len(shed) > kept:
@@ -327,9 +342,15 @@ def test_wake_bookkeeping_ramped_stream():
 # ----- the linearization for the implicit coupling ---------------------------------------------
 
 
-@pytest.mark.parametrize("pressure,scheme", [("bernoulli", "cubic_te"), ("te_zero", "cubic_te"),
-                                             ("bernoulli", "split_te"),
-                                             ("bernoulli", "split_ring")])
+@pytest.mark.parametrize(
+    "pressure,scheme",
+    [
+        ("bernoulli", "cubic_te"),
+        ("te_zero", "cubic_te"),
+        ("bernoulli", "split_te"),
+        ("bernoulli", "split_ring"),
+    ],
+)
 @pytest.mark.parametrize("committed", [0, 2])
 def test_flat_z_jacobian_matches_finite_differences(committed, pressure, scheme):
     nc, ns, chi, dt, U = 4, 3, 0.8, 0.05, 1.0
@@ -448,8 +469,9 @@ def test_backward_difference_is_exact_for_quadratics():
 
 
 def test_run_prescribed_dataset_and_callables():
-    c = Case(membrane="prescribed", chi=1.0, n_chord=4, n_span=6, dt=0.1, t_end=1.0,
-             wake_length=5.0, alpha_deg=4.0)
+    c = Case(
+        membrane="prescribed", chi=1.0, n_chord=4, n_span=6, dt=0.1, t_end=1.0, wake_length=5.0, alpha_deg=4.0
+    )
     ds = run_prescribed(c)
     assert set(ds.data_vars) >= {"cl", "lift", "gamma_total", "dp"}
     assert ds.sizes["t"] == 10 and ds.dp.dims == ("i_panel", "j_panel")
@@ -527,9 +549,10 @@ def test_split_te_bound_vortex_sits_on_the_cubic_surface_and_sees_the_flow_there
     # a curved surface z = f(x): the bound lines on it (cubic exactly at interior panels,
     # quadratic at the trailing-edge one), and their normal that of the surface there
     x = r[..., 0]
-    for f, df, panels in ((lambda x: 0.3 * x**3 - x**2 + 0.2, lambda x: 0.9 * x**2 - 2 * x,
-                           slice(0, nc - 1)),
-                          (lambda x: 0.5 - x**2, lambda x: -2 * x, slice(0, nc))):
+    for f, df, panels in (
+        (lambda x: 0.3 * x**3 - x**2 + 0.2, lambda x: 0.9 * x**2 - 2 * x, slice(0, nc - 1)),
+        (lambda x: 0.5 - x**2, lambda x: -2 * x, slice(0, nc)),
+    ):
         rc = r.copy()
         rc[..., 2] = f(x)
         geo = panel_geometry(rc, h1, 2 * chi / ns, st)
@@ -540,8 +563,7 @@ def test_split_te_bound_vortex_sits_on_the_cubic_surface_and_sees_the_flow_there
         np.testing.assert_allclose(slope[panels], df(xb)[panels], atol=1e-12)
     # the velocity at the bound vortex: midway between collocation points, extrapolated at LE
     q = np.repeat((0.3 + 0.7 * (x[:-1, :1] + 3 * h1 / 4)), ns, axis=1)
-    np.testing.assert_allclose(st.to_bound(q), 0.3 + 0.7 * (x[:-1, :1] + h1 / 4) + 0 * q,
-                               rtol=1e-13)
+    np.testing.assert_allclose(st.to_bound(q), 0.3 + 0.7 * (x[:-1, :1] + h1 / 4) + 0 * q, rtol=1e-13)
     M = st.matrix("to_bound")
     np.testing.assert_allclose(M @ q.reshape(-1), st.to_bound(q).reshape(-1), rtol=1e-14)
 

@@ -34,7 +34,9 @@ def snakemake(workdir, *args, config=None, check=True, timeout=600):
     cmd += list(args)
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     if check and res.returncode != 0:
-        raise AssertionError(f"snakemake failed ({res.returncode}):\n{res.stdout[-4000:]}\n{res.stderr[-8000:]}")
+        raise AssertionError(
+            f"snakemake failed ({res.returncode}):\n{res.stdout[-4000:]}\n{res.stderr[-8000:]}"
+        )
     return res
 
 
@@ -66,20 +68,44 @@ SYNTHETIC = {
     "defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0, "output_every": 2},
     "scenes": {
         "mosaic": {"kind": "phase_mosaic", "fixed": {"bc": "FFFF"}, "axes": {"R1": [0.1], "T0": [0.2, 0.5]}},
-        "zasymm": {"kind": "zasymm_mosaic", "axes": {"R1": [0.1], "T0": [0.2], "ic": ["skewed", "symmetric"]}},
+        "zasymm": {
+            "kind": "zasymm_mosaic",
+            "axes": {"R1": [0.1], "T0": [0.2], "ic": ["skewed", "symmetric"]},
+        },
         "zcenter": {"kind": "zcenter_mosaic", "axes": {"R1": [0.1], "T0": [0.2, 0.5]}},
-        "detail": {"kind": "detail", "description": "detail scene",
-                   "points": [{"R1": 0.1, "T0": 0.2}, {"R1": 0.1, "T0": 0.2, "fluid": "none"},
-                              {"R1": 0.1, "T0": 0.2, "max_iter": 1}, {"R1": 0.1, "T0": 0.2, "max_iter": 2}],
-                   "plot": {"n_snapshots": 4, "colour_windows": 2}},
-        "ic": {"kind": "ic_comparison", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed", "symmetric"]},
-               "plot": {"times": 4}},
-        "stability": {"kind": "stability_map", "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]},
-                      "plot": {"method": "time_domain"}},
-        "movie": {"kind": "movie", "fixed": {"R1": 0.1, "T0": 0.2}, "axes": {"ic": ["skewed"]},
-                  "plot": {"max_frames": 12, "fps": 10}},
-        "accuracy": {"kind": "accuracy", "points": [{"R1": 0.1, "T0": 0.2}],
-                     "variants": [{"n_chord": 6, "n_span": 6}, {}]},
+        "detail": {
+            "kind": "detail",
+            "description": "detail scene",
+            "points": [
+                {"R1": 0.1, "T0": 0.2},
+                {"R1": 0.1, "T0": 0.2, "fluid": "none"},
+                {"R1": 0.1, "T0": 0.2, "max_iter": 1},
+                {"R1": 0.1, "T0": 0.2, "max_iter": 2},
+            ],
+            "plot": {"n_snapshots": 4, "colour_windows": 2},
+        },
+        "ic": {
+            "kind": "ic_comparison",
+            "fixed": {"R1": 0.1, "T0": 0.2},
+            "axes": {"ic": ["skewed", "symmetric"]},
+            "plot": {"times": 4},
+        },
+        "stability": {
+            "kind": "stability_map",
+            "axes": {"bc": ["FFFF"], "R1": [0.1], "T0": [0.2, 0.5]},
+            "plot": {"method": "time_domain"},
+        },
+        "movie": {
+            "kind": "movie",
+            "fixed": {"R1": 0.1, "T0": 0.2},
+            "axes": {"ic": ["skewed"]},
+            "plot": {"max_frames": 12, "fps": 10},
+        },
+        "accuracy": {
+            "kind": "accuracy",
+            "points": [{"R1": 0.1, "T0": 0.2}],
+            "variants": [{"n_chord": 6, "n_span": 6}, {}],
+        },
     },
 }
 
@@ -154,8 +180,11 @@ def movie_frames(path) -> int:
         return Image.open(path).n_frames
     import imageio_ffmpeg
 
-    res = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-i", str(path), "-map", "0:v:0", "-f", "null", "-"],
-                         capture_output=True, text=True)
+    res = subprocess.run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), "-i", str(path), "-map", "0:v:0", "-f", "null", "-"],
+        capture_output=True,
+        text=True,
+    )
     return int(re.findall(r"frame=\s*(\d+)", res.stderr)[-1])
 
 
@@ -167,8 +196,21 @@ def check_movie(wd):
     (movie,) = list((wd / "results/movies/movie").glob(f"{rid}.*"))
     assert movie.stat().st_size > 1000 and movie_frames(movie) == 12
     out = wd / "cli_movie.gif"
-    subprocess.run([sys.executable, "-m", "solver", "movie", str(wd / f"results/runs/{rid}.zarr"),
-                    "--out", str(out), "--frames", "5"], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "solver",
+            "movie",
+            str(wd / f"results/runs/{rid}.zarr"),
+            "--out",
+            str(out),
+            "--frames",
+            "5",
+        ],
+        check=True,
+        capture_output=True,
+    )
     assert movie_frames(out) == 5
 
 
@@ -193,12 +235,30 @@ def check_open_scene(wd):
     sw = open_sweep(wd / "results")
     assert sw.sizes["run"] == 7 and set(sw["status"].values) == {"ok", "not_converged", "error"}
     assert int((sw.T0 == 0.5).sum()) == 1
-    show = subprocess.run([sys.executable, "-m", "solver", "show", str(wd / "results/runs" / f"{det.run_id.values[0]}.zarr")],
-                          capture_output=True, text=True, check=True).stdout
+    show = subprocess.run(
+        [sys.executable, "-m", "solver", "show", str(wd / "results/runs" / f"{det.run_id.values[0]}.zarr")],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert "status: ok (t_end)" in show and "outcome: stability unstable" in show and "R1=0.1" in show
     (wd / "cfg.yaml").write_text(yaml.safe_dump(cfg))
-    out = subprocess.run([sys.executable, "-m", "solver", "scene", "detail", "--results", str(wd / "results"),
-                          "--config", str(wd / "cfg.yaml")], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "solver",
+            "scene",
+            "detail",
+            "--results",
+            str(wd / "results"),
+            "--config",
+            str(wd / "cfg.yaml"),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert "status: ok 2, not_converged 1, error 1" in out
 
 
@@ -231,7 +291,10 @@ def check_new_axis_keeps_cache(wd):
     from solver.study.sweep import open_scene
 
     ds = open_scene("mosaic", results=wd / "results", config=cfg)  # the new axis: a new dimension
-    assert ds["z_center"].dims[:3] == ("R1", "T0", "chi") and list(ds["status"].values.ravel()) == ["ok", "ok"]
+    assert ds["z_center"].dims[:3] == ("R1", "T0", "chi") and list(ds["status"].values.ravel()) == [
+        "ok",
+        "ok",
+    ]
     cfg["scenes"]["mosaic"]["axes"]["chi"] = [1.0, 2.0]
     counts = job_counts(snakemake(wd, "-n", "--profile", str(PROFILE), config=cfg).stdout)
     assert counts.get("simulate") == 2
@@ -241,7 +304,9 @@ def test_tooling_crash_fails_job_but_sweep_goes_on(tmp_path):
     cfg = {
         "simulator": "synthetic:synthetic_simulate",
         "defaults": {"n_chord": 4, "n_span": 4, "t_end": 20.0},
-        "scenes": {"d": {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.2}, {"R1": 0.1, "T0": 0.2, "max_iter": 2}]}},
+        "scenes": {
+            "d": {"kind": "detail", "points": [{"R1": 0.1, "T0": 0.2}, {"R1": 0.1, "T0": 0.2, "max_iter": 2}]}
+        },
     }
     res = snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=cfg, check=False)
     assert res.returncode != 0
@@ -289,11 +354,18 @@ def test_real_solver_end_to_end(tmp_path):
     cfg = {
         "defaults": {"n_chord": 4, "n_span": 4, "t_end": 2.0, "wake_length": 2.0, "output_every": 2},
         "scenes": {
-            "detail": {"kind": "detail", "fixed": {"R1": 0.3, "T0": 0.3},
-                       "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
-                       "plot": {"n_snapshots": 3, "colour_windows": 2}},
-            "stability": {"kind": "stability_map", "fixed": {"ic": "symmetric"},
-                          "axes": {"R1": [0.3], "T0": [0.3, 1.0]}, "plot": {"method": "time_domain"}},
+            "detail": {
+                "kind": "detail",
+                "fixed": {"R1": 0.3, "T0": 0.3},
+                "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
+                "plot": {"n_snapshots": 3, "colour_windows": 2},
+            },
+            "stability": {
+                "kind": "stability_map",
+                "fixed": {"ic": "symmetric"},
+                "axes": {"R1": [0.3], "T0": [0.3, 1.0]},
+                "plot": {"method": "time_domain"},
+            },
         },
     }
     snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=cfg)
@@ -315,8 +387,10 @@ def test_eigen_scenes_end_to_end(tmp_path):
     axes = {"bc": ["FFFF", "FRFR"], "R1": [0.3, 3.0], "T0": [0.2, 0.5, 6.0]}
     cfg = {
         "defaults": {"n_chord": 6, "n_span": 6, "wake_length": 4.0},
-        "scenes": {"map": {"kind": "stability_map", "axes": axes},
-                   "bnd": {"kind": "stability_boundary", "axes": axes}},
+        "scenes": {
+            "map": {"kind": "stability_map", "axes": axes},
+            "bnd": {"kind": "stability_boundary", "axes": axes},
+        },
     }
     snakemake(tmp_path, "--cores", "2", config=cfg)
     assert not (tmp_path / "results/runs").exists()

@@ -24,8 +24,17 @@ U = np.finfo(float).eps
 
 
 def pair(strain="green_lagrange", nu=0.3, clustering=0.5, nc=6, ns=5, chi=1.0, T0=0.3):
-    c = Case(bc="FFFF", R1=1.0, T0=T0, nu=nu, chi=chi, n_chord=nc, n_span=ns, strain=strain,
-             chord_clustering=clustering)
+    c = Case(
+        bc="FFFF",
+        R1=1.0,
+        T0=T0,
+        nu=nu,
+        chi=chi,
+        n_chord=nc,
+        n_span=ns,
+        strain=strain,
+        chord_clustering=clustering,
+    )
     return Membrane.from_case(c), Membrane.from_case(c.replace(wrinkling="tension_field"))
 
 
@@ -51,8 +60,12 @@ def regimes(mem, r):
             corners = np.array([r[i + a, j + b] for a, b in zip(ii, jj)])  # (4, 3)
             for g in range(4):
                 g1, g2 = mem._D1[i, g] @ corners, mem._D2[i, g] @ corners
-                E = np.array([[P * (g1 @ g1 / 2 - a1), np.sqrt(P * Q) * (g1 @ g2) / 2],
-                              [np.sqrt(P * Q) * (g1 @ g2) / 2, Q * (g2 @ g2 / 2 - a2)]])
+                E = np.array(
+                    [
+                        [P * (g1 @ g1 / 2 - a1), np.sqrt(P * Q) * (g1 @ g2) / 2],
+                        [np.sqrt(P * Q) * (g1 @ g2) / 2, Q * (g2 @ g2 / 2 - a2)],
+                    ]
+                )
                 e2, e1 = np.linalg.eigvalsh(E)
                 counts[0 if e2 + nu * e1 >= 0 else (2 if e1 <= 0 else 1)] += 1
     return counts
@@ -83,8 +96,10 @@ def test_in_tension_the_relaxed_law_is_the_plain_law(strain, nu, clustering):
     f0, K0 = plain.force_and_stiffness(r)
     f1, K1 = relaxed.force_and_stiffness(r)
     e0, e1 = plain.energy(r), relaxed.energy(r)
-    print(f"\nforce {np.abs(f1 - f0).max() / np.abs(f0).max() / U:.1f} u, stiffness "
-          f"{abs(K1 - K0).max() / abs(K0).max() / U:.1f} u, energy {abs(e1 - e0) / e0 / U:.1f} u")
+    print(
+        f"\nforce {np.abs(f1 - f0).max() / np.abs(f0).max() / U:.1f} u, stiffness "
+        f"{abs(K1 - K0).max() / abs(K0).max() / U:.1f} u, energy {abs(e1 - e0) / e0 / U:.1f} u"
+    )
     assert np.abs(f1 - f0).max() <= 256 * U * np.abs(f0).max()
     assert abs(K1 - K0).max() <= 256 * U * abs(K0).max()
     assert abs(e1 - e0) <= 256 * U * e0
@@ -159,8 +174,7 @@ def test_point_law_regimes_and_continuity():
 
 
 def test_a_run_that_stays_in_tension_is_the_same_run():
-    c = Case(bc="FFFF", ic="skewed", R1=1.0, T0=0.3, n_chord=6, n_span=6, t_end=3.0,
-             output_every=10)
+    c = Case(bc="FFFF", ic="skewed", R1=1.0, T0=0.3, n_chord=6, n_span=6, t_end=3.0, output_every=10)
     a, b = simulate(c), simulate(c.replace(wrinkling="tension_field"))
     assert a.attrs["compressed_time"] == b.attrs["compressed_time"] == 0.0
     za, zb = a["r"].values, b["r"].values
@@ -182,8 +196,7 @@ def test_a_tensionless_membrane_in_flow_is_ill_posed_and_bending_bounds_it():
     from solver.stability import modes
 
     def rate(T0c, D, nc):
-        c = Case(bc="FFFF", ic="symmetric", R1=1.0, T0c=T0c, T0s=10**-0.75, n_chord=nc,
-                 n_span=8, bending=D)
+        c = Case(bc="FFFF", ic="symmetric", R1=1.0, T0c=T0c, T0s=10**-0.75, n_chord=nc, n_span=8, bending=D)
         return float(modes(c, k=1, shift=8.0, max_frequency=60.0).growth_rate[0])
 
     slack = [rate(1e-3, 0.0, n) for n in (8, 16, 32)]

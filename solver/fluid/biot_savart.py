@@ -103,8 +103,7 @@ def _make_segments_velocity(parallel):
                 d2x, d2y, d2z = px - b[0, s], py - b[1, s], pz - b[2, s]
                 e1x, e1y, e1z = _unit(d1x, d1y, d1z)
                 e2x, e2y, e2z = _unit(d2x, d2y, d2z)
-                vx, vy, vz = _segment(d1x, d1y, d1z, e1x, e1y, e1z,
-                                      d2x, d2y, d2z, e2x, e2y, e2z, core2)
+                vx, vy, vz = _segment(d1x, d1y, d1z, e1x, e1y, e1z, d2x, d2y, d2z, e2x, e2y, e2z, core2)
                 g = gamma[s]
                 ux += g * vx
                 uy += g * vy
@@ -127,8 +126,7 @@ def _make_segments_influence(parallel):
                 d2x, d2y, d2z = px - b[0, s], py - b[1, s], pz - b[2, s]
                 e1x, e1y, e1z = _unit(d1x, d1y, d1z)
                 e2x, e2y, e2z = _unit(d2x, d2y, d2z)
-                vx, vy, vz = _segment(d1x, d1y, d1z, e1x, e1y, e1z,
-                                      d2x, d2y, d2z, e2x, e2y, e2z, core2)
+                vx, vy, vz = _segment(d1x, d1y, d1z, e1x, e1y, e1z, d2x, d2y, d2z, e2x, e2y, e2z, core2)
                 out[p, s, 0] = vx / FOUR_PI
                 out[p, s, 1] = vy / FOUR_PI
                 out[p, s, 2] = vz / FOUR_PI
@@ -157,8 +155,21 @@ def _node_row(px, py, pz, nodes, k, d, e):
 
 @njit(inline="always", **_JIT)
 def _seg_rows(dA, eA, jA, dB, eB, jB, core2):
-    return _segment(dA[0, jA], dA[1, jA], dA[2, jA], eA[0, jA], eA[1, jA], eA[2, jA],
-                    dB[0, jB], dB[1, jB], dB[2, jB], eB[0, jB], eB[1, jB], eB[2, jB], core2)
+    return _segment(
+        dA[0, jA],
+        dA[1, jA],
+        dA[2, jA],
+        eA[0, jA],
+        eA[1, jA],
+        eA[2, jA],
+        dB[0, jB],
+        dB[1, jB],
+        dB[2, jB],
+        eB[0, jB],
+        eB[1, jB],
+        eB[2, jB],
+        core2,
+    )
 
 
 @njit(inline="always", **_JIT)
@@ -203,8 +214,7 @@ def _make_lattice_influence(parallel):
                 _span_row(d1, e1, core2, vs_next)
                 for j in range(n):
                     for q in range(3):
-                        out[p, k, j, q] = (((vs[q, j] - vc[q, j]) + vc[q, j + 1])
-                                           - vs_next[q, j]) * c
+                        out[p, k, j, q] = (((vs[q, j] - vc[q, j]) + vc[q, j + 1]) - vs_next[q, j]) * c
                 vs, vs_next = vs_next, vs
                 d0, d1 = d1, d0
                 e0, e1 = e1, e0

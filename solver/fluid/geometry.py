@@ -43,7 +43,7 @@ class PanelGeometry:
     area: np.ndarray  # (nc, ns)
     #: split_te: area x unit normal at the bound vortex (1/4 line, on the cubic surface), where
     #: the convective part of the load acts; None for the other schemes
-    bound_an: "np.ndarray | None" = None  # (nc, ns, 3)
+    bound_an: np.ndarray | None = None  # (nc, ns, 3)
 
 
 def _unit(v):
@@ -56,7 +56,7 @@ def at_collocation(f):
     return 0.125 * (f[:-1, :-1] + f[:-1, 1:]) + 0.375 * (f[1:, :-1] + f[1:, 1:])
 
 
-def panel_geometry(r, h1: float, h2: float, stencil: "Stencil | None" = None) -> PanelGeometry:
+def panel_geometry(r, h1: float, h2: float, stencil: Stencil | None = None) -> PanelGeometry:
     """Vortex-ring nodes, collocation points, normals, tangents, lengths and areas of r.
 
     ``stencil`` None or of scheme "bilinear": the bilinear surface (below); otherwise the
@@ -97,8 +97,9 @@ def flat_nodes(n_chord: int, n_span: int, chi: float, clustering: float = 0.0) -
     """The flat reference lattice r = (alpha1, alpha2, 0), shape (nc+1, ns+1, 3); chordwise
     node spacing as solver.grid.chord_nodes(n_chord, clustering)."""
     r = np.zeros((n_chord + 1, n_span + 1, 3))
-    r[..., 0] = (np.linspace(-1.0, 1.0, n_chord + 1) if clustering == 0.0
-                 else chord_nodes(n_chord, clustering))[:, None]
+    r[..., 0] = (
+        np.linspace(-1.0, 1.0, n_chord + 1) if clustering == 0.0 else chord_nodes(n_chord, clustering)
+    )[:, None]
     r[..., 1] = np.linspace(-chi, chi, n_span + 1)[None, :]
     return r
 
@@ -136,12 +137,14 @@ TIP_INSET = 0.25
 #: scheme (None: the interior order, one-sided); load point "split": the convective part on the
 #: bound vortex, the rest at the collocation point; "split_ring": the same, the rest weighted by
 #: the ring's area (Stencil.ring)
-_PARTS = {"cubic_te": ("cubic", "colloc", TIP_INSET, 2),
-          "cubic": ("cubic", "colloc", TIP_INSET, None),
-          "bound_cubic": ("cubic", "bound", TIP_INSET, None),
-          "bilinear": ("bilinear", "colloc", 0.0, None),
-          "split_te": ("cubic", "split", TIP_INSET, 2),
-          "split_ring": ("cubic", "split_ring", TIP_INSET, 2)}
+_PARTS = {
+    "cubic_te": ("cubic", "colloc", TIP_INSET, 2),
+    "cubic": ("cubic", "colloc", TIP_INSET, None),
+    "bound_cubic": ("cubic", "bound", TIP_INSET, None),
+    "bilinear": ("bilinear", "colloc", 0.0, None),
+    "split_te": ("cubic", "split", TIP_INSET, 2),
+    "split_ring": ("cubic", "split_ring", TIP_INSET, 2),
+}
 #: the schemes whose convective load acts on the bound vortex (no "te_zero" pressure form)
 SPLIT_SCHEMES = tuple(k for k, v in _PARTS.items() if v[1] in ("split", "split_ring"))
 #: where the wake's first line (the last ring's trailing segment) sits behind the trailing
@@ -159,7 +162,7 @@ def wake_offset(scheme: str) -> float:
 
 def _lagrange(x, xp, lo, p):
     """Values and derivatives at xp of the Lagrange basis on the nodes x[lo : lo + p + 1]."""
-    xs = x[lo:lo + p + 1]
+    xs = x[lo : lo + p + 1]
     val, der = np.empty(p + 1), np.empty(p + 1)
     for a in range(p + 1):
         others = [b for b in range(p + 1) if b != a]
@@ -426,7 +429,7 @@ class Stencil:
             self._matrices[name] = sp.csr_matrix(M)
         return self._matrices[name]
 
-    def geometry(self, r, h1: float) -> "PanelGeometry":
+    def geometry(self, r, h1: float) -> PanelGeometry:
         rl = self.lines(r)
         rings = np.empty_like(rl)
         bound_an = None
@@ -447,6 +450,14 @@ class Stencil:
         cross = np.cross(e1, e2)
         dc = np.linalg.norm(e1, axis=-1)
         db = np.linalg.norm(e2, axis=-1)
-        return PanelGeometry(rings=rings, collocation=colloc, normal=_unit(cross),
-                             tau1=e1 / dc[..., None], tau2=e2 / db[..., None], dc=dc, db=db,
-                             area=np.linalg.norm(cross, axis=-1), bound_an=bound_an)
+        return PanelGeometry(
+            rings=rings,
+            collocation=colloc,
+            normal=_unit(cross),
+            tau1=e1 / dc[..., None],
+            tau2=e2 / db[..., None],
+            dc=dc,
+            db=db,
+            area=np.linalg.norm(cross, axis=-1),
+            bound_an=bound_an,
+        )

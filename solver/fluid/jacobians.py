@@ -42,13 +42,16 @@ def flat_z_jacobian(fl, dt: float, U: float, c_vel: float = 1.5, c_gam: float = 
     conv = U * d1 / geo.dc[..., None]
     if fl.stencil.split:  # split_te: the convective part on the bound vortex
         ring = fl.stencil.ring[:, None, None]
-        return (fl.stencil.distribute(ring * geo.area[..., None] * unsteady)
-                + fl.stencil.distribute_bound(geo.area[..., None] * conv)).reshape(Nn, Nn)
+        return (
+            fl.stencil.distribute(ring * geo.area[..., None] * unsteady)
+            + fl.stencil.distribute_bound(geo.area[..., None] * conv)
+        ).reshape(Nn, Nn)
     dp = (unsteady + conv).reshape(N, Nn)
     if fl.pressure == "te_zero":
         dp = te_matrix(nc, ns, fl.scheme) @ dp
     dFp = geo.area[..., None] * dp.reshape(nc, ns, Nn)
     return fl.stencil.distribute(dFp).reshape(Nn, Nn)
+
 
 def load_stiffness(fl, r, dp):
     """dF/dr at fixed pressure jump dp: the follower-load part of the Jacobian (sparse).
@@ -72,9 +75,14 @@ def load_stiffness(fl, r, dp):
 
     def skew(v):  # (..., 3) -> (..., 3, 3), skew(v) @ w = v x w
         z = np.zeros(v.shape[:-1])
-        return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1),
-                         np.stack([v[..., 2], z, -v[..., 0]], -1),
-                         np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+        return np.stack(
+            [
+                np.stack([z, -v[..., 2], v[..., 1]], -1),
+                np.stack([v[..., 2], z, -v[..., 0]], -1),
+                np.stack([-v[..., 1], v[..., 0], z], -1),
+            ],
+            -2,
+        )
 
     S1, S2 = skew(e1), skew(e2)
     ii, jj = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
@@ -93,11 +101,20 @@ def load_stiffness(fl, r, dp):
             cols.append(np.broadcast_to(C, blk.shape).ravel())
             vals.append(wb * blk.ravel())
     n = 3 * (nc + 1) * (ns + 1)
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(n, n))
+    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
 
-def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
-             c_gam: float = 1.5, dofs=None, dtype=np.float64) -> np.ndarray:
+
+def jacobian(
+    fl,
+    r,
+    ev: Evaluation,
+    dt: float,
+    U: float,
+    c_vel: float = 1.5,
+    c_gam: float = 1.5,
+    dofs=None,
+    dtype=np.float64,
+) -> np.ndarray:
     """Approximate dF/dr, dense (3Nn x 3Nn), node-major DOFs (i*(ns+1)+j)*3+k, about the
     surface r evaluated as ``ev`` (the initial quasi-Newton Jacobian at large deflection).
 
@@ -152,8 +169,8 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     if E is not None:
         L = E @ L
     g = ev.gamma
-    g1 = (D1 @ g.reshape(N))
-    g2 = (D2 @ g.reshape(N))
+    g1 = D1 @ g.reshape(N)
+    g2 = D2 @ g.reshape(N)
     # (N, N) in the result's precision (single: half the time; the Jacobian is approximate).
     # scipy's inv (getrf + getri) takes a third of numpy's (gesv on the identity) here.
     Ainv = sla.inv(A.astype(dtype), check_finite=False)
@@ -175,8 +192,11 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     # blocks J_mk land in place without a scatter.
     drhs, eS, eSb = [], [], []
     for k in range(3):
-        drhs.append(sp.diags(cv * nrm[:, k]) @ S + sp.diags(nrm[:, k] * q1 / dc) @ E1
-                    + sp.diags(nrm[:, k] * q2 / db) @ E2)
+        drhs.append(
+            sp.diags(cv * nrm[:, k]) @ S
+            + sp.diags(nrm[:, k] * q1 / dc) @ E1
+            + sp.diags(nrm[:, k] * q2 / db) @ E2
+        )
         if split:
             e = cv * tau2[:, k] * g2 / db
         else:
@@ -188,9 +208,9 @@ def jacobian(fl, r, ev: Evaluation, dt: float, U: float, c_vel: float = 1.5,
     W = np.empty((3 * Nn, N), dtype=dtype)
     Pan, PBan = [], []
     for m in range(3):
-        Wm = P @ (an[:, m:m + 1] * LAinv)  # (Nn, N)
+        Wm = P @ (an[:, m : m + 1] * LAinv)  # (Nn, N)
         if split:
-            Wm = Wm + PB @ (anb[:, m:m + 1] * LcAinv)
+            Wm = Wm + PB @ (anb[:, m : m + 1] * LcAinv)
             PBan.append(PB @ sp.diags(anb[:, m]))
         W[m::3] = Wm
         Pan.append(P @ sp.diags(an[:, m]))

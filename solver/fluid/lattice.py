@@ -66,10 +66,18 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from . import biot_savart as bs
 from ..grid import chord_nodes, chord_panels
-from .geometry import (_PARTS, SPLIT_SCHEMES, W_LEAD, W_TRAIL, PanelGeometry, Stencil,
-                       panel_geometry, wake_offset)
+from . import biot_savart as bs
+from .geometry import (
+    _PARTS,
+    SPLIT_SCHEMES,
+    W_LEAD,
+    W_TRAIL,
+    PanelGeometry,
+    Stencil,
+    panel_geometry,
+    wake_offset,
+)
 from .wake import SHED_MODES, WakeSheet, coarsen_wake, midpoint_lines
 
 #: iterative-refinement sweeps allowed before a fresh LU of the influence matrix is taken
@@ -139,8 +147,8 @@ class Evaluation:
     normal: np.ndarray  # (nc, ns, 3)
     gamma_total: float  # sum_j Gamma_{nc-1,j} dy_j: span-integrated bound circulation
     #                     (steady Kutta-Joukowski: lift = U * gamma_total)
-    geometry: "PanelGeometry | None" = None  # the panel geometry of r (for linearizations)
-    q: "np.ndarray | None" = None  # (2, nc, ns): Q.t1, Q.t2 used in dp
+    geometry: PanelGeometry | None = None  # the panel geometry of r (for linearizations)
+    q: np.ndarray | None = None  # (2, nc, ns): Q.t1, Q.t2 used in dp
 
 
 class VortexLattice:
@@ -188,10 +196,27 @@ class VortexLattice:
         ``Case.chord_clustering``); ``h1`` holds the panel lengths per chordwise row.
     """
 
-    def __init__(self, n_chord, n_span, chi, dt, wake_length, core=1e-3, *, wake_mode="lumped",
-                 parallel=False, t0=0.0, U0=None, shed="midpoint", wake_coarsening=0.0,
-                 wake_near=4.0, update="iterate", scheme="cubic_te", pressure="bernoulli",
-                 chord_clustering=0.0):
+    def __init__(
+        self,
+        n_chord,
+        n_span,
+        chi,
+        dt,
+        wake_length,
+        core=1e-3,
+        *,
+        wake_mode="lumped",
+        parallel=False,
+        t0=0.0,
+        U0=None,
+        shed="midpoint",
+        wake_coarsening=0.0,
+        wake_near=4.0,
+        update="iterate",
+        scheme="cubic_te",
+        pressure="bernoulli",
+        chord_clustering=0.0,
+    ):
         if update not in UPDATES:
             raise ValueError(f"update {update!r} is invalid: allowed {UPDATES}")
         if not wake_coarsening >= 0 or not wake_near >= 0:
@@ -223,28 +248,33 @@ class VortexLattice:
         self.alpha1 = chord_nodes(self.nc, self.chord_clustering)
         self.h1 = chord_panels(self.nc, self.chord_clustering)
         self.h2 = 2.0 * self.chi / self.ns
-        self.stencil = Stencil(self.nc, self.ns, scheme,
-                               alpha1=None if self.chord_clustering == 0.0 else self.alpha1)
+        self.stencil = Stencil(
+            self.nc, self.ns, scheme, alpha1=None if self.chord_clustering == 0.0 else self.alpha1
+        )
         self.scheme = scheme
         # corner weights of the load transfer (leading, trailing; per spanwise side) used in
         # the approximate follower-load Jacobian (solver.fluid.jacobians.load_stiffness)
-        self.w_lead, self.w_trail = ((0.375, 0.125) if _PARTS[scheme][1] == "bound"
-                                     else (W_LEAD, W_TRAIL))
+        self.w_lead, self.w_trail = (0.375, 0.125) if _PARTS[scheme][1] == "bound" else (W_LEAD, W_TRAIL)
         # spanwise positions of the lattice lines (the tip lines inset, see Stencil)
-        self.y_nodes = self.stencil.lines(
-            np.linspace(-self.chi, self.chi, self.ns + 1)[None, :])[0]
+        self.y_nodes = self.stencil.lines(np.linspace(-self.chi, self.chi, self.ns + 1)[None, :])[0]
         self.timings = dict.fromkeys(
-            ("geometry", "body_influence", "wake_velocity", "solve", "pressure"), 0.0)
+            ("geometry", "body_influence", "wake_velocity", "solve", "pressure"), 0.0
+        )
         self.n_evaluations = 0
         self.reset(t0, U0)
 
     @classmethod
-    def from_case(cls, case, **kwargs) -> "VortexLattice":
+    def from_case(cls, case, **kwargs) -> VortexLattice:
         if case.fluid == "none":
             raise ValueError("case.fluid == 'none': no flow model is built for in-vacuo cases")
-        kw = {"wake_coarsening": case.wake_coarsening, "wake_near": case.wake_near,
-              "update": case.fluid_update, "scheme": case.panel_scheme,
-              "pressure": case.pressure, "chord_clustering": case.chord_clustering}
+        kw = {
+            "wake_coarsening": case.wake_coarsening,
+            "wake_near": case.wake_near,
+            "update": case.fluid_update,
+            "scheme": case.panel_scheme,
+            "pressure": case.pressure,
+            "chord_clustering": case.chord_clustering,
+        }
         kw.update(kwargs)
         return cls(case.n_chord, case.n_span, case.chi, case.dt, case.wake_length, **kw)
 
@@ -331,8 +361,9 @@ class VortexLattice:
         edge of the surface r (the layout of :meth:`wake_layout`). Linear in ``strengths``."""
         if strengths.shape[0] == 0:
             return np.zeros((len(pts), 3))
-        return bs.lattice_velocity(pts, self._wake_nodes(r, offsets), strengths, self.core,
-                                   parallel=self.parallel)
+        return bs.lattice_velocity(
+            pts, self._wake_nodes(r, offsets), strengths, self.core, parallel=self.parallel
+        )
 
     def wake_layout(self, D: float, strengths=None):
         """(offsets, strengths, newest_len): the wake as ``evaluate`` sees it at distance D from
@@ -350,8 +381,9 @@ class VortexLattice:
         if self.shed == "midpoint":
             offsets, newest = midpoint_lines(offsets, D), 0.5 * newest
         if self.wake_coarsening > 0:
-            offsets, strengths = coarsen_wake(offsets, strengths, self.wake_coarsening,
-                                              self.wake_near, keep_last=self.sheet.has_far_ring)
+            offsets, strengths = coarsen_wake(
+                offsets, strengths, self.wake_coarsening, self.wake_near, keep_last=self.sheet.has_far_ring
+            )
         return offsets, strengths, newest
 
     def body_influence(self, geo: PanelGeometry, newest_len: float):
@@ -360,8 +392,7 @@ class VortexLattice:
         nc = self.nc
         ext = np.concatenate([geo.rings, geo.rings[-1:]], axis=0)
         ext[-1, :, 0] += newest_len
-        infl = bs.lattice_influence(geo.collocation.reshape(-1, 3), ext, self.core,
-                                    parallel=self.parallel)
+        infl = bs.lattice_influence(geo.collocation.reshape(-1, 3), ext, self.core, parallel=self.parallel)
         infl[:, nc - 1] += infl[:, nc]
         return infl[:, :nc]
 
@@ -432,8 +463,9 @@ class VortexLattice:
             dp = dp - (w_last * dp[-1] + w_prev * (dp[-2] if nc > 1 else dp[-1]))[None, :]
         if self.stencil.split:  # split_te: the convective part on the bound vortex
             an = (geo.area * self.stencil.ring[:, None])[..., None] * geo.normal
-            force = (self.stencil.distribute(-(dp + conv)[..., None] * an)
-                     + self.stencil.distribute_bound(conv[..., None] * geo.bound_an))
+            force = self.stencil.distribute(-(dp + conv)[..., None] * an) + self.stencil.distribute_bound(
+                conv[..., None] * geo.bound_an
+            )
         else:
             force = self.stencil.distribute(-(dp * geo.area)[..., None] * geo.normal)
         lift = float(force[..., 2].sum())
@@ -535,13 +567,15 @@ class VortexLattice:
         if self.update != "iterate":
             key = (t, U, self._t_last, self._D_last, self.sheet.count, self.sheet.head)
         gamma, dp, force, lift, cl, gdot, geo, q = self._solve(
-            r, v, U, newest, offsets, strengths, lambda g: self._gamma_dot(g, t), key)
+            r, v, U, newest, offsets, strengths, lambda g: self._gamma_dot(g, t), key
+        )
         return self._evaluation(gamma, dp, force, lift, cl, t, U, D, gdot, geo, q)
 
     def _evaluation(self, gamma, dp, force, lift, cl, t, U, D, gdot, geo, q):
         gamma_total = float(gamma[-1] @ np.diff(self.y_nodes))
-        return Evaluation(gamma, dp, force, lift, cl, t, U, D, gdot, geo.collocation,
-                          geo.normal, gamma_total, geo, q)
+        return Evaluation(
+            gamma, dp, force, lift, cl, t, U, D, gdot, geo.collocation, geo.normal, gamma_total, geo, q
+        )
 
     def solve_steady(self, r, U: float = 1.0, v=None, far: float = 1e5) -> Evaluation:
         """Steady flow past the surface r (moving with the steady node velocities v, default 0):
@@ -553,8 +587,8 @@ class VortexLattice:
         r = np.asarray(r, dtype=float)
         v = np.zeros_like(r) if v is None else np.broadcast_to(np.asarray(v, dtype=float), r.shape)
         gamma, dp, force, lift, cl, gdot, geo, q = self._solve(
-            r, v, float(U), float(far), np.zeros(1), np.zeros((0, ns)),
-            lambda g: np.zeros((nc, ns)))
+            r, v, float(U), float(far), np.zeros(1), np.zeros((0, ns)), lambda g: np.zeros((nc, ns))
+        )
         return self._evaluation(gamma, dp, force, lift, cl, math.nan, U, math.nan, gdot, geo, q)
 
     # ----- commit ----------------------------------------------------------------------------
@@ -563,8 +597,7 @@ class VortexLattice:
         """Accept ev as the solution at time t: append Gamma to the history, shed the newest
         wake ring with the trailing-edge strength, drop/lump rings beyond wake_length."""
         if ev.t != float(t) or ev.U != float(U):
-            raise ValueError(f"commit(t={t}, U={U}) does not match the evaluation "
-                             f"(t={ev.t}, U={ev.U})")
+            raise ValueError(f"commit(t={t}, U={U}) does not match the evaluation (t={ev.t}, U={ev.U})")
         if not ev.t > self._t_last:
             raise ValueError("evaluation is not newer than the committed state")
         self._hist_t = [ev.t] + self._hist_t[:1]

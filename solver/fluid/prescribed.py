@@ -19,8 +19,8 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import xarray as xr
@@ -81,8 +81,7 @@ def _velocity(kin: Kinematics, t: float, dt: float) -> np.ndarray:
     return (np.asarray(kin.r(t + d), dtype=float) - np.asarray(kin.r(t - d), dtype=float)) / (2 * d)
 
 
-def run_prescribed(case, kinematics=None, progress=False, fluid: VortexLattice | None = None
-                   ) -> xr.Dataset:
+def run_prescribed(case, kinematics=None, progress=False, fluid: VortexLattice | None = None) -> xr.Dataset:
     """Fluid loads on the prescribed motion for steps t = dt, 2 dt, ..., t_end.
 
     Returns a Dataset with per-step ``t``, ``cl``, ``lift``, ``gamma_total`` (span-integrated

@@ -31,8 +31,7 @@ WAKE_MODES = ("lumped", "truncate")
 SHED_MODES = ("midpoint", "end")
 
 
-def coarsen_wake(offsets: np.ndarray, strengths: np.ndarray, ratio: float, near: float,
-                 keep_last: bool):
+def coarsen_wake(offsets: np.ndarray, strengths: np.ndarray, ratio: float, near: float, keep_last: bool):
     """Merge wake rings behind ``near`` into blocks of length >= ratio x (distance of the block
     start from the trailing-edge line), each block one ring of the length-weighted mean
     strength. offsets (rows+1,) increasing, newest first; strengths (rows, ns). With
@@ -73,7 +72,6 @@ def midpoint_lines(offsets: np.ndarray, D: float) -> np.ndarray:
     lines = D - offsets  # D(t_s) of each line, newest first
     prev = np.concatenate([[D], lines[:-1]])
     return D - 0.5 * (lines + prev)
-
 
 
 class WakeSheet:

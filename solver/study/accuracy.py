@@ -90,8 +90,14 @@ def error_table(spec: dict, table: pd.DataFrame, store_of) -> pd.DataFrame:
     rows_by_id = {r["run_id"]: r for r in table.to_dict("records")} if len(table) else {}
     groups: dict[str, list] = {}
     for rid, coords in spec["runs"]:
-        point = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
-                          for k, v in coords.items() if k != "variant") or "case"
+        point = (
+            ", ".join(
+                f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                for k, v in coords.items()
+                if k != "variant"
+            )
+            or "case"
+        )
         groups.setdefault(point, []).append((rid, coords["variant"]))
     opened: dict = {}
 
@@ -119,12 +125,18 @@ def error_table(spec: dict, table: pd.DataFrame, store_of) -> pd.DataFrame:
             ok = row.get("status") == "ok" and ref_ok
             n_steps = _num(row.get("n_steps"))
             wall = _num(row.get("wall_time"))
-            rec = {"point": point, "variant": variant, "reference": rid == ref_id,
-                   "run_id": rid, "status": row.get("status"), "wall_time": wall,
-                   "n_steps": n_steps,
-                   "ms_per_step": 1e3 * wall / n_steps if n_steps and n_steps > 0 else math.nan,
-                   "iterations_per_step": _num(row.get("iterations_per_step")),
-                   "long_time": row.get("long_time")}
+            rec = {
+                "point": point,
+                "variant": variant,
+                "reference": rid == ref_id,
+                "run_id": rid,
+                "status": row.get("status"),
+                "wall_time": wall,
+                "n_steps": n_steps,
+                "ms_per_step": 1e3 * wall / n_steps if n_steps and n_steps > 0 else math.nan,
+                "iterations_per_step": _num(row.get("iterations_per_step")),
+                "long_time": row.get("long_time"),
+            }
             err = dict.fromkeys(MEASURES, math.nan)
             if ok and rid != ref_id:
                 err["growth_rate"] = _rel(row.get("growth_rate"), ref.get("growth_rate"))

@@ -15,8 +15,15 @@ import numpy as np
 
 from ..case import Case
 
-__all__ = ["COST", "wake_rows", "work_estimate", "iterations_per_step", "estimate_runtime_minutes",
-           "estimate_mem_mb", "estimate_eigen_minutes"]
+__all__ = [
+    "COST",
+    "wake_rows",
+    "work_estimate",
+    "iterations_per_step",
+    "estimate_runtime_minutes",
+    "estimate_mem_mb",
+    "estimate_eigen_minutes",
+]
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
@@ -84,7 +91,6 @@ COST = {
     # ~60 s), scaled by (panels / 800)^1.5 (the dense reduced solves and the wake matrix)
     "eigen_seconds_per_point": 20.0,
 }
-
 
 
 def wake_rows(length: float, case: Case) -> float:
@@ -167,11 +173,18 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
         body = w["body_segments"] * (1.0 if case.fluid_update == "per_step" else its + 1.0)
         wake = w["wake_segments"] * (its + 1.0 if case.fluid_update == "iterate" else 1.0)
         segments = body + wake
-    per_step = (w["points"] * segments * c["seconds_per_interaction"]
-                + its * (w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]))
-    refactor = 0.0 if case.fluid == "none" else (
-        min(c["refactorizations"] + c["refactorizations_per_step"] * w["steps"], w["steps"])
-        * w["points"] ** 3 * c["seconds_per_point3"])
+    per_step = w["points"] * segments * c["seconds_per_interaction"] + its * (
+        w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]
+    )
+    refactor = (
+        0.0
+        if case.fluid == "none"
+        else (
+            min(c["refactorizations"] + c["refactorizations_per_step"] * w["steps"], w["steps"])
+            * w["points"] ** 3
+            * c["seconds_per_point3"]
+        )
+    )
     return c["overhead_minutes"] + (w["steps"] * per_step + refactor) / 60.0
 
 
@@ -185,8 +198,6 @@ def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:
     matrices = 4 * panels * panels * 8 if case.fluid != "none" else 0
     wake = (case.wake_length / case.dt + 1) * (case.n_span + 1) * 3 * 8 * 4
     return int(c["mem_mb_base"] + math.ceil(2 * (traj + matrices + wake) / 1e6))
-
-
 
 
 def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) -> float:

@@ -59,8 +59,18 @@ def format_value(name: str, v) -> str:
 
 
 #: mathtext symbols of the Case fields a figure labels (others are written as their names)
-SYMBOLS = {"R1": "R_1", "R3": "R_3", "T0": "T_0", "T0c": "T_{0c}", "T0s": "T_{0s}", "nu": r"\nu",
-           "chi": r"\chi", "sigma": r"\sigma", "eta": r"\eta", "dt": r"\Delta t"}
+SYMBOLS = {
+    "R1": "R_1",
+    "R3": "R_3",
+    "T0": "T_0",
+    "T0c": "T_{0c}",
+    "T0s": "T_{0s}",
+    "nu": r"\nu",
+    "chi": r"\chi",
+    "sigma": r"\sigma",
+    "eta": r"\eta",
+    "dt": r"\Delta t",
+}
 #: axis labels of the quantities drawn (lengths in units of the half-chord L, time in L/U)
 T_LABEL = r"$t$ ($L/U$)"
 LOG_ZASYMM = r"$\log_{10}|z_\mathrm{asymm}|$"
@@ -94,8 +104,7 @@ def _label(coords: dict, skip=()) -> str:
 
 def _blank(ax, text: str) -> None:
     ax.set_axis_off()
-    ax.text(0.5, 0.5, text, ha="center", va="center", fontsize=7, color="crimson",
-            transform=ax.transAxes)
+    ax.text(0.5, 0.5, text, ha="center", va="center", fontsize=7, color="crimson", transform=ax.transAxes)
 
 
 def _status_text(row: dict) -> str:
@@ -220,7 +229,11 @@ def _grid(runs: _Runs, x: str, y: str, skip=()):
     """Cells of a mosaic: columns = values of x, rows = distinct combinations of the other coords
     (sorted by y descending when y is one of them). Returns (xs, row_keys, cell dict, row labels)."""
     xs, rows_, cells = [], [], {}
-    other = [c for c in runs.spec["coords"] if c not in (x, *skip) and c not in (runs.spec["plot"].get("select") or {})]
+    other = [
+        c
+        for c in runs.spec["coords"]
+        if c not in (x, *skip) and c not in (runs.spec["plot"].get("select") or {})
+    ]
     for r in runs.rows:
         co = r["coords"]
         xv = co.get(x)
@@ -247,8 +260,9 @@ def _suptitle(fig, spec, y_in=0.12):
     if spec.get("description"):
         title += f" -- {spec['description']}"
     width = max(30, int(fig.get_figwidth() * 11))
-    fig.suptitle("\n".join(textwrap.wrap(title, width)), fontsize=9, va="top",
-                 y=1 - y_in / fig.get_figheight())
+    fig.suptitle(
+        "\n".join(textwrap.wrap(title, width)), fontsize=9, va="top", y=1 - y_in / fig.get_figheight()
+    )
 
 
 def _wrap(text, width_in, fontsize=6.5):
@@ -262,8 +276,15 @@ def _wrap(text, width_in, fontsize=6.5):
 
 def _footer(fig, text, y_in=0.08, fontsize=6.5):
     """A wrapped explanatory line (the figure's key) ``y_in`` inches above its bottom edge."""
-    fig.text(0.5, y_in / fig.get_figheight(), _wrap(text, fig.get_figwidth(), fontsize)[0], ha="center",
-             va="bottom", fontsize=fontsize, color="0.25")
+    fig.text(
+        0.5,
+        y_in / fig.get_figheight(),
+        _wrap(text, fig.get_figwidth(), fontsize)[0],
+        ha="center",
+        va="bottom",
+        fontsize=fontsize,
+        color="0.25",
+    )
 
 
 def _mid(n: int) -> int:
@@ -274,8 +295,7 @@ def _surface(ax, x, y, z, zlim=None, zoom=1.3, lines=True):
     """The 3-D surface z(x, y) coloured by z; ``lines``: its midspan line in red and its midchord
     line in blue on top (the paper's mosaics)."""
     ax.computed_zorder = False  # the highlighted lines stay on top of the surface
-    ax.plot_surface(x, y, z, cmap="viridis", linewidth=0, antialiased=False, rstride=1, cstride=1,
-                    zorder=1)
+    ax.plot_surface(x, y, z, cmap="viridis", linewidth=0, antialiased=False, rstride=1, cstride=1, zorder=1)
     if lines:
         jm, im = _mid(z.shape[1]), _mid(z.shape[0])
         ax.plot(x[:, jm], y[:, jm], z[:, jm], color="red", lw=1.2, zorder=3, gid="midspan")
@@ -340,8 +360,21 @@ def _midchord(ax, y, z, color_last="blue"):
 # ----- kinds -----------------------------------------------------------------------------------
 
 
-def _mosaic_frame(runs, x, y, skip=(), cell_w=1.6, cell_h=1.5, left=1.0, bottom=0.5, top=0.6,
-                  wspace=0.12, hspace=0.25, key="", legend_rows=0):
+def _mosaic_frame(
+    runs,
+    x,
+    y,
+    skip=(),
+    cell_w=1.6,
+    cell_h=1.5,
+    left=1.0,
+    bottom=0.5,
+    top=0.6,
+    wspace=0.12,
+    hspace=0.25,
+    key="",
+    legend_rows=0,
+):
     """Figure and grid of a mosaic; margins in inches (row labels at the left, column labels, a legend
     of ``legend_rows`` rows and the ``key`` at the bottom, the title at the top). Returns the figure,
     the grid, the columns' x values, the rows' keys, the cells, the row labels and the height (inches)
@@ -353,8 +386,16 @@ def _mosaic_frame(runs, x, y, skip=(), cell_w=1.6, cell_h=1.5, left=1.0, bottom=
     bottom += key_h + 0.2 * legend_rows
     H = top + cell_h * nr + bottom
     fig = plt.figure(figsize=(W, H), dpi=DPI)
-    gs = fig.add_gridspec(nr, nc, left=left / W, right=1 - 0.15 / W, bottom=bottom / H, top=1 - top / H,
-                          wspace=wspace, hspace=hspace)
+    gs = fig.add_gridspec(
+        nr,
+        nc,
+        left=left / W,
+        right=1 - 0.15 / W,
+        bottom=bottom / H,
+        top=1 - top / H,
+        wspace=wspace,
+        hspace=hspace,
+    )
     if key:
         _footer(fig, key, y_in=0.06)
     return fig, gs, xs, rks, cells, labels, key_h
@@ -366,8 +407,9 @@ def _label_frame(fig, gs, xs, labels, x, rks, left_in=0.1, below_in=0.08):
     W, H = fig.get_figwidth(), fig.get_figheight()
     for c, xv in enumerate(xs):
         b = gs[len(rks) - 1, c].get_position(fig)
-        fig.text(0.5 * (b.x0 + b.x1), b.y0 - below_in / H, math_value(x, xv), ha="center", va="top",
-                 fontsize=8)
+        fig.text(
+            0.5 * (b.x0 + b.x1), b.y0 - below_in / H, math_value(x, xv), ha="center", va="top", fontsize=8
+        )
     for r, lab in enumerate(labels):
         b = gs[r, 0].get_position(fig)
         fig.text(b.x0 - left_in / W, 0.5 * (b.y0 + b.y1), lab, ha="right", va="center", fontsize=8)
@@ -382,21 +424,40 @@ def draw_phase_mosaic(runs: _Runs):
     nsub = 3 if p["surface"] else 2
     ratios = [1.0, 1.0, 1.1][:nsub]
     n = p["n_snapshots"]
-    key = (f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
-           f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
-           + ("; the 3-D surface at the last time, midspan line red, midchord line blue" if p["surface"] else "")
-           + ". Snapshots equally spaced over the window t in [t0, t1] of its title "
-           f"(window: {p['window']}; auto = between the last two successive extrema of z_center). "
-           "Each cell on its own scale (|z|max in its title); lengths in L, t in L/U.")
-    fig, gs, xs, rks, cells, labels, _ = _mosaic_frame(runs, x, y, cell_w=1.7, cell_h=0.78 * sum(ratios),
-                                                       left=1.7, bottom=0.45, top=0.55, hspace=0.2, key=key)
+    key = (
+        f"Each cell, top to bottom: {n} midspan snapshots z(x, y = 0), gray to red at the last "
+        f"time; midchord snapshots z(x = 0, y), gray to blue, small orange lines: z = 0"
+        + ("; the 3-D surface at the last time, midspan line red, midchord line blue" if p["surface"] else "")
+        + ". Snapshots equally spaced over the window t in [t0, t1] of its title "
+        f"(window: {p['window']}; auto = between the last two successive extrema of z_center). "
+        "Each cell on its own scale (|z|max in its title); lengths in L, t in L/U."
+    )
+    fig, gs, xs, rks, cells, labels, _ = _mosaic_frame(
+        runs,
+        x,
+        y,
+        cell_w=1.7,
+        cell_h=0.78 * sum(ratios),
+        left=1.7,
+        bottom=0.45,
+        top=0.55,
+        hspace=0.2,
+        key=key,
+    )
     names = ["midspan\n$z(x)$", "midchord\n$z(y)$", "3-D"][:nsub]
     for r, rk in enumerate(rks):
         sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, 0], hspace=0.1, height_ratios=ratios)
         for k, name in enumerate(names):  # which line of the cell is which, left of the first column
             b = sub[k, 0].get_position(fig)
-            fig.text(b.x0 - 0.06 / fig.get_figwidth(), 0.5 * (b.y0 + b.y1), name, ha="right",
-                     va="center", fontsize=6, color="0.3")
+            fig.text(
+                b.x0 - 0.06 / fig.get_figwidth(),
+                0.5 * (b.y0 + b.y1),
+                name,
+                ha="right",
+                va="center",
+                fontsize=6,
+                color="0.3",
+            )
         for c, xv in enumerate(xs):
             rows = cells.get((rk, _key(xv)))
             sub = GridSpecFromSubplotSpec(nsub, 1, gs[r, c], hspace=0.1, height_ratios=ratios)
@@ -411,8 +472,9 @@ def draw_phase_mosaic(runs: _Runs):
             a1 = fig.add_subplot(sub[0, 0])
             _midspan(a1, X, Z)
             _bare(a1)
-            a1.set_title(rf"$t\in[{w0:.4g}, {w1:.4g}]$, $|z|_{{\max}}$ = {np.nanmax(np.abs(Z)):.2g}",
-                         fontsize=6, pad=2)
+            a1.set_title(
+                rf"$t\in[{w0:.4g}, {w1:.4g}]$, $|z|_{{\max}}$ = {np.nanmax(np.abs(Z)):.2g}", fontsize=6, pad=2
+            )
             a2 = fig.add_subplot(sub[1, 0])
             _midchord(a2, Y, Z)
             _bare(a2)
@@ -432,8 +494,9 @@ def _ic_order(v):
     return (order.index(v) if v in order else len(order), str(v))
 
 
-def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool, hashes=None,
-                   ylabel="", key=""):
+def _series_mosaic(
+    runs: _Runs, var: str, curve_by: str | None, normalize: bool, hashes=None, ylabel="", key=""
+):
     """Grid of log10|var|(t), one small plot per value of ``curve_by`` in each cell (the paper's
     pairs: skewed in black, symmetric in purple), all on one scale unless ``normalize``."""
     p = runs.spec["plot"]
@@ -449,8 +512,20 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
     legend = bool(curve_by) or bool(hashes)
     narrow = 1.7 + cell_w * max(len({_key(r["coords"].get(x)) for r in runs.rows}), 1) < 10.0
     fig, gs, xs, rks, cells, labels, key_h = _mosaic_frame(
-        runs, x, y, skip=skip, cell_w=cell_w, cell_h=1.15, left=1.55, bottom=0.62, top=0.55, wspace=0.18,
-        hspace=0.22, key=key, legend_rows=(2 if narrow else 1) if legend else 0)
+        runs,
+        x,
+        y,
+        skip=skip,
+        cell_w=cell_w,
+        cell_h=1.15,
+        left=1.55,
+        bottom=0.62,
+        top=0.55,
+        wspace=0.18,
+        hspace=0.22,
+        key=key,
+        legend_rows=(2 if narrow else 1) if legend else 0,
+    )
     t_max = 0.0
     drawn_axes, lo, hi, seen = [], np.inf, -np.inf, []
     for r, rk in enumerate(rks):
@@ -487,14 +562,29 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
                         cell_lo, cell_hi = min(cell_lo, np.nanmin(lv)), max(cell_hi, np.nanmax(lv))
                     drawn += 1
                 if failed:
-                    ax.text(0.5, 0.5, "\n".join(failed), ha="center", va="center", fontsize=6,
-                            color="crimson", transform=ax.transAxes)
+                    ax.text(
+                        0.5,
+                        0.5,
+                        "\n".join(failed),
+                        ha="center",
+                        va="center",
+                        fontsize=6,
+                        color="crimson",
+                        transform=ax.transAxes,
+                    )
                 if hashes and g == 0:  # the pair's hash marks, across the left edge of its first plot
                     w_in = ax.get_position().width * fig.get_figwidth()
                     for level, col in hashes:
-                        ax.plot([-0.06 / w_in, 0.06 / w_in], [level, level], color=col, lw=1.4, clip_on=False,
-                                transform=ax.get_yaxis_transform(), solid_capstyle="butt",
-                                gid=f"hash:{level:g}")
+                        ax.plot(
+                            [-0.06 / w_in, 0.06 / w_in],
+                            [level, level],
+                            color=col,
+                            lw=1.4,
+                            clip_on=False,
+                            transform=ax.get_yaxis_transform(),
+                            solid_capstyle="butt",
+                            gid=f"hash:{level:g}",
+                        )
                 if r == len(rks) - 1:
                     ax.set_xlabel(T_LABEL, fontsize=6, labelpad=1)
                 cell_axes.append((ax, r, c, g, drawn))
@@ -509,7 +599,7 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
         lo, hi = min([lo, *[lv - 1 for lv in levels]]), max([hi, *[lv + 0.3 for lv in levels]])
         for ax, *_ in drawn_axes:
             ax.set_ylim(lo - 0.04 * (hi - lo), hi + 0.04 * (hi - lo))
-    for ax, r, c, g, drawn in drawn_axes:
+    for ax, r, c, g, _drawn in drawn_axes:
         if t_max > 0:
             ax.set_xlim(0.0, t_max)
         if r == len(rks) - 1:  # time axis under the bottom row
@@ -538,8 +628,16 @@ def _series_mosaic(runs: _Runs, var: str, curve_by: str | None, normalize: bool,
         for level, col in hashes or []:
             handles.append(Line2D([], [], color=col, lw=1.6))
             names.append(f"hash mark: {ylabel} = {level:g}")
-        fig.legend(handles, names, loc="lower center", ncol=2 if narrow else len(names), fontsize=7, frameon=False,
-                   bbox_to_anchor=(0.5, key_h / fig.get_figheight()), borderaxespad=0.1)
+        fig.legend(
+            handles,
+            names,
+            loc="lower center",
+            ncol=2 if narrow else len(names),
+            fontsize=7,
+            frameon=False,
+            bbox_to_anchor=(0.5, key_h / fig.get_figheight()),
+            borderaxespad=0.1,
+        )
     _suptitle(fig, runs.spec)
     return fig
 
@@ -548,19 +646,32 @@ def draw_zasymm_mosaic(runs: _Runs):
     """log10|z_asymm(t)| per (x, y) cell, a pair of plots for the skewed (asymmetric; black) and the
     symmetric (purple) initial condition, green and orange hash marks at -7 and 0 (bottom of the
     paper's figs. 5, 7, 9, 11)."""
-    return _series_mosaic(runs, "z_asymm", "ic", normalize=False, hashes=[(-7, "green"), (0, "orange")],
-                          ylabel=LOG_ZASYMM,
-                          key="z_asymm = int |z - z_refl| / int |z| over the membrane, z_refl: z reflected "
-                              "in the midspan plane (0 for a spanwise-symmetric shape). All plots on one scale.")
+    return _series_mosaic(
+        runs,
+        "z_asymm",
+        "ic",
+        normalize=False,
+        hashes=[(-7, "green"), (0, "orange")],
+        ylabel=LOG_ZASYMM,
+        key="z_asymm = int |z - z_refl| / int |z| over the membrane, z_refl: z reflected "
+        "in the midspan plane (0 for a spanwise-symmetric shape). All plots on one scale.",
+    )
 
 
 def draw_zcenter_mosaic(runs: _Runs):
     """log10|z_center(t)| per (x, y) cell, each on its own vertical range when ``normalize`` (the
     paper's fig. 20)."""
     norm = runs.spec["plot"]["normalize"]
-    return _series_mosaic(runs, "z_center", None, normalize=norm, ylabel=LOG_ZCENTER,
-                          key="Each cell scaled to its own range of log10|z_center| over the time shown."
-                          if norm else "All plots on one scale.")
+    return _series_mosaic(
+        runs,
+        "z_center",
+        None,
+        normalize=norm,
+        ylabel=LOG_ZCENTER,
+        key="Each cell scaled to its own range of log10|z_center| over the time shown."
+        if norm
+        else "All plots on one scale.",
+    )
 
 
 MARKERS = {
@@ -572,8 +683,12 @@ MARKERS = {
     "neutral": dict(marker="s", mfc="none", mec="0.4", ms=4, ls="none"),
     "undetermined": dict(marker="s", mfc="none", mec="0.4", ms=4, ls="none"),
 }
-LINE_STYLES = [dict(marker="*", color="tab:blue", ms=7), dict(marker="D", color="tab:orange", ms=4),
-               dict(marker="v", color="tab:green", ms=5), dict(marker="P", color="tab:red", ms=5)]
+LINE_STYLES = [
+    dict(marker="*", color="tab:blue", ms=7),
+    dict(marker="D", color="tab:orange", ms=4),
+    dict(marker="v", color="tab:green", ms=5),
+    dict(marker="P", color="tab:red", ms=5),
+]
 
 
 def stability_boundary(points):
@@ -648,8 +763,14 @@ def draw_stability_boundary(runs: _Runs):
             for coords, c in crossings:
                 if tuple(_key(coords.get(k)) for k in panel_coords) != pk or (cb and coords.get(cb) != g):
                     continue
-                ax.plot(coords.get(x), c["critical"], ls="none", color=style["color"],
-                        marker="o" if c["crossing"] == "divergence" else "^", ms=4)
+                ax.plot(
+                    coords.get(x),
+                    c["critical"],
+                    ls="none",
+                    color=style["color"],
+                    marker="o" if c["crossing"] == "divergence" else "^",
+                    ms=4,
+                )
         if not crossings:
             _blank(ax, "no crossing in the scanned range")
         ax.set_xscale("log")
@@ -659,8 +780,7 @@ def draw_stability_boundary(runs: _Runs):
         ax.tick_params(labelsize=7)
         ax.set_title(", ".join(math_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7, frameon=False, title="dot: divergence, triangle: flutter",
-                      title_fontsize=6)
+            ax.legend(fontsize=7, frameon=False, title="dot: divergence, triangle: flutter", title_fontsize=6)
     for k in range(len(panels or [()]), nrow * ncol):
         axes[k // ncol][k % ncol].set_axis_off()
     fig.tight_layout(rect=(0, 0, 1, 0.93))
@@ -671,7 +791,9 @@ def draw_stability_boundary(runs: _Runs):
 def draw_stability_map(runs: _Runs):
     p = runs.spec["plot"]
     x, y, cb = p["x"], p["y"], p["color_by"]
-    panel_coords = [c for c in runs.spec["coords"] if c not in (x, y, cb) and c not in (p.get("select") or {})]
+    panel_coords = [
+        c for c in runs.spec["coords"] if c not in (x, y, cb) and c not in (p.get("select") or {})
+    ]
     panels, groups = [], []
     for r in runs.rows:
         pk = tuple(_key(r["coords"].get(c)) for c in panel_coords)
@@ -703,12 +825,22 @@ def draw_stability_map(runs: _Runs):
                 st = r.get("status")
                 if st != "ok":
                     lab2 = f"failed: {st}"
-                    ax.plot(xv * shift, yv, marker="x", color="crimson", ms=6, ls="none",
-                            label=None if lab2 in used_labels else lab2)
+                    ax.plot(
+                        xv * shift,
+                        yv,
+                        marker="x",
+                        color="crimson",
+                        ms=6,
+                        ls="none",
+                        label=None if lab2 in used_labels else lab2,
+                    )
                     used_labels.add(lab2)
                 pts.append((xv, yv, stab))
-            bnd = (_root_boundary(runs.lines, panel_coords, pk, cb, g, x)
-                   if runs.lines is not None else stability_boundary(pts))
+            bnd = (
+                _root_boundary(runs.lines, panel_coords, pk, cb, g, x)
+                if runs.lines is not None
+                else stability_boundary(pts)
+            )
             if bnd:
                 bx, by = zip(*bnd)
                 style = LINE_STYLES[ig % len(LINE_STYLES)]
@@ -758,8 +890,9 @@ def draw_detail(runs: _Runs):
     heights = [1.6] + [0.45] * ns + [1.1, 1.2]
     H = sum(heights) + 2.0
     fig = plt.figure(figsize=(max(3.6 * n, 4.8), H), dpi=DPI)
-    outer = fig.add_gridspec(1, n, left=0.06 if n > 1 else 0.12, right=0.97, top=1 - 0.75 / H,
-                             bottom=0.85 / H, wspace=0.3)
+    outer = fig.add_gridspec(
+        1, n, left=0.06 if n > 1 else 0.12, right=0.97, top=1 - 0.75 / H, bottom=0.85 / H, wspace=0.3
+    )
     for c, row in enumerate(rows):
         col = GridSpecFromSubplotSpec(len(heights), 1, outer[0, c], height_ratios=heights, hspace=0.45)
         head = fig.add_subplot(col[0, 0])
@@ -787,7 +920,11 @@ def draw_detail(runs: _Runs):
         xlim_a, xlim_b = a.get_xlim(), b.get_xlim()
         t_all = ds["t"].values.astype(float)
         ka = np.nonzero((t_all >= w0 - 1e-9) & (t_all <= w1 + 1e-9))[0]
-        ka = np.unique(ka[np.linspace(0, len(ka) - 1, min(ns, len(ka))).round().astype(int)]) if len(ka) else ka
+        ka = (
+            np.unique(ka[np.linspace(0, len(ka) - 1, min(ns, len(ka))).round().astype(int)])
+            if len(ka)
+            else ka
+        )
         r_arr = ds["r"].isel(t=ka).values.astype(float) if len(ka) else None
         for k in range(ns):
             sub = GridSpecFromSubplotSpec(1, 2, col[1 + k, 0], wspace=0.3)
@@ -809,8 +946,9 @@ def draw_detail(runs: _Runs):
             b.set_ylim(*lim_b)
             a.set_xlim(*xlim_a)
             b.set_xlim(*xlim_b)
-            a.set_ylabel(f"$t$ = {t_all[ka[k]]:.4g}", rotation=0, fontsize=5, ha="right", va="center",
-                         labelpad=2)
+            a.set_ylabel(
+                f"$t$ = {t_all[ka[k]]:.4g}", rotation=0, fontsize=5, ha="right", va="center", labelpad=2
+            )
         az = fig.add_subplot(col[1 + ns, 0])
         az.plot(t_all, ds["z_center"].values, color="black", lw=0.6)
         az.axvline(w0, color="green", lw=0.8)
@@ -832,8 +970,9 @@ def draw_detail(runs: _Runs):
             axes.append(ax)
             m = (t_all >= u0 - 1e-9) & (t_all <= u1 + 1e-9)
             if m.sum() >= 2:
-                im_ = ax.pcolormesh(t_all[m], a2, zc[m].T, shading="nearest", cmap="viridis",
-                                    vmin=vmin, vmax=vmax)
+                im_ = ax.pcolormesh(
+                    t_all[m], a2, zc[m].T, shading="nearest", cmap="viridis", vmin=vmin, vmax=vmax
+                )
             ax.set_xlabel(rf"$t\in[{u0:.4g}, {u1:.4g}]$", fontsize=5.5, labelpad=1)
             ax.set_xticks([])
             ax.tick_params(labelsize=5, length=2, pad=1)
@@ -845,12 +984,16 @@ def draw_detail(runs: _Runs):
             cb = fig.colorbar(im_, ax=axes, fraction=0.05, pad=0.02)
             cb.ax.tick_params(labelsize=5)
             cb.set_label(ZC_MEAN, fontsize=6.5, labelpad=2)
-    _footer(fig, f"Snapshots: {p['n_overlay']} overlaid, {ns} arrayed with increasing time downwards, "
-                 "equally spaced between the green lines of z_center(t) (window: "
-                 f"{p['window']}; auto = between the last two successive extrema of z_center); "
-                 "midspan z(x, y = 0), midchord z(x = 0, y), gray darkening to red and blue at the last "
-                 "time, small orange lines: z = 0. <z>_c: the chordwise average of z. Lengths in L, "
-                 "t in L/U.", y_in=0.08)
+    _footer(
+        fig,
+        f"Snapshots: {p['n_overlay']} overlaid, {ns} arrayed with increasing time downwards, "
+        "equally spaced between the green lines of z_center(t) (window: "
+        f"{p['window']}; auto = between the last two successive extrema of z_center); "
+        "midspan z(x, y = 0), midchord z(x = 0, y), gray darkening to red and blue at the last "
+        "time, small orange lines: z = 0. <z>_c: the chordwise average of z. Lengths in L, "
+        "t in L/U.",
+        y_in=0.08,
+    )
     _suptitle(fig, runs.spec)
     return fig
 
@@ -865,13 +1008,29 @@ def draw_ic_comparison(runs: _Runs):
     nr = max(len(rows), 1)
     H = 1.7 * nr + 1.0
     fig = plt.figure(figsize=(1.6 * nt + 1.5, H), dpi=DPI)
-    gs = fig.add_gridspec(nr, nt + 1, width_ratios=[1.0] + [1.6] * nt, left=0.01, right=0.99,
-                          top=1 - 0.55 / H, bottom=0.4 / H, wspace=0.02, hspace=0.35)
+    gs = fig.add_gridspec(
+        nr,
+        nt + 1,
+        width_ratios=[1.0] + [1.6] * nt,
+        left=0.01,
+        right=0.99,
+        top=1 - 0.55 / H,
+        bottom=0.4 / H,
+        wspace=0.02,
+        hspace=0.35,
+    )
     for r, row in enumerate(rows):
         lab = fig.add_subplot(gs[r, 0])
         lab.set_axis_off()
-        lab.text(0.95, 0.5, _label(row["coords"]).replace(", ", "\n"), ha="right", va="center",
-                 fontsize=7.5, transform=lab.transAxes)
+        lab.text(
+            0.95,
+            0.5,
+            _label(row["coords"]).replace(", ", "\n"),
+            ha="right",
+            va="center",
+            fontsize=7.5,
+            transform=lab.transAxes,
+        )
         ds = runs.ds(row)
         if not _ok(row) or ds is None:
             _blank(fig.add_subplot(gs[r, 1:]), _status_text(row))
@@ -885,8 +1044,12 @@ def draw_ic_comparison(runs: _Runs):
             z = R[k, ..., 2]
             _surface(ax, R[k, ..., 0], R[k, ..., 1], z, lines=False)
             ax.set_title(f"$t$ = {t[idx[k]]:.4g}\n$\\Delta z$ = {np.ptp(z):.3g}", fontsize=7, pad=-2)
-    _footer(fig, "Delta z = z_max - z_min of each snapshot; colour: z, each snapshot on its own scale; "
-                 "t in L/U, lengths in L.", y_in=0.08)
+    _footer(
+        fig,
+        "Delta z = z_max - z_min of each snapshot; colour: z, each snapshot on its own scale; "
+        "t in L/U, lengths in L.",
+        y_in=0.08,
+    )
     _suptitle(fig, runs.spec)
     return fig
 
@@ -902,8 +1065,9 @@ def draw_accuracy(runs: _Runs):
     df = error_table(runs.spec, table, lambda rid: runs.store_of(rid))
     points = list(dict.fromkeys(df["point"]))
     measures = [m for m in MEASURES if np.isfinite(df[f"err_{m}"]).any()] or list(MEASURES[:1])
-    fig, axes = plt.subplots(len(points), len(measures), squeeze=False,
-                             figsize=(3.3 * len(measures), 3.0 * len(points) + 0.6))
+    fig, axes = plt.subplots(
+        len(points), len(measures), squeeze=False, figsize=(3.3 * len(measures), 3.0 * len(points) + 0.6)
+    )
     for i, point in enumerate(points):
         sub = df[df["point"] == point]
         ref = sub[sub["reference"]]
@@ -918,13 +1082,11 @@ def draw_accuracy(runs: _Runs):
             ax.loglog(w[ok], e[ok], "o", color="tab:blue", ms=4)
             front = sub[f"pareto_{m}"].to_numpy(bool) & ok
             order = np.argsort(w[front])
-            ax.loglog(w[front][order], e[front][order], "-", color="tab:red", lw=1,
-                      label="Pareto front")
+            ax.loglog(w[front][order], e[front][order], "-", color="tab:red", lw=1, label="Pareto front")
             for wk, ek, lab in zip(w[ok], e[ok], sub["variant"].to_numpy()[ok]):
                 ax.annotate(lab, (wk, ek), fontsize=5, xytext=(2, 2), textcoords="offset points")
             if len(ref) and np.isfinite(ref["wall_time"].iloc[0]):
-                ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8,
-                           label="reference")
+                ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8, label="reference")
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("wall time [s]", fontsize=7)
             ax.set_ylabel(f"relative error: {m}", fontsize=7)
@@ -970,19 +1132,36 @@ def draw_paper_check(runs: _Runs, checks=None):
     cells, colours = [], []
     for r in checks.to_dict("records"):
         verdict = r["verdict"] if r["status"] == "ok" else f"not computed ({r['status']})"
-        cells.append([short(r["claim_id"], 28), short(r["figure"], 4), short(r["quantity"], 14),
-                      short(r["expected"], 52), short(r["measured"], 44), verdict,
-                      short(r["resolution"], 20)])
+        cells.append(
+            [
+                short(r["claim_id"], 28),
+                short(r["figure"], 4),
+                short(r["quantity"], 14),
+                short(r["expected"], 52),
+                short(r["measured"], 44),
+                verdict,
+                short(r["resolution"], 20),
+            ]
+        )
         colours.append(["white"] * 5 + [VERDICT_COLORS.get(r["verdict"], "white"), "white"])
-    tab = ax.table(cellText=cells, colLabels=cols, cellColours=colours, bbox=(0, 0, 1, 1),
-                   cellLoc="left", colWidths=[0.15, 0.035, 0.085, 0.26, 0.22, 0.15, 0.1])
+    tab = ax.table(
+        cellText=cells,
+        colLabels=cols,
+        cellColours=colours,
+        bbox=(0, 0, 1, 1),
+        cellLoc="left",
+        colWidths=[0.15, 0.035, 0.085, 0.26, 0.22, 0.15, 0.1],
+    )
     tab.auto_set_font_size(False)
     tab.set_fontsize(6.5)
     counts = verdict_counts(checks)
     title = runs.spec["plot"].get("title") or runs.spec["name"]
     desc = f" -- {runs.spec['description']}" if runs.spec.get("description") else ""
-    fig.suptitle(f"{title}{desc}\nagree {counts['agree']}, disagree {counts['disagree']}, "
-                 f"not computed {counts['not computed']}", fontsize=9)
+    fig.suptitle(
+        f"{title}{desc}\nagree {counts['agree']}, disagree {counts['disagree']}, "
+        f"not computed {counts['not computed']}",
+        fontsize=9,
+    )
     return fig
 
 

@@ -50,8 +50,9 @@ def frame_indices(n_times: int, max_frames: int, t=None, t_range=None) -> np.nda
     return idx[pick]
 
 
-def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=None,
-                 dpi: int = 80, title: str | None = None) -> dict:
+def render_movie(
+    store, out, *, fps: int = 20, max_frames: int = 300, t_range=None, dpi: int = 80, title: str | None = None
+) -> dict:
     """Write the movie of the run ``store`` to ``out`` (.mp4, or .gif). Returns
     ``{"path", "frames", "writer"}`` (the path actually written: ``.gif`` when ffmpeg is missing)."""
     ds = open_run(store)
@@ -75,10 +76,18 @@ def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=No
     ax_chord = fig.add_subplot(gs[1, 1])
     ax_zc = fig.add_subplot(gs[2, :])
     fig.suptitle(title or f"run {ds.attrs.get('run_id', '')}", fontsize=10)
-    ax_span.set(xlim=(a1[0], a1[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_1$ ($L$)",
-                ylabel=r"$z$ ($L$)")
-    ax_chord.set(xlim=(a2[0], a2[-1]), ylim=(-1.05 * zlim, 1.05 * zlim), xlabel=r"$\alpha_2$ ($L$)",
-                 ylabel=r"$z$ ($L$)")
+    ax_span.set(
+        xlim=(a1[0], a1[-1]),
+        ylim=(-1.05 * zlim, 1.05 * zlim),
+        xlabel=r"$\alpha_1$ ($L$)",
+        ylabel=r"$z$ ($L$)",
+    )
+    ax_chord.set(
+        xlim=(a2[0], a2[-1]),
+        ylim=(-1.05 * zlim, 1.05 * zlim),
+        xlabel=r"$\alpha_2$ ($L$)",
+        ylabel=r"$z$ ($L$)",
+    )
     for ax, name in ((ax_span, "midspan"), (ax_chord, "midchord")):
         ax.text(0.01, 0.95, name, transform=ax.transAxes, ha="left", va="top", fontsize=9)
         ax.axhline(0.0, color="0.8", lw=0.8)
@@ -97,8 +106,17 @@ def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=No
     def draw(k: int):
         if state["surf"] is not None:
             state["surf"].remove()
-        state["surf"] = ax3.plot_surface(x[k], y[k], z[k], facecolors=plt.get_cmap(CMAP)(norm(z[k])),
-                                         rstride=1, cstride=1, linewidth=0, antialiased=False, shade=False)
+        state["surf"] = ax3.plot_surface(
+            x[k],
+            y[k],
+            z[k],
+            facecolors=plt.get_cmap(CMAP)(norm(z[k])),
+            rstride=1,
+            cstride=1,
+            linewidth=0,
+            antialiased=False,
+            shade=False,
+        )
         ax3.set_title(rf"$t$ = {ts[k]:.2f}, $\Delta z$ = {np.ptp(z[k]):.3g}", fontsize=10)
         l_span.set_ydata(z[k, :, mj])
         l_chord.set_ydata(z[k, mi, :])
@@ -115,8 +133,9 @@ def render_movie(store, out, *, fps: int = 20, max_frames: int = 300, t_range=No
         writer, name = manimation.PillowWriter(fps=fps), "pillow"
     else:
         matplotlib.rcParams["animation.ffmpeg_path"] = exe
-        writer = manimation.FFMpegWriter(fps=fps, codec="libx264",
-                                         extra_args=["-pix_fmt", "yuv420p", "-preset", "veryfast"])
+        writer = manimation.FFMpegWriter(
+            fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p", "-preset", "veryfast"]
+        )
         name = "ffmpeg"
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = out.with_name(out.stem + ".partial" + out.suffix)

@@ -83,14 +83,41 @@ DEFAULTS = {
 
 #: outcome columns in table order (see docs/pipeline.md for their meaning)
 COLUMNS = [
-    "status", "reason", "stop_reason", "t_reached",
-    "stability", "growth_rate", "growth_t0", "growth_t1", "instability", "growth_frequency",
-    "long_time", "frequency", "period", "late_t0", "late_t1",
-    "symmetry", "z_asymm_late", "asymm_growth_rate",
-    "sidedness", "z_center_mean", "z_center_amp",
-    "waves", "travelling_index", "wave_nodes", "wave_direction", "wave_speed", "wave_mode_energy",
-    "amplitude", "dz_mean", "min_tension",
-    "wall_time", "n_steps", "n_iterations", "iterations_per_step", "iterations_max",
+    "status",
+    "reason",
+    "stop_reason",
+    "t_reached",
+    "stability",
+    "growth_rate",
+    "growth_t0",
+    "growth_t1",
+    "instability",
+    "growth_frequency",
+    "long_time",
+    "frequency",
+    "period",
+    "late_t0",
+    "late_t1",
+    "symmetry",
+    "z_asymm_late",
+    "asymm_growth_rate",
+    "sidedness",
+    "z_center_mean",
+    "z_center_amp",
+    "waves",
+    "travelling_index",
+    "wave_nodes",
+    "wave_direction",
+    "wave_speed",
+    "wave_mode_energy",
+    "amplitude",
+    "dz_mean",
+    "min_tension",
+    "wall_time",
+    "n_steps",
+    "n_iterations",
+    "iterations_per_step",
+    "iterations_max",
     "solver_version",
 ]
 
@@ -183,8 +210,14 @@ def growth_phase(t, amp, probe=None, stop_reason=None, params=None) -> dict:
     p = _p(params)
     t = np.asarray(t, float)
     amp = np.asarray(amp, float)
-    out = {"stability": "undetermined", "growth_rate": None, "growth_t0": None, "growth_t1": None,
-           "instability": None, "growth_frequency": None}
+    out = {
+        "stability": "undetermined",
+        "growth_rate": None,
+        "growth_t0": None,
+        "growth_t1": None,
+        "instability": None,
+        "growth_frequency": None,
+    }
     ok = (t >= p["t_transient"]) & np.isfinite(amp) & (amp > 0)
     idx = np.nonzero(ok)[0]
     if len(idx) < p["min_points"]:
@@ -198,7 +231,7 @@ def growth_phase(t, amp, probe=None, stop_reason=None, params=None) -> dict:
     la = np.log(_running_max(amp[idx], max(1, len(idx) // 40)))
     k_min = int(np.argmin(la))
     # sustained growth: the last tenth of the record lies growth_factor above the minimum
-    tail = la[-max(1, len(la) // 10):].mean()
+    tail = la[-max(1, len(la) // 10) :].mean()
     # ... or it ends deflected (max|z| >= linear_max), at least twice its minimum: the flat state
     # did not come back even though the start-up transient was large
     grew = tail - la[k_min] >= math.log(p["growth_factor"]) or (
@@ -251,7 +284,9 @@ def growth_phase(t, amp, probe=None, stop_reason=None, params=None) -> dict:
         out["growth_frequency"] = _f(freq)
         if stab == "unstable":
             out["instability"] = {
-                "none": "divergence", "regular": "flutter_divergence", "irregular": "oscillatory_irregular"
+                "none": "divergence",
+                "regular": "flutter_divergence",
+                "irregular": "oscillatory_irregular",
             }[kind]
     return out
 
@@ -358,7 +393,7 @@ def long_time(t, Z, stability="unstable", stop_reason=None, params=None) -> dict
     periodic = False
     if below.size and below[0] < n // 2:
         k0 = int(below[0])
-        seg = r[k0: n // 2 + 1]
+        seg = r[k0 : n // 2 + 1]
         if seg.size:
             kmax = int(np.argmax(seg))
             best = seg[kmax]
@@ -419,8 +454,14 @@ def spanwise_waves(t, zc, alpha2, params=None) -> dict:
     from scipy.signal import hilbert
 
     p = _p(params)
-    out = {"waves": "none", "travelling_index": None, "wave_nodes": None, "wave_direction": None,
-           "wave_speed": None, "wave_mode_energy": None}
+    out = {
+        "waves": "none",
+        "travelling_index": None,
+        "wave_nodes": None,
+        "wave_direction": None,
+        "wave_speed": None,
+        "wave_mode_energy": None,
+    }
     t = np.asarray(t, float)
     zc = np.asarray(zc, float)
     a2 = np.asarray(alpha2, float)

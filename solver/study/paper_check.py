@@ -84,9 +84,19 @@ CATEGORICAL = {
 }
 #: numeric outcome columns a claim may bound
 NUMERIC = (
-    "growth_rate", "growth_frequency", "frequency", "period", "z_asymm_late", "asymm_growth_rate",
-    "z_center_mean", "z_center_amp", "travelling_index", "wave_nodes", "wave_speed",
-    "amplitude", "dz_mean",
+    "growth_rate",
+    "growth_frequency",
+    "frequency",
+    "period",
+    "z_asymm_late",
+    "asymm_growth_rate",
+    "z_center_mean",
+    "z_center_amp",
+    "travelling_index",
+    "wave_nodes",
+    "wave_speed",
+    "amplitude",
+    "dz_mean",
 )
 #: shape classes of :func:`profile_shape`
 SHAPES = ("flat", "single_hump", "two_bumps", "two_peaks", "three_extrema", "multi_extrema")
@@ -99,13 +109,49 @@ SHAPE_REL = 0.05
 ID_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
 #: columns of results/tables/paper_check.csv
 TABLE_COLUMNS = [
-    "claim_id", "figure", "panel", "quote", "quantity", "expected", "measured", "verdict",
-    "status", "t_reached", "resolution", "t_end", "scene", "run_id",
-    "bc", "chi", "nu", "ic", "R1", "T0", "T0c", "T0s", "asymmetry_seed", "note",
+    "claim_id",
+    "figure",
+    "panel",
+    "quote",
+    "quantity",
+    "expected",
+    "measured",
+    "verdict",
+    "status",
+    "t_reached",
+    "resolution",
+    "t_end",
+    "scene",
+    "run_id",
+    "bc",
+    "chi",
+    "nu",
+    "ic",
+    "R1",
+    "T0",
+    "T0c",
+    "T0s",
+    "asymmetry_seed",
+    "note",
 ]
 #: case fields copied into the claim entries of a scene spec (and the table)
-CASE_SUMMARY = ("bc", "chi", "nu", "ic", "R1", "T0", "T0c", "T0s", "asymmetry_seed", "sigma",
-                "n_chord", "n_span", "dt", "t_end", "stop")
+CASE_SUMMARY = (
+    "bc",
+    "chi",
+    "nu",
+    "ic",
+    "R1",
+    "T0",
+    "T0c",
+    "T0s",
+    "asymmetry_seed",
+    "sigma",
+    "n_chord",
+    "n_span",
+    "dt",
+    "t_end",
+    "stop",
+)
 
 
 # ----- the shape classifier ----------------------------------------------------------------------
@@ -249,8 +295,7 @@ def _window(where: str, spec: dict, allowed_extra=()) -> dict:
         return {"min": float(v - d), "max": float(v + d)}
     raise _config_error(
         f"{where} = {spec!r} is invalid: allowed {{min: a, max: b}} (either may be left out) "
-        "or {value: v, tol: d}"
-        + (f", with optional {', '.join(allowed_extra)}" if allowed_extra else "")
+        "or {value: v, tol: d}" + (f", with optional {', '.join(allowed_extra)}" if allowed_extra else "")
     )
 
 
@@ -260,8 +305,9 @@ def _classes(where: str, v, allowed) -> list[str]:
         raise _config_error(f"{where}: empty list; allowed one of {', '.join(allowed)} or a list of them")
     for x in vals:
         if x not in allowed:
-            raise _config_error(f"{where} = {x!r} is not allowed: allowed one of {', '.join(allowed)} "
-                                "(or a list of them)")
+            raise _config_error(
+                f"{where} = {x!r} is not allowed: allowed one of {', '.join(allowed)} (or a list of them)"
+            )
     return list(dict.fromkeys(vals))
 
 
@@ -270,7 +316,9 @@ def _parse_check(where: str, q: str, v, case) -> dict:
         return {"quantity": q, "kind": "categorical", "allowed": _classes(where, v, CATEGORICAL[q])}
     if q in NUMERIC:
         if not isinstance(v, dict):
-            raise _config_error(f"{where} = {v!r} is invalid: allowed {{min: a, max: b}} or {{value: v, tol: d}}")
+            raise _config_error(
+                f"{where} = {v!r} is invalid: allowed {{min: a, max: b}} or {{value: v, tol: d}}"
+            )
         absval = v.get("abs", False)
         if not isinstance(absval, bool):
             raise _config_error(f"{where}.abs = {absval!r} is invalid: allowed true or false")
@@ -284,27 +332,41 @@ def _parse_check(where: str, q: str, v, case) -> dict:
             raise _config_error(f"{where}: 'is' is required (the expected shape: one of {', '.join(SHAPES)})")
         section = spec.get("section", "span")
         if section not in SECTIONS:
-            raise _config_error(f"{where}.section = {section!r} is not allowed: allowed one of {', '.join(SECTIONS)}")
+            raise _config_error(
+                f"{where}.section = {section!r} is not allowed: allowed one of {', '.join(SECTIONS)}"
+            )
         at = spec.get("at", "mean")
         if not (at in ("mean", "last") or (_num(at) and at >= 0)):
-            raise _config_error(f"{where}.at = {at!r} is invalid: allowed 'mean' (late window), 'last' or a time >= 0")
+            raise _config_error(
+                f"{where}.at = {at!r} is invalid: allowed 'mean' (late window), 'last' or a time >= 0"
+            )
         if _num(at) and at > case.t_end + 1e-9:
             raise _config_error(f"{where}.at = {at!r} is after the point's t_end = {case.t_end:g}")
         rel = spec.get("rel", SHAPE_REL)
         if not _num(rel) or not 0 < rel < 1:
             raise _config_error(f"{where}.rel = {rel!r} is invalid: allowed a number in (0, 1)")
-        return {"quantity": q, "kind": "shape", "allowed": _classes(f"{where}.is", spec["is"], SHAPES),
-                "section": section, "at": at if isinstance(at, str) else float(at), "rel": float(rel)}
+        return {
+            "quantity": q,
+            "kind": "shape",
+            "allowed": _classes(f"{where}.is", spec["is"], SHAPES),
+            "section": section,
+            "at": at if isinstance(at, str) else float(at),
+            "rel": float(rel),
+        }
     if q == "switch_time":
         if not isinstance(v, dict):
-            raise _config_error(f"{where} = {v!r} is invalid: allowed a mapping with series, level, "
-                                "direction, after and the window {min, max} or {value, tol}")
+            raise _config_error(
+                f"{where} = {v!r} is invalid: allowed a mapping with series, level, "
+                "direction, after and the window {min, max} or {value, tol}"
+            )
         own = ("series", "level", "direction", "after")
         for k in ("series", "level", "direction"):
             if k not in v:
                 raise _config_error(f"{where}: {k!r} is required")
         if v["series"] not in SERIES:
-            raise _config_error(f"{where}.series = {v['series']!r} is not allowed: allowed one of {', '.join(SERIES)}")
+            raise _config_error(
+                f"{where}.series = {v['series']!r} is not allowed: allowed one of {', '.join(SERIES)}"
+            )
         if not _num(v["level"]) or v["level"] <= 0:
             raise _config_error(f"{where}.level = {v['level']!r} is invalid: allowed a number > 0")
         if v["direction"] not in ("down", "up"):
@@ -314,9 +376,18 @@ def _parse_check(where: str, q: str, v, case) -> dict:
             raise _config_error(f"{where}.after = {after!r} is invalid: allowed a time >= 0")
         win = _window(where, {k: x for k, x in v.items() if k not in own})
         if win["min"] is not None and win["min"] > case.t_end:
-            raise _config_error(f"{where}: the window starts at {win['min']:g}, after the point's t_end = {case.t_end:g}")
-        return {"quantity": q, "kind": "switch", "series": v["series"], "level": float(v["level"]),
-                "direction": v["direction"], "after": float(after), **win}
+            raise _config_error(
+                f"{where}: the window starts at {win['min']:g}, after the point's t_end = {case.t_end:g}"
+            )
+        return {
+            "quantity": q,
+            "kind": "switch",
+            "series": v["series"],
+            "level": float(v["level"]),
+            "direction": v["direction"],
+            "after": float(after),
+            **win,
+        }
     raise AssertionError(q)  # pragma: no cover
 
 
@@ -338,8 +409,10 @@ def parse_claims(where: str, raw, case) -> list[dict]:
             if k not in CLAIM_KEYS:
                 from .scenes import _close
 
-                raise _config_error(f"{w}: unknown key {k!r}{_close(k, CLAIM_KEYS)}; allowed keys are: "
-                                    + ", ".join(CLAIM_KEYS))
+                raise _config_error(
+                    f"{w}: unknown key {k!r}{_close(k, CLAIM_KEYS)}; allowed keys are: "
+                    + ", ".join(CLAIM_KEYS)
+                )
         for k in ("id", "figure", "quote", "expect"):
             if k not in c or c[k] in (None, ""):
                 raise _config_error(f"{w}: {k!r} is required")
@@ -354,19 +427,30 @@ def parse_claims(where: str, raw, case) -> list[dict]:
                 raise _config_error(f"{w}.{k} = {c[k]!r} is invalid: allowed text")
         exp = c["expect"]
         if not isinstance(exp, dict) or not exp:
-            raise _config_error(f"{w}.expect must be a non-empty mapping of quantities to expectations; "
-                                f"allowed quantities are: {', '.join(QUANTITIES)}")
+            raise _config_error(
+                f"{w}.expect must be a non-empty mapping of quantities to expectations; "
+                f"allowed quantities are: {', '.join(QUANTITIES)}"
+            )
         checks = []
         for q, v in exp.items():
             if q not in QUANTITIES:
                 from .scenes import _close
 
-                raise _config_error(f"{w}.expect: unknown quantity {q!r}{_close(q, QUANTITIES)}; "
-                                    f"allowed quantities are: {', '.join(QUANTITIES)}")
+                raise _config_error(
+                    f"{w}.expect: unknown quantity {q!r}{_close(q, QUANTITIES)}; "
+                    f"allowed quantities are: {', '.join(QUANTITIES)}"
+                )
             checks.append(_parse_check(f"{w}.expect.{q}", q, v, case))
-        out.append({"id": cid, "figure": str(c["figure"]), "panel": str(c.get("panel", "")),
-                    "quote": str(c["quote"]).strip(), "note": str(c.get("note", "") or "").strip(),
-                    "checks": checks})
+        out.append(
+            {
+                "id": cid,
+                "figure": str(c["figure"]),
+                "panel": str(c.get("panel", "")),
+                "quote": str(c["quote"]).strip(),
+                "note": str(c.get("note", "") or "").strip(),
+                "checks": checks,
+            }
+        )
     return out
 
 
@@ -474,8 +558,11 @@ def evaluate(check: dict, row: dict | None, ds=None, params=None) -> dict:
         P, label = _profile(ds, check, p)
         sh = profile_shape(P, rel=check["rel"], flat_abs=p["flat_abs"])
         signs = f", extrema {sh['signs']}" if sh["signs"] else ""
-        return {"measured": f"{sh['shape']} ({label}{signs})",
-                "verdict": "agree" if sh["shape"] in check["allowed"] else "disagree", "value": sh["shape"]}
+        return {
+            "measured": f"{sh['shape']} ({label}{signs})",
+            "verdict": "agree" if sh["shape"] in check["allowed"] else "disagree",
+            "value": sh["shape"],
+        }
     if k == "switch":
         t = ds["t"].values.astype(float)
         y = ds[check["series"]].values.astype(float)
@@ -484,8 +571,11 @@ def evaluate(check: dict, row: dict | None, ds=None, params=None) -> dict:
         tc = crossing_time(t, y, check["level"], check["direction"], check["after"])
         if tc is None:
             return {"measured": f"no crossing up to t = {_g(t[-1])}", "verdict": "disagree", "value": None}
-        return {"measured": f"t = {_g(tc)}", "verdict": "agree" if _in_window(tc, check) else "disagree",
-                "value": tc}
+        return {
+            "measured": f"t = {_g(tc)}",
+            "verdict": "agree" if _in_window(tc, check) else "disagree",
+            "value": tc,
+        }
     raise AssertionError(k)  # pragma: no cover
 
 
@@ -533,17 +623,29 @@ def check_scene(spec: dict, table, store_of, params=None) -> list[dict]:
                     if reason:
                         why += f": {reason}"
                     note = f"{why}; {note}" if note else why
-                out.append({
-                    "claim_id": claim["id"], "figure": claim["figure"], "panel": claim["panel"],
-                    "quote": claim["quote"], "quantity": check["quantity"],
-                    "expected": expected_text(check), "measured": res["measured"],
-                    "verdict": res["verdict"], "status": status,
-                    "t_reached": (row or {}).get("t_reached"),
-                    "resolution": f"{case['n_chord']} x {case['n_span']}, dt = {case['dt']:g}",
-                    "t_end": case["t_end"], "scene": spec["name"], "run_id": rid,
-                    **{k: case.get(k) for k in ("bc", "chi", "nu", "ic", "R1", "T0", "T0c", "T0s", "asymmetry_seed")},
-                    "note": note,
-                })
+                out.append(
+                    {
+                        "claim_id": claim["id"],
+                        "figure": claim["figure"],
+                        "panel": claim["panel"],
+                        "quote": claim["quote"],
+                        "quantity": check["quantity"],
+                        "expected": expected_text(check),
+                        "measured": res["measured"],
+                        "verdict": res["verdict"],
+                        "status": status,
+                        "t_reached": (row or {}).get("t_reached"),
+                        "resolution": f"{case['n_chord']} x {case['n_span']}, dt = {case['dt']:g}",
+                        "t_end": case["t_end"],
+                        "scene": spec["name"],
+                        "run_id": rid,
+                        **{
+                            k: case.get(k)
+                            for k in ("bc", "chi", "nu", "ic", "R1", "T0", "T0c", "T0s", "asymmetry_seed")
+                        },
+                        "note": note,
+                    }
+                )
         if ds is not None:
             ds.close()
     return out

@@ -45,7 +45,6 @@ import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
-
 from .. import case as _case
 from ..case import Case, _sig
 from .cost import COST, estimate_eigen_minutes, estimate_mem_mb, estimate_runtime_minutes
@@ -95,13 +94,24 @@ KINDS: dict[str, dict] = {
     # method eigen (default): each point's type from the linear stability engine (solver.stability,
     # no run stores), the boundary root-found along y between grid values of opposite growth;
     # time_domain: one sigma-start run per point, the boundary a staircase between grid values
-    "stability_map": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc", "method": "eigen",
-                      "max_frequency": 4.0, "xtol": 1e-4},
+    "stability_map": {
+        **_COMMON_PLOT,
+        **_GRID_PLOT,
+        "color_by": "bc",
+        "method": "eigen",
+        "max_frequency": 4.0,
+        "xtol": 1e-4,
+    },
     # the critical y (T0) against x (R1) by the linear stability engine: per line of the other
     # coordinates, the leading growth rate on the scene's y values (the scan) and the root between
     # each sign change (results/tables/<scene>.csv: one row per crossing)
-    "stability_boundary": {**_COMMON_PLOT, **_GRID_PLOT, "color_by": "bc", "max_frequency": 4.0,
-                           "xtol": 1e-4},
+    "stability_boundary": {
+        **_COMMON_PLOT,
+        **_GRID_PLOT,
+        "color_by": "bc",
+        "max_frequency": 4.0,
+        "xtol": 1e-4,
+    },
     # R1-T0 grid; log10|z_center(t)| per cell, normalized by its maximum
     "zcenter_mosaic": {**_COMMON_PLOT, **_GRID_PLOT, "normalize": True},
     # one column per case: overlaid + vertically arrayed snapshots, z_center(t), <z>_c(alpha2, t)
@@ -124,6 +134,7 @@ SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plo
 TOP_KEYS = ("defaults", "scenes", "cost", "classify", "simulator", "on_error", "threads_per_run")
 RESERVED_SCENE_NAMES = ("outcomes", "runs", "paper_check")
 SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
+
 
 def _allowed_fields() -> str:
     return ", ".join(sorted(CASE_FIELDS))
@@ -196,9 +207,7 @@ def _scalar(where: str, name: str, value):
                     hint = " (YAML reads a number like 1e-5 as text: write 1.0e-5)"
                 except ValueError:
                     pass
-            raise ConfigError(
-                f"{where}: {name!r} = {value!r} has the wrong type: allowed a number{hint}"
-            )
+            raise ConfigError(f"{where}: {name!r} = {value!r} has the wrong type: allowed a number{hint}")
         return float(value)
     if kind == "int":
         if isinstance(value, bool) or not isinstance(value, int):
@@ -213,8 +222,7 @@ def _scalar(where: str, name: str, value):
             raise ConfigError(f"{where}: {name!r} = {value!r} has the wrong type: allowed a string")
         if name in CHOICES and value not in CHOICES[name]:
             raise ConfigError(
-                f"{where}: {name!r} = {value!r} is not allowed: allowed one of "
-                + ", ".join(CHOICES[name])
+                f"{where}: {name!r} = {value!r} is not allowed: allowed one of " + ", ".join(CHOICES[name])
             )
         return value
     if kind == "pair":
@@ -245,11 +253,7 @@ def _overrides(where: str, block) -> dict:
 
 
 def _range(where: str, spec) -> list[float]:
-    if (
-        not isinstance(spec, (list, tuple))
-        or len(spec) != 3
-        or not all(_is_number(x) for x in spec)
-    ):
+    if not isinstance(spec, (list, tuple)) or len(spec) != 3 or not all(_is_number(x) for x in spec):
         raise ConfigError(f"{where}: log10_range must be [start, stop, step] (numbers), got {spec!r}")
     start, stop, step = map(float, spec)
     if step == 0 or (stop - start) / step < -1e-9:
@@ -269,7 +273,7 @@ def _axis(where: str, name: str, spec) -> list:
                 f"{where}: axis {name!r} = {spec!r} is invalid: allowed a list of values, "
                 "{log10: [k, ...]} or {log10_range: [start, stop, step]}"
             )
-        (form, arg), = spec.items()
+        ((form, arg),) = spec.items()
         if form == "log10":
             if not isinstance(arg, (list, tuple)) or not all(_is_number(x) for x in arg):
                 raise ConfigError(f"{where}: axis {name!r}: log10 needs a list of numbers, got {arg!r}")
@@ -317,6 +321,7 @@ def _fmt(d: dict) -> str:
 def variant_label(d: dict) -> str:
     """The ``variant`` coordinate of a variant's overrides, e.g. ``"n_chord=16, dt=0.025"``;
     ``"base"`` for no overrides."""
+
     def short(v):
         return f"{v:.4g}" if isinstance(v, float) else str(v)
 
@@ -354,7 +359,8 @@ class Scene:
         """Computed by the linear stability engine (no runs, no stores): stability_boundary
         scenes and stability_map scenes with method eigen."""
         return self.kind == "stability_boundary" or (
-            self.kind == "stability_map" and self.plot.get("method") == "eigen")
+            self.kind == "stability_map" and self.plot.get("method") == "eigen"
+        )
 
     def lines(self) -> list[dict]:
         """Eigen scenes: the points grouped into lines along plot y (every other coordinate
@@ -365,16 +371,17 @@ class Scene:
         y = self.plot["y"]
         groups: dict = {}
         for r in self.runs:
-            key = json.dumps({k: v for k, v in r.coords.items() if k != y}, sort_keys=True,
-                             default=str)
+            key = json.dumps({k: v for k, v in r.coords.items() if k != y}, sort_keys=True, default=str)
             groups.setdefault(key, []).append(r)
         out = []
         for runs in groups.values():
             runs = sorted(runs, key=lambda r: getattr(r.case, y))
-            body = {"axis": y, "max_frequency": float(self.plot["max_frequency"]),
-                    "xtol": float(self.plot["xtol"]),
-                    "points": [[r.run_id, r.coords, r.case.to_dict(drop_defaults=True)]
-                               for r in runs]}
+            body = {
+                "axis": y,
+                "max_frequency": float(self.plot["max_frequency"]),
+                "xtol": float(self.plot["xtol"]),
+                "points": [[r.run_id, r.coords, r.case.to_dict(drop_defaults=True)] for r in runs],
+            }
             lid = hashlib.sha1(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()
             out.append({"id": lid[:16], **body})
         return out
@@ -425,7 +432,7 @@ class Sweep:
                     lst.append(name)
 
     @classmethod
-    def from_config(cls, config) -> "Sweep":
+    def from_config(cls, config) -> Sweep:
         if isinstance(config, (str, Path)):
             config = load_config(config)
         return cls(config)
@@ -522,23 +529,33 @@ def _split_claims(where: str, kind: str, sc: dict, points_raw):
         if isinstance(points_raw, list):
             for i, p in enumerate(points_raw):
                 if isinstance(p, dict) and "claim" in p:
-                    raise ConfigError(f"{where}: points[{i}]: 'claim' is allowed only in scenes of "
-                                      f"kind 'paper_check' (this scene is {kind!r})")
+                    raise ConfigError(
+                        f"{where}: points[{i}]: 'claim' is allowed only in scenes of "
+                        f"kind 'paper_check' (this scene is {kind!r})"
+                    )
         return points_raw, None
     for key in ("axes", "variants"):
         if sc.get(key):
-            raise ConfigError(f"{where}: kind 'paper_check' takes no {key!r}: give one point per "
-                              "checked case (several claims about one case: a list under 'claim')")
+            raise ConfigError(
+                f"{where}: kind 'paper_check' takes no {key!r}: give one point per "
+                "checked case (several claims about one case: a list under 'claim')"
+            )
     if not isinstance(points_raw, list) or not points_raw:
-        raise ConfigError(f"{where}: kind 'paper_check' needs 'points': a non-empty list of Case "
-                          "fields, each point with a 'claim'")
+        raise ConfigError(
+            f"{where}: kind 'paper_check' needs 'points': a non-empty list of Case "
+            "fields, each point with a 'claim'"
+        )
     points, claims = [], []
     for i, p in enumerate(points_raw):
         if not isinstance(p, dict):
-            raise ConfigError(f"{where}: points[{i}]: must be a mapping of Case fields and a 'claim', got {p!r}")
+            raise ConfigError(
+                f"{where}: points[{i}]: must be a mapping of Case fields and a 'claim', got {p!r}"
+            )
         if "claim" not in p:
-            raise ConfigError(f"{where}: points[{i}]: 'claim' is required in a scene of kind "
-                              "'paper_check' (id, figure, panel, quote, expect)")
+            raise ConfigError(
+                f"{where}: points[{i}]: 'claim' is required in a scene of kind "
+                "'paper_check' (id, figure, panel, quote, expect)"
+            )
         p = dict(p)
         claims.append(p.pop("claim"))
         points.append(p)
@@ -569,16 +586,21 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
         for i, v in enumerate(variants):
             clash = [k for k in v if k in point_keys]
             if clash:
-                raise ConfigError(f"{where}: variants[{i}] sets {clash[0]!r}, which the points "
-                                  "also set; give it in one of them")
+                raise ConfigError(
+                    f"{where}: variants[{i}] sets {clash[0]!r}, which the points "
+                    "also set; give it in one of them"
+                )
     if kind == "accuracy":
         ref = (sc.get("plot") or {}).get("reference", 0)
         if variants_raw is None or len(variants) < 2:
-            raise ConfigError(f"{where}: kind 'accuracy' needs 'variants' (at least two: the "
-                              "reference and one to compare)")
+            raise ConfigError(
+                f"{where}: kind 'accuracy' needs 'variants' (at least two: the reference and one to compare)"
+            )
         if isinstance(ref, bool) or not isinstance(ref, int) or not 0 <= ref < len(variants):
-            raise ConfigError(f"{where}: plot.reference = {ref!r} is invalid: allowed an index "
-                              f"into variants, 0 .. {len(variants) - 1}")
+            raise ConfigError(
+                f"{where}: plot.reference = {ref!r} is invalid: allowed an index "
+                f"into variants, 0 .. {len(variants) - 1}"
+            )
     axes_raw = sc.get("axes") or {}
     if not isinstance(axes_raw, dict):
         raise ConfigError(f"{where}: axes must be a mapping of Case fields to value lists")
@@ -626,10 +648,15 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
             try:
                 c = Case.from_dict(d)
             except (ValueError, TypeError) as err:
-                raise ConfigError(f"{where}: the case with {_fmt(coords) or 'no axes'} is invalid: {err}")
+                raise ConfigError(
+                    f"{where}: the case with {_fmt(coords) or 'no axes'} is invalid: {err}"
+                ) from err
             if c.run_id in seen:
-                hint = (" (several claims about one case: give them as a list under 'claim' of "
-                        "one point)" if kind == "paper_check" else "")
+                hint = (
+                    " (several claims about one case: give them as a list under 'claim' of one point)"
+                    if kind == "paper_check"
+                    else ""
+                )
                 raise ConfigError(
                     f"{where}: the case with {_fmt(coords)} appears twice (duplicated point or "
                     f"axis value); each case may appear once per scene{hint}"
@@ -640,8 +667,14 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
         from .paper_check import case_summary, parse_claims
 
         for i, (raw, run) in enumerate(zip(claims_raw, scene.runs)):
-            scene.claims.append({"point": i, "run_id": run.run_id, "case": case_summary(run.case),
-                                 "claims": parse_claims(f"{where}: points[{i}]", raw, run.case)})
+            scene.claims.append(
+                {
+                    "point": i,
+                    "run_id": run.run_id,
+                    "case": case_summary(run.case),
+                    "claims": parse_claims(f"{where}: points[{i}]", raw, run.case),
+                }
+            )
     _check_plot(scene)
     return scene
 
@@ -656,28 +689,41 @@ def _check_plot(scene: Scene) -> None:
                 f"{where}.{key} = {p[key]!r} is not an axis or point field of the scene; "
                 f"allowed: {', '.join(coords) or '(the scene has no axes)'}"
             )
-    if (scene.kind in ("stability_map", "stability_boundary") and p["color_by"] is not None
-            and p["color_by"] not in CASE_FIELDS):
+    if (
+        scene.kind in ("stability_map", "stability_boundary")
+        and p["color_by"] is not None
+        and p["color_by"] not in CASE_FIELDS
+    ):
         raise _unknown_field(f"{where}.color_by", p["color_by"])
     if scene.kind == "stability_map" and p["method"] not in ("eigen", "time_domain"):
-        raise ConfigError(f"{where}.method = {p['method']!r} is invalid: allowed 'eigen' (the "
-                          "linear stability engine, default) or 'time_domain' (one run per point)")
+        raise ConfigError(
+            f"{where}.method = {p['method']!r} is invalid: allowed 'eigen' (the "
+            "linear stability engine, default) or 'time_domain' (one run per point)"
+        )
     if scene.eigen:
         for key in ("max_frequency", "xtol"):
             if not _is_number(p[key]) or not p[key] >= (0 if key == "max_frequency" else 1e-12):
-                raise ConfigError(f"{where}.{key} = {p[key]!r} is invalid: allowed a number "
-                                  f"{'>= 0' if key == 'max_frequency' else '> 0'}")
+                raise ConfigError(
+                    f"{where}.{key} = {p[key]!r} is invalid: allowed a number "
+                    f"{'>= 0' if key == 'max_frequency' else '> 0'}"
+                )
         if p["y"] not in ("T0", "T0c", "T0s", "R1", "nu", "R3"):
-            raise ConfigError(f"{where}.y = {p['y']!r}: the linear stability engine scans a "
-                              "membrane parameter; allowed T0, T0c, T0s, R1, nu, R3")
+            raise ConfigError(
+                f"{where}.y = {p['y']!r}: the linear stability engine scans a "
+                "membrane parameter; allowed T0, T0c, T0s, R1, nu, R3"
+            )
         bad = [r.case for r in scene.runs if r.case.membrane != "dynamic" or r.case.fluid != "vortex_lattice"]
         if bad:
-            raise ConfigError(f"scene {scene.name!r}: the linear stability engine needs "
-                              "membrane 'dynamic' and fluid 'vortex_lattice'")
+            raise ConfigError(
+                f"scene {scene.name!r}: the linear stability engine needs "
+                "membrane 'dynamic' and fluid 'vortex_lattice'"
+            )
     if scene.kind == "stability_boundary":
         if len({getattr(r.case, p["y"]) for r in scene.runs}) < 2:
-            raise ConfigError(f"scene {scene.name!r}: kind 'stability_boundary' needs at least two "
-                              f"values of {p['y']!r} (the scan; give them in axes)")
+            raise ConfigError(
+                f"scene {scene.name!r}: kind 'stability_boundary' needs at least two "
+                f"values of {p['y']!r} (the scan; give them in axes)"
+            )
     for key in ("n_snapshots", "n_overlay"):
         if key in p and (not isinstance(p[key], int) or isinstance(p[key], bool) or p[key] < 1):
             raise ConfigError(f"{where}.{key} = {p[key]!r} is invalid: allowed an integer >= 1")
@@ -712,10 +758,12 @@ def _check_plot(scene: Scene) -> None:
             if isinstance(v, bool) or not isinstance(v, int) or v < lo:
                 raise ConfigError(f"{where}.{key} = {v!r} is invalid: allowed an integer >= {lo}")
         tr = p["t_range"]
-        if tr is not None and not (isinstance(tr, list) and len(tr) == 2
-                                   and all(_is_number(x) for x in tr) and tr[0] < tr[1]):
-            raise ConfigError(f"{where}.t_range = {tr!r} is invalid: allowed null (the whole run) "
-                              "or [t0, t1] with t0 < t1")
+        if tr is not None and not (
+            isinstance(tr, list) and len(tr) == 2 and all(_is_number(x) for x in tr) and tr[0] < tr[1]
+        ):
+            raise ConfigError(
+                f"{where}.t_range = {tr!r} is invalid: allowed null (the whole run) or [t0, t1] with t0 < t1"
+            )
 
 
 def _check_window(where: str, w, auto: bool = True) -> None:
@@ -726,7 +774,9 @@ def _check_window(where: str, w, auto: bool = True) -> None:
     if isinstance(w, list) and len(w) == 2 and all(_is_number(x) for x in w) and w[0] < w[1]:
         return
     allowed = "'auto' (between the last two successive extrema of z_center), " if auto else ""
-    raise ConfigError(f"{where} = {w!r} is invalid: allowed {allowed}[t0, t1] with t0 < t1, or {{last: <time>}}")
+    raise ConfigError(
+        f"{where} = {w!r} is invalid: allowed {allowed}[t0, t1] with t0 < t1, or {{last: <time>}}"
+    )
 
 
 # ----- loading and checking --------------------------------------------------------------------
@@ -758,9 +808,7 @@ def check_config(cfg) -> None:
         raise ConfigError("config: 'scenes' is required: a non-empty mapping of scene names to scenes")
     for name, sc in scenes.items():
         if not isinstance(name, str) or not name or not set(name) <= SCENE_NAME_CHARS:
-            raise ConfigError(
-                f"scene name {name!r} is invalid: allowed letters, digits, '_' and '-'"
-            )
+            raise ConfigError(f"scene name {name!r} is invalid: allowed letters, digits, '_' and '-'")
         if name in RESERVED_SCENE_NAMES:
             raise ConfigError(
                 f"scene name {name!r} is reserved (results/tables/{name}.csv); choose another name"
@@ -774,9 +822,7 @@ def check_config(cfg) -> None:
         if "kind" not in sc:
             raise ConfigError(f"{where}: 'kind' is required; allowed kinds: {', '.join(KINDS)}")
         if sc["kind"] not in KINDS:
-            raise ConfigError(
-                f"{where}: kind {sc['kind']!r} is unknown; allowed kinds: {', '.join(KINDS)}"
-            )
+            raise ConfigError(f"{where}: kind {sc['kind']!r} is unknown; allowed kinds: {', '.join(KINDS)}")
         plot = sc.get("plot") or {}
         if not isinstance(plot, dict):
             raise ConfigError(f"{where}: plot must be a mapping of options of kind {sc['kind']!r}")

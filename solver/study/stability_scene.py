@@ -24,12 +24,36 @@ from ..case import Case
 #: case fields shown in the tables after the scene's coordinates
 PARAM_COLUMNS = ("bc", "R1", "T0", "T0c", "T0s", "nu", "chi", "n_chord", "n_span", "dt")
 #: result columns of a point row
-POINT_COLUMNS = ("status", "reason", "stability", "instability", "type", "growth_rate",
-                 "frequency", "frequency_cycles", "symmetric", "real", "complete_below_frequency",
-                 "n_solves", "wall_s")
+POINT_COLUMNS = (
+    "status",
+    "reason",
+    "stability",
+    "instability",
+    "type",
+    "growth_rate",
+    "frequency",
+    "frequency_cycles",
+    "symmetric",
+    "real",
+    "complete_below_frequency",
+    "n_solves",
+    "wall_s",
+)
 #: result columns of a crossing row
-CROSSING_COLUMNS = ("status", "reason", "critical", "log10_critical", "crossing", "type",
-                    "frequency", "symmetric", "lo", "hi", "evaluations", "wall_s")
+CROSSING_COLUMNS = (
+    "status",
+    "reason",
+    "critical",
+    "log10_critical",
+    "crossing",
+    "type",
+    "frequency",
+    "symmetric",
+    "lo",
+    "hi",
+    "evaluations",
+    "wall_s",
+)
 
 
 def compute_line(line: dict, progress=print) -> dict:
@@ -49,11 +73,12 @@ def compute_line(line: dict, progress=print) -> dict:
             rec.update(status="ok", reason="")
         except Exception as err:  # numerical failure is data: the line goes on
             rec = {"status": "failed", "reason": f"{type(err).__name__}: {err}"}
-        rec.update(point_id=pid, coords=coords, value=getattr(case, axis),
-                   wall_s=time.perf_counter() - t0)
+        rec.update(point_id=pid, coords=coords, value=getattr(case, axis), wall_s=time.perf_counter() - t0)
         points.append(rec)
-        progress(f"{axis} = {rec['value']:.6g}: {rec.get('type', rec['status'])}, growth rate "
-                 f"{rec.get('growth_rate', math.nan):.5g} ({rec['wall_s']:.1f} s)")
+        progress(
+            f"{axis} = {rec['value']:.6g}: {rec.get('type', rec['status'])}, growth rate "
+            f"{rec.get('growth_rate', math.nan):.5g} ({rec['wall_s']:.1f} s)"
+        )
     crossings = []
     for a, b in zip(points[:-1], points[1:]):
         if a["status"] != "ok" or b["status"] != "ok" or a["growth_rate"] * b["growth_rate"] > 0:
@@ -66,19 +91,29 @@ def compute_line(line: dict, progress=print) -> dict:
         if log:  # the two ends are known
             cache = {math.log10(a["value"]): a, math.log10(b["value"]): b}
         try:
-            rec = crossing(case, axis, a["value"], b["value"], flow, xtol=line["xtol"], log=log,
-                           cache=cache, **kw)
+            rec = crossing(
+                case, axis, a["value"], b["value"], flow, xtol=line["xtol"], log=log, cache=cache, **kw
+            )
             flow = rec.pop("flow")
             rec.update(status="ok", reason="")
         except Exception as err:
-            rec = {"status": "failed", "reason": f"{type(err).__name__}: {err}", "lo": a["value"],
-                   "hi": b["value"]}
+            rec = {
+                "status": "failed",
+                "reason": f"{type(err).__name__}: {err}",
+                "lo": a["value"],
+                "hi": b["value"],
+            }
         crit = rec.get("critical")
-        rec.update(coords=coords, wall_s=time.perf_counter() - t0,
-                   log10_critical=math.log10(crit) if crit and crit > 0 else None)
+        rec.update(
+            coords=coords,
+            wall_s=time.perf_counter() - t0,
+            log10_critical=math.log10(crit) if crit and crit > 0 else None,
+        )
         crossings.append(rec)
-        progress(f"crossing in ({a['value']:.6g}, {b['value']:.6g}): {rec.get('critical')} "
-                 f"({rec.get('crossing', rec['status'])}, {rec['wall_s']:.1f} s)")
+        progress(
+            f"crossing in ({a['value']:.6g}, {b['value']:.6g}): {rec.get('critical')} "
+            f"({rec.get('crossing', rec['status'])}, {rec['wall_s']:.1f} s)"
+        )
     return {"id": line["id"], "axis": axis, "points": points, "crossings": crossings}
 
 
@@ -118,10 +153,22 @@ def crossing_table(spec: dict, results: dict):
         base = {c: first[1].get(c) for c in coords}
         params = {k: v for k, v in _params(first[2]).items() if k not in coords and k != axis}
         for r in results[line["id"]]["crossings"]:
-            rows.append({"line_id": line["id"], **base, **params, "axis": axis,
-                         **{c: r.get(c) for c in CROSSING_COLUMNS}})
-    cols = ["line_id", *coords, *[k for k in PARAM_COLUMNS if k not in coords and k != axis],
-            "axis", *CROSSING_COLUMNS]
+            rows.append(
+                {
+                    "line_id": line["id"],
+                    **base,
+                    **params,
+                    "axis": axis,
+                    **{c: r.get(c) for c in CROSSING_COLUMNS},
+                }
+            )
+    cols = [
+        "line_id",
+        *coords,
+        *[k for k in PARAM_COLUMNS if k not in coords and k != axis],
+        "axis",
+        *CROSSING_COLUMNS,
+    ]
     return pd.DataFrame(rows, columns=cols)
 
 

@@ -71,14 +71,20 @@ def _stack(datasets: list[xr.Dataset], dim: str) -> tuple[xr.Dataset, list[str]]
     sizes = {(d.sizes.get("i"), d.sizes.get("j")) for d in datasets}
     dropped: list[str] = []
     if len(sizes) > 1:
-        node_vars = sorted({v for d in datasets for v in d.variables
-                            if {"i", "j"} & set(d[v].dims)})
+        node_vars = sorted({v for d in datasets for v in d.variables if {"i", "j"} & set(d[v].dims)})
         dropped = [v for v in node_vars if v not in ("alpha1", "alpha2")] + ["alpha1", "alpha2"]
         datasets = [d.drop_vars([v for v in node_vars if v in d.variables]) for d in datasets]
     out = _stack_same_grid(datasets, dim)
     if out is None:
-        out = xr.concat(datasets, dim=dim, join="outer", coords="minimal", compat="override",
-                        combine_attrs="drop", fill_value=np.nan)
+        out = xr.concat(
+            datasets,
+            dim=dim,
+            join="outer",
+            coords="minimal",
+            compat="override",
+            combine_attrs="drop",
+            fill_value=np.nan,
+        )
     return out, dropped
 
 
@@ -165,10 +171,16 @@ def _outcome_vars(table: pd.DataFrame | None, ids: list[str]) -> dict[str, np.nd
         if c not in t.columns:
             continue
         col = t[c]
-        out[c] = (col.to_numpy(dtype=float) if col.dtype.kind in "fiub"
-                  else col.astype(object).where(col.notna(), np.nan).to_numpy())
-    out["status"] = t["status"].fillna("missing").astype(object).to_numpy() if "status" in t \
+        out[c] = (
+            col.to_numpy(dtype=float)
+            if col.dtype.kind in "fiub"
+            else col.astype(object).where(col.notna(), np.nan).to_numpy()
+        )
+    out["status"] = (
+        t["status"].fillna("missing").astype(object).to_numpy()
+        if "status" in t
         else np.array(["missing"] * len(ids), dtype=object)
+    )
     return out
 
 
@@ -224,9 +236,15 @@ def open_scene(name: str, results="results", config=None) -> xr.Dataset:
         for k in [k for k in scene.point_keys if k != "variant"]:
             by_point = {v["point"]: getattr(r.case, k) for v, r in zip(values, scene.runs)}
             ds = ds.assign_coords({k: ("point", [by_point[p] for p in ds["point"].values])})
-    ds.attrs.update(scene=name, kind=scene.kind, description=scene.description,
-                    dims=json.dumps(dims), dropped=json.dumps(dropped),
-                    n_runs=len(ids), n_stores=len(present))
+    ds.attrs.update(
+        scene=name,
+        kind=scene.kind,
+        description=scene.description,
+        dims=json.dumps(dims),
+        dropped=json.dumps(dropped),
+        n_runs=len(ids),
+        n_stores=len(present),
+    )
     return ds
 
 
@@ -246,12 +264,16 @@ def open_sweep(results="results", variables=None) -> xr.Dataset:
         raise FileNotFoundError(f"no run stores under {results / 'runs'}")
     from tqdm.auto import tqdm
 
-    present = {i: _open_store(results / "runs" / f"{i}.zarr")
-               for i in tqdm(ids, desc="opening run stores", unit="run", disable=len(ids) < 500)}
-    outcome = _with_store_status(_outcome_vars(_read_table(results / "tables" / "outcomes.csv"), ids),
-                                 ids, present)
-    dsets = [d if variables is None else d[[v for v in variables if v in d.variables]]
-             for d in present.values()]
+    present = {
+        i: _open_store(results / "runs" / f"{i}.zarr")
+        for i in tqdm(ids, desc="opening run stores", unit="run", disable=len(ids) < 500)
+    }
+    outcome = _with_store_status(
+        _outcome_vars(_read_table(results / "tables" / "outcomes.csv"), ids), ids, present
+    )
+    dsets = [
+        d if variables is None else d[[v for v in variables if v in d.variables]] for d in present.values()
+    ]
     ds, dropped = _stack(dsets, "run")
     ds = ds.assign_coords(run=ids)
     if runs_tab is not None:
@@ -269,8 +291,10 @@ def open_sweep(results="results", variables=None) -> xr.Dataset:
 def summary(ds: xr.Dataset) -> str:
     """A few lines on a scene dataset: its dimensions, statuses and variables."""
     dims = json.loads(ds.attrs.get("dims", "[]"))
-    lines = [f"scene {ds.attrs.get('scene')!r} ({ds.attrs.get('kind')}): {ds.attrs.get('description', '')}".rstrip(),
-             f"  {ds.attrs.get('n_runs')} runs, {ds.attrs.get('n_stores')} stores present"]
+    lines = [
+        f"scene {ds.attrs.get('scene')!r} ({ds.attrs.get('kind')}): {ds.attrs.get('description', '')}".rstrip(),
+        f"  {ds.attrs.get('n_runs')} runs, {ds.attrs.get('n_stores')} stores present",
+    ]
     for d in dims:
         vals = ", ".join(str(v) for v in ds[d].values[:8]) + (" ..." if ds.sizes[d] > 8 else "")
         lines.append(f"  {d} ({ds.sizes[d]}): {vals}")
@@ -289,4 +313,3 @@ def summary(ds: xr.Dataset) -> str:
     if dropped:
         lines.append("  dropped (node counts differ between runs): " + ", ".join(dropped))
     return "\n".join(lines)
-

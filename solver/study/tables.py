@@ -38,7 +38,9 @@ def outcome_table(outcome_files, runs_csv, columns, spec=None):
         ids = [rid for rid, _ in spec["runs"]]
         lead_cols = [c for c in spec["coords"] if c in params.columns]
         # coordinates as the cases have them (a point that leaves a field out has its default)
-        head = pd.concat([pd.DataFrame({"run_id": ids}), params.loc[ids, lead_cols].reset_index(drop=True)], axis=1)
+        head = pd.concat(
+            [pd.DataFrame({"run_id": ids}), params.loc[ids, lead_cols].reset_index(drop=True)], axis=1
+        )
     rest = [c for c in cols if c not in lead_cols]
     body = params.loc[ids, rest].reset_index(drop=True) if ids else pd.DataFrame(columns=rest)
     outc = pd.DataFrame([{c: rows.get(r, {}).get(c) for c in COLUMNS} for r in ids], columns=COLUMNS)

@@ -28,8 +28,16 @@ import xarray as xr
 
 T_KILL = float(sys.argv[1]) if len(sys.argv) > 1 else 1075.0
 WD = Path(sys.argv[2] if len(sys.argv) > 2 else "/tmp/mf-resume")
-CASE = ["n_chord=10", "n_span=10", "t_end=1500.0", "wake_length=20.0", "output_every=20",
-        "checkpoint_every=500", "R1=0.3", "T0=0.3"]
+CASE = [
+    "n_chord=10",
+    "n_span=10",
+    "t_end=1500.0",
+    "wake_length=20.0",
+    "output_every=20",
+    "checkpoint_every=500",
+    "R1=0.3",
+    "T0=0.3",
+]
 ENV = {**os.environ, "NUMBA_NUM_THREADS": "1"}
 
 
@@ -60,8 +68,11 @@ def main():
     subprocess.run(run(resumed), env=ENV, check=True)
     p_plain.wait()
     a, b = xr.open_zarr(resumed).load(), xr.open_zarr(plain).load()
-    bad = [v for v in sorted(set(a.data_vars) - {"wall_step"})
-           if a[v].values.shape != b[v].values.shape or a[v].values.tobytes() != b[v].values.tobytes()]
+    bad = [
+        v
+        for v in sorted(set(a.data_vars) - {"wall_step"})
+        if a[v].values.shape != b[v].values.shape or a[v].values.tobytes() != b[v].values.tobytes()
+    ]
     for v in bad:
         x, y = a[v].values, b[v].values
         if x.shape == y.shape:

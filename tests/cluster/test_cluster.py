@@ -39,16 +39,31 @@ sys.path.insert(0, str(HERE))
 
 # tiny cases (~2 s each) and one "long" run (~1-2 min on one core) that gets a 1-minute limit
 SMALL = {"n_chord": 4, "n_span": 4, "t_end": 2.0, "wake_length": 2.0, "output_every": 2}
-LONG = {"n_chord": 10, "n_span": 10, "t_end": 1500.0, "wake_length": 20.0, "output_every": 20,
-        "checkpoint_every": 500, "R1": 0.3, "T0": 0.3}
+LONG = {
+    "n_chord": 10,
+    "n_span": 10,
+    "t_end": 1500.0,
+    "wake_length": 20.0,
+    "output_every": 20,
+    "checkpoint_every": 500,
+    "R1": 0.3,
+    "T0": 0.3,
+}
 CONFIG = {
     "defaults": SMALL,
     "scenes": {
-        "detail": {"kind": "detail", "fixed": {"R1": 0.3, "T0": 0.3},
-                   "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
-                   "plot": {"n_snapshots": 3, "colour_windows": 2}},
-        "stability": {"kind": "stability_map", "fixed": {"ic": "symmetric"},
-                      "axes": {"R1": [0.3], "T0": [0.3, 1.0]}, "plot": {"method": "time_domain"}},
+        "detail": {
+            "kind": "detail",
+            "fixed": {"R1": 0.3, "T0": 0.3},
+            "points": [{"ic": "skewed"}, {"ic": "symmetric"}, {"ic": "skewed", "fluid": "none"}],
+            "plot": {"n_snapshots": 3, "colour_windows": 2},
+        },
+        "stability": {
+            "kind": "stability_map",
+            "fixed": {"ic": "symmetric"},
+            "axes": {"R1": [0.3], "T0": [0.3, 1.0]},
+            "plot": {"method": "time_domain"},
+        },
         "long": {"kind": "detail", "points": [LONG], "plot": {"n_snapshots": 3, "colour_windows": 2}},
     },
     # set by _config(): min_runtime_minutes 1 and a safety_factor that gives the long run a
@@ -57,33 +72,77 @@ CONFIG = {
 }
 WALL_VARS = {"wall_step"}  # wall-clock data: the only variables allowed to differ between runs
 WALL_ATTRS = {"wall_time"}
-SACCT_FIELDS = ["JobID", "JobName", "State", "Timelimit", "ReqMem", "ReqCPUS", "Comment", "Start",
-                "End", "ElapsedRaw", "Account", "Partition", "NodeList"]
+SACCT_FIELDS = [
+    "JobID",
+    "JobName",
+    "State",
+    "Timelimit",
+    "ReqMem",
+    "ReqCPUS",
+    "Comment",
+    "Start",
+    "End",
+    "ElapsedRaw",
+    "Account",
+    "Partition",
+    "NodeList",
+]
 
 
 # ----- helpers -------------------------------------------------------------------------------------
 def snakemake(workdir, config_path, *args, env=None, timeout=1200, check=True):
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "--directory", str(workdir),
-           "--configfile", str(config_path), *args]
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(SNAKEFILE),
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(config_path),
+        *args,
+    ]
     t0 = time.time()
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
     res.wall = time.time() - t0
     (Path(workdir) / f"snakemake-{int(t0)}.log").write_text(res.stdout + res.stderr)
     if check and res.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed ({res.returncode}):\n"
-                             f"{res.stdout[-4000:]}\n{res.stderr[-12000:]}")
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed ({res.returncode}):\n"
+            f"{res.stdout[-4000:]}\n{res.stderr[-12000:]}"
+        )
     return res
 
 
 def sacct(env):
     """All allocations the accounting store knows (one row per job, -X)."""
-    out = subprocess.run(["sacct", "-X", "-n", "-P", "-a", "--starttime", "2000-01-01",
-                          "-o", ",".join(f + ("%200" if f == "Comment" else "") for f in SACCT_FIELDS)],
-                         env=env, capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [
+            "sacct",
+            "-X",
+            "-n",
+            "-P",
+            "-a",
+            "--starttime",
+            "2000-01-01",
+            "-o",
+            ",".join(f + ("%200" if f == "Comment" else "") for f in SACCT_FIELDS),
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     rows = [dict(zip(SACCT_FIELDS, line.split("|"))) for line in out.splitlines() if line.strip()]
     # peak memory: per step (.batch, .0), so from the query without -X
-    steps = subprocess.run(["sacct", "-n", "-P", "-a", "--starttime", "2000-01-01", "-o", "JobID,MaxRSS"],
-                           env=env, capture_output=True, text=True, check=True).stdout
+    steps = subprocess.run(
+        ["sacct", "-n", "-P", "-a", "--starttime", "2000-01-01", "-o", "JobID,MaxRSS"],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     peak = {}
     for line in steps.splitlines():
         jid, _, rss = line.partition("|")
@@ -138,13 +197,17 @@ def assert_same_store(a, b, what, skip_attrs=()):
         elif x.tobytes() != y.tobytes():
             diff = ~((x == y) | (np.isnan(x) & np.isnan(y))) if x.dtype.kind == "f" else x != y
             first = int(np.argwhere(diff)[0][0]) if diff.any() else -1
-            rel = (float(np.nanmax(np.abs(x - y)) / max(np.nanmax(np.abs(y)), 1e-300))
-                   if x.dtype.kind == "f" else float("nan"))
+            rel = (
+                float(np.nanmax(np.abs(x - y)) / max(np.nanmax(np.abs(y)), 1e-300))
+                if x.dtype.kind == "f"
+                else float("nan")
+            )
             bad.append(f"{v} (from index {first} of dim {da[v].dims[0]!r}, max rel. diff {rel:.2g})")
     assert not bad, f"{what}: cluster and local run differ in " + "; ".join(bad)
     for k in sorted((set(da.attrs) | set(db.attrs)) - WALL_ATTRS - set(skip_attrs)):
         assert da.attrs.get(k) == db.attrs.get(k), (
-            f"{what}: attr {k!r}: cluster {da.attrs.get(k)!r} != local {db.attrs.get(k)!r}")
+            f"{what}: attr {k!r}: cluster {da.attrs.get(k)!r} != local {db.attrs.get(k)!r}"
+        )
 
 
 def _config(scratch: Path) -> dict:
@@ -199,14 +262,34 @@ def study(tmp_path_factory):
         # watch the long run's checkpoint while the scheduler works
         long_id = runs.loc[runs["scenes"] == "long", "run_id"].iloc[0]
         ckpt = wd / f"results/runs/{long_id}.zarr.ckpt"
-        args = ["--executor", "slurm", "--profile", str(PROFILE_SLURM),
-                # poll sacct every 5 s at first (the plugin's default, 40 s, is for real clusters)
-                "--slurm-init-seconds-before-status-checks", "5", "--slurm-keep-successful-logs"]
+        args = [
+            "--executor",
+            "slurm",
+            "--profile",
+            str(PROFILE_SLURM),
+            # poll sacct every 5 s at first (the plugin's default, 40 s, is for real clusters)
+            "--slurm-init-seconds-before-status-checks",
+            "5",
+            "--slurm-keep-successful-logs",
+        ]
         t0 = time.time()
         proc = subprocess.Popen(
-            [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "--directory", str(wd),
-             "--configfile", str(cfg_path), *args],
-            stdout=open(wd / "snakemake-cluster.log", "w"), stderr=subprocess.STDOUT, env=env)
+            [
+                sys.executable,
+                "-m",
+                "snakemake",
+                "-s",
+                str(SNAKEFILE),
+                "--directory",
+                str(wd),
+                "--configfile",
+                str(cfg_path),
+                *args,
+            ],
+            stdout=open(wd / "snakemake-cluster.log", "w"),
+            stderr=subprocess.STDOUT,
+            env=env,
+        )
         ckpt_seen = []  # (time, mtime) of the checkpoint file while it existed
         while proc.poll() is None:
             if ckpt.exists():
@@ -220,24 +303,44 @@ def study(tmp_path_factory):
                 raise AssertionError("snakemake --executor slurm did not finish within 25 minutes")
         t_cluster = time.time() - t0
         log1 = (wd / "snakemake-cluster.log").read_text()
-        assert proc.returncode == 0, f"snakemake --executor slurm failed ({proc.returncode}):\n{log1[-12000:]}"
+        assert proc.returncode == 0, (
+            f"snakemake --executor slurm failed ({proc.returncode}):\n{log1[-12000:]}"
+        )
         jobs1 = sacct(env)
         cache_files = {str(p.relative_to(cache)): p.stat().st_mtime for p in cache.rglob("*") if p.is_file()}
         second = snakemake(wd, cfg_path, *args, env=env)
         jobs2 = sacct(env)
         versions = {**cluster["versions"], "plugin": _plugin_version(), "snakemake": _snakemake_version()}
         yield {
-            "cfg": cfg, "local": local, "wd": wd, "runs": runs, "expected": expected,
-            "long_id": long_id, "ckpt_seen": ckpt_seen, "log1": log1, "jobs1": jobs1, "jobs2": jobs2,
-            "second": second, "cache": cache, "cache_files": cache_files, "cluster": cluster,
+            "cfg": cfg,
+            "local": local,
+            "wd": wd,
+            "runs": runs,
+            "expected": expected,
+            "long_id": long_id,
+            "ckpt_seen": ckpt_seen,
+            "log1": log1,
+            "jobs1": jobs1,
+            "jobs2": jobs2,
+            "second": second,
+            "cache": cache,
+            "cache_files": cache_files,
+            "cluster": cluster,
             "versions": versions,
         }
-        print("\nSLURM jobs (sacct): " + "; ".join(
-            f"{j['JobID']} {j['rule']} {(j['wildcards'] or '')[:8]} {j['State']} limit {j['Timelimit']} "
-            f"mem {j['ReqMem']} peak {j['peak_mb']} MB elapsed {j['ElapsedRaw']} s" for j in jobs2))
-        print(f"cluster test: local --cores 2 run {t_local:.0f} s, SLURM run {t_cluster:.0f} s, "
-              f"second invocation {second.wall:.0f} s, whole module {time.time() - t_start:.0f} s; "
-              f"{versions}")
+        print(
+            "\nSLURM jobs (sacct): "
+            + "; ".join(
+                f"{j['JobID']} {j['rule']} {(j['wildcards'] or '')[:8]} {j['State']} limit {j['Timelimit']} "
+                f"mem {j['ReqMem']} peak {j['peak_mb']} MB elapsed {j['ElapsedRaw']} s"
+                for j in jobs2
+            )
+        )
+        print(
+            f"cluster test: local --cores 2 run {t_local:.0f} s, SLURM run {t_cluster:.0f} s, "
+            f"second invocation {second.wall:.0f} s, whole module {time.time() - t_start:.0f} s; "
+            f"{versions}"
+        )
     finally:
         cm.__exit__(None, None, None)
 
@@ -266,7 +369,8 @@ def test_every_simulate_job_went_through_sbatch_with_cost_model_resources(study)
     for j in sim:
         by_run.setdefault(j["wildcards"], []).append(j)
     assert set(by_run) == set(runs["run_id"]), (
-        f"sacct lists simulate jobs for {sorted(by_run)}, the sweep has {sorted(runs['run_id'])}")
+        f"sacct lists simulate jobs for {sorted(by_run)}, the sweep has {sorted(runs['run_id'])}"
+    )
     est = dict(zip(runs["run_id"], runs["est_runtime_min"]))
     sf, mn = cfg["cost"]["safety_factor"], cfg["cost"]["min_runtime_minutes"]
     for rid, js in by_run.items():
@@ -276,27 +380,36 @@ def test_every_simulate_job_went_through_sbatch_with_cost_model_resources(study)
             want = max(mn, math.ceil(attempt * sf * est[rid] - 1e-9))
             assert minutes(j["Timelimit"]) == want, (
                 f"run {rid} attempt {attempt}: SLURM time limit {j['Timelimit']}, the cost model asks "
-                f"{want} min (estimate {est[rid]} min x {sf} x attempt {attempt})")
+                f"{want} min (estimate {est[rid]} min x {sf} x attempt {attempt})"
+            )
             if attempt == 1:
                 assert int(exp[rid]["runtime"]) == want, (rid, exp[rid], want)
             assert mem_mb(j["ReqMem"]) == int(exp[rid]["mem_mb"]), (
-                f"run {rid}: SLURM ReqMem {j['ReqMem']}, Snakemake's mem_mb {exp[rid]['mem_mb']}")
+                f"run {rid}: SLURM ReqMem {j['ReqMem']}, Snakemake's mem_mb {exp[rid]['mem_mb']}"
+            )
             assert j["Partition"] == study["cluster"]["partition"], j
             assert j["ReqCPUS"] == "1", f"run {rid}: {j['ReqCPUS']} CPUs requested, threads_per_run is 1"
         assert js[-1]["State"] == "COMPLETED", f"run {rid}: last job {js[-1]['State']}"
         for j in js:
             assert j["peak_mb"], f"run {rid}: sacct has no MaxRSS for job {j['JobID']}"
             assert j["peak_mb"] < mem_mb(j["ReqMem"]), (
-                f"run {rid}: peak RSS {j['peak_mb']} MB above the request {j['ReqMem']}")
+                f"run {rid}: peak RSS {j['peak_mb']} MB above the request {j['ReqMem']}"
+            )
 
 
 def test_local_rules_ran_locally(study):
     rules = {j["rule"] for j in study["jobs1"]}
     assert rules == {"jit_warmup", "simulate"}, (
-        f"rules submitted to SLURM: {sorted(rules)}; only jit_warmup and simulate should be")
+        f"rules submitted to SLURM: {sorted(rules)}; only jit_warmup and simulate should be"
+    )
     wd = study["wd"]
-    for f in ["results/tables/runs.csv", "results/tables/outcomes.csv", "results/tables/long.csv",
-              "results/figures/detail.png", *(f"results/outcomes/{r}.json" for r in study["runs"]["run_id"])]:
+    for f in [
+        "results/tables/runs.csv",
+        "results/tables/outcomes.csv",
+        "results/tables/long.csv",
+        "results/figures/detail.png",
+        *(f"results/outcomes/{r}.json" for r in study["runs"]["run_id"]),
+    ]:
         assert (wd / f).exists(), f"local rule output {f} missing"
 
 
@@ -304,7 +417,9 @@ def test_outputs_equal_the_local_run(study):
     wd, local = study["wd"], study["local"]
     for rid in study["runs"]["run_id"]:
         if rid != study["long_id"]:  # the killed and resumed one: test_time_limit_kill_retry_and_resume
-            assert_same_store(wd / f"results/runs/{rid}.zarr", local / f"results/runs/{rid}.zarr", f"store {rid}")
+            assert_same_store(
+                wd / f"results/runs/{rid}.zarr", local / f"results/runs/{rid}.zarr", f"store {rid}"
+            )
         a = json.loads((wd / f"results/outcomes/{rid}.json").read_text())
         b = json.loads((local / f"results/outcomes/{rid}.json").read_text())
         for k in WALL_ATTRS:
@@ -321,12 +436,15 @@ def test_outputs_equal_the_local_run(study):
 
 def test_time_limit_kill_retry_and_resume(study):
     rid = study["long_id"]
-    js = sorted((j for j in _simulate_jobs(study["jobs1"]) if j["wildcards"] == rid), key=lambda j: int(j["JobID"]))
+    js = sorted(
+        (j for j in _simulate_jobs(study["jobs1"]) if j["wildcards"] == rid), key=lambda j: int(j["JobID"])
+    )
     states = [j["State"] for j in js]
     retries = yaml.safe_load((PROFILE_SLURM / "config.yaml").read_text())["retries"]
     assert states[0] == "TIMEOUT", (
         f"the long run was not killed at its {js[0]['Timelimit']} limit (states {states}); "
-        "the machine ran it faster than the limit: make LONG longer")
+        "the machine ran it faster than the limit: make LONG longer"
+    )
     assert states[-1] == "COMPLETED" and all(s == "TIMEOUT" for s in states[:-1]), states
     assert len(js) <= retries + 1, f"{len(js)} attempts, the profile allows {retries + 1}"
     limits = [minutes(j["Timelimit"]) for j in js]
@@ -339,13 +457,17 @@ def test_time_limit_kill_retry_and_resume(study):
     assert ds.attrs["status"] == "ok", ds.attrs.get("reason")
     resumed = json.loads(ds.attrs.get("resumed_from", "[]"))
     assert resumed and resumed[0] > 0, (
-        f"resumed_from = {resumed}: it restarted instead of resuming from its checkpoint")
+        f"resumed_from = {resumed}: it restarted instead of resuming from its checkpoint"
+    )
     assert not (study["wd"] / f"results/runs/{rid}.zarr.ckpt").exists(), "checkpoint left behind"
     assert not list((study["wd"] / "results/runs").glob("*.partial-*")), "partial stores left behind"
     # the same result as the uninterrupted local run, bit for bit
-    assert_same_store(study["wd"] / f"results/runs/{rid}.zarr", study["local"] / f"results/runs/{rid}.zarr",
-                      f"the run resumed after {len(js) - 1} kill(s) (store {rid}) vs the uninterrupted one",
-                      skip_attrs={"resumed_from"})  # the one attribute that says it resumed
+    assert_same_store(
+        study["wd"] / f"results/runs/{rid}.zarr",
+        study["local"] / f"results/runs/{rid}.zarr",
+        f"the run resumed after {len(js) - 1} kill(s) (store {rid}) vs the uninterrupted one",
+        skip_attrs={"resumed_from"},
+    )  # the one attribute that says it resumed
 
 
 def test_jit_warmup_once_and_no_cache_race(study):
@@ -355,13 +477,16 @@ def test_jit_warmup_once_and_no_cache_race(study):
     end = datetime.fromisoformat(warm[0]["End"]).timestamp()
     for j in _simulate_jobs(jobs):
         assert datetime.fromisoformat(j["Start"]).timestamp() >= end, (
-            f"simulate job {j['JobID']} started before the JIT warm-up ended")
+            f"simulate job {j['JobID']} started before the JIT warm-up ended"
+        )
     files = study["cache_files"]
     index = [f for f in files if f.endswith(".nbi")]
     assert index, f"the warm-up wrote no numba cache into {study['cache']}"
     late = {f: round(m - end, 1) for f, m in files.items() if m > end + 1}
-    assert not late, (f"numba cache files written after the warm-up job ended (a simulate job "
-                      f"compiled, so jobs race on the cache): {late}")
+    assert not late, (
+        f"numba cache files written after the warm-up job ended (a simulate job "
+        f"compiled, so jobs race on the cache): {late}"
+    )
 
 
 def test_second_invocation_submits_no_job(study):

@@ -33,8 +33,10 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     if not os.path.isdir(out):
         write_store(ds, out)
     a = ds.attrs
-    print(f"status={a.get('status')} stop_reason={a.get('stop_reason')} t_reached={a.get('t_reached')} "
-          f"steps={a.get('n_steps')} iterations={a.get('n_iterations')} wall={a.get('wall_time')}",
-          flush=True)
+    print(
+        f"status={a.get('status')} stop_reason={a.get('stop_reason')} t_reached={a.get('t_reached')} "
+        f"steps={a.get('n_steps')} iterations={a.get('n_iterations')} wall={a.get('wall_time')}",
+        flush=True,
+    )
     if a.get("reason"):
         print(f"reason: {a['reason']}", flush=True)
