@@ -19,8 +19,17 @@ import xarray as xr
 
 from .grid import chord_nodes
 
-__all__ = ["write_store", "verify_store", "quarantine_store", "error_dataset",
-           "REQUIRED_VARS", "REQUIRED_ATTRS"]
+__all__ = [
+    "write_store",
+    "verify_store",
+    "quarantine_store",
+    "error_dataset",
+    "store_differences",
+    "REQUIRED_VARS",
+    "REQUIRED_ATTRS",
+    "WALL_VARS",
+    "WALL_ATTRS",
+]
 
 
 def write_store(ds: xr.Dataset, store) -> Path:
@@ -125,8 +134,92 @@ def error_dataset(case, reason: str, wall_time: float = 0.0) -> xr.Dataset:
         coords={"t": np.empty(0), "alpha1": ("i", a1), "alpha2": ("j", a2), "xyz": ["x", "y", "z"]},
     )
     ds.attrs.update(
-        case=json.dumps(case.to_dict()), run_id=case.run_id, status="error", reason=reason,
-        t_reached=0.0, wall_time=float(wall_time), n_steps=0, n_iterations=0,
-        solver_version=__version__, stop_reason="failed",
+        case=json.dumps(case.to_dict()),
+        run_id=case.run_id,
+        status="error",
+        reason=reason,
+        t_reached=0.0,
+        wall_time=float(wall_time),
+        n_steps=0,
+        n_iterations=0,
+        solver_version=__version__,
+        stop_reason="failed",
     )
     return ds
+
+
+#: wall-clock fields of a run store: the only ones two runs of one case may differ in
+WALL_VARS = frozenset({"wall_step"})
+WALL_ATTRS = frozenset({"wall_time"})
+
+
+def store_differences(a, b, ignore_vars=WALL_VARS, ignore_attrs=WALL_ATTRS) -> list[str]:
+    """Every way two run stores (paths or Datasets) differ, bit for bit; [] if they are the same run.
+
+    Variables and coordinates are compared by their raw bytes (shape, dtype and values: -0.0 and
+    0.0 differ, NaN equals NaN of the same payload), attributes by value with NaN equal to NaN
+    (a run that never compressed has ``compressed_first_t = nan`` on both sides). Fields in
+    ``ignore_vars`` / ``ignore_attrs`` (default: the wall-clock ones) are skipped. Each entry
+    names the field and, for arrays, the first differing index along the first dimension and the
+    largest relative difference. The one comparison behind every bit-for-bit check (resume after
+    a kill, the cluster test, a refactoring that must not change numbers)."""
+    da, db = (_open(x) for x in (a, b))
+    out = []
+    names_a, names_b = set(da.variables) - set(ignore_vars), set(db.variables) - set(ignore_vars)
+    for v in sorted(names_a ^ names_b):
+        out.append(f"variable {v!r} only in {'the first' if v in names_a else 'the second'} store")
+    for v in sorted(names_a & names_b):
+        why = _array_difference(da[v].values, db[v].values)
+        if why:
+            out.append(f"variable {v!r}: {why} (dims {da[v].dims})")
+    keys = (set(da.attrs) | set(db.attrs)) - set(ignore_attrs)
+    for k in sorted(keys):
+        if k not in da.attrs or k not in db.attrs:
+            out.append(f"attribute {k!r} only in {'the first' if k in da.attrs else 'the second'} store")
+        elif not _same_value(da.attrs[k], db.attrs[k]):
+            out.append(f"attribute {k!r}: {da.attrs[k]!r} != {db.attrs[k]!r}")
+    return out
+
+
+def _open(x) -> xr.Dataset:
+    if isinstance(x, xr.Dataset):
+        return x
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return xr.open_zarr(str(x), consolidated=None)
+
+
+def _array_difference(x: np.ndarray, y: np.ndarray) -> str | None:
+    if x.shape != y.shape or x.dtype != y.dtype:
+        return f"shape/dtype {x.shape} {x.dtype} vs {y.shape} {y.dtype}"
+    if x.dtype.kind == "O" or x.dtype.kind in "US":
+        return None if np.array_equal(x, y) else "values differ"
+    if x.tobytes() == y.tobytes():
+        return None
+    if x.dtype.kind in "fc":
+        diff = ~((x == y) | (np.isnan(x) & np.isnan(y)))
+        if not diff.any():  # equal values, different bytes: -0.0 against 0.0, or NaN payloads
+            return "equal values with different bit patterns (signed zeros or NaN payloads)"
+        scale = np.nanmax(np.abs(y)) if np.isfinite(y).any() else 1.0
+        rel = float(np.nanmax(np.abs(x - y)[diff]) / max(scale, 1e-300))
+    else:
+        diff, rel = x != y, float("nan")
+    first = np.argwhere(diff)[0]
+    return f"{int(diff.sum())} values differ, from index {tuple(int(i) for i in first)} (max rel. diff {rel:.3g})"
+
+
+def _same_value(x, y) -> bool:
+    """Attribute equality with NaN == NaN (scalars, lists and arrays)."""
+    if isinstance(x, (list, tuple, np.ndarray)) or isinstance(y, (list, tuple, np.ndarray)):
+        try:
+            ax, ay = np.asarray(x), np.asarray(y)
+        except Exception:
+            return x == y
+        if ax.shape != ay.shape:
+            return False
+        if ax.dtype.kind in "fc" and ay.dtype.kind in "fc":
+            return bool(np.array_equal(ax, ay, equal_nan=True))
+        return bool(np.array_equal(ax, ay))
+    if isinstance(x, (float, np.floating)) and isinstance(y, (float, np.floating)):
+        return (np.isnan(x) and np.isnan(y)) or x == y
+    return bool(x == y)

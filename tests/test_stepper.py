@@ -21,6 +21,7 @@ import xarray as xr
 
 from solver import Case, simulate
 from solver.initial import edge_factor
+from solver.store import WALL_ATTRS, store_differences
 
 
 def crossings(t, z):
@@ -147,8 +148,9 @@ def test_checkpoint_resume_after_sigkill_is_bit_for_bit(tmp_path):
     subprocess.run(cmd + ["--out", str(clean)], env=env, check=True)
     a, b = xr.open_zarr(killed), xr.open_zarr(clean)
     assert a.attrs["status"] == b.attrs["status"] == "ok"
-    np.testing.assert_array_equal(a.r.values, b.r.values)
-    np.testing.assert_array_equal(a.iterations.values, b.iterations.values)
+    # every variable and attribute bit for bit, but the wall clock and the record of the resume
+    assert store_differences(a, b, ignore_attrs=WALL_ATTRS | {"resumed_from"}) == []
+    assert json.loads(a.attrs["resumed_from"]) and json.loads(b.attrs["resumed_from"]) == []
     assert not ckpt.exists()
 
 
@@ -165,47 +167,68 @@ def test_rejected_steps_are_retried_with_smaller_dt_and_output_stays_on_cadence(
     assert ds.t.values[-1] == pytest.approx(10.0)
 
 
+def killed_and_resumed(c, tmp_path, monkeypatch, name="killed", drop=None):
+    """``c`` run into ``<name>.zarr``, interrupted right after its first checkpoint and resumed
+    with the same call; ``drop`` names a field of the integrator's checkpoint state to leave out
+    (a deliberately broken resume, to show that the store comparison catches it)."""
+    from solver.simulation import _Run
+    from solver.stepper import Integrator
+
+    save, get_state = _Run.save_checkpoint, Integrator.get_state
+
+    def save_then_die(self, wall):
+        save(self, wall)
+        raise KeyboardInterrupt("killed after the checkpoint")
+
+    def state_without(self):
+        st = get_state(self)
+        st.pop(drop)
+        return st
+
+    store = tmp_path / f"{name}.zarr"
+    with monkeypatch.context() as m:
+        m.setattr(_Run, "save_checkpoint", save_then_die)
+        if drop is not None:
+            m.setattr(Integrator, "get_state", state_without)
+        with pytest.raises(KeyboardInterrupt):
+            simulate(c, store=store)
+    assert store.with_name(store.name + ".ckpt").exists() and not store.exists()
+    return simulate(c, store=store)
+
+
+LARGE_DEFLECTION = dict(
+    bc="FFFF", ic="symmetric", sigma=0.05, R1=1.0, T0=0.3, n_chord=6, n_span=6, t_end=3.0,
+    output_every=5, checkpoint_every=30,
+)  # fmt: skip
+
+
 def test_coupled_resume_at_large_deflection_is_bit_for_bit(tmp_path, monkeypatch):
     """A coupled run interrupted right after a checkpoint taken at large deflection (max|z| >
     JAC_FLAT_BELOW, where the refactored quasi-Newton Jacobian is built about the last fluid
     evaluation) resumes to the uninterrupted result bit for bit. (The last evaluation was not in
     the checkpoint: a resumed run refactored with the flat-state fluid Jacobian and differed by
     ~1e-7 from there on; found by the SLURM test, tests/cluster/repro_resume.py.)"""
-    from solver.simulation import _Run
     from solver.stepper import JAC_FLAT_BELOW
 
-    c = Case(
-        bc="FFFF",
-        ic="symmetric",
-        sigma=0.05,
-        R1=1.0,
-        T0=0.3,
-        n_chord=6,
-        n_span=6,
-        t_end=3.0,
-        output_every=5,
-        checkpoint_every=30,
-    )
+    c = Case(**LARGE_DEFLECTION)
     clean = simulate(c, store=tmp_path / "clean.zarr")
     assert float(clean.zmax.sel(t=1.5, method="nearest")) > 10 * JAC_FLAT_BELOW
-
-    save = _Run.save_checkpoint
-
-    def save_then_die(self, wall):
-        save(self, wall)
-        raise KeyboardInterrupt("killed after the checkpoint")
-
-    monkeypatch.setattr(_Run, "save_checkpoint", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        simulate(c, store=tmp_path / "killed.zarr")
-    monkeypatch.setattr(_Run, "save_checkpoint", save)
-    assert (tmp_path / "killed.zarr.ckpt").exists() and not (tmp_path / "killed.zarr").exists()
-    resumed = simulate(c, store=tmp_path / "killed.zarr")
-    np.testing.assert_array_equal(resumed.r.values, clean.r.values)
-    np.testing.assert_array_equal(resumed.iterations.values, clean.iterations.values)
-    np.testing.assert_array_equal(resumed.residual.values, clean.residual.values)
+    resumed = killed_and_resumed(c, tmp_path, monkeypatch)
+    assert store_differences(resumed, clean, ignore_attrs=WALL_ATTRS | {"resumed_from"}) == []
     assert json.loads(clean.attrs["resumed_from"]) == []
     assert json.loads(resumed.attrs["resumed_from"]) == [pytest.approx(1.5)]  # checkpoint_every=30
+
+
+def test_a_checkpoint_without_the_last_fluid_evaluation_fails_the_comparison(tmp_path, monkeypatch):
+    """The store comparison catches a broken resume: the same interruption with the last fluid
+    evaluation left out of the checkpoint (the bug the SLURM test once found) refactors with the
+    flat-state Jacobian and ends ~1e-7 away, in the trajectory and the iteration counts."""
+    c = Case(**LARGE_DEFLECTION)
+    clean = simulate(c, store=tmp_path / "clean.zarr")
+    broken = killed_and_resumed(c, tmp_path, monkeypatch, drop="last_ev")
+    diffs = store_differences(broken, clean, ignore_attrs=WALL_ATTRS | {"resumed_from"})
+    assert any(d.startswith("variable 'r'") for d in diffs), diffs
+    assert any(d.startswith("variable 'iterations'") for d in diffs), diffs
 
 
 def _dense_factor(n=40, seed=0):

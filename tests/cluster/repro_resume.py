@@ -23,8 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import xarray as xr
+from solver.store import WALL_ATTRS, store_differences
 
 T_KILL = float(sys.argv[1]) if len(sys.argv) > 1 else 1075.0
 WD = Path(sys.argv[2] if len(sys.argv) > 2 else "/tmp/mf-resume")
@@ -67,20 +66,10 @@ def main():
         sys.exit("the run ended before the kill point")
     subprocess.run(run(resumed), env=ENV, check=True)
     p_plain.wait()
-    a, b = xr.open_zarr(resumed).load(), xr.open_zarr(plain).load()
-    bad = [
-        v
-        for v in sorted(set(a.data_vars) - {"wall_step"})
-        if a[v].values.shape != b[v].values.shape or a[v].values.tobytes() != b[v].values.tobytes()
-    ]
-    for v in bad:
-        x, y = a[v].values, b[v].values
-        if x.shape == y.shape:
-            first = np.argwhere(x != y)[0][0]
-            print(f"{v}: differs from index {first} of {a[v].dims[0]}")
-        else:
-            print(f"{v}: shapes {x.shape} vs {y.shape}")
-    print("resumed == uninterrupted, bit for bit" if not bad else f"{len(bad)} variables differ")
+    bad = store_differences(resumed, plain, ignore_attrs=WALL_ATTRS | {"resumed_from"})
+    for d in bad:
+        print(d)
+    print("resumed == uninterrupted, bit for bit" if not bad else f"{len(bad)} fields differ")
     sys.exit(1 if bad else 0)
 
 

@@ -6,7 +6,8 @@ slurmd; one node of 2 CPUs, partition ``standard``) runs a tiny sweep with
 ``--cores 2`` as the reference. One run ("long", ~1-2 min) is given a time limit below its cost
 (``cost: safety_factor`` < 1): SLURM kills it, the profile's ``retries`` resubmit it with a longer
 limit, and it resumes from its checkpoint. Everything is driven through snakemake and the result
-files (no import of the solver's modules), so it does not depend on the package layout.
+files; the one import of the package is the shared store comparison (solver.store.store_differences,
+the definition of "the same run" for every bit-for-bit test).
 
 Skips (with the reason) when SLURM cannot be brought up here: not root, no apt, no packages.
 """
@@ -23,10 +24,11 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pytest
 import yaml
+
+from solver.store import WALL_ATTRS, WALL_VARS, store_differences
 
 pytestmark = pytest.mark.cluster
 
@@ -70,8 +72,6 @@ CONFIG = {
     # 1-minute limit on attempt 1 (0.75 x its estimate), 2 on attempt 2, 3 on attempt 3
     "cost": {"min_runtime_minutes": 1},
 }
-WALL_VARS = {"wall_step"}  # wall-clock data: the only variables allowed to differ between runs
-WALL_ATTRS = {"wall_time"}
 SACCT_FIELDS = [
     "JobID",
     "JobName",
@@ -186,28 +186,19 @@ def open_store(path):
 
 
 def assert_same_store(a, b, what, skip_attrs=()):
-    da, db = open_store(a), open_store(b)
-    assert set(da.data_vars) == set(db.data_vars), f"{what}: variables differ"
-    bad = []
-    for v in sorted(set(da.data_vars) - WALL_VARS):
-        x, y = da[v].values, db[v].values
-        # bit for bit: the raw bytes (also distinguishes -0.0 and NaN payloads)
-        if x.shape != y.shape or x.dtype != y.dtype:
-            bad.append(f"{v} (shape {x.shape} vs {y.shape})")
-        elif x.tobytes() != y.tobytes():
-            diff = ~((x == y) | (np.isnan(x) & np.isnan(y))) if x.dtype.kind == "f" else x != y
-            first = int(np.argwhere(diff)[0][0]) if diff.any() else -1
-            rel = (
-                float(np.nanmax(np.abs(x - y)) / max(np.nanmax(np.abs(y)), 1e-300))
-                if x.dtype.kind == "f"
-                else float("nan")
-            )
-            bad.append(f"{v} (from index {first} of dim {da[v].dims[0]!r}, max rel. diff {rel:.2g})")
-    assert not bad, f"{what}: cluster and local run differ in " + "; ".join(bad)
-    for k in sorted((set(da.attrs) | set(db.attrs)) - WALL_ATTRS - set(skip_attrs)):
-        assert da.attrs.get(k) == db.attrs.get(k), (
-            f"{what}: attr {k!r}: cluster {da.attrs.get(k)!r} != local {db.attrs.get(k)!r}"
-        )
+    """The stores at a and b are the same run bit for bit (solver.store.store_differences: every
+    variable by its bytes, attributes NaN-aware), wall-clock fields and ``skip_attrs`` excepted."""
+    diffs = store_differences(a, b, ignore_vars=WALL_VARS, ignore_attrs=WALL_ATTRS | set(skip_attrs))
+    assert not diffs, f"{what}: the first (cluster) and second (local) store differ: " + "; ".join(diffs)
+
+
+def same_outcome(a: dict, b: dict) -> list[str]:
+    """Keys of two outcome rows (JSON) that differ, NaN equal to NaN (an unmeasured column)."""
+
+    def same(x, y):
+        return x == y or (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y))
+
+    return sorted(k for k in set(a) | set(b) if not same(a.get(k), b.get(k)))
 
 
 def _config(scratch: Path) -> dict:
@@ -425,7 +416,8 @@ def test_outputs_equal_the_local_run(study):
         for k in WALL_ATTRS:
             a.pop(k, None), b.pop(k, None)
         note = " (the run killed at its limit and resumed)" if rid == study["long_id"] else ""
-        assert a == b, f"outcome {rid}{note}: {sorted(k for k in a if a.get(k) != b.get(k))} differ"
+        differ = same_outcome(a, b)
+        assert not differ, f"outcome {rid}{note}: {differ} differ"
     tables = sorted(p.name for p in (local / "results/tables").glob("*.csv"))
     assert tables == sorted(p.name for p in (wd / "results/tables").glob("*.csv"))
     for name in tables:
