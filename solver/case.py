@@ -69,7 +69,7 @@ def _sig(x: float) -> float:
 class Case:
     """A single membrane-flutter simulation (all quantities nondimensional, see module doc).
 
-    Physical parameters
+    Physical parameters:
         bc: ``"FFFF"`` all edges fixed, ``"FRFR"`` side edges (alpha2 = +-chi) free in z.
         ic: ``"skewed"`` (edge transient of amplitude ``skew`` over time ``eta`` with the ramped
             free stream U(1 - exp(-(t/eta)^3))), ``"symmetric"`` (z = sigma*alpha1 at t = 0 with
@@ -94,7 +94,7 @@ class Case:
             :func:`solver.initial.asymmetry_seed`); 0 (default) keeps them exact, so a
             symmetry is then broken by round-off only. A modelling choice for the paper's
             symmetry-breaking transitions, not a numerical parameter.
-    Numerics
+    Numerics:
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
         dt: time step; t_end: final time (the cap when ``stop="growth_measured"``).
         wake_length: length of wake kept behind the trailing edge, in half-chords (units of L).
@@ -162,9 +162,9 @@ class Case:
             of one trailing-edge cell in the paper's skewed start-up is common at 20 x 40 and
             harmless (docs/fidelity.md). ``"stop"``: the run ends as "compressed" at the first
             compressed step.
-    Effects
+    Effects:
         fluid, membrane ("dynamic" | "prescribed"), strain, inplane (False freezes x, y).
-    Output
+    Output:
         output_every: steps between stored full-field snapshots; checkpoint_every: steps between
         checkpoints of a stored run.
     """

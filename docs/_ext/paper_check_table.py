@@ -1,0 +1,249 @@
+"""The paper-check page, generated at build time from a committed snapshot of the pipeline's table.
+
+``results/`` is not committed, so ``docs/data/paper_check.csv`` is a copy of
+``results/tables/paper_check.csv`` (columns: ``solver.study.paper_check.TABLE_COLUMNS``) of one
+pipeline run, and ``docs/data/paper_check.json`` says which: the config, the solver version of its
+runs, the date and the command. Directives (MyST: ```` ```{paper-check-summary} ```` ...):
+
+* ``paper-check-provenance``: where the snapshot came from and how to refresh it;
+* ``paper-check-summary``: the verdict counts, overall and by figure;
+* ``paper-check-claims``: one row per claim (the paper's words and the case);
+* ``paper-check-table``: one row per checked expectation.
+
+Refresh the snapshot after a pipeline run (here: the default ``snakemake --cores 2``)::
+
+    python docs/_ext/paper_check_table.py results --config config/config.yaml
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as _dt
+import json
+import math
+import shutil
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parents[1]
+ROOT = DOCS.parent
+DATA = DOCS / "data"
+CSV = DATA / "paper_check.csv"
+META = DATA / "paper_check.json"
+VERDICTS = ("agree", "disagree", "not computed")
+REFRESH = "python docs/_ext/paper_check_table.py results --config {config}"
+
+
+# ----- reading the snapshot (no Sphinx needed) ---------------------------------------------------
+
+
+def read_rows(path: Path = CSV) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_meta(path: Path = META) -> dict:
+    return json.loads(path.read_text())
+
+
+def counts(rows: list[dict]) -> dict:
+    return {v: sum(r["verdict"] == v for r in rows) for v in VERDICTS}
+
+
+def _num(text: str) -> str:
+    """A number as the table shows it: 4 significant digits, powers of ten as 10^k."""
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        return text or ""
+    if not math.isfinite(x):
+        return ""
+    if x > 0:
+        k = math.log10(x)
+        if abs(k * 8 - round(k * 8)) < 1e-9 and abs(k) > 1e-12:  # 10^-0.5, 10^-0.375, ...
+            return f"10^{round(k, 3):g}"
+    return f"{x:.4g}"
+
+
+# ----- Sphinx directives -------------------------------------------------------------------------
+
+
+def _table(header: list[str], rows: list[list[str]], widths=None):
+    from docutils import nodes
+
+    table = nodes.table(classes=["paper-check"])
+    group = nodes.tgroup(cols=len(header))
+    table += group
+    for w in widths or [1] * len(header):
+        group += nodes.colspec(colwidth=w)
+    head = nodes.thead()
+    group += head
+    body = nodes.tbody()
+    group += body
+
+    def row(cells, parent):
+        r = nodes.row()
+        for c in cells:
+            entry = nodes.entry()
+            entry += nodes.paragraph(text=str(c))
+            r += entry
+        parent += r
+
+    row(header, head)
+    for cells in rows:
+        row(cells, body)
+    return table
+
+
+def _directives():
+    from docutils import nodes
+    from sphinx.util.docutils import SphinxDirective
+
+    class _Base(SphinxDirective):
+        has_content = False
+
+        def load(self):
+            self.env.note_dependency(str(CSV))
+            self.env.note_dependency(str(META))
+            return read_rows(), read_meta()
+
+    class Provenance(_Base):
+        def run(self):
+            rows, meta = self.load()
+            p = nodes.paragraph()
+            p += nodes.Text("This page is generated from ")
+            p += nodes.literal(text="docs/data/paper_check.csv")
+            p += nodes.Text(
+                f", a snapshot of {meta['source']} of the pipeline run {meta['command']!s} with the config "
+            )
+            p += nodes.literal(text=meta["config"])
+            p += nodes.Text(
+                f" (scenes {', '.join(meta['scenes'])}), on solver {meta['solver_version']}, "
+                f"{meta['date']}: {len(rows)} checks of {len({r['claim_id'] for r in rows})} claims "
+                f"at {', '.join(sorted({r['resolution'] for r in rows}))}. Refresh it after a new "
+                "run of that pipeline with "
+            )
+            p += nodes.literal(text=REFRESH.format(config=meta["config"]))
+            p += nodes.Text(" and commit the two files under docs/data/.")
+            return [p]
+
+    class Summary(_Base):
+        def run(self):
+            rows, meta = self.load()
+            total = counts(rows)
+            out = [
+                nodes.paragraph(
+                    text=(
+                        f"Solver {meta['solver_version']}, {meta['config']}: "
+                        + ", ".join(f"{n} {v}" for v, n in total.items())
+                        + f" of {len(rows)} checks."
+                    )
+                )
+            ]
+            figures = sorted({r["figure"] for r in rows}, key=lambda f: (len(f), f))
+            body = []
+            for fig in figures:
+                c = counts([r for r in rows if r["figure"] == fig])
+                body.append([fig, *(str(c[v]) for v in VERDICTS), str(sum(c.values()))])
+            body.append(["all", *(str(total[v]) for v in VERDICTS), str(len(rows))])
+            out.append(_table(["figure", *VERDICTS, "checks"], body))
+            return out
+
+    class Claims(_Base):
+        def run(self):
+            rows, _ = self.load()
+            seen, body = set(), []
+            for r in rows:
+                if r["claim_id"] in seen:
+                    continue
+                seen.add(r["claim_id"])
+                T0 = _num(r["T0"]) if r["T0"] else f"({_num(r['T0c'])}, {_num(r['T0s'])})"
+                case = (
+                    f"{r['bc']}, chi = {_num(r['chi'])}, nu = {_num(r['nu'])}, "
+                    f"R1 = {_num(r['R1'])}, T0 = {T0}, {r['ic']}"
+                )
+                body.append([r["claim_id"], f"{r['figure']} {r['panel']}".strip(), r["quote"], case])
+            return [_table(["claim", "figure", "the paper says", "case"], body, [2, 1, 5, 3])]
+
+    class Table(_Base):
+        def run(self):
+            rows, _ = self.load()
+            body = [
+                [
+                    r["claim_id"],
+                    r["quantity"],
+                    r["expected"],
+                    r["measured"] or "–",
+                    r["verdict"],
+                    r["status"] + (f" (t = {_num(r['t_reached'])})" if r["t_reached"] else ""),
+                ]
+                for r in rows
+            ]
+            return [
+                _table(
+                    ["claim", "quantity", "expected", "measured", "verdict", "status"],
+                    body,
+                    [3, 2, 3, 3, 2, 2],
+                )
+            ]
+
+    return {
+        "paper-check-provenance": Provenance,
+        "paper-check-summary": Summary,
+        "paper-check-claims": Claims,
+        "paper-check-table": Table,
+    }
+
+
+def setup(app):
+    for name, cls in _directives().items():
+        app.add_directive(name, cls)
+    return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}
+
+
+# ----- refreshing the snapshot -------------------------------------------------------------------
+
+
+def refresh(results: Path, config: str, command: str) -> dict:
+    """Copy ``results/tables/paper_check.csv`` to docs/data/ and write its provenance."""
+    table = results / "tables" / "paper_check.csv"
+    rows = read_rows(table)
+    ids = {r["run_id"] for r in rows if r["run_id"]}
+    versions = set()
+    outcomes = results / "tables" / "outcomes.csv"
+    if outcomes.exists():
+        versions = {
+            r["solver_version"] for r in read_rows(outcomes) if r["run_id"] in ids and r.get("solver_version")
+        }
+    if len(versions) != 1:
+        sys.exit(f"the runs of {table} carry solver versions {sorted(versions)}: expected exactly one")
+    DATA.mkdir(exist_ok=True)
+    shutil.copyfile(table, CSV)
+    meta = {
+        "config": config,
+        "scenes": sorted({r["scene"] for r in rows}),
+        "solver_version": versions.pop(),
+        "date": _dt.datetime.fromtimestamp(table.stat().st_mtime, _dt.timezone.utc).strftime("%Y-%m-%d"),
+        "source": "results/tables/paper_check.csv",
+        "command": command,
+        "counts": counts(rows),
+    }
+    META.write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description="Refresh docs/data/paper_check.csv from a pipeline run.")
+    ap.add_argument("results", type=Path, help="the pipeline's results folder")
+    ap.add_argument("--config", default="config/config.yaml", help="the config that pipeline ran")
+    ap.add_argument(
+        "--command", default="`snakemake --cores 2`", help="how that pipeline was run (for the page)"
+    )
+    a = ap.parse_args(argv)
+    meta = refresh(a.results, a.config, a.command)
+    print(json.dumps(meta, indent=2))
+
+
+if __name__ == "__main__":
+    main()
