@@ -22,13 +22,16 @@ def emit(res: dict, out=None) -> None:
 
 def commit() -> str:
     """The short hash of the checkout the benchmarks run from (recorded with each result),
-    with ``-dirty`` when tracked files under solver/ or benchmarks/ differ from it: a result
+    with ``-dirty`` when tracked files under solver/, benchmarks/ or studies/ differ from it: a result
     measured on uncommitted code then says so instead of naming the commit before it."""
     cwd = Path(__file__).parent
     head = subprocess.run(
         ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=cwd
     ).stdout.strip()
     dirty = (
-        subprocess.run(["git", "diff", "--quiet", "HEAD", "--", "../solver", "."], cwd=cwd).returncode != 0
+        subprocess.run(
+            ["git", "diff", "--quiet", "HEAD", "--", "../solver", ".", "../studies"], cwd=cwd
+        ).returncode
+        != 0
     )
     return f"{head}-dirty" if head and dirty else head

@@ -22,7 +22,8 @@ Per run it records wall time, ms/step (mean and max of each time window), iterat
 Jacobian refactorizations per step, and the split of the time by part, measured by wrapping the
 stepper's and the fluid's methods with timers (a few microseconds per call; the wrapped names
 exist in every version compared). One JSON line per run is appended to ``--out``
-(benchmarks/real_runs.jsonl); ``--table`` prints the Markdown tables of RESULTS.md from it.
+(benchmarks/real_runs.jsonl); ``--table`` prints the Markdown tables of benchmarks/README.md
+and studies/time-stepping/README.md from it.
 The cost model's prediction (solver.study.cost) is stored beside each measurement.
 """
 

@@ -254,12 +254,12 @@ def assert_not_blank(png):
 
 
 def test_seed_switch_figure_reads_the_seed_table(tmp_path):
-    """benchmarks/seed_switch_figure.py: the numbers come from the Markdown table (any column order,
+    """studies/fig2-two-attractors/seed_switch_figure.py: the numbers come from the Markdown table (any column order,
     a '0 (round-off)' seed, Unicode minus signs), and the figure is drawn."""
     import importlib.util
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "seed_switch_figure.py"
+    path = Path(__file__).resolve().parents[1] / "studies" / "fig2-two-attractors" / "seed_switch_figure.py"
     spec = importlib.util.spec_from_file_location("seed_switch_figure", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
@@ -276,5 +276,5 @@ def test_seed_switch_figure_reads_the_seed_table(tmp_path):
     ]
     out = mod.draw(rows, tmp_path / "seed.png")
     assert_not_blank(out)
-    real = mod.read_table(path.parent / "SEED.md")  # the committed table parses
+    real = mod.read_table(path.parent / "README.md")  # the committed table parses
     assert real and all(r["switch"] > 0 for r in real)

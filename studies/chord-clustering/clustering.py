@@ -2,36 +2,39 @@
 the linear divergence threshold T0* and the leading growth rates of issue 10's two refinement
 cases, on the default split_te lattice (n x 2n panels, chi = 1 unless given).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py thresholds \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py thresholds \
         [--bc FFFF FRFR] [--chi 1] [--c 0 0.25 0.5 1] [--n 8 12 16 20 28] [--out FILE]
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py growth \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py growth \
         [--c 0 0.5 1] [--n 8 12 16 24 32] [--out FILE]
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py spectrum \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py spectrum \
         [--c 0 0.5 1] [--out FILE]     # leading modes above T0*: no grid-scale flutter
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py startups \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py startups \
         [--c 0 0.5 1] [--out FILE]     # the paper's hard skewed start-ups at 20 x 40 to t = 12
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py directions \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py directions \
         [--out FILE]                   # FRFR growth rate: chordwise and spanwise refinement apart
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/clustering.py quicklook \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/chord-clustering/clustering.py quicklook \
         [--c 0.5] [--n 20 10] [--out FILE]  # the quick look's FFFF mosaic cells, t = 80, classes
-    python benchmarks/clustering.py table [--files FILE ...]   # markdown tables of the lines
+    python studies/chord-clustering/clustering.py table [--files FILE ...]   # markdown tables of the lines
 
 One JSON line per (case, c, n) with the wall time; ``table`` prints them as the relative error
-against the converged values below (benchmarks/FIDELITY.md, "Chordwise clustering").
+against the converged values below (studies/chord-clustering/README.md, "Chordwise clustering").
 """
 
 import argparse
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.linear import divergence_threshold
 from solver.stability import modes
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
+
 #: converged values: thresholds from docs/fidelity.md (Richardson of the finest linear-model
 #: grids), growth rates extrapolated from the c = 1 and c = 0 series to n = 48 (their limits
-#: agree to 0.2 %: 0.4893 / 0.4884, 2.253 / -; benchmarks/FIDELITY.md)
+#: agree to 0.2 %: 0.4893 / 0.4884, 2.253 / -; studies/chord-clustering/README.md)
 CONVERGED = {
     ("threshold", "FFFF"): 0.5256,
     ("threshold", "FRFR"): 0.8417,
@@ -55,7 +58,10 @@ def main():
     ap.add_argument(
         "--files",
         nargs="*",
-        default=["benchmarks/clustering.jsonl", "benchmarks/clustering_growth.jsonl"],
+        default=[
+            str(Path(__file__).with_name("clustering.jsonl")),
+            str(Path(__file__).with_name("clustering_growth.jsonl")),
+        ],
         help="table: the JSON-lines files to read",
     )
     a = ap.parse_args()

@@ -3,7 +3,7 @@ membranes chi = 2, 4 at 20 x 40, skewed start) rerun with a small bending rigidi
 (Case.bending): does a bending term, which the bending-free model lacks, carry them through
 the compression? Per run: status, t reached, compression record, wall time.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/compressed_bending.py \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/compression-and-wrinkling/compressed_bending.py \
         [--D 1e-3] [--wrinkling none tension_field] [--cases 0 1 2 3] [--extra 10] [--out FILE]
 
 ``--wrinkling tension_field``: the compressive stresses relaxed (Case.wrinkling), with or
@@ -11,11 +11,14 @@ without bending (``--D 0``).
 """
 
 import argparse
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case, simulate
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 # (bc, chi, R1, T0, nu, t at which the bending-free run failed), config/paper_check.yaml
 CASES = [

@@ -3,10 +3,10 @@ t = 80, the defaults of config/config.yaml), at the config's 10 x 10 and at the 
 does the coarse class hold? One JSON line per run (class columns of solver.study.outcomes,
 status, compression bookkeeping).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/low_t0_row.py R1 n_chord n_span \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/compression-and-wrinkling/low_t0_row.py R1 n_chord n_span \
         [wrinkling [bending]]
 
-(run for R1 = 0.1, 1, 10 and both lattices; lines in benchmarks/low_t0_row.jsonl). ``wrinkling``:
+(run for R1 = 0.1, 1, 10 and both lattices; lines in studies/compression-and-wrinkling/low_t0_row.jsonl). ``wrinkling``:
 the Case field, default "none" (the paper's law); "tension_field" relaxes compression;
 ``bending``: Case.bending (default 0, the paper's bending-free membrane).
 """

@@ -8,16 +8,19 @@ tension-field cell whose compressed direction is chordwise), against the chordwi
 growth rate converges under refinement; an ill-posed one's grows without bound (the fastest
 mode is the grid's). One JSON line per point.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/tensionless.py [--out FILE]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/compression-and-wrinkling/tensionless.py [--out FILE]
 """
 
 import argparse
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import modes
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 #: the strip searched is centred on this growth rate (the defaults' 0.5 would miss the fast
 #: grid modes); 12 at 64 panels without bending

@@ -2,12 +2,12 @@
 R1 = T0 = 10^-0.5, symmetric start. The paper: a single hump by t = 41 that stays spanwise
 symmetric. Writes JSON lines (stdout, --out).
 
-    python benchmarks/fig2_schemes.py run --scheme cubic_te split_te --n 14x14 20x40 32x32 64x16 [--t-end 50]
-    python benchmarks/fig2_schemes.py wake --n 14x14      # which part of split_te: its load or its wake line
-    python benchmarks/fig2_schemes.py switch --n 14x14    # continue cubic_te's steady hump with each scheme
-    python benchmarks/fig2_schemes.py switch --n 14x14 --from-scheme split_te --switch-at 200 --switch-for 200
+    python studies/fig2-two-attractors/fig2_schemes.py run --scheme cubic_te split_te --n 14x14 20x40 32x32 64x16 [--t-end 50]
+    python studies/fig2-two-attractors/fig2_schemes.py wake --n 14x14      # which part of split_te: its load or its wake line
+    python studies/fig2-two-attractors/fig2_schemes.py switch --n 14x14    # continue cubic_te's steady hump with each scheme
+    python studies/fig2-two-attractors/fig2_schemes.py switch --n 14x14 --from-scheme split_te --switch-at 200 --switch-for 200
         # continue split_te's up-down oscillation with each scheme
-    python benchmarks/fig2_schemes.py steady --n 14x14 20x20 28x28 40x40 56x56
+    python studies/fig2-two-attractors/fig2_schemes.py steady --n 14x14 20x20 28x28 40x40 56x56
         # the steady lattice load of each scheme on cubic_te's 14 x 14 hump (splined) vs panels
 
 ``run``: z_center every 2 time units and the classifier's columns. ``wake``: the two parts of
@@ -21,9 +21,12 @@ sum F_z phi (phi = z / max|z| of the hump) and the chordwise moment sum F_z x of
 
 import argparse
 import pickle
+import sys
 import time
+from pathlib import Path
 
-from jsonl import emit, open_out
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 BASE = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, nu=0.0, chi=1.0, ic="symmetric", output_every=10)
 

@@ -1,8 +1,8 @@
 """Is the steady hump of a panel scheme a stable state of that scheme's time stepper? (issue 10)
 
-    python benchmarks/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 96] [--out F]
-    python benchmarks/hump_stability.py --scheme split_te --n 14x14 --amp 0.01 0.03 0.1  # the basin
-    python benchmarks/hump_stability.py --scheme split_ring --n 20x20 --bc FRFR --nu 0.5 \
+    python studies/fig2-two-attractors/hump_stability.py --scheme cubic_te split_te --n 14x14 20x20 [--t 96] [--out F]
+    python studies/fig2-two-attractors/hump_stability.py --scheme split_te --n 14x14 --amp 0.01 0.03 0.1  # the basin
+    python studies/fig2-two-attractors/hump_stability.py --scheme split_ring --n 20x20 --bc FRFR --nu 0.5 \
         --R1 -2 -1.5 -1 --parity antisymmetric symmetric --drift-free --t 72 --sample 0.1 \
         --amp 1e-4 --case-kw '{"tol": 1e-8}'                       # issue 10 item 3's cells
 
@@ -26,12 +26,16 @@ the Newton solve's, is a small constant part of the deviation).
 
 import argparse
 import json
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from fig2_schemes import BASE
-from jsonl import emit, open_out
 from steady_hump import solve, start_shape
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 #: time units per window of the deviation's envelope
 WINDOW = 12.0

@@ -5,7 +5,7 @@ defaults). The skewed start is invariant under (y, z) -> (-y, -z), so z_center =
 the symmetric single hump is seeded; the switch time is the first output time with
 |z_center| >= 0.5 |z_center(t_end)| (the hump's own scale). Seeds 0 (round-off only) to 1e-4.
 
-    python benchmarks/seed_switch.py [--seeds 0 1e-14 1e-10 1e-7 1e-4] [--t-end 120] [--n 20x40]
+    python studies/fig2-two-attractors/seed_switch.py [--seeds 0 1e-14 1e-10 1e-7 1e-4] [--t-end 120] [--n 20x40]
 """
 
 from __future__ import annotations

@@ -1,12 +1,12 @@
 """Issue 13, item 2, the figure: the symmetric-switch time of fig. 2(a) against Case.asymmetry_seed.
 
-Reads the table of benchmarks/SEED.md (written from ``benchmarks/seed_switch.py``; the numbers live
-only there) and draws benchmarks/seed_switch.png: the switch time against the seed amplitude on a
+Reads the table of studies/fig2-two-attractors/README.md (written from ``studies/fig2-two-attractors/seed_switch.py``; the numbers live
+only there) and draws studies/fig2-two-attractors/seed_switch.png: the switch time against the seed amplitude on a
 log axis, the unseeded run (seed 0, symmetry broken by round-off only) as an open marker left of
 the axis break, each point coloured by the sign of the final hump (z_center at the end), and the
 window in which the paper's fig. 2(a) shows the switch as a shaded band.
 
-    python benchmarks/seed_switch_figure.py [--table benchmarks/SEED.md] [--out benchmarks/seed_switch.png]
+    python studies/fig2-two-attractors/seed_switch_figure.py [--table studies/fig2-two-attractors/README.md] [--out studies/fig2-two-attractors/seed_switch.png]
 """
 
 from __future__ import annotations
@@ -149,7 +149,7 @@ def draw(rows, out, window=PAPER_WINDOW, subtitle=""):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--table", default=str(HERE / "SEED.md"), help="Markdown file with the seed table")
+    ap.add_argument("--table", default=str(HERE / "README.md"), help="Markdown file with the seed table")
     ap.add_argument("--out", default=str(HERE / "seed_switch.png"))
     ap.add_argument(
         "--window",

@@ -1,8 +1,8 @@
 """The steady deflected state (the 'hump') of a case solved directly, by Newton's method on
 f_elastic(r) + f_fluid_steady(r) = 0 (issue 10: which hump does each panel scheme have?).
 
-    python benchmarks/steady_hump.py --scheme cubic_te split_te --n 14x14 20x20 28x28 [--out FILE]
-    python benchmarks/steady_hump.py --bc FRFR --nu 0.5 --n 14x14 20x20   # issue 10 item 3's cells
+    python studies/fig2-two-attractors/steady_hump.py --scheme cubic_te split_te --n 14x14 20x20 28x28 [--out FILE]
+    python studies/fig2-two-attractors/steady_hump.py --bc FRFR --nu 0.5 --n 14x14 20x20   # issue 10 item 3's cells
 
 Case: the paper's fig. 2 (FFFF, chi = 1, nu = 0, R1 = T0 = 10^-0.5; R1 does not enter a steady
 state). The fluid load is the lattice's steady solution (dGamma/dt = 0, every wake strip one ring
@@ -14,11 +14,15 @@ the update is below 1e-10. Prints z_center and max|z| of the solution and the re
 """
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from fig2_schemes import BASE, hump
-from jsonl import emit, open_out
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 
 def start_shape(base, n0=14, t_end=120.0):

@@ -1,6 +1,6 @@
 """The paper's failed cells at paper resolution: which ones we compute, and to what time.
 
-    python benchmarks/failed_cells.py [--t-end 150] [--jobs 2] [--n-chord 20 --n-span 40]
+    python studies/large-amplitude-cells/failed_cells.py [--t-end 150] [--jobs 2] [--n-chord 20 --n-span 40]
 
 Cells where the paper reports failed or unphysical runs (issue 6):
   * fig. 5 lower right: FFFF, chi = 1, nu = 0, T0 = 10^-0.75, R1 = 10^0.5, 10^1, 10^1.5;

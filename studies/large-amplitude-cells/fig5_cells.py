@@ -4,25 +4,29 @@ compression bookkeeping, the outcome's class columns and z_center / z_asymm per 
 Which lattice computes the paper's late-time state, and which one fails? Another figure's cell:
 put its bc, nu, chi or ic in the JSON (e.g. '{"bc": "FRFR"}' for fig. 3(a)).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fig5_cells.py LOG10_T0 LOG10_R1 \\
-        T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out benchmarks/fig5_cells.jsonl] \\
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/large-amplitude-cells/fig5_cells.py LOG10_T0 LOG10_R1 \\
+        T_END ['{"panel_scheme": "cubic_te"}'] [--n N_CHORD N_SPAN] [--out studies/large-amplitude-cells/fig5_cells.jsonl] \\
         [--store runs/cell.zarr]
 
 With ``--store`` the run is written there and checkpointed (``<store>.ckpt``, every
 ``Case.checkpoint_every`` steps): a long run stopped early resumes from its checkpoint, bit for bit.
 
-Lines in benchmarks/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
+Lines in studies/large-amplitude-cells/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
 """
 
 import argparse
 import json
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from jsonl import commit, emit, open_out
 
 from solver import Case, simulate
 from solver.study.outcomes import classify
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import commit, emit, open_out  # noqa: E402
 
 WINDOWS = (0, 20, 40, 60, 80, 100, 150, 200, 300, 500, 1000)
 

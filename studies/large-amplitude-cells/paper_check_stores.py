@@ -1,8 +1,8 @@
 """The paper-check claims evaluated on run stores of any resolution (issue 10): does a refined run
 of a checked point give the paper's class?
 
-    python benchmarks/paper_check_stores.py STORE.zarr [STORE.zarr ...] \\
-        [--config config/paper_check.yaml] [--free panel_scheme ...] [--out benchmarks/F.csv]
+    python studies/large-amplitude-cells/paper_check_stores.py STORE.zarr [STORE.zarr ...] \\
+        [--config config/paper_check.yaml] [--free panel_scheme ...] [--out studies/large-amplitude-cells/F.csv]
 
 A store matches a claim's point when its case equals the point's case up to the resolution
 (n_chord, n_span), the bookkeeping fields t_end, output_every and checkpoint_every, and the

@@ -1,6 +1,6 @@
 """Do the coarse quick look's outcome classes hold at the paper's resolution? (issue 10)
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/coarse_vs_paper.py \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/coarse_vs_paper.py \
         --results results --scene phase_mosaic [--n-chord 20 --n-span 40] [--jobs 2]
 
 Reruns every run of a scene of the default config (config/config.yaml, which runs at 10 x 10 with
@@ -43,7 +43,7 @@ def run_fine(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--config", default=str(Path(__file__).parents[1] / "config" / "config.yaml"))
+    ap.add_argument("--config", default=str(Path(__file__).resolve().parents[2] / "config" / "config.yaml"))
     ap.add_argument("--scene", default="phase_mosaic")
     ap.add_argument("--results", default="results", help="results/ of a finished default workflow")
     ap.add_argument("--n-chord", type=int, default=20)

@@ -1,14 +1,14 @@
 """Divergence threshold T0* against panel count for spatial-discretization variants (issue 10).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/fidelity.py [--quick] [--solver]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/fidelity.py [--quick] [--solver]
 
-For every variant (benchmarks/fidelity_model.py), bc (FFFF, FRFR) and chi (1, 2, 4) it computes
+For every variant (studies/panel-schemes/fidelity_model.py), bc (FFFF, FRFR) and chi (1, 2, 4) it computes
 T0* at n_chord x n_span = n x 2n (the paper's 20 x 40 at n = 20), a converged value by Richardson
 extrapolation of the best variant's two finest grids with its observed order, the relative
 error of each variant against it, and the observed order of each variant (from its three finest
 grids). ``--solver`` also tabulates solver.linear.divergence_threshold (the implemented schemes,
 through the solver's own operators) for the schemes available as Case fields.
-Output: a markdown table on stdout (pasted into benchmarks/FIDELITY.md).
+Output: a markdown table on stdout (pasted into studies/panel-schemes/README.md).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from fidelity_model import threshold  # noqa: E402
 

@@ -4,7 +4,7 @@ Same continuum problem and the same building blocks as solver/linear.py (Q1 memb
 Gauss quadrature, vortex rings from solver.fluid.biot_savart, steady long wake), but every choice of
 the spatial discretization is a parameter, so that variants can be compared before they are
 implemented in the solver. For the variant that reproduces today's solver the result equals
-solver.linear.divergence_threshold to round-off (checked in benchmarks/fidelity.py).
+solver.linear.divergence_threshold to round-off (checked in studies/panel-schemes/fidelity.py).
 
 Variant parameters
     chord, span: node spacing, "uniform" or "cosine:a" (a in [0, 1]: blend

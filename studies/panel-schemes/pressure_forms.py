@@ -1,9 +1,9 @@
 """The two discrete forms of the pressure jump (Case.pressure; issue 10, item 3) side by side.
 
-    python benchmarks/pressure_forms.py steady          # flat-plate lift slope against n_chord
-    python benchmarks/pressure_forms.py thresholds      # divergence threshold T0*, FFFF / FRFR
-    python benchmarks/pressure_forms.py engine          # leading mode (linear engine) vs n
-    python benchmarks/pressure_forms.py long [--t-end 400] [--cases 0 1 2] [--pressure P]
+    python studies/panel-schemes/pressure_forms.py steady          # flat-plate lift slope against n_chord
+    python studies/panel-schemes/pressure_forms.py thresholds      # divergence threshold T0*, FFFF / FRFR
+    python studies/panel-schemes/pressure_forms.py engine          # leading mode (linear engine) vs n
+    python studies/panel-schemes/pressure_forms.py long [--t-end 400] [--cases 0 1 2] [--pressure P]
                                              [--scheme S] [--seed A] [--store DIR] [--out FILE]
         # the FRFR, nu = 0.5, chi = 1, T0 = 10^-0.5 cells at R1 = 10^-2, 10^-1.5, 10^-1, skewed
         # start, 20 x 40, with pressure = te_zero: the long-time class (the paper: up-down);
@@ -18,9 +18,12 @@ extrapolated from the last two load points. Writes JSON lines (stdout, --out).
 
 import argparse
 import math
+import sys
 import time
+from pathlib import Path
 
-from jsonl import emit, open_out
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 FORMS = ("bernoulli", "te_zero")
 #: the scheme both forms are compared on: "te_zero" needs one that applies the whole pressure at

@@ -1,11 +1,11 @@
 """The unsteady load on the ring's area (panel_scheme "split_ring") against "split_te": where the
 first-order error of the unsteady aerodynamics on clustered nodes comes from, and what it costs.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/ring_load.py force \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/ring_load.py force \
         [--s 0.5 0.05+0.22j] [--c 0 0.5 1] [--n 8 16 32 64 128] [--n-span 16] [--out FILE]
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/ring_load.py growth \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/ring_load.py growth \
         [--c 0.5] [--n 12 20 32 48] [--cases smooth te flutter] [--out FILE]
-    python benchmarks/ring_load.py table [--files FILE ...]
+    python studies/panel-schemes/ring_load.py table [--files FILE ...]
 
 ``force``: the generalized aerodynamic force of a prescribed smooth mode shape
 phi = sin(pi (alpha1 + 1) / 2) cos(pi alpha2 / 2) (FFFF-like, zero on every edge) oscillating as
@@ -25,12 +25,16 @@ paper's "divergence with flutter", FFFF R1 = 1, T0 = 10^-0.25), both schemes, wi
 import argparse
 import json
 import math
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from jsonl import emit, open_out
 
 from solver import Case
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 SCHEMES = ("split_te", "split_ring")
 CASES = {
@@ -80,7 +84,7 @@ def main():
     ap.add_argument("--cases", nargs="*", default=list(CASES))
     ap.add_argument("--schemes", nargs="*", default=list(SCHEMES))
     ap.add_argument("--out", default=None)
-    ap.add_argument("--files", nargs="*", default=["benchmarks/ring_load.jsonl"])
+    ap.add_argument("--files", nargs="*", default=[str(Path(__file__).with_name("ring_load.jsonl"))])
     a = ap.parse_args()
     if a.part == "table":
         return table(a.files)

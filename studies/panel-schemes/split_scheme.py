@@ -1,9 +1,9 @@
 """The split_te panel scheme against the default cubic_te (docs/fidelity.md, issue 10):
 
-    python benchmarks/split_scheme.py thresholds [--n 8 12 16 20]   # T0*, FFFF/FRFR, chi 1, 2, 4
-    python benchmarks/split_scheme.py aero [--n 16 32 64]           # smooth-mode stiffness, damping
-    python benchmarks/split_scheme.py mode [--n 12 20 32 48]        # near-boundary mode, T0 = 10^-0.25
-    python benchmarks/split_scheme.py boundary [--n 12 20 32 48]    # flutter boundary along T0, R1 = 1
+    python studies/panel-schemes/split_scheme.py thresholds [--n 8 12 16 20]   # T0*, FFFF/FRFR, chi 1, 2, 4
+    python studies/panel-schemes/split_scheme.py aero [--n 16 32 64]           # smooth-mode stiffness, damping
+    python studies/panel-schemes/split_scheme.py mode [--n 12 20 32 48]        # near-boundary mode, T0 = 10^-0.25
+    python studies/panel-schemes/split_scheme.py boundary [--n 12 20 32 48]    # flutter boundary along T0, R1 = 1
 
 (each with --out FILE for JSON lines). thresholds: n x 2n panels, solver.linear; aero: the
 generalized aerodynamic force on the first membrane mode (tests/test_stability.py) at omega = 0
@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
 
 from jsonl import emit, open_out  # noqa: E402
 
@@ -45,7 +45,7 @@ def main():
                         res[sch] = divergence_threshold(c)[0]
                     emit(res, out)
     elif a.what == "aero":
-        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+        sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
         from test_stability import generalized_aero_force
 
         for sch in SCHEMES:

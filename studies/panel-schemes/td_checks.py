@@ -1,32 +1,32 @@
-"""Time-domain checks of the panel scheme 'cubic' (issue 10; results in benchmarks/TIME_DOMAIN.md).
+"""Time-domain checks of the panel scheme 'cubic' (issue 10; results in studies/panel-schemes/README.md).
 
-Every run appends one JSON line to benchmarks/td_results.jsonl (re-running a command appends again;
+Every run appends one JSON line to studies/panel-schemes/td_results.jsonl (re-running a command appends again;
 ``table`` uses the last record of each key). Run with one thread per process:
 
     export NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
     # item 3: the paper's appendix statements at 20 x 40 (Case defaults), FFFF chi=1 nu=0
-    python benchmarks/td_checks.py appendix --R1 1                   # T0 = 10^-0.25, -0.3, -0.5
-    python benchmarks/td_checks.py appendix --R1 0.0316227766 10
-    python benchmarks/td_checks.py appendix --R1 1 --log-T0 -0.27 -0.26   # between T0* and 10^-0.25
-    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long
-    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24
-    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 16x32
-    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24 --dt 0.025
-    python benchmarks/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --scheme bilinear
-    python benchmarks/td_checks.py threshold --bc FFFF --n 20x40 --scheme cubic bilinear  # T0*
+    python studies/panel-schemes/td_checks.py appendix --R1 1                   # T0 = 10^-0.25, -0.3, -0.5
+    python studies/panel-schemes/td_checks.py appendix --R1 0.0316227766 10
+    python studies/panel-schemes/td_checks.py appendix --R1 1 --log-T0 -0.27 -0.26   # between T0* and 10^-0.25
+    python studies/panel-schemes/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long
+    python studies/panel-schemes/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24
+    python studies/panel-schemes/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 16x32
+    python studies/panel-schemes/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --n 12x24 --dt 0.025
+    python studies/panel-schemes/td_checks.py appendix --R1 10 --log-T0 -0.25 --t-end 200 --item appendix_long --scheme bilinear
+    python studies/panel-schemes/td_checks.py threshold --bc FFFF --n 20x40 --scheme cubic bilinear  # T0*
     # item 1: growth-rate refinement, n x n, dt 0.05
-    python benchmarks/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
-    python benchmarks/td_checks.py refine --bc FFFF --n 12 16 20 24 --scheme cubic bilinear
-    python benchmarks/td_checks.py refine --bc FRFR --n 32 40 48          # cubic, finer
-    python benchmarks/td_checks.py refine --bc FFFF --n 32 40 48
-    python benchmarks/td_checks.py refine --bc FFFF --n 16 24 --dt 0.025 0.0125   # dt check
-    python benchmarks/td_checks.py local --bc FFFF --n 16 24 32      # TE rate: local slopes, sigma 1e-8
+    python studies/panel-schemes/td_checks.py refine --bc FRFR --n 12 16 20 24 --scheme cubic bilinear
+    python studies/panel-schemes/td_checks.py refine --bc FFFF --n 12 16 20 24 --scheme cubic bilinear
+    python studies/panel-schemes/td_checks.py refine --bc FRFR --n 32 40 48          # cubic, finer
+    python studies/panel-schemes/td_checks.py refine --bc FFFF --n 32 40 48
+    python studies/panel-schemes/td_checks.py refine --bc FFFF --n 16 24 --dt 0.025 0.0125   # dt check
+    python studies/panel-schemes/td_checks.py local --bc FFFF --n 16 24 32      # TE rate: local slopes, sigma 1e-8
     # item 2: the sawtooth check (T0 = 1.25 T0* at the same resolution and scheme)
-    python benchmarks/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic bilinear
-    python benchmarks/td_checks.py sawtooth --R1 10 --n 12 20 --scheme cubic bilinear --t-end 80
-    python benchmarks/td_checks.py sawtooth --R1 10 --n 12 --scheme cubic bilinear --t-end 300 --item sawtooth_long
+    python studies/panel-schemes/td_checks.py sawtooth --R1 1 0.1 --n 12 20 --scheme cubic bilinear
+    python studies/panel-schemes/td_checks.py sawtooth --R1 10 --n 12 20 --scheme cubic bilinear --t-end 80
+    python studies/panel-schemes/td_checks.py sawtooth --R1 10 --n 12 --scheme cubic bilinear --t-end 300 --item sawtooth_long
     # the tables (orders, Richardson) from the records
-    python benchmarks/td_checks.py table
+    python studies/panel-schemes/td_checks.py table
 """
 
 import argparse
@@ -45,7 +45,7 @@ from solver.study.outcomes import classify
 OUT = Path(__file__).with_name("td_results.jsonl")
 SERIES = Path(__file__).with_name("td_series")  # t, max|z|, z_center, z at the peak node, last shape
 
-# item 1: the cases of tests/test_coupled.py (FRFR) and benchmarks/te_mode.py (FFFF)
+# item 1: the cases of tests/test_coupled.py (FRFR) and studies/panel-schemes/te_mode.py (FFFF)
 REFINE = {
     "FRFR": dict(bc="FRFR", chi=1.0, nu=0.0, R1=0.1, T0=0.6, t_end=60.0),
     "FFFF": dict(bc="FFFF", chi=1.0, R1=0.1, T0=0.2, t_end=30.0),

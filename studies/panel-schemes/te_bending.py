@@ -1,23 +1,27 @@
 """What a small bending rigidity does to the trailing-edge-localized mode (issue 10, item 2), by
 the linear stability engine: FFFF, chi = 1, nu = 0, R1 = 0.1, T0 = 0.2 (0.38 of the divergence
-threshold; the case of benchmarks/te_mode.py and docs/validation.md), n x n panels, bending
+threshold; the case of studies/panel-schemes/te_mode.py and docs/validation.md), n x n panels, bending
 rigidity D (Case.bending) from 0 up. Per (D, n): the leading mode's growth rate and frequency,
 where its amplitude sits (alpha1 of max|z| on the midspan line, the share of sum |z|^2 on the last
 quarter chord), and the static divergence threshold T0* (solver.linear) of the same lattice.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/te_bending.py [--n 12 16 24 32] \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/te_bending.py [--n 12 16 24 32] \
         [--D 0 1e-4 1e-3 1e-2] [--n-span NS] [--out FILE]
 """
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from jsonl import emit, open_out
 
 from solver import Case
 from solver.linear import divergence_threshold
 from solver.stability import mode_shapes
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 
 def main():

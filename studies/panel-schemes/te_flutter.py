@@ -4,7 +4,7 @@ refinement: FFFF, chi = 1, nu = 0, R1 = 10, T0 = 1 (stable to divergence), n_spa
 where its amplitude sits (the chordwise position of max|z| over the span, in alpha1, and the
 fraction of sum |z|^2 in the last quarter chord).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/te_flutter.py [n_chord ...] [--n-span 8]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/panel-schemes/te_flutter.py [n_chord ...] [--n-span 8]
 """
 
 import argparse

@@ -3,8 +3,8 @@ engine at the paper's 20 x 40 panels: T0 = 10^-0.25 grows with oscillation ("div
 flutter", close to the stability boundary), 10^-0.3 grows without sign changes, 10^-0.5 diverges,
 over R1 = 10^-1.5 ... 10 (issue 10's target; docs/fidelity.md).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/appendix_linear.py \\
-        [--c 0.5 1] [--n 20x40] [--out benchmarks/appendix_linear.jsonl]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/appendix_linear.py \\
+        [--c 0.5 1] [--n 20x40] [--out studies/stability-engine-validation/appendix_linear.jsonl]
 
 One JSON line per point: the point's type (stable / divergence / flutter / flutter_divergence),
 the leading mode (growth rate, angular frequency, symmetric) and the four leading modes; the
@@ -14,12 +14,15 @@ statement holds where the leading mode at 10^-0.25 grows with a frequency > 0 an
 
 import argparse
 import math
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import point
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 R1S = (10**-1.5, 1.0, 10.0)
 LOG_T0 = (-0.25, -0.3, -0.5)

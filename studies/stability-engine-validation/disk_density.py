@@ -1,6 +1,6 @@
 """What a heavy membrane's map point costs the stability engine, disk by disk (issue 12).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/disk_density.py [--out FILE]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/disk_density.py [--out FILE]
 
 The engine (solver.stability) covers the strip 0 <= Re s <= shift, 0 <= Im s <= 4 with
 shift-invert disks centred at Re s = shift. At heavy membranes (R1 >= 10) the lightly damped
@@ -16,10 +16,14 @@ the neutral line, the solves and the wall time. One JSON line per disk.
 
 import argparse
 import math
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from jsonl import emit, open_out
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 DISKS = [
     (0.5, 64, 2.316),

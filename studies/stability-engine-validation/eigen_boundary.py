@@ -2,19 +2,22 @@
 the static divergence boundary (light and medium membranes) and the flutter boundary of heavy
 membranes, FFFF and FRFR, chi = 1, nu = 0, n x 2n panels, dt = 0.05, Case defaults otherwise.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/eigen_boundary.py --out FILE [n ...]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/eigen_boundary.py --out FILE [n ...]
 
 Each line: bc, R1, n, the scan, the crossing (critical T0, kind, frequency) and the wall time.
 """
 
 import argparse
 import math
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import crossing, point
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 SCAN = [10**-0.75, 10**-0.5, 10**-0.25, 1.0, 10**0.25, 10**0.5]
 

@@ -3,18 +3,21 @@ item 4), by the linear stability engine: a scan of the leading growth rate over 
 ``--hi`` down to ``--lo`` in ``--step``), then the highest sign change root-found
 (solver.stability.crossing, xtol 1e-4). One JSON line per (bc, R1, lattice, scheme).
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/flutter_boundary.py \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/flutter_boundary.py \
         [--bc FFFF FRFR] [--scheme split_te] [--n 20x40 32x32] [--clustering 0 1] [--out FILE]
 """
 
 import argparse
 import math
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import crossing, point
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 R1S = [10**-1.5, 10**-1, 10**-0.5, 1.0, 10**0.5, 10.0]
 

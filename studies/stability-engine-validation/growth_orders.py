@@ -3,15 +3,18 @@ the linear stability engine: the smooth FRFR divergence mode (R1 = 0.1, T0 = 0.6
 low-pretension mode (R1 = 0.1, T0 = 0.2, trailing-edge-localized), chi = 1, n x 2n panels, for
 the default cubic_te and split_te.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/growth_orders.py [--n 8 12 16 24 32] [--out FILE]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/growth_orders.py [--n 8 12 16 24 32] [--out FILE]
 """
 
 import argparse
-
-from jsonl import emit, open_out
+import sys
+from pathlib import Path
 
 from solver import Case
 from solver.stability import modes
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 CASES = {"FRFR smooth": dict(bc="FRFR", R1=0.1, T0=0.6), "FFFF low T0": dict(bc="FFFF", R1=0.1, T0=0.2)}
 

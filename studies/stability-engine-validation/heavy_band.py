@@ -1,23 +1,26 @@
 """Which frequencies do the growing modes of heavy membranes have? The stability engine's cost
 at large R1 is set by the frequency band it must cover (solver.stability.MAX_FREQUENCY = 4,
-benchmarks/STABILITY.md): this lists every growing mode it finds with the full band, per point,
+studies/stability-engine-validation/README.md): this lists every growing mode it finds with the full band, per point,
 to show how much of the band a heavy membrane's instabilities use.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/heavy_band.py \\
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/heavy_band.py \\
         [--bc FFFF] [--r1 1 1.5 2] [--t0 -1 -0.75 -0.5 -0.25 0 0.25] [--n 20] \\
-        [--out benchmarks/heavy_band.jsonl]
+        [--out studies/stability-engine-validation/heavy_band.jsonl]
 
 One line per point: the growing modes (growth rate, angular frequency, spanwise symmetry), the
 highest growing frequency, the frequency below which the search is complete, solves and wall s.
 """
 
 import argparse
+import sys
 import time
-
-from jsonl import commit, emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import MAX_FREQUENCY, SHIFT, _solve_modes
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import commit, emit, open_out  # noqa: E402
 
 
 def main():

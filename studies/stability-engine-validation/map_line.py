@@ -2,7 +2,7 @@
 T0 values 10^-1 ... 10^0.5 at one (bc, R1, nu, chi), then the crossings between sign changes
 (solver.study.stability_scene.compute_line, xtol 1e-4, max_frequency 4), split_te lattice.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/map_line.py BC LOG10_R1 NU CHI [N]
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/map_line.py BC LOG10_R1 NU CHI [N]
 
 Prints each point's type and wall time, then one JSON line: wall (s, including the flow
 operators' build at the first point), points_s, crossings_s, types, solves and the cover

@@ -2,18 +2,21 @@
 (issue 10 item 4, the paper's "divergence with flutter" at T0 = 10^-0.25): the linear engine's
 leading oscillatory mode of FFFF, chi = 1, nu = 0 at (R1, T0) on n x (span_factor n) panels.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/near_boundary_mode.py \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/near_boundary_mode.py \
         [--R1 1] [--log-T0 -0.25] [--n 16 20 24 28 32 40] [--span-factor 2 | --n-span NS]
         [--clustering C] [--out FILE]
 """
 
 import argparse
+import sys
 import time
-
-from jsonl import emit, open_out
+from pathlib import Path
 
 from solver import Case
 from solver.stability import modes
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 
 def main():

@@ -1,8 +1,8 @@
 """How much a solver change moves the answers, against what halving dt moves them.
 
-    python benchmarks/answers_vs_dt.py after.json --dt-halving          # this checkout
-    PYTHONPATH=<worktree of the old commit> python benchmarks/answers_vs_dt.py before.json
-    python benchmarks/answers_vs_dt.py --compare before.json after.json
+    python studies/time-stepping/answers_vs_dt.py after.json --dt-halving          # this checkout
+    PYTHONPATH=<worktree of the old commit> python studies/time-stepping/answers_vs_dt.py before.json
+    python studies/time-stepping/answers_vs_dt.py --compare before.json after.json
 
 Three small cases (8 x 8 and 10 x 10 panels, seconds each): A = FFFF, R1 = 0.1, T0 = 0.25,
 sigma = 1e-5, t <= 30 (linear growth: rate of max|z| fitted over t in (5, 30), as

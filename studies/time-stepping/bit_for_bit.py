@@ -1,8 +1,8 @@
 """Bit-for-bit comparison of run stores before and after a change that must not change numbers
 (issue 14's layout move used it).
 
-    python benchmarks/bit_for_bit.py run DIR        # five reference runs into DIR (~30 s)
-    python benchmarks/bit_for_bit.py compare A B    # every variable and attribute, wall times excepted
+    python studies/time-stepping/bit_for_bit.py run DIR        # five reference runs into DIR (~30 s)
+    python studies/time-stepping/bit_for_bit.py compare A B    # every variable and attribute, wall times excepted
 
 The five cases: 20 x 40 FFFF skewed (t = 1.5), FRFR nu = 0.5 chi = 2 at 8 x 16, the exact implicit
 scheme with the full wake at 6 x 6, a prescribed flat plate, and an in-vacuo FRFR run. A change of

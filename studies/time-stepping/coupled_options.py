@@ -1,6 +1,6 @@
 """Effect of the fluid speed options (Case.fluid_update, wake_coarsening) on coupled runs.
 
-    NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/coupled_options.py
+    NUMBA_NUM_THREADS=1 .venv/bin/python studies/time-stepping/coupled_options.py
 
 Runs the same case with each option set and reports the growth rate of max|z| (fit over t in
 [5, 30], as tests/test_coupled.py) and z_center at the end, against the exact implicit scheme

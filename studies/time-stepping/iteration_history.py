@@ -1,6 +1,6 @@
 """Where a real run's quasi-Newton iterations go: the residual of every iteration of every step.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/iteration_history.py \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/time-stepping/iteration_history.py \
         [--case updown] [--n 12] [--t-end 30] [--tol 1e-6] [--every 2.0] [--out FILE]
 
 Runs one of benchmarks/real_runs.py's cases from t = 0 (skewed start, n x 2n panels) and records,
@@ -14,10 +14,14 @@ the iteration count: log(predictor residual) / log(reduction per iteration).
 
 import argparse
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
-from jsonl import emit, open_out
-from real_runs import CASES
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py and real_runs.py
+from jsonl import emit, open_out  # noqa: E402
+from real_runs import CASES  # noqa: E402
 
 
 def main():

@@ -1,6 +1,6 @@
 """How a step's iteration count depends on the quasi-Newton factor: its age, its kind, its cost.
 
-    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/jacobian_age.py contraction \
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/time-stepping/jacobian_age.py contraction \
         [--case updown] [--n 10] [--probe 5 10 20 30] [--out FILE]
     ... jacobian_age.py age --n 20 --t-end 25 --every 0 10 20 [--out FILE]
     ... jacobian_age.py carry --n 20 --t-end 25 --cap 40 [--no-refresh] [--out FILE]
@@ -45,12 +45,16 @@ from __future__ import annotations
 import argparse
 import copy
 import math
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
-from jsonl import commit, emit, open_out
-from real_runs import CASES
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py and real_runs.py
+from jsonl import commit, emit, open_out  # noqa: E402
+from real_runs import CASES  # noqa: E402
 
 
 def _case(a, t_end, **kw):

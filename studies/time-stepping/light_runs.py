@@ -1,8 +1,8 @@
 """Whole runs of item 3's light FRFR cells from t = 0 under predictor orders / fluid updates
 (issue 10; docs/fidelity.md "The predictor").
 
-    python benchmarks/light_runs.py --R1 -2 -1.5 -1 --orders 2 4 [--t-end 40] [--n 20x40]
-    python benchmarks/light_runs.py --R1 -2 --orders 4 --case-kw '{"fluid_update": "iterate"}' \
+    python studies/time-stepping/light_runs.py --R1 -2 -1.5 -1 --orders 2 4 [--t-end 40] [--n 20x40]
+    python studies/time-stepping/light_runs.py --R1 -2 --orders 4 --case-kw '{"fluid_update": "iterate"}' \
         --t-end 32
 
 FRFR, chi = 1, nu = 0.5, T0 = 10^-0.5, skewed start (--ic symmetric: the paper's other start,
@@ -14,9 +14,12 @@ of one cell side by side (two processes) to compare their times.
 
 import argparse
 import json
+import sys
 import time
+from pathlib import Path
 
-from jsonl import emit, open_out
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
+from jsonl import emit, open_out  # noqa: E402
 
 #: time units between the printed z_center / z_asymm values
 SERIES_EVERY = 25.0

@@ -8,7 +8,7 @@ Writes N synthetic run stores (the solver's store layout, tests/fixtures/synthet
 * ``open_scene`` of a 2-axis scene (R1 x T0) of ``--scene-runs`` runs,
 * the late-time amplitude over that scene's grid (dask task count and bytes read).
 
-    python benchmarks/open_sweep.py --runs 1750 --scene-runs 96
+    python studies/time-stepping/open_sweep.py --runs 1750 --scene-runs 96
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "fixtures"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "fixtures"))
 
 from synthetic import synthetic_simulate  # noqa: E402
 

@@ -1,8 +1,8 @@
 """Step-level A/B measurements on saved states of real runs (issue 11's diagnosis tools).
 
-    python benchmarks/step_ab.py state updown 40 /tmp/updown_40.pkl      # run a case to t = 40
-    python benchmarks/step_ab.py ab /tmp/updown_40.pkl '{"ELASTIC_REFRESH": 0}' '{}'
-    python benchmarks/step_ab.py age /tmp/updown_40.pkl 1 5 20
+    python studies/time-stepping/step_ab.py state updown 40 /tmp/updown_40.pkl      # run a case to t = 40
+    python studies/time-stepping/step_ab.py ab /tmp/updown_40.pkl '{"ELASTIC_REFRESH": 0}' '{}'
+    python studies/time-stepping/step_ab.py age /tmp/updown_40.pkl 1 5 20
 
 ``state``: one of benchmarks/real_runs.py's cases (20 x 40, skewed start) run from t = 0 to the
 given time; the integrator state is pickled. ``ab``: every configuration (JSON: constants of
@@ -137,7 +137,9 @@ def age(path: str, ages: list[int]) -> None:
 
 
 def main(argv):
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    sys.path.insert(
+        0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks")
+    )  # real_runs.py
     with threadpool_limits(1):
         if argv[0] == "state":
             state(argv[1], float(argv[2]), argv[3])

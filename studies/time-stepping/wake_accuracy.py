@@ -1,6 +1,6 @@
 """Accuracy cost of the far-wake coarsening (VortexLattice(wake_coarsening=, wake_near=)).
 
-    NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/wake_accuracy.py
+    NUMBA_NUM_THREADS=1 .venv/bin/python studies/time-stepping/wake_accuracy.py
 
 Prescribed-motion runs (8 x 16 panels, chi = 1, dt = 0.05, wake_length = 20: the same 400
 wake rows per strip as the paper-size case) with the exact wake vs coarsened variants:
