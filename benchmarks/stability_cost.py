@@ -5,6 +5,8 @@ at t_end), same case, same resolution, same dt, one thread, side by side in one 
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/stability_cost.py [n_chord] [--out FILE]
 
+(``--out`` defaults to benchmarks/stability_cost.jsonl beside this script.)
+
 Points: the twelve of config/paper_check.yaml's pc_stability scene (the appendix's claims, both
 BCs, nu = 0 / 0.5, chi = 1 / 2 / 4) unless --quick (four of them); ``--heavy`` adds three heavy
 membranes of the appendix's map (R1 = 10, 10^1.5, 100: crowded spectra). ``--eigen-only`` skips
@@ -16,6 +18,7 @@ process, once searching the whole map and once the symmetric and antisymmetric m
 
 import argparse
 import time
+from pathlib import Path
 
 from jsonl import emit, open_out
 
@@ -72,7 +75,7 @@ def main():
     ap.add_argument("n_chord", nargs="?", type=int, default=20)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--t-end", type=float, default=150.0)
-    ap.add_argument("--out", default=None)
+    ap.add_argument("--out", default=str(Path(__file__).with_name("stability_cost.jsonl")))
     ap.add_argument("--heavy", action="store_true")
     ap.add_argument("--eigen-only", action="store_true")
     ap.add_argument("--label", default="")
