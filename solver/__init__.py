@@ -3,9 +3,8 @@
 Public entry points: :class:`Case` (one simulation) and :func:`simulate` (run it).
 """
 
-__version__ = "0.8.0"
-
-from .case import Case  # noqa: E402
-from .simulation import simulate  # noqa: E402
+from ._version import __version__
+from .case import Case
+from .simulation import simulate
 
 __all__ = ["Case", "simulate", "__version__"]

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import __version__, diagnostics
+from . import diagnostics
+from ._version import __version__
 from .case import Case
 from .membrane import min_principal_tension
 from .store import write_store

@@ -114,7 +114,7 @@ def quarantine_store(path, reason: str) -> Path:
 def error_dataset(case, reason: str, wall_time: float = 0.0) -> xr.Dataset:
     """An empty run (no output times, no steps) with status ``error``: a simulator exception,
     recorded as data (``on_error: record``) so that a sweep completes."""
-    from . import __version__
+    from ._version import __version__
 
     a1 = chord_nodes(case.n_chord, case.chord_clustering)
     a2 = np.linspace(-case.chi, case.chi, case.n_span + 1)

@@ -46,7 +46,7 @@ for a finished run (e.g. ``symmetry`` of a run that decayed to flat) is measured
 disagrees. Every row names the resolution that produced it (panels, dt) and t_end.
 
 :func:`parse_claims` normalizes and checks one point's claims at config expansion (errors are
-:class:`solver.study.scenes.ConfigError` naming the scene, the point and the key);
+:class:`solver.study.config_errors.ConfigError` naming the scene, the point and the key);
 :func:`check_scene` evaluates the claims of one scene from its outcome table and run stores;
 :func:`paper_check_table` gives ``results/tables/paper_check.csv`` for all paper_check scenes.
 """
@@ -56,6 +56,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from .config_errors import ConfigError
+from .config_errors import close_hint as _close
 
 __all__ = [
     "CATEGORICAL",
@@ -268,8 +271,6 @@ def crossing_time(t, y, level: float, direction: str = "down", after: float = 0.
 
 
 def _config_error(msg):
-    from .scenes import ConfigError
-
     return ConfigError(msg)
 
 
@@ -407,8 +408,6 @@ def parse_claims(where: str, raw, case) -> list[dict]:
             raise _config_error(f"{w}: must be a mapping with keys {', '.join(CLAIM_KEYS)}, got {c!r}")
         for k in c:
             if k not in CLAIM_KEYS:
-                from .scenes import _close
-
                 raise _config_error(
                     f"{w}: unknown key {k!r}{_close(k, CLAIM_KEYS)}; allowed keys are: "
                     + ", ".join(CLAIM_KEYS)
@@ -434,8 +433,6 @@ def parse_claims(where: str, raw, case) -> list[dict]:
         checks = []
         for q, v in exp.items():
             if q not in QUANTITIES:
-                from .scenes import _close
-
                 raise _config_error(
                     f"{w}.expect: unknown quantity {q!r}{_close(q, QUANTITIES)}; "
                     f"allowed quantities are: {', '.join(QUANTITIES)}"

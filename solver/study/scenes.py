@@ -37,7 +37,6 @@ fails the job; ``record``: it is recorded as a store with status ``error``), ``t
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import hashlib
 import itertools
 import json
@@ -47,6 +46,8 @@ from pathlib import Path
 
 from .. import case as _case
 from ..case import Case, _sig
+from .config_errors import ConfigError
+from .config_errors import close_hint as _close
 from .cost import COST, estimate_eigen_minutes, estimate_mem_mb, estimate_runtime_minutes
 
 __all__ = [
@@ -59,10 +60,6 @@ __all__ = [
     "SceneRun",
     "Scene",
 ]
-
-
-class ConfigError(ValueError):
-    """A config that cannot be expanded; the message names the key/scene and what is allowed."""
 
 
 # ----- what a config may contain -------------------------------------------------------------
@@ -138,17 +135,6 @@ SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123
 
 def _allowed_fields() -> str:
     return ", ".join(sorted(CASE_FIELDS))
-
-
-def _close(key, allowed) -> str:
-    """' (did you mean 'x'?)' for the nearest allowed name (case-insensitive), or ''."""
-    allowed = [str(a) for a in allowed]
-    low = {a.lower(): a for a in allowed}
-    k = str(key).lower()
-    if k in low:
-        return f" (did you mean {low[k]!r}?)"
-    close = difflib.get_close_matches(k, list(low), n=1)
-    return f" (did you mean {low[close[0]]!r}?)" if close else ""
 
 
 def _unknown_key(where: str, key, allowed) -> ConfigError:
