@@ -93,7 +93,16 @@ class Case:
             and the (y, z) -> (-y, -z) rotation symmetry of the skewed one (see
             :func:`solver.initial.asymmetry_seed`); 0 (default) keeps them exact, so a
             symmetry is then broken by round-off only. A modelling choice for the paper's
-            symmetry-breaking transitions, not a numerical parameter.
+            symmetry-breaking transitions, not a numerical parameter. Either sign: a negative
+            seed is the mirror image in z of the positive one.
+        perturbation_seed, perturbation_amplitude: a seeded random smooth shape of max |z| =
+            perturbation_amplitude (half-chords; default 1e-3) added to the initial shape like
+            asymmetry_seed (:func:`solver.initial.random_perturbation`: a combination of the
+            lowest in-vacuo modes with random coefficients, zero on the fixed edges, with equal
+            spanwise-symmetric and -antisymmetric parts); perturbation_seed 0 (default) adds
+            none (the amplitude is then ignored and reset to its default, so that it does not
+            change the run id). The starts of an attractor census (``ic="flat"`` with seeds
+            1, 2, ...: small random perturbations of the flat state; solver.study.attractors).
     Numerics:
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
         dt: time step; t_end: final time (the cap when ``stop="growth_measured"``).
@@ -187,6 +196,8 @@ class Case:
     mode: tuple[int, int] | None = None
     mode_amplitude: float = 1e-4
     asymmetry_seed: float = 0.0
+    perturbation_seed: int = 0
+    perturbation_amplitude: float = 1e-3
     # numerics
     n_chord: int = 20
     n_span: int = 40
@@ -229,6 +240,8 @@ class Case:
             object.__setattr__(self, "T0s", None)
         if self.mode is not None:
             object.__setattr__(self, "mode", tuple(int(m) for m in self.mode))
+        if self.perturbation_seed == 0:  # no perturbation: its amplitude means nothing
+            object.__setattr__(self, "perturbation_amplitude", _PERTURBATION_AMPLITUDE)
 
     # ----- derived quantities -------------------------------------------------------------
     @property
@@ -289,6 +302,8 @@ class Case:
 
 
 # ----- helpers ------------------------------------------------------------------------------
+
+_PERTURBATION_AMPLITUDE = Case.__dataclass_fields__["perturbation_amplitude"].default
 
 
 def _default(f: dataclasses.Field):
@@ -373,7 +388,9 @@ def _validate(c: Case) -> None:
     _number(c, "eta", lo=0.0, lo_open=True)
     _number(c, "skew", lo=0.0)
     _number(c, "mode_amplitude", lo=0.0)
-    _number(c, "asymmetry_seed", lo=0.0)
+    _number(c, "asymmetry_seed")
+    _integer(c, "perturbation_seed", 0)
+    _number(c, "perturbation_amplitude", lo=0.0)
     _number(c, "dt", lo=0.0, lo_open=True)
     _number(c, "t_end", lo=0.0, lo_open=True)
     _number(c, "wake_length", lo=0.0, lo_open=True)

@@ -14,8 +14,11 @@ alpha2 = -chi + 2 chi j/n_span; z is the out-of-plane deflection (half-chords).
 * ``symmetric``: z = sigma * alpha1 at every node that is not on a fixed edge, at rest, U = 1.
 * ``flat``: no perturbation, or an in-vacuo mode shape ``mode_amplitude * phi_mn`` when
   ``case.mode = (m, n)`` (sine modes chordwise; sine (FFFF) or cosine (FRFR) spanwise), at rest.
-* ``asymmetry_seed`` (any ic): :func:`asymmetry_seed` is added to the prescribed shapes, the same
-  at every start step (so it adds no velocity).
+* ``asymmetry_seed`` (any ic, either sign): :func:`asymmetry_seed` is added to the prescribed
+  shapes, the same at every start step (so it adds no velocity).
+* ``perturbation_seed`` > 0 (any ic): :func:`random_perturbation`, a seeded random smooth shape of
+  max |z| = ``perturbation_amplitude``, is added the same way (the random starts of an attractor
+  census: ``ic="flat"`` with seeds 1, 2, ... perturbs the flat state).
 """
 
 from __future__ import annotations
@@ -72,11 +75,54 @@ def asymmetry_seed(case: Case, alpha1: np.ndarray, alpha2: np.ndarray) -> np.nda
     return z
 
 
+#: the in-vacuo modes that :func:`random_perturbation` combines: chordwise m = 1 .. 3, spanwise
+#: the three lowest of each BC (FFFF: sin(n pi s), n = 1 .. 3; FRFR: cos(n pi s), n = 0 .. 2)
+PERTURBATION_MODES = 3
+
+
+def random_perturbation(case: Case, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray:
+    """The seeded random start: perturbation_amplitude x a smooth shape of max |z| = 1.
+
+    phi_mn = sin(m pi (alpha1 + 1)/2) x (FFFF: sin(n pi s), FRFR: cos((n - 1) pi s)),
+    s = (alpha2 + chi)/(2 chi), m, n = 1 .. :data:`PERTURBATION_MODES`, with coefficients
+    c_mn / (m n) (smooth: the lowest modes dominate), c_mn standard normal from
+    ``numpy.random.default_rng(perturbation_seed)``. The spanwise-symmetric and -antisymmetric
+    parts (n odd / even for FFFF, n - 1 even / odd for FRFR) are each scaled to max |z| = 1 before
+    they are added, so every seed breaks the spanwise mirror symmetry and the rotation
+    (y, z) -> (-y, -z) at first order; their signs are random, so seeds sample both sides.
+    Zero on the fixed edges (leading and trailing edges; FFFF also the side edges). Zero for
+    perturbation_seed 0."""
+    z = np.zeros((alpha1.size, alpha2.size))
+    if case.perturbation_seed == 0:
+        return z
+    rng = np.random.default_rng(case.perturbation_seed)
+    c = rng.standard_normal((PERTURBATION_MODES, PERTURBATION_MODES))
+    s = (alpha2 + case.chi) / (2.0 * case.chi)
+    parts = [np.zeros_like(z), np.zeros_like(z)]  # spanwise symmetric, antisymmetric
+    for m in range(1, PERTURBATION_MODES + 1):
+        a1 = np.sin(m * np.pi * (alpha1 + 1.0) / 2.0)
+        for n in range(1, PERTURBATION_MODES + 1):
+            if case.bc == "FFFF":
+                a2, odd = np.sin(n * np.pi * s), n % 2 == 0
+            else:
+                a2, odd = np.cos((n - 1) * np.pi * s), (n - 1) % 2 == 1
+            parts[int(odd)] += c[m - 1, n - 1] / (m * n) * np.outer(a1, a2)
+    for p in parts:
+        p[0, :] = p[-1, :] = 0.0
+        if case.bc == "FFFF":
+            p[:, 0] = p[:, -1] = 0.0
+        if np.abs(p).max() > 0:  # (the antisymmetric part vanishes on a 2-panel FFFF span)
+            z += p / np.abs(p).max()
+    return case.perturbation_amplitude * z / np.abs(z).max()
+
+
 def prescribed_z(case: Case, t: float, alpha1: np.ndarray, alpha2: np.ndarray) -> np.ndarray:
     """z on the whole lattice during the prescribed start (t = 0, dt, 2 dt, 3 dt)."""
     z = _start_z(case, t, alpha1, alpha2)
-    if case.asymmetry_seed > 0:
+    if case.asymmetry_seed != 0:
         z = z + asymmetry_seed(case, alpha1, alpha2)
+    if case.perturbation_seed != 0:
+        z = z + random_perturbation(case, alpha1, alpha2)
     return z
 
 

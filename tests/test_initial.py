@@ -32,7 +32,13 @@ def test_seed_breaks_mirror_and_rotation_symmetry(ic):
 def test_seed_zero_is_the_default_and_keeps_the_run_id():
     assert Case(**BASE).replace(asymmetry_seed=0.0).run_id == Case(**BASE).run_id
     with pytest.raises(ValueError, match="asymmetry_seed"):
-        Case(asymmetry_seed=-1.0, **BASE)
+        Case(asymmetry_seed=float("nan"), **BASE)
+    # either sign (an attractor census seeds both): the negative seed is the mirror image in z
+    c = Case(ic="symmetric", **BASE)
+    a1, a2 = lattice(c)
+    up = prescribed_z(c.replace(asymmetry_seed=1e-3), 0.0, a1, a2) - prescribed_z(c, 0.0, a1, a2)
+    down = prescribed_z(c.replace(asymmetry_seed=-1e-3), 0.0, a1, a2) - prescribed_z(c, 0.0, a1, a2)
+    assert np.allclose(down, -up, atol=1e-18) and np.abs(up).max() > 1e-4
 
 
 def test_seeded_symmetric_run_is_asymmetric_at_the_seed_level():

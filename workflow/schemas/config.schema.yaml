@@ -99,7 +99,9 @@ $defs:
           - {type: "null"}
           - {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 0}}
       mode_amplitude: {$ref: "#/$defs/nonnegative"}
-      asymmetry_seed: {$ref: "#/$defs/nonnegative"}
+      asymmetry_seed: {$ref: "#/$defs/number"}
+      perturbation_seed: {type: integer, minimum: 0}
+      perturbation_amplitude: {$ref: "#/$defs/nonnegative"}
       n_chord: {type: integer, minimum: 2}
       n_span: {type: integer, minimum: 2}
       dt: {$ref: "#/$defs/positive"}
@@ -216,6 +218,7 @@ $defs:
             - {type: array, minItems: 1, items: {type: string}}
             - {type: object}
   case_field:
-    enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed, n_chord,
+    enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed,
+           perturbation_seed, perturbation_amplitude, n_chord,
            n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
