@@ -18,6 +18,7 @@ dependencies:
   - pyyaml>=6
   - imageio-ffmpeg>=0.5
   - pillow>=10
+  - bokeh>=3.4
   - pytest>=7
   - pytest-xdist>=3
   - pip

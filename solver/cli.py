@@ -5,8 +5,10 @@
 
 Subcommands: ``run`` (one case), ``show RUN.zarr`` (a readable summary of a stored run; ``--json``
 for the attributes as JSON); from the study layer, imported only for them: ``scene NAME`` (a
-summary of a scene's runs as one dataset, :func:`solver.study.sweep.open_scene`) and
-``movie RUN.zarr --out FILE.mp4`` (:func:`solver.study.movies.render_movie`).
+summary of a scene's runs as one dataset, :func:`solver.study.sweep.open_scene`),
+``movie RUN.zarr --out FILE.mp4`` (:func:`solver.study.movies.render_movie`) and
+``explore RESULTS [--scene NAME]`` (a browsable page of a sweep's grids and runs, opened in the
+browser: :func:`solver.study.explore.build_explorer`).
 """
 
 from __future__ import annotations
@@ -82,7 +84,21 @@ def main(argv=None) -> int:
     scene.add_argument("name")
     scene.add_argument("--results", default="results", help="results folder (default: results)")
     scene.add_argument("--config", default=None, help="config file (default: config/config.yaml)")
+    explore = sub.add_parser("explore", help="browse a sweep in the browser (study layer)")
+    explore.add_argument("results", nargs="?", default="results", help="results folder (default: results)")
+    explore.add_argument("--scene", default=None, help="open this scene (default: the index of all scenes)")
+    explore.add_argument("--config", default=None, help="config file (default: config/config.yaml)")
+    explore.add_argument("--out", default=None, help="where the pages go (default: RESULTS/explorer)")
+    explore.add_argument("--no-open", action="store_true", help="write the pages, do not open a browser")
+    explore.add_argument(
+        "--serve",
+        action="store_true",
+        help="serve the pages on http://127.0.0.1 (until Ctrl-C) and open that",
+    )
+    explore.add_argument("--port", type=int, default=0, help="port of --serve (default: a free one)")
     args = ap.parse_args(argv)
+    if args.cmd == "explore":
+        return explore_results(args)
     if args.cmd == "show":
         return show_run(args.store, as_json=args.json)
     if args.cmd == "movie":
@@ -115,6 +131,28 @@ def main(argv=None) -> int:
         + (f" reason: {a['reason']}" if a.get("reason") else "")
     )
     return 0 if a["status"] == "ok" else 1
+
+
+def explore_results(args) -> int:
+    """``explore``: write the explorer pages, then open them (file:// or --serve)."""
+    from pathlib import Path
+
+    from .study.explore import build_explorer, serve
+
+    try:
+        page = build_explorer(args.results, scene=args.scene, config=args.config, out=args.out)
+    except (KeyError, FileNotFoundError, ValueError) as err:  # ValueError: ConfigError
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"explorer: {page}")
+    if args.serve:
+        serve(page.parent, port=args.port, open_page=None if args.no_open else page.name)
+    elif not args.no_open:
+        import webbrowser
+
+        if not webbrowser.open(Path(page).resolve().as_uri()):
+            print("no browser found: open the file above in one (or use --serve)")
+    return 0
 
 
 def _fmt(v) -> str:
