@@ -13,9 +13,9 @@
 # at 20 x 40 panels). The paper's third value, 10^-0.75, is left out: at 10 x 10 its row
 # computes (nonperiodic one-sided, compressed for up to 3.75 time units), but at the paper's
 # 20 x 40 R1 = 1 fails at t = 10.2 when the trailing-edge corner cells fold over, and R1 = 0.1 runs
-# compressed for 52.5 of 80 time units (benchmarks/low_t0_row.py). Where a region loses its
+# compressed for 52.5 of 80 time units (studies/compression-and-wrinkling/low_t0_row.py). Where a region loses its
 # tension the bending-free membrane in flow is ill-posed (growth unbounded under refinement,
-# benchmarks/tensionless.py); relaxing the compression (wrinkling: tension_field) or a small
+# studies/compression-and-wrinkling/tensionless.py); relaxing the compression (wrinkling: tension_field) or a small
 # bending term does not carry the run through (docs/fidelity.md, last section). No lattice gives
 # that row a class a finer one keeps, so it stays out. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry

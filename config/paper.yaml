@@ -14,7 +14,7 @@
 #   343 dynamics runs to t = 1000 at 20 x 40 panels: ~31 CPU minutes each, ~175 CPU hours (the
 #   fit also charges refactorizations per step over the whole run and the mean iteration count
 #   of unsteady runs, so settled cells cost less; six fig. 5 cells measured to t = 1000 with
-#   cubic_te: benchmarks/RESULTS.md);
+#   cubic_te: studies/large-amplitude-cells/README.md);
 #   the two accuracy scenes (34 runs to t = 200): ~6 CPU hours;
 #   the stability map (fig. 19) and its boundary come from the linear stability engine, no runs
 #   (method: time_domain would add the paper's 1,404 stability runs).

@@ -10,8 +10,8 @@
 # predictor order 2: 369 CPU minutes with the order 4 of solver 0.5-0.7, which the model
 # charges fewer iterations but which costs light membranes 1.2-2.5x in rejected steps
 # (docs/fidelity.md "The predictor"); 395 with solver 0.5's constants; tol 1e-4 by default,
-# rescaled on whole real runs measured two at a time, benchmarks/RESULTS.md "Sixth sitting":
-# 508 CPU minutes with the "Fourth sitting" model at tol 1e-6, 584 before that; with the
+# rescaled on whole real runs measured two at a time, studies/time-stepping/README.md "What sets the iteration count":
+# 508 CPU minutes with solver 0.2's model at tol 1e-6, 584 before that; with the
 # solver-0.1 cubic_te fit: 403 CPU minutes, and the full run of 2026-12-15 with cubic_te
 # measured 325)
 # 57 claims, 103 checks (rows of the table). Claims per BC: FFFF 33, FRFR 24; per nu: 0: 33,
@@ -36,7 +36,7 @@
 # paper describes the state as reached by a few hundred time units. A long-time claim that the
 # paper makes about t ~ 1000 may need a longer run: see each claim's note.
 #
-# asymmetry_seed is left at 0 (exact symmetry, round-off only) as chosen in benchmarks/SEED.md
+# asymmetry_seed is left at 0 (exact symmetry, round-off only) as chosen in studies/fig2-two-attractors/README.md
 # (the unseeded fig. 2(a) switch at t = 30.4 lies inside the paper's 29-41); it is written out on
 # the points whose claim is a symmetric switch. Both BCs, nu = 0 and 0.5, chi = 1, 2 and 4.
 

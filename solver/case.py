@@ -46,17 +46,17 @@ PRESSURE_FORMS = ("bernoulli", "te_zero")
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
 #: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
 #: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 4
-#: instead of 2 (solver 0.5, benchmarks/RESULTS.md "Eighth sitting"), 6 = the refactorization
+#: instead of 2 (solver 0.5, studies/time-stepping/README.md "The predictor"), 6 = the refactorization
 #: rules of solver 0.6 (a U change of 10 %, not 0.1 %; no refactorization where the factor's own
 #: step needed as many iterations) and its single-precision Jacobian assembled in another order
-#: (answers move within the iteration tolerance; benchmarks/RESULTS.md "Tenth sitting"), 7 =
+#: (answers move within the iteration tolerance; studies/time-stepping/README.md "When to refactor"), 7 =
 #: panel_scheme "split_ring" (solver 0.7: the unsteady load on the rings' areas,
 #: docs/fidelity.md "The unsteady load on the ring's area"), 8 = predictor_order 2 again
 #: (solver 0.8: with the per-step flow frozen at the predictor, orders 3 and 4 make light
 #: membranes numerically unstable at large deflection; docs/fidelity.md "The predictor")
 DEFAULTS_REVISION = 8
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
-#: on it gains no iterations (benchmarks/RESULTS.md, "Eighth sitting")
+#: on it gains no iterations (studies/time-stepping/README.md, "The predictor")
 MAX_PREDICTOR_ORDER = 8
 
 
@@ -110,7 +110,7 @@ class Case:
         wake_coarsening, wake_near: far-wake coarsening when the flow is evaluated: behind
             wake_near half-chords, wake rings are merged into blocks at least wake_coarsening x
             their distance from the trailing edge long (0 = every ring; see
-            solver.fluid.lattice.VortexLattice and benchmarks/RESULTS.md for its cost/accuracy).
+            solver.fluid.lattice.VortexLattice and studies/time-stepping/README.md for its cost/accuracy).
         fluid_update: what the quasi-Newton iterations of one step recompute: ``"per_step"``
             (wake velocity and body influence at the step's predictor, the default),
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact

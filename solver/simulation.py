@@ -106,7 +106,7 @@ class _Run:
 
             # the skewed IC ramps U from 0; the others start impulsively (U0 = U at the 1st step)
             # case.fluid_update / wake_coarsening: what each quasi-Newton iteration recomputes
-            # and how finely the far wake is summed (costs and accuracy: benchmarks/RESULTS.md)
+            # and how finely the far wake is summed (costs and accuracy: studies/time-stepping/README.md)
             fluid = VortexLattice.from_case(case, U0=0.0 if case.ic == "skewed" else None)
         from .stepper import Integrator
 

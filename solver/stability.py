@@ -18,7 +18,7 @@ linear state x is
 An eigenvalue mu of Phi is a mode exp(s t) of the discrete linear dynamics, s = log(mu) / dt:
 growth rate Re s = log|mu| / dt, angular frequency |arg mu| / dt. Because the map IS the time
 stepper's (same discretization, same dt), a sigma = 1e-5 time-domain run grows at exactly the
-leading rate once the other modes have decayed (tests/test_stability.py; benchmarks/STABILITY.md).
+leading rate once the other modes have decayed (tests/test_stability.py; studies/stability-engine-validation/README.md).
 
 The lumped far ring: its length grows with t (it reaches back to the starting vortex), so its
 strength, a running length-weighted mean of the rows that leave the explicit wake, changes by
@@ -95,7 +95,7 @@ K_FAR = 8
 NCV_FAR = 64
 #: search the spanwise-symmetric and -antisymmetric modes apart (LinearStep.fold): the lattice and
 #: both BCs are symmetric under alpha2 -> -alpha2, so the map is block diagonal in the two
-#: parities; each block has half the dimension and half the modes (benchmarks/STABILITY.md)
+#: parities; each block has half the dimension and half the modes (studies/stability-engine-validation/README.md)
 SPLIT_PARITY = True
 #: ARPACK tolerance of the far disk (|d mu| <= tol |mu - sigma|: ~3e-5 in s); only its modes
 #: outside the strip's disks (computed at 1e-7) enter the table
@@ -672,7 +672,7 @@ class LinearStep(_MapState):
         strengths, then z . f with f the nodal z load per unit amplitude (the membrane rows
         read m z'' + K z = f; f = Pa gdot + Pc Dc Gamma). Returned as (Qa, Qc): the part of the
         unsteady and spanwise pressure terms (d Gamma/dt on the ring, Pa) and the part of the
-        chordwise convective term (on the bound vortex, Pc). benchmarks/ring_load.py."""
+        chordwise convective term (on the bound vortex, Pc). studies/panel-schemes/ring_load.py."""
         if self.fluid is None:
             raise ValueError("no flow in vacuo (fluid='none')")
         sig = np.exp(complex(s) * self.dt)

@@ -35,10 +35,10 @@ deflection, so that tiny linear-regime perturbations (sigma = 1e-5) are resolved
 large ones; or a quasi-Newton update below :data:`STAGNATION` (the round-off floor). The default
 tol = 1e-4 keeps the iteration error three orders below the time-discretization error (measured:
 max|z|(t) changes by < 1e-5 relative against tol = 1e-8 at 10 x 10, by 3.8e-6 against 1e-6 at
-20 x 40, by ~1e-2 when dt is halved). Where the iterations go (benchmarks/iteration_history.py):
+20 x 40, by ~1e-2 when dt is halved). Where the iterations go (studies/time-stepping/iteration_history.py):
 the predictor's scaled residual is ~1e7 (the quadratic extrapolation's error times the mass
 matrix over dt^2) and each iteration reduces it ~40-fold, so tol = 1e-6 takes ~5 iterations a
-step and 1e-4 ~4 (benchmarks/RESULTS.md, "Sixth sitting").
+step and 1e-4 ~4 (studies/time-stepping/README.md, "What sets the iteration count").
 """
 
 from __future__ import annotations
@@ -64,19 +64,19 @@ REFACTOR_ITERS = 6
 #: ... and more than this above the iterations of the step that built the factor: where even a
 #: fresh factor needs many iterations (the strongly nonlinear start-up, where a fresh analytic
 #: Jacobian contracts the residual ~30x an iteration and even a finite-difference one at the
-#: predictor only 50-300x), a new one buys nothing (benchmarks/RESULTS.md, "Tenth sitting")
+#: predictor only 50-300x), a new one buys nothing (studies/time-stepping/README.md, "When to refactor")
 REFACTOR_EXCESS = 0
 #: a change of the free-stream speed U (relative) since the factorization that triggers a
 #: refactorization (the skewed start's ramp U(1 - exp(-(t/eta)^3))). 1e-3 up to solver 0.5,
 #: which refactored at each of the ramp's steps; with 0.1 the iteration-count rules decide after
-#: the ramp's first steps (benchmarks/RESULTS.md, "Tenth sitting"; never refactoring for U
+#: the ramp's first steps (studies/time-stepping/README.md, "When to refactor"; never refactoring for U
 #: leaves 24-33-iteration steps in the ramp)
 U_REFACTOR = 0.1
 #: below this deflection the fluid Jacobian is the exact flat-state one
 JAC_FLAT_BELOW = 1e-3
 #: precision of the dense LU of the initial quasi-Newton Jacobian. That Jacobian is approximate
 #: anyway (flat-state or frozen-geometry fluid part), so single precision (relative error ~1e-7 x
-#: its condition number) costs no iterations (benchmarks/RESULTS.md) and halves the time of the
+#: its condition number) costs no iterations (studies/time-stepping/README.md) and halves the time of the
 #: two LU solves per iteration and of the factorization; the residual stays double precision.
 JACOBIAN_DTYPE = np.float32
 #: Richardson sweeps with which a step that does not refactor puts the membrane's elastic
@@ -85,7 +85,7 @@ JACOBIAN_DTYPE = np.float32
 #: ||J0^-1 J_fd - I||_2 = 0.092 five steps after a factorization, 0.018 with the current
 #: stiffness, 0.003 for a fresh factorization). One sweep costs one LU solve per application
 #: of H0; with it the up-down case takes 4.0 instead of 5.0 iterations a step at t = 40 and a
-#: third of the refactorizations for t <= 20 (benchmarks/RESULTS.md)
+#: third of the refactorizations for t <= 20 (studies/time-stepping/README.md)
 ELASTIC_REFRESH = 1
 #: ... applied only when the previous step took at least this many iterations: a settled run
 #: (1-2 iterations a step) gains nothing from it and would pay one LU solve per iteration
@@ -350,7 +350,7 @@ class Integrator:
         steps after the prescribed start, across whose kink a high order would extrapolate: the
         order-2 polynomial through the last three, the default order). Each order above 2
         lowers the guess's residual (at 20 x 40 order 4 takes 10-20 % fewer iterations a step
-        than 2: benchmarks/RESULTS.md, "Eighth sitting"), but with the per-step flow frozen at
+        than 2: studies/time-stepping/README.md, "The predictor"), but with the per-step flow frozen at
         the guess, orders 3 and 4 make light membranes unstable (Case.predictor_order)."""
         k = self.case.predictor_order + 1
         ts = self.ts

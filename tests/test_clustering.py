@@ -1,7 +1,7 @@
 """Chordwise node clustering (``Case.chord_clustering``, solver.grid): the same model on nodes
 clustered toward the leading and trailing edges.
 
-Where the tolerances come from (measured with this code, benchmarks/clustering.py and the
+Where the tolerances come from (measured with this code, studies/chord-clustering/clustering.py and the
 numbers printed by ``pytest -s``):
 * interpolation exactness and the adjoint load transfer: round-off, 1e-13 relative as for the
   uniform nodes (tests/test_vortex_lattice.py);
@@ -9,7 +9,7 @@ numbers printed by ``pytest -s``):
   max 9e-11 of the largest force term with round-off; allowed 1e-8;
 * in-vacuo frequencies: second-order convergence, orders 1.9-2.1 measured on the uniform
   lattice (band 1.8-2.2), and the same chordwise limit with clustering (measured below);
-* thresholds: values of benchmarks/clustering.jsonl (regression 2e-4, as the uniform values in
+* thresholds: values of studies/chord-clustering/clustering.jsonl (regression 2e-4, as the uniform values in
   tests/test_coupled.py).
 """
 
@@ -156,7 +156,7 @@ def test_assembled_map_equals_the_actual_step_on_clustered_nodes(bc):
 
 
 def test_clustering_brings_the_coarse_threshold_to_the_converged_one():
-    # measured (benchmarks/clustering.jsonl), 8 x 16, converged 0.5256 / 0.8417: uniform
+    # measured (studies/chord-clustering/clustering.jsonl), 8 x 16, converged 0.5256 / 0.8417: uniform
     # 0.53911 (+2.57 %) / 0.84834 (+0.79 %); c = 0.5: 0.52840 (+0.53 %) / 0.83896 (-0.33 %)
     got = {
         bc: divergence_threshold(Case(bc=bc, R1=1.0, T0=0.5, n_chord=8, n_span=16, chord_clustering=0.5))[0]

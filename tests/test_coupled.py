@@ -132,7 +132,7 @@ def test_steady_symmetric_single_hump_ffff():
     # this T0 too close to its threshold at coarser resolution). The default split_te swings
     # up-down from this start at every resolution tried, to a periodic state, although its own
     # (more accurate) hump is a stable state: an open disagreement with the paper
-    # (docs/fidelity.md, "The bound vortex where it is"; benchmarks/fig2_schemes.py)
+    # (docs/fidelity.md, "The bound vortex where it is"; studies/fig2-two-attractors/fig2_schemes.py)
     c = Case(
         bc="FFFF",
         R1=10**-0.5,
@@ -250,7 +250,7 @@ def test_threshold_converges_under_refinement(scheme, max_err, side):
 @pytest.mark.slow
 def test_default_lattice_threshold_converges_from_above_within_a_few_tenths_of_a_percent():
     # the default lattice (split_te, chordwise clustering 0.5), n x 2n panels, n = 12, 16, 20:
-    # measured 0.527184, 0.526569, 0.526243 (benchmarks/clustering.jsonl; 28 x 56: 0.525929),
+    # measured 0.527184, 0.526569, 0.526243 (studies/chord-clustering/clustering.jsonl; 28 x 56: 0.525929),
     # +0.30 %, +0.18 %, +0.12 % off the converged 0.5256; self-convergence order 1.5 (16/20/28:
     # 1.6); uniform nodes +1.35 %, +0.81 %, +0.53 %; full cosine -0.26 %, -0.11 %, -0.06 % from
     # below, so that the converged value lies between c = 1's 0.52550 and c = 0.5's 0.52593 at 28

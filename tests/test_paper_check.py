@@ -494,7 +494,7 @@ def test_paper_check_config_covers_the_paper_and_states_its_cost():
     assert {int(c["figure"]) for c, _ in claims} >= set(range(2, 17)) | {19, 20}
     for case in sw.runs.values():  # the paper's resolution
         assert (case.n_chord, case.n_span, case.dt, case.R3) == (20, 40, 0.05, 1.0)
-        assert case.asymmetry_seed == 0.0  # benchmarks/SEED.md: no seed
+        assert case.asymmetry_seed == 0.0  # studies/fig2-two-attractors/README.md: no seed
     for _, k in claims:  # small-amplitude claims from the appendix's start
         if k["stop"] == "growth_measured":
             assert k["ic"] == "symmetric" and k["sigma"] == 1e-5

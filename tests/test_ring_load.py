@@ -3,7 +3,7 @@
 The potential jump of a vortex-ring lattice is the ring strength Gamma_i on ring i, which spans
 from its bound vortex (x_i + h_i/4) to the next one; so d Gamma_i/dt acts on the ring's area, not
 on panel i's. "split_te" used the panel's: on clustered nodes an O(h) error of the unsteady
-aerodynamic force (benchmarks/ring_load.py, docs/fidelity.md "The unsteady load on the ring's
+aerodynamic force (studies/panel-schemes/ring_load.py, docs/fidelity.md "The unsteady load on the ring's
 area"). Every number below is measured there.
 """
 
@@ -52,7 +52,7 @@ def _unsteady_force(n, scheme, s=0.5, c=0.5, ns=16):
 
 def test_the_unsteady_force_loses_its_first_order_error_on_clustered_nodes():
     """Generalized force of phi = sin(pi (a1 + 1)/2) cos(pi a2/2) at exp(0.5 t), half-cosine
-    nodes (c = 0.5, the default), n x 16 panels. Measured (benchmarks/ring_load.jsonl):
+    nodes (c = 0.5, the default), n x 16 panels. Measured (studies/panel-schemes/ring_load.jsonl):
     unsteady part Qa, split_te -0.132515, -0.137579, -0.140020 at n = 16, 32, 64 (observed
     order 1.05: first order), split_ring -0.141315, -0.141949, -0.142199 (n = 128: -0.142274);
     the two differ by 8.80e-3, 4.37e-3, 2.18e-3 (halving with h: the first-order term). The

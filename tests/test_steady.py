@@ -52,7 +52,7 @@ def test_newton_rejects_in_vacuo_and_a_wrong_shape():
 def test_split_te_hump_converges_at_second_order_to_the_common_limit():
     # split_te's steady hump under refinement, each lattice started from the previous solution
     # (8 x 8 from a cosine). Measured z_center 0.38033, 0.37393, 0.36723, 0.36298 at n = 8, 10,
-    # 14, 20 (and 0.36073 at 28: order 1.66 from 14/20/28, limit 0.3577, benchmarks/steady_hump.py)
+    # 14, 20 (and 0.36073 at 28: order 1.66 from 14/20/28, limit 0.3577, studies/fig2-two-attractors/steady_hump.py)
     # -- the limit both older schemes tended to from opposite sides at first order (docs/fidelity.md,
     # "The bound vortex where it is"); before the bound vortex's line, normal and velocity were
     # taken at it, 0.3963, 0.3838, 0.3756 at 14, 20, 28 (order ~1, +7.3 % at 20).

@@ -360,7 +360,7 @@ def test_the_default_predictor_keeps_a_light_membrane_stable_on_its_hump():
     fluid_update "iterate": 9.6e-6, 3.4e-6); with order 4 and the per-step flow it grows at
     ~1.5 a time unit to 3.6e-3 at t = 6.2, where the iteration fails and a dt halving brings it
     back (at tol 1e-6 the same, again and again). The hump's own antisymmetric modes decay
-    (rate -0.025 at 14 x 14, benchmarks/hump_stability.py)."""
+    (rate -0.025 at 14 x 14, studies/fig2-two-attractors/hump_stability.py)."""
     from solver.membrane import Membrane
     from solver.steady import integrator_at_rest, steady_state
 

@@ -190,7 +190,7 @@ def test_a_tensionless_membrane_in_flow_is_ill_posed_and_bending_bounds_it():
     cell compressed chordwise), the fluid's static suction alone drives a divergence whose
     growth rate rises without bound under refinement, the grid's shortest wave the fastest
     (the flat-state linear engine; FFFF, R1 = 1, T0s = 10^-0.75, 8 spanwise panels; measured
-    by benchmarks/tensionless.py: 2.64, 5.09, 8.80, 14.6 at 8, 16, 32, 64 chordwise panels).
+    by studies/compression-and-wrinkling/tensionless.py: 2.64, 5.09, 8.80, 14.6 at 8, 16, 32, 64 chordwise panels).
     A bending rigidity bounds it (D = 1e-3: 2.21, 2.30, 2.25, 2.27), and with the tension kept
     (T0c = T0s) the rate converges (1.60, 1.96, 1.95, 1.93)."""
     from solver.stability import modes

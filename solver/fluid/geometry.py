@@ -225,14 +225,14 @@ class Stencil:
     T0 = 10^-0.5) then grows a node-to-node sawtooth in the last two rows, the trailing-edge cell
     is compressed chordwise and the run blows up at t = 3.3-3.7; with the quadratic panel
     (weights -0.094, 0.4375, 0.656) both compute through the start-up transient. Thresholds at
-    20 x 40 stay within 1.3 % (FFFF) and 2.6 % (FRFR) of the converged ones (benchmarks/FIDELITY.md).
+    20 x 40 stay within 1.3 % (FFFF) and 2.6 % (FRFR) of the converged ones (studies/panel-schemes/README.md).
 
     ``"bound_cubic"``: as "cubic", but each panel's force acts on its bound vortex (1/4 line)
     and goes to the nodes through the transpose of the linear interpolation that places that
     segment (3/4 leading, 1/4 trailing row). Its divergence threshold is the most accurate
     (within 0.4 % at 20 x 40 for every bc and chi), but in the time domain it has a spurious
     short-wave flutter above T0* (FFFF, R1 = 1, 1.25 T0* grows at 8 x 8 and 16 x 16): for the
-    linear threshold only. benchmarks/FIDELITY.md has the measured effect of each part.
+    linear threshold only. studies/panel-schemes/README.md has the measured effect of each part.
 
     ``"split_te"`` (the Case default of solver 0.2-0.6): as "cubic_te", with the wake's first
     line on the trailing edge (not a quarter panel behind it: ``wake_offset``), and the

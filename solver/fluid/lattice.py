@@ -53,7 +53,7 @@ dense solve (N = nc ns); with ``update="per_step"`` the two kernels run once per
 solve reuses a carried LU. ``timings`` accumulates the wall time of each phase. Measured at
 20 x 40 panels (one core, Case defaults, saturated wake, 5 evaluates per step): wake 12 ms and
 body influence 11 ms per step, solves and contractions 3.5 ms per evaluate
-(benchmarks/RESULTS.md). Run with OPENBLAS_NUM_THREADS=1 when processes share the cores: OpenBLAS's
+(benchmarks/README.md). Run with OPENBLAS_NUM_THREADS=1 when processes share the cores: OpenBLAS's
 spinning threads made the 800 x 800 LU 10-20 times slower on a loaded machine.
 """
 
@@ -87,7 +87,7 @@ REFINE_TOL = 1e-13
 #: a carried LU that needs more refinement sweeps than this is refactored at the next evaluate
 STALE_SWEEPS = 4
 #: precision of the influence-matrix LU carried across evaluates and steps (``_strengths``):
-#: single, refined in double to REFINE_TOL (benchmarks/RESULTS.md, "Fourth sitting": whole runs
+#: single, refined in double to REFINE_TOL (studies/time-stepping/README.md, "The flow": whole runs
 #: to t = 50 side by side 0.95x and 0.94x per step, the same iterations and refactorizations)
 REUSE_LU_DTYPE = np.float32
 
@@ -96,7 +96,7 @@ REUSE_LU_DTYPE = np.float32
 #: evaluates of the step need one sweep each. An LU carried from earlier steps of a moving
 #: membrane needs ~6 sweeps there and 2-4 at every later evaluate: fewer flops, but ~3x the
 #: memory traffic, which is what a step is bound by when two runs share the memory bus
-#: (benchmarks/RESULTS.md). At a fixed geometry (the stability engine's flat state) the carried
+#: (studies/time-stepping/README.md). At a fixed geometry (the stability engine's flat state) the carried
 #: LU is exact and is kept.
 FIRST_SWEEPS = 2
 
@@ -176,7 +176,7 @@ class VortexLattice:
         the length-weighted mean strength (the trailing vorticity integrated over the block
         is conserved, like the lumped far ring; the shed vorticity inside a block moves to its
         ends). The lumped far ring is kept as it is. 0 (default) = off, exact. See
-        benchmarks/RESULTS.md for the measured accuracy/cost trade-off.
+        studies/time-stepping/README.md for the measured accuracy/cost trade-off.
     update: what is recomputed at the later evaluates of one step (same (t, U) on the same
         committed state; the stepper's first evaluate of a step is at its predictor positions):
         ``"iterate"`` (default): everything, evaluate is a pure function of its arguments (the

@@ -35,19 +35,19 @@ COST = {
     # time on this project's 2-core machine, i.e. as ``snakemake --cores 2`` runs them (the
     # memory bus shared: an iteration costs ~3x its single-process time), on the default
     # split_te (solver 0.2): ``python benchmarks/real_runs.py --fit split_te_default
-    # cubic_te_same_sitting`` over the time windows of the six runs of benchmarks/RESULTS.md
-    # ("Third sitting", 20 x 40 to t = 200): 19.8 ms per step, 20.4 ms per iteration, 0.34 s per
+    # cubic_te_same_sitting`` over the time windows of the six runs of benchmarks/real_runs.jsonl
+    # (solver 0.2, 20 x 40 to t = 200): 19.8 ms per step, 20.4 ms per iteration, 0.34 s per
     # refactorization, window means within -10 % .. +12 %; whole split_te runs predicted at
     # 0.83 .. 1.10 of their wall time (cubic_te runs, which iterate less: 1.18, 1.42). (The
-    # solver-0.1 fit on cubic_te runs of another sitting: 2.49e-9, 2.19e-8, 5.89e-10; the
+    # solver-0.1 fit on cubic_te runs of another session: 2.49e-9, 2.19e-8, 5.89e-10; the
     # synthetic-step fit of benchmarks/fit_cost.py, one process alone: 3.79e-9, 8.0e-9, 0.99e-3.)
     # seconds_per_point2 rescaled after the influence matrix's normal projection became a numba
-    # kernel (benchmarks/RESULTS.md, "Fourth sitting"; 2.62e-8 before): the four split_te runs
+    # kernel (studies/time-stepping/README.md, "The flow"; 2.62e-8 before): the four split_te runs
     # of label normal_component (20 x 40 to t = 200, two at a time) predicted at 0.94 .. 1.06
     # (the full refit of the three per-step terms on these four runs alone is ill-conditioned:
     # their iteration counts hardly differ). Both rescaled by 0.898 on solver 0.4 (tol 1e-4 by
     # default): eight whole runs to t = 200 at 20 x 40, the four cases at tol 1e-4 and 1e-6 side by
-    # side (benchmarks/RESULTS.md, "Sixth sitting"), predicted at 0.92 .. 1.18 of their wall time
+    # side (studies/time-stepping/README.md, "What sets the iteration count"), predicted at 0.92 .. 1.18 of their wall time
     # (1.01 .. 1.29 before the rescale, with the tolerance term below).
     "seconds_per_interaction": 3.00e-9,
     "seconds_per_point2": 1.93e-8,
@@ -57,14 +57,14 @@ COST = {
     # real runs to t = 200 of solver 0.4 (order 2): 4.08-4.71 (mean 4.41; at tol 1e-6 4.94-5.34,
     # the solver-0.2 fit's 5.16); 4.07 + 2 x iterations_per_order, the value of solver 0.5-0.7
     # (order 4: the four cases to t = 100 side by side, order 2 -> 4: 4.28 -> 3.42,
-    # 4.35 -> 3.69, ...: RESULTS.md, "Eighth sitting") referred back to order 2
+    # 4.35 -> 3.69, ...: studies/time-stepping/README.md, "The predictor") referred back to order 2
     "iterations_per_step": 4.41,
     # ... more for each decade of a tighter tol than the default 1e-4 (see iterations_per_step):
     # the four runs' (iterations at 1e-6 - at 1e-4) / 2 = 0.43, 0.46, 0.31, 0.20
     "iterations_per_decade": 0.35,
     # ... fewer for each order of Case.predictor_order above the default (more below it), up to
     # order 6: the up-down case at 20 x 40, t <= 15, orders 2 / 4 / 6: 4.70 / 4.32 / 4.02
-    # iterations a step (benchmarks/RESULTS.md, "Eighth sitting")
+    # iterations a step (studies/time-stepping/README.md, "The predictor")
     "iterations_per_order": 0.17,
     # Jacobian refactorizations of a run (dense LU of ~3 x points DOFs plus the fluid part,
     # ~ points^3): 20-40 in the start-up of a skewed run at 20 x 40 (most for t <= 5), then
@@ -72,7 +72,7 @@ COST = {
     # ~0.005 with cubic_te, 0.01-0.1 per step with split_te in unsteady states after t = 5; the
     # four split_te runs: 34-328 in all, mean 162); 0.34 s each at 20 x 40 with two runs on the
     # machine up to solver 0.5 (5.32e-10 s x points^3); solver 0.6's assembly takes 0.52 of that
-    # (side-by-side fits of the tenth sitting, benchmarks/RESULTS.md: 343 -> 177 ms)
+    # (side-by-side fits of solver 0.5 and 0.6, benchmarks/README.md: 343 -> 177 ms)
     "refactorizations": 30,
     "refactorizations_per_step": 0.033,
     "seconds_per_point3": 2.77e-10,
@@ -87,7 +87,7 @@ COST = {
     # memory request: base + per-run arrays (see estimate_mem_mb)
     "mem_mb_base": 1000,
     # linear stability engine (solver.stability, one point of an eigen scene): seconds per point
-    # at 20 x 40 panels (benchmarks/STABILITY.md: 1.6-20 s, crowded heavy-membrane spectra up to
+    # at 20 x 40 panels (studies/stability-engine-validation/README.md: 1.6-20 s, crowded heavy-membrane spectra up to
     # ~60 s), scaled by (panels / 800)^1.5 (the dense reduced solves and the wake matrix)
     "eigen_seconds_per_point": 20.0,
 }
@@ -135,9 +135,9 @@ def iterations_per_step(case: Case, cost: dict | None = None) -> float:
     tolerance (:data:`DEFAULT_TOL`) and predictor order (:data:`DEFAULT_ORDER`), plus
     ``iterations_per_decade`` for each decade the case's tol is tighter, minus as much for each
     looser one (the predictor's residual is a fixed multiple of the tolerance scale and each
-    iteration reduces it by a roughly fixed factor; benchmarks/RESULTS.md, "Sixth sitting"), plus
+    iteration reduces it by a roughly fixed factor; studies/time-stepping/README.md, "What sets the iteration count"), plus
     ``iterations_per_order`` for each predictor order below the default, minus as much for each
-    above it up to 6 ("Eighth sitting"); at least one."""
+    above it up to 6 ("The predictor"); at least one."""
     c = {**COST, **(cost or {})}
     extra = c["iterations_per_decade"] * math.log10(DEFAULT_TOL / case.tol)
     extra += c["iterations_per_order"] * (DEFAULT_ORDER - min(case.predictor_order, 6))
