@@ -71,19 +71,19 @@ napoleon_custom_sections = [
 ]
 
 
-# Plain-text docstrings of modules whose markup is not RST yet: |x| (absolute values) would be
-# substitution references and p_+ a link target. Escaped here, outside inline literals, instead
-# of in the files: solver.stability (|mu|, |x|, |z|, |mu - sigma|, p_+ / p_-) and solver.steady
-# (|update|).
-PLAIN_TEXT_MODULES = ("solver.stability", "solver.steady")
-
-
+# Plain-text docstrings: |x| (absolute values, as in solver.stability's |mu|, solver.steady's
+# |update| or Case's max |z|) would be substitution references and p_+ a link target. Escaped
+# here, outside inline literals and tables, for every module of the package instead of in the
+# files.
 def _escape_plain_text(app, what, name, obj, options, lines):
     import re
 
-    if not any(name == m or name.startswith(m + ".") for m in PLAIN_TEXT_MODULES):
+    if not name.startswith("solver"):
         return
     for k, line in enumerate(lines):
+        s = line.strip()
+        if (s.startswith("|") and s.endswith("|") and s.count("|") > 2) or s.startswith(("+-", "+=")):
+            continue  # a row of an RST table
         parts = re.split(r"(``.*?``|`[^`]*`)", line)
         for n in range(0, len(parts), 2):
             parts[n] = re.sub(r"(?<=\w)_(?=[+-])", r"\\_", parts[n].replace("|", r"\|"))
