@@ -43,17 +43,17 @@ FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
-#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/fidelity.md),
-#: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/fidelity.md),
+#: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/changelog.md),
+#: 3 = chord_clustering 0.5, half-cosine chordwise nodes (solver 0.3, docs/changelog.md),
 #: 4 = tol 1e-4 instead of 1e-6 (solver 0.4, docs/accuracy-cost.md), 5 = predictor_order 4
 #: instead of 2 (solver 0.5, studies/time-stepping/README.md "The predictor"), 6 = the refactorization
 #: rules of solver 0.6 (a U change of 10 %, not 0.1 %; no refactorization where the factor's own
 #: step needed as many iterations) and its single-precision Jacobian assembled in another order
 #: (answers move within the iteration tolerance; studies/time-stepping/README.md "When to refactor"), 7 =
 #: panel_scheme "split_ring" (solver 0.7: the unsteady load on the rings' areas,
-#: docs/fidelity.md "The unsteady load on the ring's area"), 8 = predictor_order 2 again
+#: docs/model/numerics.md "Panel schemes"), 8 = predictor_order 2 again
 #: (solver 0.8: with the per-step flow frozen at the predictor, orders 3 and 4 make light
-#: membranes numerically unstable at large deflection; docs/fidelity.md "The predictor")
+#: membranes numerically unstable at large deflection; docs/findings/predictor-instability.md)
 DEFAULTS_REVISION = 8
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
 #: on it gains no iterations (studies/time-stepping/README.md, "The predictor")
@@ -79,13 +79,13 @@ class Case:
         bending: bending rigidity D / (rho_f U^2 L^3) >= 0 (default 0: the paper's bending-free
             membrane). A regularization study of the model, not in the paper: linear Kirchhoff
             bending of the deflection z (small slopes), hinged at the fixed edges
-            (:class:`solver.membrane.Membrane`, docs/fidelity.md).
+            (:class:`solver.membrane.Membrane`, docs/findings/trailing-edge-mode.md).
         wrinkling: ``"none"`` (default: the paper's law, also under compression, where the
             bending-free membrane is ill-posed) or ``"tension_field"`` (compressive principal
             stresses relaxed at each quadrature point, tension-field theory: the membrane
             wrinkles below the grid scale instead of buckling at it; identical while it is in
             tension. An extension of the model, not in the paper: solver.membrane,
-            docs/fidelity.md "Tension-field wrinkling").
+            docs/findings/compression-and-wrinkling.md).
         T0 or (T0c, T0s): pretension(s), > 0.
         nu: Poisson ratio in [0, 0.5].  chi: aspect ratio W/(2L), > 0.
         asymmetry_seed: amplitude (half-chords) of a fixed smooth perturbation added to the
@@ -116,7 +116,7 @@ class Case:
             ``"wake_per_step"`` (wake velocity only) or ``"iterate"`` (everything: the exact
             implicit scheme); see solver.fluid.lattice.VortexLattice(update=...).
         panel_scheme: how the vortex lattice sees the membrane nodes
-            (:class:`solver.fluid.geometry.Stencil`; docs/fidelity.md): ``"split_ring"``
+            (:class:`solver.fluid.geometry.Stencil`; docs/model/numerics.md): ``"split_ring"``
             (default since solver 0.7: as "split_te", with the unsteady and spanwise parts of the
             pressure weighted by the area of the ring they act on, not the panel's: the
             first-order error of the unsteady aerodynamic force on clustered nodes removed,
@@ -136,7 +136,7 @@ class Case:
         chord_clustering: chordwise node spacing of membrane and lattice together, 0 (uniform,
             the default up to solver 0.2) to 1 (full cosine, edge panels ~ pi^2/n^2 instead of
             2/n), a blend between (solver.grid.chord_nodes); default 0.5 (edge panels about
-            half the uniform ones): docs/fidelity.md "Chordwise clustering".
+            half the uniform ones): docs/model/numerics.md "Chordwise clustering".
         pressure: the pressure jump's discrete form (solver.fluid.lattice): ``"bernoulli"``
             (default: the unsteady Bernoulli expression per panel from ring-strength differences,
             Katz & Plotkin) or ``"te_zero"`` (the paper's form: d[p]/dalpha1 integrated from the
@@ -160,7 +160,7 @@ class Case:
             extrapolation amplifies the step-to-step oscillation of the frozen flow by up to
             2^(order+1) - 1 (15, 31 against 7), and light membranes at large deflection go
             numerically unstable: FRFR, R1 = 10^-2 to 10^-1 at 20 x 40, 11-24 rejected steps
-            by t = 40 against none, 1.2-2.5x the time (docs/fidelity.md "The predictor").
+            by t = 40 against none, 1.2-2.5x the time (docs/findings/predictor-instability.md).
         compression_limit, on_compression: the membrane counts as compressed while its smallest
             principal tension (checked at every step) is below -compression_limit x
             max(T0c, T0s); the bending-free membrane is ill-posed there. ``"record"`` (default):
@@ -169,7 +169,7 @@ class Case:
             then fails within :data:`solver.simulation.COMPRESSION_BLAME` time units of a
             compression ends as "compressed" (the failure's reason kept). Transient compression
             of one trailing-edge cell in the paper's skewed start-up is common at 20 x 40 and
-            harmless (docs/fidelity.md). ``"stop"``: the run ends as "compressed" at the first
+            harmless (docs/findings/compression-and-wrinkling.md). ``"stop"``: the run ends as "compressed" at the first
             compressed step.
     Effects:
         fluid, membrane ("dynamic" | "prescribed"), strain, inplane (False freezes x, y).
