@@ -12,7 +12,7 @@ runs, the date and the command. Directives (MyST: ```` ```{paper-check-summary} 
 
 Refresh the snapshot after a pipeline run (here: the default ``snakemake --cores 2``)::
 
-    python docs/_ext/paper_check_table.py results --config config/config.yaml
+    python docs/_ext/paper_check_table.py results --config config/config.yaml [--commit SHA]
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def _num(text: str) -> str:
         return text or ""
     if not math.isfinite(x):
         return ""
-    if x > 0:
+    if x > 0 and not float(x).is_integer():
         k = math.log10(x)
         if abs(k * 8 - round(k * 8)) < 1e-9 and abs(k) > 1e-12:  # 10^-0.5, 10^-0.375, ...
             return f"10^{round(k, 3):g}"
@@ -75,7 +75,7 @@ def _table(header: list[str], rows: list[list[str]], widths=None):
     table = nodes.table(classes=["paper-check"])
     group = nodes.tgroup(cols=len(header))
     table += group
-    for w in widths or [1] * len(header):
+    for w in widths or [10] * len(header):
         group += nodes.colspec(colwidth=w)
     head = nodes.thead()
     group += head
@@ -114,12 +114,15 @@ def _directives():
             p = nodes.paragraph()
             p += nodes.Text("This page is generated from ")
             p += nodes.literal(text="docs/data/paper_check.csv")
-            p += nodes.Text(
-                f", a snapshot of {meta['source']} of the pipeline run {meta['command']!s} with the config "
-            )
+            p += nodes.Text(", a snapshot of ")
+            p += nodes.literal(text=meta["source"])
+            p += nodes.Text(" of the pipeline run ")
+            p += nodes.literal(text=meta["command"])
+            p += nodes.Text(" with the config ")
             p += nodes.literal(text=meta["config"])
+            where = f" at commit {meta['commit']}" if meta.get("commit") else ""
             p += nodes.Text(
-                f" (scenes {', '.join(meta['scenes'])}), on solver {meta['solver_version']}, "
+                f" (scene {', '.join(meta['scenes'])}), on solver {meta['solver_version']}{where}, "
                 f"{meta['date']}: {len(rows)} checks of {len({r['claim_id'] for r in rows})} claims "
                 f"at {', '.join(sorted({r['resolution'] for r in rows}))}. Refresh it after a new "
                 "run of that pipeline with "
@@ -147,7 +150,7 @@ def _directives():
                 c = counts([r for r in rows if r["figure"] == fig])
                 body.append([fig, *(str(c[v]) for v in VERDICTS), str(sum(c.values()))])
             body.append(["all", *(str(total[v]) for v in VERDICTS), str(len(rows))])
-            out.append(_table(["figure", *VERDICTS, "checks"], body))
+            out.append(_table(["figure", *VERDICTS, "checks"], body, [10, 10, 10, 14, 10]))
             return out
 
     class Claims(_Base):
@@ -164,7 +167,7 @@ def _directives():
                     f"R1 = {_num(r['R1'])}, T0 = {T0}, {r['ic']}"
                 )
                 body.append([r["claim_id"], f"{r['figure']} {r['panel']}".strip(), r["quote"], case])
-            return [_table(["claim", "figure", "the paper says", "case"], body, [2, 1, 5, 3])]
+            return [_table(["claim", "figure", "the paper says", "case"], body, [16, 12, 44, 28])]
 
     class Table(_Base):
         def run(self):
@@ -184,7 +187,7 @@ def _directives():
                 _table(
                     ["claim", "quantity", "expected", "measured", "verdict", "status"],
                     body,
-                    [3, 2, 3, 3, 2, 2],
+                    [18, 12, 24, 22, 12, 12],
                 )
             ]
 
@@ -205,7 +208,7 @@ def setup(app):
 # ----- refreshing the snapshot -------------------------------------------------------------------
 
 
-def refresh(results: Path, config: str, command: str) -> dict:
+def refresh(results: Path, config: str, command: str, commit: str = "") -> dict:
     """Copy ``results/tables/paper_check.csv`` to docs/data/ and write its provenance."""
     table = results / "tables" / "paper_check.csv"
     rows = read_rows(table)
@@ -227,6 +230,7 @@ def refresh(results: Path, config: str, command: str) -> dict:
         "date": _dt.datetime.fromtimestamp(table.stat().st_mtime, _dt.timezone.utc).strftime("%Y-%m-%d"),
         "source": "results/tables/paper_check.csv",
         "command": command,
+        "commit": commit,
         "counts": counts(rows),
     }
     META.write_text(json.dumps(meta, indent=2) + "\n")
@@ -237,11 +241,10 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description="Refresh docs/data/paper_check.csv from a pipeline run.")
     ap.add_argument("results", type=Path, help="the pipeline's results folder")
     ap.add_argument("--config", default="config/config.yaml", help="the config that pipeline ran")
-    ap.add_argument(
-        "--command", default="`snakemake --cores 2`", help="how that pipeline was run (for the page)"
-    )
+    ap.add_argument("--command", default="snakemake --cores 2", help="how that pipeline was run")
+    ap.add_argument("--commit", default="", help="the commit it ran (default: not stated)")
     a = ap.parse_args(argv)
-    meta = refresh(a.results, a.config, a.command)
+    meta = refresh(a.results, a.config, a.command, a.commit)
     print(json.dumps(meta, indent=2))
 
 
