@@ -861,9 +861,15 @@ def modes(
     shift: float = SHIFT,
     max_frequency: float = MAX_FREQUENCY,
     flow: LinearStep | None = None,
+    about=None,
 ):
     """The k leading modes of the flat state of ``case`` (one row per real eigenvalue or per
     complex-conjugate pair), as a pandas DataFrame sorted by growth rate (descending).
+
+    ``about``: a deflected steady state (:class:`solver.steady.SteadyState`, or its
+    displacements (nc+1, ns+1, 3)) instead of the flat state: the modes of the stepper's map
+    linearized about it (:func:`solver.deflected.deflected_modes`, matrix free: minutes, not
+    seconds; ``shift``, ``max_frequency`` and ``flow`` do not apply), the same columns.
 
     Columns: growth_rate (1/time), frequency (angular, >= 0), frequency_cycles (cycles per unit
     time, as in the outcome tables), symmetric (spanwise symmetry of the mode shape), real,
@@ -876,6 +882,10 @@ def modes(
     """
     import pandas as pd
 
+    if about is not None:
+        from .deflected import deflected_modes
+
+        return deflected_modes(case, about, k=k)
     _, rows, info = _solve_modes(case, k, shift, max_frequency, flow)
     df = pd.DataFrame([{k_: v for k_, v in r.items() if not k_.startswith("_")} for r in rows[:k]])
     df.attrs.update(info)

@@ -43,6 +43,13 @@ class SteadyState:
     iterations: int
     converged: bool
     history: list = field(default_factory=list)
+    #: rms of the free DOFs' force residual at u (units of force per node, rho_f U^2 L^2)
+    residual: float = float("nan")
+    #: what found it: the name of the guess (:func:`hump_guesses`) or of the supplied start
+    label: str = ""
+    #: linear-solve work: fluid (steady) solves spent, and the method ("fd" or "krylov")
+    n_fluid_solves: int = 0
+    method: str = ""
 
     @property
     def z_center(self) -> float:
@@ -51,19 +58,51 @@ class SteadyState:
         return float(self.u[nc // 2, ns // 2, 2])
 
 
+#: free DOFs up to which ``method="auto"`` builds the fluid Jacobian by forward differences
+FD_MAX_DOFS = 600
+#: GMRES of the Newton-Krylov method: relative tolerance of each linear solve (the forcing
+#: term: the Jacobian-vector products by forward differences carry the lattice solve's
+#: REFINE_TOL / FD_STEP ~ 1e-6 relative noise, so a tighter one stalls), the Krylov basis and the
+#: restart cycles per Newton step (at most KRYLOV_RESTART x KRYLOV_MAXITER products)
+KRYLOV_RTOL = 1e-4
+KRYLOV_RESTART = 80
+KRYLOV_MAXITER = 2
+
+
 def steady_state(
-    case: Case, u0, tol: float = 1e-10, max_iter: int = 12, far: float = 1e5, fluid_force=None
+    case: Case,
+    u0,
+    tol: float = 1e-10,
+    max_iter: int = 12,
+    far: float = 1e5,
+    fluid_force=None,
+    method: str = "auto",
+    label: str = "",
 ) -> SteadyState:
     """Newton's method on the steady problem of ``case`` from the displacements ``u0``
     ((nc+1, ns+1, 3); the fixed DOFs are set to 0) until a full Newton step is below tol (max
     |update|), with a backtracking line search on the residual norm for starts far from the
     solution. ``fluid_force(r)`` replaces the lattice's steady load (nodal forces
-    (nc+1, ns+1, 3); for diagnostics)."""
+    (nc+1, ns+1, 3); for diagnostics).
+
+    ``method``: how the Newton step is solved. ``"fd"``: the exact Jacobian, the fluid part by
+    forward differences (one steady solve per free DOF and iteration: quadratic convergence, but
+    ~2300 solves an iteration at 20 x 40). ``"krylov"``: Newton-Krylov, GMRES on the exact
+    Jacobian-vector products (one steady solve each, forward differences) preconditioned by the
+    LU of the exact membrane stiffness plus the lattice's analytic quasi-steady Jacobian
+    (:func:`solver.fluid.jacobians.jacobian` with the dt terms dropped: frozen influence and wake),
+    to the relative tolerance KRYLOV_RTOL per step (Newton then converges at least linearly
+    by ~KRYLOV_RTOL a step). ``"auto"`` (default):
+    "fd" up to FD_MAX_DOFS free DOFs, else "krylov". Both converge to the same state (tests)."""
+    import scipy.sparse.linalg as spla
+
     from .fluid.lattice import VortexLattice
     from .membrane import Membrane
 
     if case.fluid == "none":
         raise ValueError("the steady problem needs the flow (fluid='none' has only the flat state)")
+    if method not in ("auto", "fd", "krylov"):
+        raise ValueError(f"method must be 'auto', 'fd' or 'krylov', not {method!r}")
     mem = Membrane.from_case(case)
     ref = mem.reference()
     u = np.array(u0, dtype=float).reshape(-1).copy()
@@ -71,30 +110,73 @@ def steady_state(
         raise ValueError(f"u0 has {u.size} values, the lattice {ref.size} (shape {ref.shape})")
     free = np.flatnonzero(mem.free_mask(case.bc, case.inplane).reshape(-1))
     u[np.setdiff1d(np.arange(u.size), free)] = 0.0
+    if method == "auto":
+        method = "fd" if free.size <= FD_MAX_DOFS else "krylov"
+    fl = None
     if fluid_force is None:
         fl = VortexLattice.from_case(case)
+    elif method == "krylov":
+        raise ValueError("method='krylov' needs the lattice (no fluid_force)")
+    solves = [0]
 
-        def fluid_force(r):
-            return fl.solve_steady(r, far=far).force
+    def fluid_eval(r):
+        solves[0] += 1
+        return fl.solve_steady(r, far=far)
+
+    def fluid_f(r):
+        if fl is None:
+            solves[0] += 1
+            return fluid_force(r)
+        return fluid_eval(r).force
 
     def position(u):
         return ref + u.reshape(ref.shape)
 
     def residual(u):
         r = position(u)
-        f_fl = fluid_force(r).reshape(-1)[free]
+        f_fl = fluid_f(r).reshape(-1)[free]
         return mem.force(r).reshape(-1)[free] + f_fl, f_fl
 
-    history, converged = [], False
-    g, f_fl = residual(u)
-    for _ in range(max_iter):
+    def fd_step(u, g, f_fl):
         r = position(u)
         J = -mem.stiffness(r)[free][:, free].toarray()  # d f_elastic / du = -K
         for k, d in enumerate(free):
             du = u.copy()
             du[d] += FD_STEP
-            J[:, k] += (fluid_force(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
-        step = np.linalg.solve(J, -g)
+            J[:, k] += (fluid_f(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
+        return np.linalg.solve(J, -g)
+
+    def krylov_step(u, g):
+        import scipy.linalg as sla
+
+        from .fluid.jacobians import jacobian
+
+        r = position(u)
+        ev = fluid_eval(r)
+        # the quasi-steady lattice Jacobian: jacobian()'s dt terms vanish as dt -> infinity
+        Jp = jacobian(fl, r, ev, dt=1e30, U=1.0, dofs=free) - mem.stiffness(r)[free][:, free].toarray()
+        lu = sla.lu_factor(Jp, check_finite=False)
+        M = spla.LinearOperator(Jp.shape, matvec=lambda x: sla.lu_solve(lu, x, check_finite=False))
+
+        def jv(v):
+            nv = np.max(np.abs(v))
+            if nv == 0:
+                return np.zeros_like(v)
+            h = FD_STEP / nv
+            trial = u.copy()
+            trial[free] += h * v
+            return (residual(trial)[0] - g) / h
+
+        A = spla.LinearOperator(Jp.shape, matvec=jv)
+        step, _ = spla.gmres(
+            A, -g, M=M, rtol=KRYLOV_RTOL, atol=0.0, restart=KRYLOV_RESTART, maxiter=KRYLOV_MAXITER
+        )
+        return step
+
+    history, converged = [], False
+    g, f_fl = residual(u)
+    for _ in range(max_iter):
+        step = fd_step(u, g, f_fl) if method == "fd" else krylov_step(u, g)
         small = np.max(np.abs(step)) < tol
         # backtracking: the full step unless it raises the residual (a start far from the
         # solution), at most MAX_HALVINGS halvings (then the smallest step anyway); a step below
@@ -113,8 +195,80 @@ def steady_state(
             converged = bool(small)
             break
     return SteadyState(
-        u=u.reshape(ref.shape), r=position(u), iterations=len(history), converged=converged, history=history
+        u=u.reshape(ref.shape),
+        r=position(u),
+        iterations=len(history),
+        converged=converged,
+        history=history,
+        residual=float(np.linalg.norm(g) / np.sqrt(g.size)),
+        label=label,
+        n_fluid_solves=solves[0],
+        method=method,
     )
+
+
+def hump_guesses(case: Case, amplitude: float = 0.35) -> dict[str, np.ndarray]:
+    """Starts for Newton (displacements (nc+1, ns+1, 3), z only) of the steady humps the paper's
+    membranes settle to: a single chordwise hump cos(pi alpha1 / 2), spanwise symmetric
+    (``hump_up`` / ``hump_down``; FFFF: times cos(pi alpha2 / (2 chi)), FRFR: uniform along the
+    free side edges) and spanwise antisymmetric (``antisym_plus`` / ``antisym_minus``; FFFF:
+    times sin(pi alpha2 / chi), FRFR: times alpha2 / chi), of max |z| = ``amplitude`` (half-chords;
+    fig. 2's hump has z_center ~0.36). +z is the side of the lattice normal (the stores' z)."""
+    from .membrane import Membrane
+
+    mem = Membrane.from_case(case)
+    a1, a2 = np.meshgrid(mem.alpha1, mem.alpha2, indexing="ij")
+    chord = np.cos(np.pi * a1 / 2)
+    if case.bc == "FFFF":
+        sym, anti = np.cos(np.pi * a2 / (2 * case.chi)), np.sin(np.pi * a2 / case.chi)
+    else:
+        sym, anti = np.ones_like(a2), a2 / case.chi
+    out = {}
+    for name, shape in (
+        ("hump_up", sym),
+        ("hump_down", -sym),
+        ("antisym_plus", anti),
+        ("antisym_minus", -anti),
+    ):
+        u = np.zeros((*a1.shape, 3))
+        z = chord * shape
+        u[..., 2] = amplitude * z / np.max(np.abs(z))
+        out[name] = u
+    return out
+
+
+def steady_states(
+    case: Case,
+    guesses: dict | None = None,
+    from_states=(),
+    tol: float = 1e-10,
+    max_iter: int = 16,
+    same: float = 1e-6,
+    flat: float = 1e-6,
+    **kw,
+) -> list[SteadyState]:
+    """The distinct steady deflected states of ``case`` that Newton finds from a set of starts.
+
+    Starts: ``guesses`` (name -> displacements (nc+1, ns+1, 3); default :func:`hump_guesses`)
+    and ``from_states`` (more displacements, e.g. a run's late state r(t) minus the flat
+    pre-strained reference: a sequence of arrays, or of (name, array) pairs). Returns the
+    converged solutions, the flat state (max |u| < ``flat``) excluded, each once (two solutions
+    closer than ``same`` in max |u| are one; the first start that found it names it,
+    ``label``), sorted by z_center (descending). ``kw`` goes to :func:`steady_state`
+    (``method``, ``far``)."""
+    starts = list((hump_guesses(case) if guesses is None else guesses).items())
+    for k, x in enumerate(from_states):
+        name, u0 = x if isinstance(x, tuple) else (f"state_{k}", x)
+        starts.append((name, u0))
+    found: list[SteadyState] = []
+    for name, u0 in starts:
+        st = steady_state(case, u0, tol=tol, max_iter=max_iter, label=name, **kw)
+        if not st.converged or np.max(np.abs(st.u)) < flat:
+            continue
+        if any(np.max(np.abs(st.u - f.u)) < same for f in found):
+            continue
+        found.append(st)
+    return sorted(found, key=lambda st: -st.z_center)
 
 
 def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):

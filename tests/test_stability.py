@@ -378,3 +378,20 @@ def test_split_te_places_both_parts_of_the_pressure_at_second_order():
     damp = [generalized_aero_force(n, 0.23, "split_te").imag for n in ns]
     assert 0.9 < order(old) < 1.3 and order(new) > 1.7 and order(damp) > 1.2
     assert abs(new[2] - old[2]) < 0.04 and abs(new[2] - new[1]) < 0.1 * abs(old[2] - old[1])
+
+
+def test_the_map_about_a_steady_state_at_the_flat_state_is_the_flat_engine():
+    # solver.deflected linearizes the actual step about any steady state, all DOFs (in-plane
+    # too) by a one-sided difference; about the flat state its leading mode must be the flat
+    # engine's (LinearStep, validated against StepMap and sigma = 1e-5 runs). Measured at 6 x 6,
+    # FFFF, R1 = 1, T0 = 10^-0.3: 0.279073 against 0.279076 (1.1e-5 relative: the O(eps)
+    # one-sided difference), both real and spanwise symmetric
+    from solver.deflected import deflected_modes
+
+    c = Case(bc="FFFF", R1=1.0, T0=10**-0.3, n_chord=6, n_span=6)
+    flat = modes(c, k=1).iloc[0]
+    d = deflected_modes(c, np.zeros((7, 7, 3)), k=1, horizon=1.0)
+    about = d.iloc[0]
+    assert about.growth_rate == pytest.approx(flat.growth_rate, rel=1e-4)
+    assert about.real and flat.real and about.symmetric and flat.symmetric
+    assert d.attrs["about"] == "steady" and d.attrs["z_center"] == 0.0

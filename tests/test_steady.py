@@ -77,3 +77,34 @@ def test_split_te_hump_converges_at_second_order_to_the_common_limit():
     print("order (10, 14, 20)", order)
     assert 1.3 < order < 2.5  # measured 1.5 (1.66 from 14, 20, 28)
     assert 0 < zs[-1] / 0.3577 - 1 < 0.02  # measured +1.5 %
+
+
+def test_newton_krylov_finds_the_state_of_the_exact_jacobian_with_fewer_solves():
+    # fig. 2's hump at 6 x 6 from the cosine start: the exact (forward-difference) Jacobian and
+    # Newton-Krylov (GMRES on Jacobian-vector products, the quasi-steady lattice Jacobian as
+    # preconditioner) reach the same state; measured at 8 x 8: 1041 against 65 steady solves,
+    # z_center 0.3849426944 both
+    c = Case(**FIG2, n_chord=6, n_span=6)
+    fd = steady_state(c, _cosine_start(c), method="fd")
+    kr = steady_state(c, _cosine_start(c), method="krylov")
+    assert fd.converged and kr.converged and (fd.method, kr.method) == ("fd", "krylov")
+    assert np.max(np.abs(fd.u - kr.u)) < 1e-9
+    assert kr.residual < 1e-10 and fd.residual < 1e-10
+    assert kr.n_fluid_solves < fd.n_fluid_solves / 4
+
+
+def test_steady_states_are_distinct_and_come_in_up_down_pairs():
+    # the problem is symmetric under z -> -z (flat wake in z = 0): the up and down humps are
+    # mirror images; a start given twice gives one state, named by the first
+    from solver.steady import hump_guesses, steady_states
+
+    c = Case(**FIG2, n_chord=6, n_span=6)
+    g = hump_guesses(c)
+    states = steady_states(
+        c, guesses={"up": g["hump_up"], "down": g["hump_down"]}, from_states=[g["hump_up"]]
+    )
+    assert [s.label for s in states] == ["up", "down"]
+    up, down = states
+    assert up.z_center > 0.3 and down.z_center == pytest.approx(-up.z_center, abs=1e-12)
+    np.testing.assert_allclose(down.u[..., 2], -up.u[..., 2], atol=1e-10)
+    assert all(s.converged and s.residual < 1e-10 for s in states)
