@@ -26,9 +26,11 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/attractors_common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/classify.smk"
 include: "workflow/rules/tabulate.smk"
+include: "workflow/rules/attractors.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/stability.smk"
 
@@ -43,6 +45,8 @@ localrules:
     crossing_table,
     figure,
     movie,
+    attractor_table,
+    attractor_figure,
 
 
 rule all:
@@ -55,3 +59,5 @@ rule all:
         expand("results/tables/{scene}_errors.csv", scene=ACCURACY_SCENES),
         expand("results/tables/crossings/{scene}.csv", scene=EIGEN_MAPS),
         movie_files(),
+        attractor_table_files(),
+        attractor_figure_files(),

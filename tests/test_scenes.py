@@ -412,13 +412,14 @@ def test_scene_spec_is_json_and_has_plot_defaults():
 def test_embedded_configs_expand():
     small = Sweep(load_config(ROOT / "config" / "config.yaml"))
     # paper_check scenes live in config/paper_check.yaml (tests/test_paper_check.py); the
-    # default config has a reduced one, commented out
-    assert {s.kind for s in small.scenes.values()} | {"paper_check"} == set(KINDS)
+    # default config has a reduced one, commented out; attractors scenes in
+    # config/attractors.yaml (tests/test_attractors.py)
+    assert {s.kind for s in small.scenes.values()} | {"paper_check", "attractors"} == set(KINDS)
     assert small.total_cpu_hours() * 60 / 2 < 20  # ~15 min on 2 cores (cost model estimate)
     paper = Sweep(load_config(ROOT / "config" / "paper.yaml"))
     figs = {int(n[3:5]) for n in paper.scenes if n.startswith("fig")}
     assert figs == set(range(2, 21))
-    assert {s.kind for s in paper.scenes.values()} | {"paper_check"} == set(KINDS)
+    assert {s.kind for s in paper.scenes.values()} | {"paper_check", "attractors"} == set(KINDS)
     acc = paper.scenes["accuracy_panels"]
     assert acc.runs[0].case.n_span == 64 and acc.runs[1].case.n_span == 40
     assert paper.scenes["accuracy"].runs[0].case.dt == 0.025

@@ -23,6 +23,7 @@ __all__ = [
     "estimate_runtime_minutes",
     "estimate_mem_mb",
     "estimate_eigen_minutes",
+    "estimate_steady_minutes",
 ]
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
@@ -90,7 +91,16 @@ COST = {
     # at 20 x 40 panels (studies/stability-engine-validation/README.md: 1.6-20 s, crowded heavy-membrane spectra up to
     # ~60 s), scaled by (panels / 800)^1.5 (the dense reduced solves and the wake matrix)
     "eigen_seconds_per_point": 20.0,
+    # steady states (solver.steady.steady_states, one cell of an attractors scene): seconds per
+    # Newton start at 20 x 40 panels, scaled by (panels / 800)^2. Not yet measured: issue 37's
+    # target for Newton-Krylov to a residual <= 1e-10 at 20 x 40 on one core (<= 2 min); the
+    # modes about each state found cost eigen_seconds_per_point
+    "newton_seconds_per_start": 120.0,
 }
+
+#: Newton's own starts per cell: solver.steady.hump_guesses (up and down, spanwise symmetric
+#: and antisymmetric)
+STEADY_GUESSES = 4
 
 
 def wake_rows(length: float, case: Case) -> float:
@@ -205,3 +215,17 @@ def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) 
     c = {**COST, **(cost or {})}
     panels = case.n_chord * case.n_span
     return c["overhead_minutes"] + n_points * c["eigen_seconds_per_point"] * (panels / 800.0) ** 1.5 / 60.0
+
+
+def estimate_steady_minutes(case: Case, n_from: int, cost: dict | None = None) -> float:
+    """Estimated wall minutes of one cell's engine job of an attractors scene (one thread):
+    Newton from the :data:`STEADY_GUESSES` hump guesses and ``n_from`` run states, each
+    ``newton_seconds_per_start`` x (panels / 800)^2, and the leading modes about
+    as many steady states, each ``eigen_seconds_per_point`` x (panels / 800)^1.5 (an upper
+    bound: starts that find the same state or do not converge cost no modes)."""
+    c = {**COST, **(cost or {})}
+    scale = case.n_chord * case.n_span / 800.0
+    starts = STEADY_GUESSES + n_from
+    newton = starts * c["newton_seconds_per_start"] * scale**2
+    modes = starts * c["eigen_seconds_per_point"] * scale**1.5
+    return c["overhead_minutes"] + (newton + modes) / 60.0

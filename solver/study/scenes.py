@@ -46,6 +46,7 @@ from pathlib import Path
 
 from .. import case as _case
 from ..case import Case, _sig
+from . import attractors as _attractors
 from .config_errors import ConfigError
 from .config_errors import close_hint as _close
 from .cost import COST, estimate_eigen_minutes, estimate_mem_mb, estimate_runtime_minutes
@@ -125,11 +126,15 @@ KINDS: dict[str, dict] = {
     # (solver.study.paper_check -> results/tables/paper_check.csv); the figure is the verdict table.
     # Its points carry a ``claim`` each and it takes no axes or variants
     "paper_check": {**_COMMON_PLOT},
+    # a cell's attractors from an ensemble of starts (its ``ensemble:`` and ``variants``) and
+    # Newton's steady states with their stability, grouped by a stated rule
+    # (solver.study.attractors -> results/tables/attractors.csv); one figure per cell
+    "attractors": dict(_attractors.PLOT_OPTIONS),
 }
 
-SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plot")
+SCENE_KEYS = ("kind", "description", "fixed", "points", "variants", "axes", "plot", "ensemble")
 TOP_KEYS = ("defaults", "scenes", "cost", "classify", "simulator", "on_error", "threads_per_run")
-RESERVED_SCENE_NAMES = ("outcomes", "runs", "paper_check")
+RESERVED_SCENE_NAMES = ("outcomes", "runs", "paper_check", "attractors")
 SCENE_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
 
 
@@ -391,7 +396,14 @@ class Scene:
             out["claims"] = self.claims
         if self.eigen:
             out["lines"] = self.lines()
+        if self.kind == "attractors":
+            out["cells"] = self.cells()
         return out
+
+    def cells(self) -> list[dict]:
+        """Attractors scenes: the cells (points x axis values) with their starts
+        (:func:`solver.study.attractors.scene_cells`); other kinds: none."""
+        return _attractors.scene_cells(self) if self.kind == "attractors" else []
 
 
 class Sweep:
@@ -563,6 +575,12 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
     for p in points:
         point_keys += [k for k in p if k not in point_keys]
     variants_raw = sc.get("variants")
+    if kind == "attractors":  # the starts: the ensemble's, then the explicit variants
+        variants_raw = _attractors.ensemble_starts(where, sc.get("ensemble"), variants_raw)
+    elif sc.get("ensemble") is not None:
+        raise ConfigError(
+            f"{where}: 'ensemble' is allowed only in scenes of kind 'attractors' (this scene is {kind!r})"
+        )
     if variants_raw is None:
         variants = [None]
     else:
@@ -738,6 +756,8 @@ def _check_plot(scene: Scene) -> None:
                 f"{where}.times = {tv!r} is invalid: allowed an integer (that many times spread "
                 "over the run) or a list of times >= 0"
             )
+    if scene.kind == "attractors":
+        _attractors.check_scene(scene)
     if scene.kind == "movie":
         for key, lo in (("fps", 1), ("max_frames", 2)):
             v = p[key]

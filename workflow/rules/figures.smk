@@ -7,6 +7,7 @@ rule figure:
         stores=scene_stores,
         checks=paper_check_table_of,
         lines=scene_lines,
+        attractors=attractor_inputs_of,
     output:
         report(
             "results/figures/{scene}.png",

@@ -17,7 +17,7 @@ properties:
     minProperties: 1
     propertyNames:
       pattern: "^[A-Za-z0-9_-]+$"
-      not: {enum: [outcomes, runs, paper_check]}
+      not: {enum: [outcomes, runs, paper_check, attractors]}
     additionalProperties: {$ref: "#/$defs/scene"}
   cost:
     description: Constants of solver.study.cost.estimate_runtime_minutes / estimate_mem_mb.
@@ -34,6 +34,7 @@ properties:
       refactorizations_per_step: {type: number, minimum: 0}
       seconds_per_point3: {type: number, minimum: 0}
       eigen_seconds_per_point: {type: number, minimum: 0}
+      newton_seconds_per_start: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
       min_runtime_minutes: {type: number, minimum: 0}
@@ -152,7 +153,7 @@ $defs:
     properties:
       kind:
         enum: [phase_mosaic, zasymm_mosaic, stability_map, stability_boundary, zcenter_mosaic, detail,
-               ic_comparison, movie, accuracy, paper_check]
+               ic_comparison, movie, accuracy, paper_check, attractors]
       description: {type: string}
       fixed: {$ref: "#/$defs/overrides"}
       points:
@@ -171,6 +172,16 @@ $defs:
       plot:
         description: options of the kind (solver.study.scenes.KINDS)
         type: object
+      ensemble:
+        description: the starts of every cell of an attractors scene (solver.study.attractors)
+        type: object
+        additionalProperties: false
+        properties:
+          ics: {type: array, items: {enum: [skewed, symmetric, flat]}}
+          asymmetry_seeds: {type: array, items: {type: number, exclusiveMinimum: 0}}
+          seed_ics: {type: array, items: {enum: [skewed, symmetric, flat]}}
+          perturbations: {type: integer, minimum: 0}
+          perturbation_amplitude: {type: number, exclusiveMinimum: 0}
     if: {properties: {kind: {const: paper_check}}}
     then:
       description: a paper_check scene lists points with claims, and no axes or variants

@@ -5,6 +5,7 @@ import json
 
 import pandas as pd
 
+from solver.study.attractor_figures import load_inputs
 from solver.study.figures import draw_scene
 from solver.study.stability_scene import load_results
 
@@ -15,5 +16,6 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     stores = {s.rsplit("/", 1)[-1][: -len(".zarr")]: s for s in sm.input.stores}
     checks = pd.read_csv(sm.input.checks[0]) if sm.input.checks else None  # paper_check scenes
     lines = load_results(sm.input.lines) if sm.input.lines else None  # eigen scenes
-    draw_scene(spec, table, stores.get, out=sm.output[0], checks=checks, lines=lines)
+    attractors = load_inputs(sm.input.attractors) if sm.input.attractors else None  # attractors scenes
+    draw_scene(spec, table, stores.get, out=sm.output[0], checks=checks, lines=lines, attractors=attractors)
     print(f"drew {spec['kind']} of {len(spec['runs'])} {'points' if lines else 'runs'}")

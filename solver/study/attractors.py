@@ -1,0 +1,907 @@
+"""Attractors of a cell: what its dynamics settle to, as a set, with the basin fraction of each.
+
+A *cell* is one parameter point (the physics and numerics of a Case without its start). One
+trajectory from one start is a sample of the cell's dynamics, not its verdict (issue 37): a cell
+may have several attractors (e.g. fig. 2's cell, where the steady hump is a stable steady state
+while the run from the symmetric start swings up and down). A scene of kind ``attractors`` runs
+an *ensemble* of starts per cell, classifies every run as any run is classified
+(:func:`solver.study.outcomes.classify`), finds the cell's steady deflected states by Newton's
+method from the hump guesses and from the runs' late states, with the linear stability of each
+(:func:`solver.steady.steady_states`, :func:`solver.stability.modes` ``about=`` the state), and
+groups all of them into attractors by the rule below.
+
+Config (a scene of kind ``attractors``)::
+
+    scenes:
+      fig02_attractors:
+        kind: attractors
+        description: fig. 2's cell, FFFF, R1 = T0 = 10^-0.5
+        fixed: {bc: FFFF, nu: 0.0, chi: 1.0, t_end: 300.0}
+        points:                        # the cells: one point, a list, or
+          - {R1: {log10: -0.5}, T0: {log10: -0.5}}
+        # axes: {T0: {log10: [-0.75, -0.5, -0.3]}}   # ... a line (one axis) in R1 or T0
+        ensemble:                      # the starts of every cell (all optional)
+          ics: [skewed, symmetric]     #   the paper's two starts (default: both)
+          asymmetry_seeds: [1.0e-3]    #   seeded starts: each amplitude with + and - ...
+          seed_ics: [symmetric]        #   ... on each of these ics (default [skewed])
+          perturbations: 2             #   ic flat + perturbation_seed 1 .. n (default 0)
+          perturbation_amplitude: 1.0e-3   # their max |z| (default: Case's, 1e-3)
+        variants: [{ic: symmetric, sigma: 1.0e-2}]   # optional: more starts, appended
+        plot: {z_tol: 0.02, rel_tol: 0.1, freq_rtol: 0.05, newton: true, newton_from: all}
+
+The starts are the scene's ``variants`` (so each is an ordinary run with its own run id,
+simulated and classified by the ordinary rules, fanned out by the SLURM profile; coordinate
+``variant`` in the scene's tables); the cells are the scene's points x axis values, as in any
+scene. Start fields (ic, asymmetry_seed, perturbation_seed, ...) may not also be point or axis
+fields. ``plot`` options (:data:`PLOT_OPTIONS`): the grouping tolerances ``z_tol``, ``rel_tol``,
+``freq_rtol`` (below); ``newton`` (true: the cell's steady states by the engine; false: the
+ensemble only), ``newton_from`` (which runs' late states Newton also starts from: ``all``,
+``steady`` (the runs classified steady) or ``none``: the hump guesses only), ``modes`` (modes
+computed about each steady state), ``engine`` (null: :mod:`solver.steady` and
+:mod:`solver.stability`; or the name of a module with ``steady_states`` and ``modes`` of the
+same signatures: a stand-in for tests), ``along`` (the line's parameter in the scene figure;
+default the one coordinate that varies across the cells), ``max_attractors`` (columns of a
+cell figure), ``title``, ``select``.
+
+Files. Per cell one engine job (rule ``steady_cell``): ``results/attractors/<cell_id>.json``
+(:func:`compute_cell`: the converged steady states with their features, z field and leading
+modes; the cell id hashes the cell's case, its runs and the engine options), so the engine's
+cost is a separate, cached job. Rule ``attractor_table``: ``results/tables/attractors.csv``
+(:func:`attractor_table`, every attractors scene of the config). Rule ``figure``:
+``results/figures/<scene>.png`` (one cell: its figure; a line: the attractors' features against
+the line's parameter with the steady states drawn over them; other lists of cells: the basin
+fractions per cell), rule ``attractor_figure``: ``results/figures/<scene>/<cell_id>.png`` (one
+per cell: per attractor a snapshot and a z_center(t) trace, and the basin fractions as bars;
+:mod:`solver.study.attractor_figures`).
+
+The grouping rule (:func:`same_attractor`, :func:`cell_attractors`). Every start is a *member*
+with the classifier's features of its run: late class ``long_time``, ``sidedness``,
+``symmetry``, ``frequency``, ``z_center_mean``, ``amplitude`` (max |z| over the late window).
+A run that did not finish (status other than ``ok``) or did not settle (``long_time`` growing,
+undetermined or empty) reaches no attractor: it counts in the row ``unresolved``. With
+close(x, y; a, r) meaning |x - y| <= a + r max(|x|, |y|), two members belong to one attractor
+when
+
+1. their ``long_time`` is the same (flat, steady, periodic or nonperiodic); two flat members
+   always do (the flat state is one attractor);
+2. their ``symmetry`` is the same, and, for periodic and nonperiodic members, their
+   ``sidedness`` (for a steady member it is the sign of z_center_mean, compared in 3);
+3. close(z_center_mean; z_tol, rel_tol) and close(amplitude; z_tol, rel_tol);
+4. periodic members: close(frequency; 0, freq_rtol). (A nonperiodic member's frequency is not
+   compared: its peak moves between runs of one chaotic attractor.)
+
+Attractors are the connected components of this relation (single linkage: order-independent;
+with the default tolerances, z_tol = 0.02 half-chords, rel_tol = 0.1, freq_rtol = 0.05, well
+below the differences between the paper's states). Newton's steady states are members too, of
+class steady with the features of the state itself (z_center, max |z|, z_asymm against the
+classifier's symmetric_tol; sidedness from the sign of z_center). They are grouped among
+themselves by the same rule, and two of different linear stability are never one attractor.
+An ensemble attractor of class steady then joins the nearest (in z_center) Newton group that
+the rule accepts and that is not linearly unstable (a run cannot settle on an unstable state);
+one that lies within the tolerances of an unstable state only stays apart and says so in
+``note`` (a slow drift past a saddle can look steady over a late window). A Newton state that no
+run reached is an attractor row with basin fraction 0 when it is stable (an attractor that the
+ensemble missed) and a row of the steady branch when it is unstable (not an attractor: shown for
+the bifurcation picture, stability ``unstable``).
+
+Symmetry partners. The model is symmetric under z -> -z (flat wake, no incidence) and under the
+spanwise mirror alpha2 -> -alpha2. The features cannot tell spanwise mirror images apart (the
+same z_center, amplitude, z_asymm), so an asymmetric state and its spanwise mirror image are one
+attractor. Up-down mirror images (z_center_mean of opposite sign, the other features equal)
+*are* two attractors with their own basin fractions (which side a start reaches is part of its
+outcome: the skewed start picks one); column ``mirror`` names the partner's id, so that
+side-blind comparisons (the paper often leaves the sign open) merge them.
+
+The table ``results/tables/attractors.csv`` (:data:`TABLE_COLUMNS`), one row per attractor:
+``scene``, ``cell_id``, ``cell`` (the cell's coordinates as text), the cell's coordinates, the
+parameters (:data:`CELL_PARAMS`), then ``attractor`` (A1, A2, ... by basin fraction; ``unresolved``
+for the starts that reached none), ``long_time``, ``sidedness``, ``symmetry``,
+``z_center_mean``, ``z_center_amp``, ``amplitude``, ``frequency`` (cycles per unit time),
+``z_asymm`` (the median over the members), ``mirror``, ``found_by`` (``ensemble``, ``newton``
+or ``ensemble+newton``), ``n_runs`` (starts that reached it), ``basin_fraction`` (n_runs /
+n_starts; the rows of a cell sum to 1), ``n_starts``, ``runs`` and ``starts`` (the run ids and
+the start labels, ``;``-separated, in start order), ``newton`` (the Newton starts that found
+the state: a hump guess's name or a run id), ``newton_z_center``, ``newton_residual``,
+``stability`` of a steady attractor (``stable`` / ``unstable``: the leading growth rate of the
+modes about the Newton state < 0 / >= 0; ``untested``: no Newton state matched or its modes
+failed), ``leading_growth_rate`` (1/time), ``leading_frequency`` (cycles per unit time),
+``leading_symmetric`` (the leading mode's spanwise parity), ``note``. Numbers are those of the
+ensemble's members (medians) where it has any, else the Newton state's.
+
+Along a line, the scene figure draws the steady states found at each cell (stable filled,
+unstable open). :func:`continued_branch` is the hook for the pseudo-arclength continuation of
+the branch (``solver.continuation.continue_branch``, to come): until it exists it returns None
+and the figure draws the per-cell Newton points only.
+
+Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
+:func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
+:func:`solver.study.cost.estimate_steady_minutes` (Newton from the hump guesses and from every
+run it may start from, modes about as many states: an upper bound). A config states it in its
+header (tests/test_attractors.py checks config/attractors.yaml's).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+
+from ..case import Case
+from .config_errors import ConfigError
+from .cost import COST, estimate_runtime_minutes, estimate_steady_minutes
+
+__all__ = [
+    "TOLERANCES",
+    "PLOT_OPTIONS",
+    "ENSEMBLE_KEYS",
+    "ATTRACTOR_COLUMNS",
+    "TABLE_COLUMNS",
+    "ensemble_starts",
+    "check_scene",
+    "scene_cells",
+    "close",
+    "same_attractor",
+    "mirror_images",
+    "run_member",
+    "steady_member",
+    "cell_attractors",
+    "compute_cell",
+    "attractor_table",
+    "scene_cost",
+    "continued_branch",
+]
+
+#: the grouping rule's tolerances (module doc): absolute (half-chords) and relative on
+#: z_center_mean and amplitude, relative on the frequency of periodic members
+TOLERANCES = {"z_tol": 0.02, "rel_tol": 0.1, "freq_rtol": 0.05}
+#: ``plot:`` options of a scene of kind attractors (module doc)
+PLOT_OPTIONS = {
+    "title": None,
+    "select": None,
+    **TOLERANCES,
+    "newton": True,
+    "newton_from": "all",
+    "modes": 4,
+    "engine": None,
+    "along": None,
+    "max_attractors": 6,
+}
+NEWTON_FROM = ("all", "steady", "none")
+#: keys of a scene's ``ensemble:`` and their defaults
+ENSEMBLE_KEYS = {
+    "ics": ["skewed", "symmetric"],
+    "asymmetry_seeds": [],
+    "seed_ics": ["skewed"],
+    "perturbations": 0,
+    "perturbation_amplitude": None,
+}
+#: late classes that are an attractor; a finished run of another class reached none (yet)
+SETTLED = ("flat", "steady", "periodic", "nonperiodic")
+#: the case fields of a cell shown in the table (after the cell's coordinates)
+CELL_PARAMS = (
+    "bc",
+    "R1",
+    "T0",
+    "T0c",
+    "T0s",
+    "nu",
+    "chi",
+    "panel_scheme",
+    "n_chord",
+    "n_span",
+    "dt",
+    "t_end",
+)
+#: the columns of one attractor (module doc)
+ATTRACTOR_COLUMNS = [
+    "attractor",
+    "long_time",
+    "sidedness",
+    "symmetry",
+    "z_center_mean",
+    "z_center_amp",
+    "amplitude",
+    "frequency",
+    "z_asymm",
+    "mirror",
+    "found_by",
+    "n_runs",
+    "basin_fraction",
+    "n_starts",
+    "runs",
+    "starts",
+    "newton",
+    "newton_z_center",
+    "newton_residual",
+    "stability",
+    "leading_growth_rate",
+    "leading_frequency",
+    "leading_symmetric",
+    "note",
+]
+#: leading columns of results/tables/attractors.csv; the cells' coordinates and CELL_PARAMS follow
+TABLE_COLUMNS = ["scene", "cell_id", "cell"]
+_FEATURES = ("z_center_mean", "z_center_amp", "amplitude", "frequency", "z_asymm")
+
+
+# ----- config -----------------------------------------------------------------------------------
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def ensemble_starts(where: str, spec, variants=None) -> list[dict]:
+    """The starts of a scene of kind attractors, as its variants (Case overrides): the unseeded
+    ``ics``, then each of ``asymmetry_seeds`` with + and - on each of ``seed_ics``, then
+    ``perturbations`` flat starts with perturbation_seed 1 .. n, then the explicit ``variants``.
+    Raises :class:`ConfigError` naming the key."""
+    from .. import case as _case
+    from .config_errors import close_hint
+
+    spec = {} if spec is None else spec
+    w = f"{where}: ensemble"
+    if not isinstance(spec, dict):
+        raise ConfigError(f"{w}: must be a mapping with keys {', '.join(ENSEMBLE_KEYS)}, got {spec!r}")
+    for k in spec:
+        if k not in ENSEMBLE_KEYS:
+            raise ConfigError(
+                f"{w}: unknown key {k!r}{close_hint(k, ENSEMBLE_KEYS)}; allowed keys are: "
+                + ", ".join(ENSEMBLE_KEYS)
+            )
+    e = {**ENSEMBLE_KEYS, **spec}
+    for k in ("ics", "seed_ics"):
+        v = e[k]
+        if not isinstance(v, list) or not all(isinstance(x, str) and x in _case.ICS for x in v):
+            raise ConfigError(f"{w}.{k} = {v!r} is invalid: allowed a list of ics ({', '.join(_case.ICS)})")
+    seeds = e["asymmetry_seeds"]
+    if not isinstance(seeds, list) or not all(_is_number(a) and a > 0 for a in seeds):
+        raise ConfigError(
+            f"{w}.asymmetry_seeds = {seeds!r} is invalid: allowed a list of amplitudes > 0 "
+            "(each is run with both signs)"
+        )
+    n = e["perturbations"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ConfigError(f"{w}.perturbations = {n!r} is invalid: allowed an integer >= 0")
+    amp = e["perturbation_amplitude"]
+    if amp is not None and not (_is_number(amp) and amp > 0):
+        raise ConfigError(f"{w}.perturbation_amplitude = {amp!r} is invalid: allowed a number > 0")
+    starts = [{"ic": ic} for ic in e["ics"]]
+    for ic in e["seed_ics"] if seeds else []:
+        for a in seeds:
+            starts += [{"ic": ic, "asymmetry_seed": float(a)}, {"ic": ic, "asymmetry_seed": -float(a)}]
+    for k in range(1, n + 1):
+        s = {"ic": "flat", "perturbation_seed": k}
+        if amp is not None:
+            s["perturbation_amplitude"] = float(amp)
+        starts.append(s)
+    if variants is not None:
+        if not isinstance(variants, list):
+            raise ConfigError(f"{where}: variants must be a list of mappings of Case fields (more starts)")
+        starts += variants
+    if not starts:
+        raise ConfigError(f"{w}: no starts; give ics, asymmetry_seeds, perturbations or variants")
+    return starts
+
+
+def _fail(scene, msg):
+    raise ConfigError(f"scene {scene.name!r}: {msg}")
+
+
+def check_scene(scene) -> None:
+    """The plot options and cases of an attractors scene (a :class:`solver.study.scenes.Scene`)."""
+    p = scene.plot
+    where = "plot"
+    for k in TOLERANCES:
+        if not _is_number(p[k]) or p[k] < 0:
+            _fail(scene, f"{where}.{k} = {p[k]!r} is invalid: allowed a number >= 0")
+    if not isinstance(p["newton"], bool):
+        _fail(scene, f"{where}.newton = {p['newton']!r} is invalid: allowed true or false")
+    if p["newton_from"] not in NEWTON_FROM:
+        _fail(
+            scene, f"{where}.newton_from = {p['newton_from']!r} is invalid: allowed {', '.join(NEWTON_FROM)}"
+        )
+    for k in ("modes", "max_attractors"):
+        v = p[k]
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            _fail(scene, f"{where}.{k} = {v!r} is invalid: allowed an integer >= 1")
+    if p["engine"] is not None and not (isinstance(p["engine"], str) and p["engine"]):
+        _fail(scene, f"{where}.engine = {p['engine']!r} is invalid: allowed null or a module name")
+    coords = [c for c in scene.coord_names if c != "variant"]
+    if p["along"] is not None and p["along"] not in coords:
+        _fail(
+            scene,
+            f"{where}.along = {p['along']!r} is not a point or axis field of the scene; "
+            f"allowed: {', '.join(coords) or '(the scene has one cell)'}",
+        )
+    if p["newton"]:
+        for r in scene.runs:
+            if r.case.membrane != "dynamic" or r.case.fluid != "vortex_lattice":
+                _fail(
+                    scene,
+                    "Newton's steady states need membrane 'dynamic' and fluid 'vortex_lattice' "
+                    "(or plot.newton: false)",
+                )
+    starts = {"ic", "asymmetry_seed", "perturbation_seed", "perturbation_amplitude"}
+    clash = sorted(starts & set(coords))
+    if clash:
+        _fail(scene, f"{clash[0]!r} is a start field: give it in ensemble or variants, not in points or axes")
+
+
+def scene_cells(scene) -> list[dict]:
+    """The cells of an attractors scene: its runs grouped by their coordinates other than
+    ``variant``, in scene order; each {id, coords, label, case (the cell's case without its
+    start: the fields that differ across its runs at Case's defaults), runs: [[run_id, start
+    label]], newton: the engine options}. ``id`` hashes the case, the runs and the options."""
+    groups: dict = {}
+    for r in scene.runs:
+        coords = {k: v for k, v in r.coords.items() if k != "variant"}
+        key = json.dumps(coords, sort_keys=True, default=str)
+        groups.setdefault(key, (coords, []))[1].append(r)
+    p = scene.plot
+    newton = {
+        "enabled": bool(p["newton"]),
+        "from": p["newton_from"],
+        "modes": int(p["modes"]),
+        "engine": p["engine"],
+    }
+    out = []
+    for coords, runs in groups.values():
+        dicts = [r.case.to_dict() for r in runs]
+        varied = [k for k in dicts[0] if any(d[k] != dicts[0][k] for d in dicts)]
+        defaults = {f: Case.__dataclass_fields__[f].default for f in varied}
+        base = runs[0].case.replace(**defaults)
+        body = {
+            "case": base.to_dict(drop_defaults=True),
+            "runs": [[r.run_id, r.coords.get("variant", "base")] for r in runs],
+            "newton": newton,
+        }
+        cid = hashlib.sha1(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()[:16]
+        out.append({"id": cid, "coords": coords, "label": format_coords(coords) or "cell", **body})
+    return out
+
+
+def _format_value(name: str, v) -> str:
+    """'R1=10^-0.5' for a power of ten (up to 3 decimals in the exponent), else 'R1=0.3'."""
+    if isinstance(v, float) and v > 0 and name not in ("nu", "t_end", "dt"):
+        k = math.log10(v)
+        if abs(k * 1000 - round(k * 1000)) < 1e-6:
+            ks = f"{round(k, 3):g}"
+            return f"{name}=1" if ks in ("0", "-0") else f"{name}=10^{ks}"
+        return f"{name}={v:.4g}"
+    return f"{name}={v}"
+
+
+def format_coords(coords: dict) -> str:
+    """A cell's coordinates as text, e.g. 'R1=10^-0.5, T0=10^-0.5'."""
+    return ", ".join(_format_value(k, v) for k, v in coords.items())
+
+
+# ----- the grouping rule ------------------------------------------------------------------------
+
+
+def _num(x):
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) else None
+
+
+def _text(x):
+    if x is None or (isinstance(x, float) and math.isnan(x)) or x == "":
+        return None
+    return str(x)
+
+
+def close(a, b, abs_tol: float, rel_tol: float) -> bool:
+    """|a - b| <= abs_tol + rel_tol max(|a|, |b|); two missing values are close, one is not."""
+    if a is None or b is None:
+        return a is None and b is None
+    return abs(a - b) <= abs_tol + rel_tol * max(abs(a), abs(b))
+
+
+def same_attractor(a: dict, b: dict, tol: dict | None = None) -> bool:
+    """Whether members ``a`` and ``b`` (feature dicts: :func:`run_member`,
+    :func:`steady_member`) belong to one attractor by the rule of the module doc."""
+    t = {**TOLERANCES, **(tol or {})}
+    lt = a["long_time"]
+    if lt != b["long_time"]:
+        return False
+    if lt == "flat":
+        return True
+    if a["symmetry"] != b["symmetry"]:
+        return False
+    if lt != "steady" and a["sidedness"] != b["sidedness"]:
+        return False
+    for k in ("z_center_mean", "amplitude"):
+        if not close(a[k], b[k], t["z_tol"], t["rel_tol"]):
+            return False
+    if lt == "periodic" and not close(a["frequency"], b["frequency"], 0.0, t["freq_rtol"]):
+        return False
+    return True
+
+
+_SWAP = {"one_sided_up": "one_sided_down", "one_sided_down": "one_sided_up"}
+
+
+def mirror_images(a: dict, b: dict, tol: dict | None = None) -> bool:
+    """Whether ``a`` and ``b`` are up-down mirror images (z -> -z): ``b`` mirrored is the same
+    attractor as ``a``, and they are not both centred (|z_center_mean| <= z_tol: such a state is
+    its own mirror image, up to the spanwise mirror)."""
+    t = {**TOLERANCES, **(tol or {})}
+    za, zb = a["z_center_mean"], b["z_center_mean"]
+    if a["long_time"] == "flat" or za is None or zb is None:
+        return False
+    if abs(za) <= t["z_tol"] and abs(zb) <= t["z_tol"]:
+        return False
+    m = dict(b, z_center_mean=-zb, sidedness=_SWAP.get(b["sidedness"], b["sidedness"]))
+    return same_attractor(a, m, t)
+
+
+def run_member(row: dict, start: str | None = None) -> dict:
+    """A start's member (features of its run's outcome row); ``settled`` False for a run that
+    did not finish or did not settle (it reaches no attractor)."""
+    status = _text(row.get("status")) or "missing"
+    lt = _text(row.get("long_time"))
+    m = {
+        "source": "run",
+        "id": str(row.get("run_id")),
+        "start": start or "",
+        "status": status,
+        "long_time": lt,
+        "sidedness": _text(row.get("sidedness")),
+        "symmetry": _text(row.get("symmetry")),
+        "z_center_mean": _num(row.get("z_center_mean")),
+        "z_center_amp": _num(row.get("z_center_amp")),
+        "amplitude": _num(row.get("amplitude")),
+        "frequency": _num(row.get("frequency")),
+        "z_asymm": _num(row.get("z_asymm_late")),
+    }
+    m["settled"] = status == "ok" and lt in SETTLED
+    if lt == "flat":
+        m.update(sidedness=None, symmetry=None)
+    if lt == "steady":  # a steady member has no oscillation frequency (the periodogram's peak is noise)
+        m["frequency"] = None
+    return m
+
+
+def steady_member(state: dict, params: dict | None = None) -> dict:
+    """A Newton steady state's member (a state record of :func:`compute_cell`): class steady,
+    sidedness from the sign of z_center, symmetry from z_asymm against symmetric_tol."""
+    from .outcomes import DEFAULTS
+
+    p = {**DEFAULTS, **(params or {})}
+    zc, za = _num(state.get("z_center")), _num(state.get("z_asymm"))
+    return {
+        "source": "newton",
+        "id": str(state.get("label", "")),
+        "start": "",
+        "status": "ok",
+        "long_time": "steady",
+        "sidedness": None if zc is None else ("one_sided_up" if zc > 0 else "one_sided_down"),
+        "symmetry": None if za is None else ("symmetric" if za < p["symmetric_tol"] else "asymmetric"),
+        "z_center_mean": zc,
+        "z_center_amp": 0.0,
+        "amplitude": _num(state.get("amplitude")),
+        "frequency": None,
+        "z_asymm": za,
+        "settled": True,
+        "stability": state.get("stability") or "untested",
+        "leading_growth_rate": _num(state.get("growth_rate")),
+        "leading_frequency": _num(state.get("frequency_cycles")),
+        "leading_symmetric": state.get("mode_symmetric"),
+        "residual": _num(state.get("residual")),
+    }
+
+
+def _components(members: list[dict], joined) -> list[list[int]]:
+    """Connected components (single linkage) of ``joined(a, b)`` over members, each sorted,
+    in the order of their first member."""
+    parent = list(range(len(members)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(len(members)):
+        for j in range(i + 1, len(members)):
+            if joined(members[i], members[j]):
+                parent[find(j)] = find(i)
+    groups: dict = {}
+    for i in range(len(members)):
+        groups.setdefault(find(i), []).append(i)
+    return sorted(groups.values(), key=lambda g: g[0])
+
+
+def _median(values):
+    v = sorted(x for x in values if x is not None)
+    if not v:
+        return None
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def _representative(members: list[dict], z_tol: float = TOLERANCES["z_tol"]) -> dict:
+    """The features of a group: its categorical classes (equal by the rule; sidedness of a
+    steady group from the sign of the median z_center_mean, none where |z_center_mean| <=
+    z_tol: a centred state) and the medians of the numbers."""
+    rep = {k: members[0][k] for k in ("long_time", "symmetry", "sidedness")}
+    for k in _FEATURES:
+        rep[k] = _median(m[k] for m in members)
+    zc = rep["z_center_mean"]
+    if rep["long_time"] == "steady" and zc is not None:
+        rep["sidedness"] = None if abs(zc) <= z_tol else ("one_sided_up" if zc > 0 else "one_sided_down")
+    return rep
+
+
+def cell_attractors(
+    rows, states=(), tol: dict | None = None, starts: dict | None = None, params: dict | None = None
+) -> list[dict]:
+    """The attractors of one cell by the rule of the module doc: one dict per attractor with
+    :data:`ATTRACTOR_COLUMNS`, ``A1, A2, ...`` in order of basin fraction (then stable before
+    unstable, then z_center_mean descending), the row ``unresolved`` last.
+
+    rows: the outcome rows of the cell's runs (dicts with run_id and the outcome columns), one
+    per start; states: its Newton steady states (records of :func:`compute_cell`); starts:
+    run_id -> start label; params: classifier thresholds (symmetric_tol of the Newton states)."""
+    t = {**TOLERANCES, **(tol or {})}
+    starts = starts or {}
+    runs = [run_member(r, starts.get(str(r.get("run_id")))) for r in rows]
+    n_starts = len(runs)
+    settled = [m for m in runs if m["settled"]]
+    unresolved = [m for m in runs if not m["settled"]]
+    newton = [steady_member(s, params) for s in states]
+
+    ens_groups = [[settled[i] for i in g] for g in _components(settled, lambda a, b: same_attractor(a, b, t))]
+
+    def newton_joined(a, b):
+        return a["stability"] == b["stability"] and same_attractor(a, b, t)
+
+    new_groups = [[newton[i] for i in g] for g in _components(newton, newton_joined)]
+    new_reps = [_representative(g, t["z_tol"]) for g in new_groups]
+    # each steady ensemble group joins the nearest acceptable Newton group that is not unstable
+    attached: dict[int, list] = {k: [] for k in range(len(new_groups))}
+    alone, notes = [], {}
+    for gi, g in enumerate(ens_groups):
+        rep = _representative(g, t["z_tol"])
+        best, near_unstable = None, []
+        if rep["long_time"] == "steady":
+            for k, (ng, nrep) in enumerate(zip(new_groups, new_reps)):
+                if not same_attractor(rep, nrep, t):
+                    continue
+                if ng[0]["stability"] == "unstable":
+                    near_unstable.append(ng[0]["id"])
+                    continue
+                d = abs((rep["z_center_mean"] or 0.0) - (nrep["z_center_mean"] or 0.0))
+                if best is None or d < best[0]:
+                    best = (d, k)
+        if best is not None:
+            attached[best[1]].append(gi)
+        else:
+            alone.append(gi)
+            if near_unstable:
+                notes[gi] = (
+                    "within the tolerances of an unstable steady state only (Newton: "
+                    + ", ".join(near_unstable)
+                    + "): a slow drift past it?"
+                )
+    groups = []  # (ensemble members, newton members, note)
+    for k, ng in enumerate(new_groups):
+        ens = [m for gi in attached[k] for m in ens_groups[gi]]
+        groups.append((ens, ng, ""))
+    for gi in alone:
+        groups.append((ens_groups[gi], [], notes.get(gi, "")))
+
+    out = []
+    for ens, ng, note in groups:
+        rep = _representative(ens if ens else ng, t["z_tol"])
+        row = {c: None for c in ATTRACTOR_COLUMNS}
+        row.update({k: rep[k] for k in ("long_time", "sidedness", "symmetry", *_FEATURES)})
+        ens = sorted(ens, key=lambda m: runs.index(m))
+        row["found_by"] = "+".join(x for x, ms in (("ensemble", ens), ("newton", ng)) if ms)
+        row["n_runs"] = len(ens)
+        row["n_starts"] = n_starts
+        row["basin_fraction"] = len(ens) / n_starts if n_starts else None
+        row["runs"] = ";".join(m["id"] for m in ens)
+        row["starts"] = ";".join(m["start"] for m in ens)
+        if ng:
+            lead = min(ng, key=lambda m: m["residual"] if m["residual"] is not None else math.inf)
+            row["newton"] = ";".join(m["id"] for m in ng)
+            row["newton_z_center"] = lead["z_center_mean"]
+            row["newton_residual"] = lead["residual"]
+            for k in ("stability", "leading_growth_rate", "leading_frequency", "leading_symmetric"):
+                row[k] = lead[k]
+            if len(ng) > 1:
+                note = (note + "; " if note else "") + (
+                    f"{len(ng)} Newton states with these features (spanwise mirror images?)"
+                )
+        elif rep["long_time"] == "steady":
+            row["stability"] = "untested"
+        if not ens and ng and ng[0]["stability"] == "unstable":
+            note = (note + "; " if note else "") + "unstable steady state: on the branch, not an attractor"
+        row["note"] = note
+        out.append(row)
+    stab_order = {"stable": 0, "untested": 1, None: 1, "unstable": 2}
+    out.sort(key=lambda r: (-r["n_runs"], stab_order.get(r["stability"], 1), -(r["z_center_mean"] or 0.0)))
+    n_att = n_uns = 0
+    for r in out:  # A1, A2, ...: attractors; U1, ...: unstable steady states that no run reached
+        if r["n_runs"] == 0 and r["stability"] == "unstable":
+            n_uns += 1
+            r["attractor"] = f"U{n_uns}"
+        else:
+            n_att += 1
+            r["attractor"] = f"A{n_att}"
+    for a in out:
+        partners = [b["attractor"] for b in out if b is not a and mirror_images(a, b, t)]
+        a["mirror"] = ";".join(partners) or None
+    if unresolved:
+        row = {c: None for c in ATTRACTOR_COLUMNS}
+        classes = sorted(
+            {m["long_time"] or "none" if m["status"] == "ok" else m["status"] for m in unresolved}
+        )
+        row.update(
+            attractor="unresolved",
+            long_time=";".join(classes),
+            found_by="ensemble",
+            n_runs=len(unresolved),
+            n_starts=n_starts,
+            basin_fraction=len(unresolved) / n_starts,
+            runs=";".join(m["id"] for m in unresolved),
+            starts=";".join(m["start"] for m in unresolved),
+            note="runs that did not finish (status) or did not settle (long_time) by t_end",
+        )
+        out.append(row)
+    return out
+
+
+# ----- the engine job (rule steady_cell) --------------------------------------------------------
+
+
+def _engine(name):
+    """(steady_states, modes) of the engine: solver.steady / solver.stability, or a module with
+    both (a stand-in for tests)."""
+    import importlib
+
+    if name is None:
+        from ..stability import modes
+        from ..steady import steady_states
+
+        return steady_states, modes
+    mod = importlib.import_module(name)
+    return mod.steady_states, mod.modes
+
+
+def _leading(df) -> dict:
+    if df is None or len(df) == 0:
+        return {}
+    lead = df.iloc[0]
+    g = float(lead["growth_rate"])
+    if "frequency_cycles" in df.columns:
+        fc = float(lead["frequency_cycles"])
+    else:
+        fc = float(lead["frequency"]) / (2 * math.pi)
+    return {
+        "stability": "stable" if g < 0 else "unstable",
+        "growth_rate": g,
+        "frequency": float(lead["frequency"]),
+        "frequency_cycles": fc,
+        "mode_symmetric": bool(lead["symmetric"]) if "symmetric" in df.columns else None,
+        "modes": [
+            {
+                k: (bool(v) if isinstance(v, (bool,)) or k == "symmetric" else float(v))
+                for k, v in r.items()
+                if k in ("growth_rate", "frequency", "frequency_cycles", "symmetric")
+            }
+            for _, r in df.iterrows()
+        ],
+    }
+
+
+def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
+    """The steady states of one cell (a dict of :func:`scene_cells`) and their stability: Newton
+    (:func:`solver.steady.steady_states`) from the hump guesses and from the late states (the
+    last stored r minus the flat pre-strained reference) of the cell's runs (all, those
+    classified steady, or none: ``newton.from``), then :func:`solver.stability.modes` about each
+    converged state. Returns {cell_id, status (ok, skipped, failed), reason, alpha1, alpha2,
+    from_runs, states: [{label, converged, residual, z_center, z_asymm, amplitude, z (the z
+    field), stability, growth_rate, frequency (angular), frequency_cycles, mode_symmetric,
+    modes, modes_status, wall_s}], wall_s}. An engine failure is data (status failed with the
+    error in reason), as a run's numerical failure is.
+
+    store_of: run_id -> path of its store; outcome_of: run_id -> outcome row (for ``steady``)."""
+    import time
+
+    import numpy as np
+
+    from ..diagnostics import node_weights, z_asymm, z_center
+    from .outcomes import open_run
+
+    t0 = time.perf_counter()
+    opts = cell["newton"]
+    out = {"cell_id": cell["id"], "status": "ok", "reason": "", "states": [], "from_runs": []}
+    if not opts["enabled"]:
+        out.update(status="skipped", reason="plot.newton is false", wall_s=0.0)
+        return out
+    case = Case.from_dict(cell["case"])
+    try:
+        from ..membrane import Membrane
+
+        mem = Membrane.from_case(case)
+        ref = mem.reference()
+        a1, a2 = np.asarray(mem.alpha1, float), np.asarray(mem.alpha2, float)
+        out.update(alpha1=a1.tolist(), alpha2=a2.tolist())
+        steady_states, modes = _engine(opts["engine"])
+    except Exception as err:  # an engine that is missing or cannot start: recorded, not raised
+        out.update(status="failed", reason=f"{type(err).__name__}: {err}", wall_s=time.perf_counter() - t0)
+        return out
+    from_states = []
+    for rid, _start in cell["runs"] if opts["from"] != "none" else []:
+        if opts["from"] == "steady":
+            row = outcome_of(rid) if outcome_of is not None else None
+            if not row or row.get("long_time") != "steady":
+                continue
+        path = store_of(rid)
+        if path is None:
+            continue
+        ds = open_run(path)
+        if "r" not in ds or ds.sizes.get("t", 0) == 0:
+            continue
+        r = np.asarray(ds["r"].isel(t=-1).values, float)
+        if r.shape != ref.shape or not np.isfinite(r).all():
+            continue
+        from_states.append((rid, r - ref))
+        out["from_runs"].append(rid)
+    progress(f"Newton from the hump guesses and {len(from_states)} late states")
+    try:
+        states = steady_states(case, from_states=tuple(from_states))
+    except Exception as err:
+        out.update(status="failed", reason=f"{type(err).__name__}: {err}", wall_s=time.perf_counter() - t0)
+        return out
+    w1, w2 = node_weights(a1), node_weights(a2)
+    for st in states:
+        if not getattr(st, "converged", True):
+            continue
+        t1 = time.perf_counter()
+        z = np.asarray(st.r, float)[..., 2]
+        rec = {
+            "label": str(getattr(st, "label", "")),
+            "converged": bool(getattr(st, "converged", True)),
+            "residual": float(getattr(st, "residual", math.nan)),
+            "z_center": float(z_center(z)),
+            "z_asymm": float(z_asymm(z, w1, w2)),
+            "amplitude": float(np.abs(z).max()),
+            "z": z.tolist(),
+            "stability": "untested",
+            "modes_status": "ok",
+        }
+        try:
+            rec.update(_leading(modes(case, k=opts["modes"], about=st)))
+        except Exception as err:
+            rec["modes_status"] = f"failed: {type(err).__name__}: {err}"
+        rec["wall_s"] = time.perf_counter() - t1
+        progress(
+            f"state {rec['label']}: z_center {rec['z_center']:+.4f}, {rec['stability']}"
+            + (f" (leading growth rate {rec['growth_rate']:+.4g})" if "growth_rate" in rec else "")
+        )
+        out["states"].append(rec)
+    out["wall_s"] = time.perf_counter() - t0
+    return out
+
+
+# ----- the table (rule attractor_table) ---------------------------------------------------------
+
+
+def _records(table) -> dict:
+    """run_id -> outcome row (dict) of a scene table (a DataFrame or a CSV path)."""
+    import pandas as pd
+
+    df = table if isinstance(table, pd.DataFrame) else pd.read_csv(table, dtype={"run_id": str})
+    return {str(r["run_id"]): r for r in df.to_dict("records")}
+
+
+def cell_rows(spec: dict, cell: dict, table, result: dict | None, params: dict | None = None) -> list[dict]:
+    """The attractor rows of one cell of a scene (``spec``: :meth:`Scene.spec`): the cell's
+    columns, then :data:`ATTRACTOR_COLUMNS`. ``result``: the cell's :func:`compute_cell` record
+    (None or status other than ok: no Newton states)."""
+    recs = table if isinstance(table, dict) else _records(table)
+    starts = {rid: label for rid, label in cell["runs"]}
+    rows = [recs.get(rid, {"run_id": rid, "status": "missing"}) for rid, _ in cell["runs"]]
+    states = result.get("states", []) if result and result.get("status") == "ok" else []
+    tol = {k: spec["plot"][k] for k in TOLERANCES}
+    case = Case.from_dict(cell["case"])
+    head = {"scene": spec["name"], "cell_id": cell["id"], "cell": cell["label"], **cell["coords"]}
+    head.update({k: getattr(case, k) for k in CELL_PARAMS})
+    out = []
+    for a in cell_attractors(rows, states, tol=tol, starts=starts, params=params):
+        if result is not None and result.get("status") not in ("ok", None):
+            extra = f"Newton {result['status']}: {result.get('reason', '')}"
+            a["note"] = f"{a['note']}; {extra}" if a.get("note") else extra
+        out.append({**head, **a})
+    return out
+
+
+def attractor_table(specs, tables: dict, results: dict, params: dict | None = None):
+    """``results/tables/attractors.csv``: one row per attractor of every cell of the attractors
+    scenes ``specs``; tables: scene -> its outcome table (path or DataFrame); results: cell id ->
+    :func:`compute_cell` record (or a path to its JSON)."""
+    import pandas as pd
+
+    rows, coord_cols = [], []
+    for spec in specs:
+        recs = _records(tables[spec["name"]])
+        for cell in spec["cells"]:
+            res = results.get(cell["id"])
+            if isinstance(res, (str, bytes)) or hasattr(res, "__fspath__"):
+                with open(res) as fh:
+                    res = json.load(fh)
+            coord_cols += [c for c in cell["coords"] if c not in coord_cols and c not in CELL_PARAMS]
+            rows += cell_rows(spec, cell, recs, res, params)
+    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + ATTRACTOR_COLUMNS
+    return pd.DataFrame(rows, columns=cols)
+
+
+def load_results(paths) -> dict:
+    """cell id -> :func:`compute_cell` record of the JSON files ``paths``."""
+    out = {}
+    for p in paths:
+        with open(p) as fh:
+            d = json.load(fh)
+        out[d["cell_id"]] = d
+    return out
+
+
+# ----- the steady branch along a line -----------------------------------------------------------
+
+
+def continued_branch(spec: dict, results: dict):
+    """Hook for the pseudo-arclength continuation of the steady branch along a line
+    (``solver.continuation.continue_branch``, to come; not written here): a DataFrame of branch
+    points (the line's parameter, z_center, stable) for the scene figure to draw as a line over
+    the per-cell Newton points. Until that function exists this returns None and the figure
+    draws the per-cell Newton points only."""
+    try:
+        from ..continuation import continue_branch  # noqa: F401  (the engine's, when it lands)
+    except ImportError:
+        return None
+    return None  # to be connected once continue_branch's signature is settled
+
+
+# ----- cost -------------------------------------------------------------------------------------
+
+
+def scene_cost(scene, cost: dict | None = None) -> dict:
+    """The cost-model estimate of an attractors scene (a :class:`Scene`): CPU minutes of its
+    runs (distinct run ids), of its cells' engine jobs (:func:`estimate_steady_minutes`: Newton
+    from the hump guesses and every run it may start from, modes about each state: an upper
+    bound), and in all."""
+    c = {**COST, **(cost or {})}
+    runs = {r.run_id: r.case for r in scene.runs}
+    run_min = sum(estimate_runtime_minutes(case, c) for case in runs.values())
+    cells = scene_cells(scene)
+    steady_min = sum(cell_minutes(cell, c) for cell in cells)
+    return {
+        "runs": len(runs),
+        "cells": len(cells),
+        "run_minutes": run_min,
+        "steady_minutes": steady_min,
+        "total_minutes": run_min + steady_min,
+    }
+
+
+def cell_minutes(cell: dict, cost: dict | None = None) -> float:
+    """Estimated wall minutes of one cell's engine job (0 when Newton is off)."""
+    opts = cell["newton"]
+    if not opts["enabled"]:
+        return 0.0
+    n_from = 0 if opts["from"] == "none" else len(cell["runs"])
+    return estimate_steady_minutes(Case.from_dict(cell["case"]), n_from, cost)
+
+
+def cell_runtime_minutes(cell: dict, cost: dict | None = None, attempt: int = 1) -> int:
+    """Scheduler time limit of a cell's engine job (as Sweep.runtime_minutes for a run)."""
+    c = {**COST, **(cost or {})}
+    m = max(c["min_runtime_minutes"], math.ceil(attempt * c["safety_factor"] * cell_minutes(cell, c)))
+    return int(min(m, c["max_runtime_minutes"]))

@@ -1,0 +1,64 @@
+# Attractors scenes (solver.study.attractors): their starts are ordinary runs (rules simulate,
+# classify, tabulate_scene); per cell one engine job (Newton's steady states from the hump
+# guesses and the runs' late states, and the modes about each: rule steady_cell), one table of
+# every attractor (rule attractor_table), one figure per cell (rule attractor_figure); the
+# scene's own figure is drawn by rule figure. Helpers: attractors_common.smk.
+
+
+rule steady_cell:
+    input:
+        stores=cell_stores,
+        outcomes=cell_outcomes,
+    output:
+        "results/attractors/{cell_id}.json",
+    params:
+        cell=cell_spec,
+    log:
+        "results/logs/attractors/{cell_id}.log",
+    benchmark:
+        "results/benchmarks/attractors/{cell_id}.tsv"
+    resources:
+        runtime=lambda wc, attempt: cell_runtime_minutes(CELLS[wc.cell_id], SWEEP.cost, attempt),
+        mem_mb=2000,
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/steady_cell.py"
+
+
+rule attractor_table:
+    input:
+        tables=expand("results/tables/{scene}.csv", scene=ATTRACTOR_SCENES),
+        cells=expand("results/attractors/{cell_id}.json", cell_id=list(CELLS)),
+    output:
+        "results/tables/attractors.csv",
+    params:
+        specs=json.dumps([SWEEP.scenes[s].spec() for s in ATTRACTOR_SCENES], sort_keys=True),
+        classify=classify_params(),
+    log:
+        "results/logs/attractor_table.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/attractor_table.py"
+
+
+rule attractor_figure:
+    input:
+        attractors=lambda wc: ["results/tables/attractors.csv", f"results/attractors/{wc.cell_id}.json"],
+        stores=cell_stores,
+    output:
+        report(
+            "results/figures/{scene}/{cell_id}.png",
+            caption="../report/figure.rst",
+            category="Attractors",
+            labels={"scene": "{scene}", "cell": "{cell_id}"},
+        ),
+    params:
+        spec=scene_spec,
+    log:
+        "results/logs/figure/{scene}/{cell_id}.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/attractor_figure.py"

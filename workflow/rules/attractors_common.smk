@@ -1,0 +1,48 @@
+# Helpers of the attractors scenes' rules (workflow/rules/attractors.smk) and of rule figure
+# (attractor_inputs_of): the cells of every attractors scene (solver.study.attractors).
+import json
+
+from solver.study.attractors import cell_runtime_minutes
+
+ATTRACTOR_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "attractors"]
+CELL_IDS = {s: [c["id"] for c in SWEEP.scenes[s].cells()] for s in ATTRACTOR_SCENES}
+CELLS = {c["id"]: c for s in ATTRACTOR_SCENES for c in SWEEP.scenes[s].cells()}
+
+
+wildcard_constraints:
+    cell_id="[0-9a-f]{16}",
+
+
+def cell_run_ids(wildcards):
+    return [rid for rid, _ in CELLS[wildcards.cell_id]["runs"]]
+
+
+def cell_stores(wildcards):
+    return expand("results/runs/{run_id}.zarr", run_id=cell_run_ids(wildcards))
+
+
+def cell_outcomes(wildcards):
+    return expand("results/outcomes/{run_id}.json", run_id=cell_run_ids(wildcards))
+
+
+def cell_spec(wildcards):
+    return json.dumps(CELLS[wildcards.cell_id], sort_keys=True)
+
+
+def attractor_table_files():
+    return ["results/tables/attractors.csv"] if ATTRACTOR_SCENES else []
+
+
+def attractor_figure_files():
+    """results/figures/<scene>/<cell_id>.png of every attractors scene."""
+    return [f"results/figures/{s}/{cid}.png" for s in ATTRACTOR_SCENES for cid in CELL_IDS[s]]
+
+
+def attractor_inputs_of(wildcards):
+    """The figure of an attractors scene draws results/tables/attractors.csv and its cells'
+    engine results; other kinds need nothing more."""
+    if SWEEP.scenes[wildcards.scene].kind != "attractors":
+        return []
+    return ["results/tables/attractors.csv"] + expand(
+        "results/attractors/{cell_id}.json", cell_id=CELL_IDS[wildcards.scene]
+    )
