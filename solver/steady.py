@@ -69,6 +69,107 @@ KRYLOV_RESTART = 80
 KRYLOV_MAXITER = 2
 
 
+class SteadyProblem:
+    """The steady problem of ``case`` on its free DOFs: g(u) = f_elastic + f_fluid at the
+    displacements u (flat DOF vector, node-major (i*(ns+1)+j)*3+k; the fixed DOFs 0), with the
+    tools of Newton's method. ``fluid_force(r)`` replaces the lattice's steady load (nodal
+    forces (nc+1, ns+1, 3); for diagnostics); ``lattice`` reuses a VortexLattice (it does not
+    depend on the pretension). ``n_fluid_solves`` counts the steady flow solves."""
+
+    def __init__(self, case: Case, far: float = 1e5, fluid_force=None, lattice=None):
+        from .fluid.lattice import VortexLattice
+        from .membrane import Membrane
+
+        if case.fluid == "none":
+            raise ValueError("the steady problem needs the flow (fluid='none' has only the flat state)")
+        self.case, self.far = case, float(far)
+        self.mem = Membrane.from_case(case)
+        self.ref = self.mem.reference()
+        self.free = np.flatnonzero(self.mem.free_mask(case.bc, case.inplane).reshape(-1))
+        self.fluid_force = fluid_force
+        self.fl = None if fluid_force is not None else (lattice or VortexLattice.from_case(case))
+        self.n_fluid_solves = 0
+
+    def position(self, u) -> np.ndarray:
+        return self.ref + np.asarray(u).reshape(self.ref.shape)
+
+    def flow(self, r):
+        """The lattice's steady flow past r (an Evaluation)."""
+        self.n_fluid_solves += 1
+        return self.fl.solve_steady(r, far=self.far)
+
+    def fluid(self, r) -> np.ndarray:
+        if self.fl is None:
+            self.n_fluid_solves += 1
+            return self.fluid_force(r)
+        return self.flow(r).force
+
+    def residual(self, u):
+        """(g, f_fluid) on the free DOFs at the displacements u."""
+        r = self.position(u)
+        f_fl = self.fluid(r).reshape(-1)[self.free]
+        return self.mem.force(r).reshape(-1)[self.free] + f_fl, f_fl
+
+    def fd_jacobian(self, u, f_fl) -> np.ndarray:
+        """dg/du, dense: the exact membrane stiffness and the fluid part by forward differences
+        (one steady solve per free DOF)."""
+        J = -self.mem.stiffness(self.position(u))[self.free][:, self.free].toarray()  # -K
+        for k, d in enumerate(self.free):
+            du = np.array(u, dtype=float)
+            du[d] += FD_STEP
+            J[:, k] += (self.fluid(self.position(du)).reshape(-1)[self.free] - f_fl) / FD_STEP
+        return J
+
+    def preconditioner(self, u):
+        """LU of the quasi-steady Jacobian at u: the exact membrane stiffness plus the lattice's
+        analytic Jacobian with the dt terms dropped (frozen influence and wake)."""
+        import scipy.linalg as sla
+
+        from .fluid.jacobians import jacobian
+
+        r = self.position(u)
+        ev = self.flow(r)
+        Jp = jacobian(self.fl, r, ev, dt=1e30, U=1.0, dofs=self.free)
+        Jp -= self.mem.stiffness(r)[self.free][:, self.free].toarray()
+        return sla.lu_factor(Jp, check_finite=False)
+
+    def jv(self, u, g):
+        """v -> dg/du v at u (where g = g(u)), by a forward difference of the residual."""
+
+        def product(v):
+            nv = np.max(np.abs(v))
+            if nv == 0:
+                return np.zeros_like(v)
+            h = FD_STEP / nv
+            trial = np.array(u, dtype=float)
+            trial[self.free] += h * v
+            return (self.residual(trial)[0] - g) / h
+
+        return product
+
+
+def gmres(matvec, rhs, lu, extra: int = 0):
+    """GMRES on ``matvec`` for ``rhs`` with KRYLOV_RTOL, KRYLOV_RESTART, KRYLOV_MAXITER,
+    preconditioned by ``lu`` (scipy lu_factor) on the first rhs.size - ``extra`` unknowns (the
+    bordering rows of a continuation are left unpreconditioned)."""
+    import scipy.linalg as sla
+    import scipy.sparse.linalg as spla
+
+    n, m = rhs.size, rhs.size - extra
+
+    def prec(x):
+        y = np.array(x, dtype=float)
+        y[:m] = sla.lu_solve(lu, x[:m], check_finite=False)
+        return y
+
+    A = spla.LinearOperator((n, n), matvec=matvec)
+    M = spla.LinearOperator((n, n), matvec=prec)
+    step, _ = spla.gmres(
+        A, rhs, M=M, rtol=KRYLOV_RTOL, atol=0.0, restart=KRYLOV_RESTART, maxiter=KRYLOV_MAXITER
+    )
+    return step
+
+
 def steady_state(
     case: Case,
     u0,
@@ -78,6 +179,7 @@ def steady_state(
     fluid_force=None,
     method: str = "auto",
     label: str = "",
+    lattice=None,
 ) -> SteadyState:
     """Newton's method on the steady problem of ``case`` from the displacements ``u0``
     ((nc+1, ns+1, 3); the fixed DOFs are set to 0) until a full Newton step is below tol (max
@@ -92,91 +194,29 @@ def steady_state(
     LU of the exact membrane stiffness plus the lattice's analytic quasi-steady Jacobian
     (:func:`solver.fluid.jacobians.jacobian` with the dt terms dropped: frozen influence and wake),
     to the relative tolerance KRYLOV_RTOL per step (Newton then converges at least linearly
-    by ~KRYLOV_RTOL a step). ``"auto"`` (default):
-    "fd" up to FD_MAX_DOFS free DOFs, else "krylov". Both converge to the same state (tests)."""
-    import scipy.sparse.linalg as spla
-
-    from .fluid.lattice import VortexLattice
-    from .membrane import Membrane
-
-    if case.fluid == "none":
-        raise ValueError("the steady problem needs the flow (fluid='none' has only the flat state)")
+    by ~KRYLOV_RTOL a step). ``"auto"`` (default): "fd" up to FD_MAX_DOFS free DOFs, else
+    "krylov". Both converge to the same state (tests); fig. 2's hump at 20 x 40 by Newton-Krylov:
+    7 iterations, 65 steady solves, ~11 s on one core, residual 2e-16."""
     if method not in ("auto", "fd", "krylov"):
         raise ValueError(f"method must be 'auto', 'fd' or 'krylov', not {method!r}")
-    mem = Membrane.from_case(case)
-    ref = mem.reference()
+    P = SteadyProblem(case, far=far, fluid_force=fluid_force, lattice=lattice)
     u = np.array(u0, dtype=float).reshape(-1).copy()
-    if u.size != ref.size:
-        raise ValueError(f"u0 has {u.size} values, the lattice {ref.size} (shape {ref.shape})")
-    free = np.flatnonzero(mem.free_mask(case.bc, case.inplane).reshape(-1))
+    if u.size != P.ref.size:
+        raise ValueError(f"u0 has {u.size} values, the lattice {P.ref.size} (shape {P.ref.shape})")
+    free = P.free
     u[np.setdiff1d(np.arange(u.size), free)] = 0.0
     if method == "auto":
         method = "fd" if free.size <= FD_MAX_DOFS else "krylov"
-    fl = None
-    if fluid_force is None:
-        fl = VortexLattice.from_case(case)
-    elif method == "krylov":
+    if method == "krylov" and P.fl is None:
         raise ValueError("method='krylov' needs the lattice (no fluid_force)")
-    solves = [0]
-
-    def fluid_eval(r):
-        solves[0] += 1
-        return fl.solve_steady(r, far=far)
-
-    def fluid_f(r):
-        if fl is None:
-            solves[0] += 1
-            return fluid_force(r)
-        return fluid_eval(r).force
-
-    def position(u):
-        return ref + u.reshape(ref.shape)
-
-    def residual(u):
-        r = position(u)
-        f_fl = fluid_f(r).reshape(-1)[free]
-        return mem.force(r).reshape(-1)[free] + f_fl, f_fl
-
-    def fd_step(u, g, f_fl):
-        r = position(u)
-        J = -mem.stiffness(r)[free][:, free].toarray()  # d f_elastic / du = -K
-        for k, d in enumerate(free):
-            du = u.copy()
-            du[d] += FD_STEP
-            J[:, k] += (fluid_f(position(du)).reshape(-1)[free] - f_fl) / FD_STEP
-        return np.linalg.solve(J, -g)
-
-    def krylov_step(u, g):
-        import scipy.linalg as sla
-
-        from .fluid.jacobians import jacobian
-
-        r = position(u)
-        ev = fluid_eval(r)
-        # the quasi-steady lattice Jacobian: jacobian()'s dt terms vanish as dt -> infinity
-        Jp = jacobian(fl, r, ev, dt=1e30, U=1.0, dofs=free) - mem.stiffness(r)[free][:, free].toarray()
-        lu = sla.lu_factor(Jp, check_finite=False)
-        M = spla.LinearOperator(Jp.shape, matvec=lambda x: sla.lu_solve(lu, x, check_finite=False))
-
-        def jv(v):
-            nv = np.max(np.abs(v))
-            if nv == 0:
-                return np.zeros_like(v)
-            h = FD_STEP / nv
-            trial = u.copy()
-            trial[free] += h * v
-            return (residual(trial)[0] - g) / h
-
-        A = spla.LinearOperator(Jp.shape, matvec=jv)
-        step, _ = spla.gmres(
-            A, -g, M=M, rtol=KRYLOV_RTOL, atol=0.0, restart=KRYLOV_RESTART, maxiter=KRYLOV_MAXITER
-        )
-        return step
 
     history, converged = [], False
-    g, f_fl = residual(u)
+    g, f_fl = P.residual(u)
     for _ in range(max_iter):
-        step = fd_step(u, g, f_fl) if method == "fd" else krylov_step(u, g)
+        if method == "fd":
+            step = np.linalg.solve(P.fd_jacobian(u, f_fl), -g)
+        else:
+            step = gmres(P.jv(u, g), -g, P.preconditioner(u))
         small = np.max(np.abs(step)) < tol
         # backtracking: the full step unless it raises the residual (a start far from the
         # solution), at most MAX_HALVINGS halvings (then the smallest step anyway); a step below
@@ -185,7 +225,7 @@ def steady_state(
         for _ in range(MAX_HALVINGS):
             trial = u.copy()
             trial[free] += alpha * step
-            g_t, f_t = residual(trial)
+            g_t, f_t = P.residual(trial)
             if small or (np.all(np.isfinite(g_t)) and np.linalg.norm(g_t) < norm):
                 break
             alpha *= 0.5
@@ -195,14 +235,14 @@ def steady_state(
             converged = bool(small)
             break
     return SteadyState(
-        u=u.reshape(ref.shape),
-        r=position(u),
+        u=u.reshape(P.ref.shape),
+        r=P.position(u),
         iterations=len(history),
         converged=converged,
         history=history,
         residual=float(np.linalg.norm(g) / np.sqrt(g.size)),
         label=label,
-        n_fluid_solves=solves[0],
+        n_fluid_solves=P.n_fluid_solves,
         method=method,
     )
 
