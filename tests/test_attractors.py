@@ -1,0 +1,603 @@
+"""Attractors of a cell (solver.study.attractors): the grouping rule on synthetic outcome rows, the
+ensemble's starts and the scene's config, the engine job with stand-ins for the engine, the
+table, the figures, the cost statement of config/attractors.yaml, and the scene end to end
+through Snakemake with the synthetic simulator (tests/fixtures/synthetic_attractors.py)."""
+
+import copy
+import json
+import random
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from solver.study import attractors as att
+from solver.study.attractors import (
+    ATTRACTOR_COLUMNS,
+    TOLERANCES,
+    cell_attractors,
+    close,
+    compute_cell,
+    ensemble_starts,
+    same_attractor,
+)
+from solver.study.scenes import ConfigError, Sweep, load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def row(rid, long_time="steady", zc=0.3, amp=None, freq=None, sym="symmetric", side=None, status="ok", **kw):
+    """A synthetic outcome row (the classifier's columns that the grouping reads)."""
+    if side is None and zc is not None:
+        periodic = long_time in ("periodic", "nonperiodic")
+        side = "up_down" if periodic else ("one_sided_up" if zc > 0 else "one_sided_down")
+    return {
+        "run_id": rid,
+        "status": status,
+        "long_time": long_time,
+        "sidedness": side,
+        "symmetry": sym,
+        "z_center_mean": zc,
+        "z_center_amp": kw.get("zc_amp", 0.0),
+        "amplitude": (abs(zc) if zc is not None else None) if amp is None else amp,
+        "frequency": freq,
+        "z_asymm_late": 0.0 if sym == "symmetric" else 0.5,
+    }
+
+
+def state(label, zc, stability="stable", za=0.0, amp=None, growth=None):
+    """A state record of compute_cell (what the table reads)."""
+    g = growth if growth is not None else (-0.1 if stability == "stable" else 0.05)
+    return {
+        "label": label,
+        "converged": True,
+        "residual": 1e-12,
+        "z_center": zc,
+        "z_asymm": za,
+        "amplitude": abs(zc) if amp is None else amp,
+        "stability": stability,
+        "growth_rate": g,
+        "frequency_cycles": 0.0,
+        "mode_symmetric": True,
+    }
+
+
+def by_id(out):
+    return {a["attractor"]: a for a in out}
+
+
+# ----- the rule ---------------------------------------------------------------------------------
+
+
+def test_close_is_absolute_plus_relative():
+    assert close(0.30, 0.31, 0.02, 0.0) and not close(0.30, 0.33, 0.02, 0.0)
+    assert close(1.0, 1.09, 0.0, 0.1) and not close(1.0, 1.12, 0.0, 0.1)
+    assert close(None, None, 0, 0) and not close(None, 0.1, 1, 1)
+
+
+def test_same_attractor_rule():
+    m = att.run_member
+    up = m(row("a", zc=0.30))
+    assert same_attractor(up, m(row("b", zc=0.315)))  # within z_tol 0.02 + 10 %
+    assert not same_attractor(up, m(row("b", zc=0.40)))  # 0.1 apart: beyond 0.02 + 0.04
+    assert not same_attractor(up, m(row("b", zc=-0.30)))  # the mirror image: another attractor
+    assert not same_attractor(up, m(row("b", zc=0.30, sym="asymmetric")))
+    assert not same_attractor(up, m(row("b", zc=0.30, amp=0.5)))  # another shape, same centre
+    assert not same_attractor(up, m(row("b", long_time="periodic", zc=0.3, freq=0.2, side="one_sided_up")))
+    # a steady state near z_center = 0 (an antisymmetric state): the sign of its z_center is
+    # round-off; sidedness is not compared for steady members
+    a0 = m(row("c", zc=1e-9, amp=0.2, sym="asymmetric", side="one_sided_up"))
+    b0 = m(row("d", zc=-1e-9, amp=0.2, sym="asymmetric", side="one_sided_down"))
+    assert same_attractor(a0, b0)
+    # periodic: sidedness and the relative frequency count
+    p = m(row("e", long_time="periodic", zc=0.0, amp=0.5, freq=0.200))
+    assert same_attractor(p, m(row("f", long_time="periodic", zc=0.01, amp=0.52, freq=0.208)))
+    assert not same_attractor(p, m(row("f", long_time="periodic", zc=0.0, amp=0.5, freq=0.22)))
+    assert not same_attractor(
+        p, m(row("f", long_time="periodic", zc=0.0, amp=0.5, freq=0.2, side="one_sided_up"))
+    )
+    # nonperiodic: the frequency is not compared (its peak moves within one chaotic attractor)
+    q = m(row("g", long_time="nonperiodic", zc=0.0, amp=0.5, freq=0.2))
+    assert same_attractor(q, m(row("h", long_time="nonperiodic", zc=0.0, amp=0.52, freq=0.35)))
+    # flat: one attractor whatever else the row says
+    assert same_attractor(
+        m(row("i", long_time="flat", zc=0.0, sym=None)), m(row("j", long_time="flat", zc=1e-8))
+    )
+    # the tolerances are the rule's parameters
+    assert same_attractor(up, m(row("b", zc=0.40)), {"z_tol": 0.1})
+
+
+def test_a_cell_of_six_starts():
+    """Two up humps, one down hump (the mirror image), two oscillations, one blown-up run."""
+    rows = [
+        row("r1", zc=0.350),
+        row("r2", long_time="periodic", zc=0.0, amp=0.5, freq=0.2, zc_amp=0.4),
+        row("r3", zc=-0.351),
+        row("r4", zc=0.352),
+        row("r5", long_time="periodic", zc=0.01, amp=0.51, freq=0.201, zc_amp=0.41),
+        row("r6", long_time=None, zc=None, status="blew_up", sym=None, side=None),
+    ]
+    starts = {f"r{k}": f"start {k}" for k in range(1, 7)}
+    out = cell_attractors(rows, starts=starts)
+    assert [a["attractor"] for a in out] == ["A1", "A2", "A3", "unresolved"]
+    assert all(set(a) == set(ATTRACTOR_COLUMNS) for a in out)
+    a = by_id(out)
+    assert a["A1"]["long_time"] == "steady" and a["A1"]["runs"] == "r1;r4" and a["A1"]["n_runs"] == 2
+    assert a["A1"]["z_center_mean"] == pytest.approx(0.351) and a["A1"]["sidedness"] == "one_sided_up"
+    assert a["A1"]["starts"] == "start 1;start 4"
+    assert a["A2"]["long_time"] == "periodic" and a["A2"]["runs"] == "r2;r5"
+    assert a["A2"]["frequency"] == pytest.approx(0.2005)
+    assert a["A3"]["z_center_mean"] == pytest.approx(-0.351) and a["A3"]["basin_fraction"] == pytest.approx(
+        1 / 6
+    )
+    assert a["A1"]["mirror"] == "A3" and a["A3"]["mirror"] == "A1" and a["A2"]["mirror"] is None
+    assert a["unresolved"]["runs"] == "r6" and a["unresolved"]["long_time"] == "blew_up"
+    assert sum(x["basin_fraction"] for x in out) == pytest.approx(1.0)
+    assert {x["n_starts"] for x in out} == {6}
+    assert a["A1"]["found_by"] == "ensemble" and a["A1"]["stability"] == "untested"  # no Newton
+    assert a["A2"]["stability"] is None  # an oscillation has no steady-state stability
+
+
+def test_grouping_does_not_depend_on_the_order_of_the_starts():
+    rows = [row(f"s{k}", zc=z) for k, z in enumerate((0.30, 0.31, 0.32, -0.3, -0.31, 0.6, 0.61))]
+    rows += [
+        row("p1", long_time="periodic", zc=0.0, amp=0.5, freq=0.2),
+        row("p2", long_time="periodic", zc=0.0, amp=0.5, freq=0.3),
+    ]
+
+    def groups(rs):
+        return sorted(tuple(sorted(a["runs"].split(";"))) for a in cell_attractors(rs))
+
+    ref = groups(rows)
+    assert len(ref) == 5
+    rng = random.Random(1)
+    for _ in range(5):
+        shuffled = rows[:]
+        rng.shuffle(shuffled)
+        assert groups(shuffled) == ref
+
+
+def test_single_linkage_chains_close_members():
+    """a ~ b and b ~ c make one attractor even where a and c are not within the tolerances
+    (the rule's stated single linkage)."""
+    rows = [row("a", zc=0.300), row("b", zc=0.330), row("c", zc=0.362)]
+    m = [att.run_member(r) for r in rows]
+    assert same_attractor(m[0], m[1]) and same_attractor(m[1], m[2]) and not same_attractor(m[0], m[2])
+    (one,) = cell_attractors(rows)
+    assert one["runs"] == "a;b;c"
+
+
+def test_flat_runs_are_one_attractor_and_unsettled_runs_none():
+    rows = [
+        row("f1", long_time="flat", zc=0.0, sym=None, side=None),
+        row("f2", long_time="flat", zc=1e-9, sym=None, side=None),
+        row("g", long_time="growing", zc=0.01),
+        row("u", long_time="undetermined", zc=0.0),
+        row("n", status="not_converged", long_time=None),
+    ]
+    out = by_id(cell_attractors(rows))
+    assert out["A1"]["long_time"] == "flat" and out["A1"]["n_runs"] == 2 and out["A1"]["sidedness"] is None
+    assert (
+        out["unresolved"]["n_runs"] == 3
+        and out["unresolved"]["long_time"] == "growing;not_converged;undetermined"
+    )
+
+
+def test_newton_states_join_the_ensemble_by_the_rule():
+    rows = [
+        row("r1", zc=0.350),
+        row("r2", zc=0.352),
+        row("r3", long_time="periodic", zc=0.0, amp=0.5, freq=0.2),
+    ]
+    states = [
+        state("r1", 0.349),  # found by Newton from r1's late state
+        state("hump_down", -0.349),  # stable, no run reached it
+        state("antisym_plus", 0.0, "unstable", za=2.0, amp=0.2),  # unstable: a branch point
+    ]
+    out = by_id(cell_attractors(rows, states))
+    up = out["A1"]
+    assert up["found_by"] == "ensemble+newton" and up["newton"] == "r1" and up["stability"] == "stable"
+    assert up["z_center_mean"] == pytest.approx(0.351)  # the ensemble's median
+    assert up["newton_z_center"] == pytest.approx(0.349) and up["leading_growth_rate"] == -0.1
+    down = out["A3"]
+    assert down["found_by"] == "newton" and down["n_runs"] == 0 and down["basin_fraction"] == 0
+    assert down["stability"] == "stable" and down["mirror"] == "A1"
+    assert out["A2"]["long_time"] == "periodic"
+    u = out["U1"]
+    assert u["stability"] == "unstable" and u["symmetry"] == "asymmetric" and u["sidedness"] is None
+    assert "not an attractor" in u["note"]
+    assert sum(a["basin_fraction"] for a in out.values()) == pytest.approx(1.0)
+
+
+def test_states_of_different_stability_are_never_one_attractor():
+    """Near a fold the stable and the unstable state are close: two rows, and the run joins the
+    stable one."""
+    rows = [row("r1", zc=0.30)]
+    states = [state("a", 0.305, "stable"), state("b", 0.300, "unstable")]
+    out = by_id(cell_attractors(rows, states))
+    assert out["A1"]["newton"] == "a" and out["A1"]["runs"] == "r1"
+    assert out["U1"]["newton"] == "b" and out["U1"]["n_runs"] == 0
+
+
+def test_a_run_near_an_unstable_state_only_stays_apart_with_a_note():
+    out = by_id(cell_attractors([row("r1", zc=0.30)], [state("saddle", 0.301, "unstable")]))
+    assert out["A1"]["found_by"] == "ensemble" and "unstable steady state only" in out["A1"]["note"]
+    assert out["A1"]["stability"] == "untested"
+    assert out["U1"]["newton"] == "saddle"
+
+
+def test_two_newton_states_with_equal_features_are_one_row():
+    """A spanwise mirror pair (equal z_center, amplitude, z_asymm): one attractor, noted."""
+    states = [state("asym_a", 0.2, za=0.4), state("asym_b", 0.2, za=0.4)]
+    (a,) = cell_attractors([], states)
+    assert a["newton"] == "asym_a;asym_b" and "2 Newton states" in a["note"] and a["n_starts"] == 0
+
+
+# ----- the ensemble and the scene's config ----------------------------------------------------
+
+
+def test_ensemble_starts():
+    s = ensemble_starts(
+        "scene 'x'", {"asymmetry_seeds": [1e-3], "seed_ics": ["symmetric"], "perturbations": 2}
+    )
+    assert s == [
+        {"ic": "skewed"},
+        {"ic": "symmetric"},
+        {"ic": "symmetric", "asymmetry_seed": 1e-3},
+        {"ic": "symmetric", "asymmetry_seed": -1e-3},
+        {"ic": "flat", "perturbation_seed": 1},
+        {"ic": "flat", "perturbation_seed": 2},
+    ]
+    s = ensemble_starts(
+        "w", {"ics": [], "perturbations": 1, "perturbation_amplitude": 0.01}, [{"sigma": 0.01}]
+    )
+    assert s == [{"ic": "flat", "perturbation_seed": 1, "perturbation_amplitude": 0.01}, {"sigma": 0.01}]
+    assert ensemble_starts("w", None) == [{"ic": "skewed"}, {"ic": "symmetric"}]
+
+
+@pytest.mark.parametrize(
+    "spec, fragment",
+    [
+        ({"seeds": [1e-3]}, "unknown key 'seeds' (did you mean 'seed_ics'?)"),
+        ({"ics": ["skew"]}, "ensemble.ics = ['skew'] is invalid"),
+        ({"asymmetry_seeds": [-1e-3]}, "amplitudes > 0 (each is run with both signs)"),
+        ({"perturbations": -1}, "perturbations = -1 is invalid"),
+        ({"perturbation_amplitude": 0}, "perturbation_amplitude = 0 is invalid"),
+        ({"ics": []}, "no starts"),
+        ([1], "must be a mapping"),
+    ],
+)
+def test_bad_ensembles_are_rejected(spec, fragment):
+    with pytest.raises(ConfigError) as e:
+        ensemble_starts("scene 'x'", spec)
+    assert fragment in str(e.value) and "scene 'x'" in str(e.value)
+
+
+def scene_config(**scene):
+    sc = {
+        "kind": "attractors",
+        "fixed": {"bc": "FFFF", "R1": 0.1},
+        "axes": {"T0": [0.2, 0.3]},
+        "ensemble": {"asymmetry_seeds": [1e-3], "perturbations": 1},
+    }
+    sc.update(scene)
+    return {"defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0}, "scenes": {"att": sc}}
+
+
+def test_scene_expands_into_cells_of_ordinary_runs():
+    sw = Sweep(scene_config())
+    sc = sw.scenes["att"]
+    assert len(sc.runs) == 10 and len(sw.runs) == 10  # 2 cells x 5 starts, each its own run
+    assert sc.coord_names == ["variant", "T0"]
+    cells = sc.cells()
+    assert [c["label"] for c in cells] == ["T0=0.2", "T0=0.3"]
+    assert cells[0]["case"] == {"R1": 0.1, "T0": 0.2, "n_chord": 4, "n_span": 4, "t_end": 60.0}
+    assert [s for _, s in cells[0]["runs"]] == [
+        "ic=skewed",
+        "ic=symmetric",
+        "ic=skewed, asymmetry_seed=0.001",
+        "ic=skewed, asymmetry_seed=-0.001",
+        "ic=flat, perturbation_seed=1",
+    ]
+    assert cells[0]["id"] != cells[1]["id"] and all(len(c["id"]) == 16 for c in cells)
+    spec = sc.spec()
+    json.dumps(spec)
+    assert spec["cells"] == cells and spec["plot"]["z_tol"] == TOLERANCES["z_tol"]
+    # the same cell in another scene with the same starts and engine options: the same cell id
+    # (one engine job); other options: another
+    cfg = scene_config()
+    cfg["scenes"]["one"] = {**copy.deepcopy(cfg["scenes"]["att"]), "axes": {"T0": [0.2]}}
+    sw2 = Sweep(cfg)
+    assert sw2.scenes["one"].cells()[0]["id"] == cells[0]["id"] and len(sw2.runs) == 10
+    cfg["scenes"]["one"]["plot"] = {"newton_from": "steady"}
+    assert Sweep(cfg).scenes["one"].cells()[0]["id"] != cells[0]["id"]
+
+
+@pytest.mark.parametrize(
+    "change, fragment",
+    [
+        ({"axes": {"T0": [0.2], "ic": ["skewed"]}}, "'ic' is given both in variants and in axes"),
+        (
+            {"ensemble": {"ics": ["skewed"]}, "axes": {"T0": [0.2], "asymmetry_seed": [0.1]}},
+            "'asymmetry_seed' is a start field",
+        ),
+        ({"plot": {"z_tol": -1}}, "plot.z_tol = -1 is invalid"),
+        ({"plot": {"newton_from": "some"}}, "plot.newton_from = 'some' is invalid"),
+        ({"plot": {"modes": 0}}, "plot.modes = 0 is invalid"),
+        ({"plot": {"along": "R1"}}, "plot.along = 'R1' is not a point or axis field"),
+        ({"plot": {"tolerance": 1}}, "unknown key 'tolerance'"),
+        ({"fixed": {"bc": "FFFF", "R1": 0.1, "fluid": "none"}}, "need membrane 'dynamic' and fluid"),
+        (
+            {"ensemble": {"perturbations": 1}, "variants": [{"ic": "flat", "perturbation_seed": 1}]},
+            "appears twice",
+        ),
+    ],
+)
+def test_bad_attractor_scenes_are_rejected(change, fragment):
+    cfg = scene_config(**change)
+    with pytest.raises(ConfigError) as e:
+        Sweep(cfg)
+    assert fragment in str(e.value) and "'att'" in str(e.value)
+
+
+def test_ensemble_only_in_attractors_scenes_and_the_reserved_name():
+    cfg = {"scenes": {"d": {"kind": "detail", "fixed": {"R1": 0.1, "T0": 0.2}, "ensemble": {}}}}
+    with pytest.raises(ConfigError, match="'ensemble' is allowed only in scenes of kind 'attractors'"):
+        Sweep(cfg)
+    cfg = scene_config()
+    cfg["scenes"]["attractors"] = cfg["scenes"].pop("att")
+    with pytest.raises(ConfigError, match="reserved"):
+        Sweep(cfg)
+
+
+def test_schema_accepts_an_attractors_scene():
+    from test_scenes import schema_validate
+
+    schema_validate(scene_config(plot={"newton": False, "along": "T0"}))
+    schema_validate(load_config(ROOT / "config" / "attractors.yaml"))
+
+
+# ----- the engine job -------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def synthetic_cell(tmp_path_factory):
+    """A cell of stand-in runs (tests/fixtures/synthetic_attractors.py) with their stores and
+    outcome rows: (scene, cell, stores, outcomes)."""
+    import synthetic_attractors as sa
+
+    tmp_path = tmp_path_factory.mktemp("cell")
+    sc = Sweep(scene_config(axes={"T0": [0.2]})).scenes["att"]
+    (cell,) = sc.cells()
+    stores, outcomes = {}, {}
+    from solver.study.outcomes import classify
+
+    for r in sc.runs:
+        path = tmp_path / f"{r.run_id}.zarr"
+        sa.ensemble_simulate(r.case, store=str(path))
+        stores[r.run_id] = str(path)
+        outcomes[r.run_id] = classify(str(path))
+    return sc, cell, stores, outcomes
+
+
+@pytest.fixture
+def engine(monkeypatch):
+    """The engine's two functions replaced by the stand-ins (as the real ones would be called)."""
+    import synthetic_attractors as sa
+
+    import solver.stability
+    import solver.steady
+
+    sa.CALLS.clear()
+    monkeypatch.setattr(solver.steady, "steady_states", sa.steady_states, raising=False)
+    monkeypatch.setattr(solver.stability, "modes", sa.modes)
+    return sa
+
+
+def test_compute_cell_runs_newton_from_the_late_states_and_modes_about_each(synthetic_cell, engine):
+    sc, cell, stores, outcomes = synthetic_cell
+    out = compute_cell(cell, stores.get, outcomes.get, progress=lambda m: None)
+    assert out["status"] == "ok" and out["cell_id"] == cell["id"]
+    (call,) = engine.CALLS
+    assert [name for name, _ in call["from_states"]] == [rid for rid, _ in cell["runs"]] == out["from_runs"]
+    # the late state is the last stored r minus the flat pre-strained reference
+    from solver.membrane import Membrane
+
+    ref = Membrane.from_case(call["case"]).reference()
+    from solver.study.outcomes import open_run
+
+    rid0, u0 = call["from_states"][0]
+    r_last = open_run(stores[rid0])["r"].isel(t=-1).values
+    assert np.allclose(u0, r_last - ref)
+    labels = [s["label"] for s in out["states"]]
+    assert labels == [cell["runs"][0][0], "hump_down", "antisym_plus"]
+    up, down, anti = out["states"]
+    assert up["stability"] == "stable" and up["growth_rate"] == -0.1 and up["z_center"] == pytest.approx(0.3)
+    assert (
+        anti["stability"] == "unstable"
+        and anti["mode_symmetric"] is False
+        and anti["z_asymm"] == pytest.approx(2.0)
+    )
+    assert anti["frequency"] == 1.0 and anti["frequency_cycles"] == pytest.approx(1 / (2 * np.pi))
+    assert len(up["z"]) == 5 and len(out["alpha1"]) == 5
+    json.dumps(out)
+    # newton_from steady: only the runs classified steady; none: the guesses only
+    engine.CALLS.clear()
+    c2 = {**cell, "newton": {**cell["newton"], "from": "steady"}}
+    compute_cell(c2, stores.get, outcomes.get, progress=lambda m: None)
+    steady = [rid for rid, _ in cell["runs"] if outcomes[rid]["long_time"] == "steady"]
+    assert [n for n, _ in engine.CALLS[-1]["from_states"]] == steady and 0 < len(steady) < len(cell["runs"])
+    c3 = {**cell, "newton": {**cell["newton"], "from": "none"}}
+    compute_cell(c3, stores.get, outcomes.get, progress=lambda m: None)
+    assert engine.CALLS[-1]["from_states"] == []
+
+
+def test_engine_failures_are_data(synthetic_cell, engine, monkeypatch):
+    import solver.stability
+    import solver.steady
+
+    sc, cell, stores, outcomes = synthetic_cell
+
+    def broken_modes(case, k=4, about=None):
+        raise RuntimeError("ARPACK did not converge")
+
+    monkeypatch.setattr(solver.stability, "modes", broken_modes)
+    out = compute_cell(cell, stores.get, outcomes.get, progress=lambda m: None)
+    assert out["status"] == "ok" and {s["stability"] for s in out["states"]} == {"untested"}
+    assert all("ARPACK" in s["modes_status"] for s in out["states"])
+
+    def broken_newton(case, guesses=None, from_states=(), tol=1e-10):
+        raise np.linalg.LinAlgError("singular Jacobian")
+
+    monkeypatch.setattr(solver.steady, "steady_states", broken_newton)
+    out = compute_cell(cell, stores.get, outcomes.get, progress=lambda m: None)
+    assert out["status"] == "failed" and "singular Jacobian" in out["reason"] and out["states"] == []
+    skipped = compute_cell({**cell, "newton": {**cell["newton"], "enabled": False}}, stores.get)
+    assert skipped["status"] == "skipped"
+
+
+def test_table_and_figures_of_a_cell(synthetic_cell, tmp_path, engine):
+    from solver.study.attractor_figures import draw_attractor_scene, draw_cell_file
+
+    sc, cell, stores, outcomes = synthetic_cell
+    res = compute_cell(cell, stores.get, outcomes.get, progress=lambda m: None)
+    spec = sc.spec()
+    table = pd.DataFrame([{"run_id": k, **v} for k, v in outcomes.items()])
+    df = att.attractor_table([spec], {"att": table}, {cell["id"]: res})
+    assert list(df.columns[:6]) == ["scene", "cell_id", "cell", "bc", "R1", "T0"]
+    assert list(df["attractor"]) == ["A1", "A2", "A3", "U1"]
+    assert list(df["n_runs"]) == [2, 2, 1, 0] and df["basin_fraction"].sum() == pytest.approx(1.0)
+    assert list(df["stability"].fillna("")) == ["stable", "stable", "", "unstable"]
+    assert list(df["long_time"]) == ["steady", "steady", "periodic", "steady"]
+    assert df.loc[2, "frequency"] == pytest.approx(0.2, rel=0.02) and df.loc[2, "sidedness"] == "up_down"
+    A = {"table": df, "results": {cell["id"]: res}}
+    draw_cell_file(spec, cell["id"], stores.get, A, tmp_path / "cell.png")
+    draw_attractor_scene(spec, stores.get, A, out=tmp_path / "scene.png")
+    from test_workflow import assert_not_blank
+
+    assert_not_blank(tmp_path / "cell.png") and assert_not_blank(tmp_path / "scene.png")
+    # Newton failed: the ensemble's rows, with the reason noted
+    failed = {"cell_id": cell["id"], "status": "failed", "reason": "LinAlgError: singular", "states": []}
+    df2 = att.attractor_table([spec], {"att": table}, {cell["id"]: failed})
+    assert list(df2["attractor"]) == ["A1", "A2", "A3"] and df2["note"].str.contains("Newton failed").all()
+    assert set(df2["stability"].dropna()) == {"untested"}
+
+
+def test_the_continuation_hook_is_a_stub_until_the_engine_has_it():
+    assert att.continued_branch({"cells": []}, {}) is None
+
+
+# ----- cost -------------------------------------------------------------------------------------
+
+
+def test_scene_cost_and_the_config_header():
+    """config/attractors.yaml's header states the cost model's estimate of each scene."""
+    from solver.study.cost import COST, estimate_runtime_minutes, estimate_steady_minutes
+
+    sw = Sweep(scene_config())
+    e = att.scene_cost(sw.scenes["att"])
+    runs = sum(estimate_runtime_minutes(c) for c in sw.runs.values())
+    assert e["runs"] == 10 and e["cells"] == 2 and e["run_minutes"] == pytest.approx(runs)
+    case0 = sw.scenes["att"].runs[0].case
+    assert e["steady_minutes"] == pytest.approx(2 * estimate_steady_minutes(case0, 5))
+    # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 2 min a Newton start
+    from solver import Case
+
+    fig2 = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5)
+    est = estimate_steady_minutes(fig2, 6)
+    assert est == pytest.approx(
+        COST["overhead_minutes"]
+        + 10 * (COST["newton_seconds_per_start"] + COST["eigen_seconds_per_point"]) / 60
+    )
+    cfg = load_config(ROOT / "config" / "attractors.yaml")
+    sw = Sweep(cfg)
+    header = (ROOT / "config" / "attractors.yaml").read_text().split("\nscenes:")[0]
+    for name, sc in sw.scenes.items():
+        e = att.scene_cost(sc, sw.cost)
+        line = next(ln for ln in header.splitlines() if ln.startswith(f"#   {name}"))
+        stated = [
+            float(x) for x in line.split(":", 1)[1].replace(",", " ").split() if x.replace(".", "").isdigit()
+        ]
+        assert stated[:4] == [
+            e["runs"],
+            round(e["run_minutes"]),
+            round(e["steady_minutes"]),
+            round(e["total_minutes"]),
+        ], line
+
+
+def test_attractors_config_cell_is_fig2s():
+    sw = Sweep(load_config(ROOT / "config" / "attractors.yaml"))
+    sc = sw.scenes["fig02_attractors"]
+    (cell,) = sc.cells()
+    c = sc.runs[0].case
+    assert (c.bc, c.nu, c.chi, c.n_chord, c.n_span, c.t_end) == ("FFFF", 0.0, 1.0, 20, 40, 300.0)
+    assert c.R1 == pytest.approx(10**-0.5) and c.T0 == pytest.approx(10**-0.5)
+    assert len(cell["runs"]) >= 6
+    assert {r.case.ic for r in sc.runs} >= {"skewed", "symmetric", "flat"}
+    assert any(r.case.asymmetry_seed < 0 for r in sc.runs) and any(r.case.asymmetry_seed > 0 for r in sc.runs)
+    # the default pipeline has no attractors scene (its tables stay as they were)
+    default = Sweep(load_config(ROOT / "config" / "config.yaml"))
+    assert all(s.kind != "attractors" for s in default.scenes.values())
+
+
+# ----- end to end -------------------------------------------------------------------------------
+
+
+E2E = {
+    "simulator": "synthetic_attractors:ensemble_simulate",
+    "defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0, "output_every": 2},
+    "scenes": {
+        # a line of two cells, and one of its cells again as a scene of its own
+        "line": {
+            "kind": "attractors",
+            "fixed": {"bc": "FFFF", "R1": 0.1},
+            "axes": {"T0": [0.2, 0.3]},
+            "ensemble": {"perturbations": 1},
+            "plot": {"engine": "synthetic_attractors"},
+        },
+        "one": {
+            "kind": "attractors",
+            "fixed": {"bc": "FFFF", "R1": 0.1},
+            "points": [{"T0": 0.2}],
+            "ensemble": {"perturbations": 1},
+            "plot": {"engine": "synthetic_attractors"},
+        },
+    },
+}
+
+
+def test_attractors_scene_end_to_end(tmp_path):
+    """Through Snakemake with the synthetic simulator and the stand-in engine: 6 runs (2 cells x
+    3 starts: skewed -> the up hump, symmetric -> the up-down oscillation, a random flat start
+    -> the down hump; at T0 = 0.3 all reach the up hump), 2 engine jobs (the cell that both
+    scenes have, once), the table, the scene and cell figures, and a second invocation that has
+    nothing to do."""
+    from test_workflow import PROFILE, assert_not_blank, job_counts, snakemake
+
+    res = snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=E2E)
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts["simulate"] == 6 and counts["steady_cell"] == 2 and counts["attractor_figure"] == 3
+    sw = Sweep(copy.deepcopy(E2E))
+    df = pd.read_csv(tmp_path / "results/tables/attractors.csv", dtype={"cell_id": str})
+    assert set(df["scene"]) == {"line", "one"}
+    for _, g in df.groupby(["scene", "cell_id"]):
+        assert g["basin_fraction"].sum() == pytest.approx(1.0)
+    low = df[(df.scene == "line") & (df.T0 == 0.2)]
+    assert list(low["attractor"]) == ["A1", "A2", "A3", "U1"]
+    assert list(low["found_by"]) == ["ensemble+newton", "ensemble+newton", "ensemble", "newton"]
+    high = df[(df.scene == "line") & (df.T0 == 0.3)]
+    assert list(high["n_runs"]) == [3, 0] and list(high["stability"]) == ["stable", "stable"]
+    one = df[df.scene == "one"].drop(columns="scene").reset_index(drop=True)
+    pd.testing.assert_frame_equal(one, low.drop(columns="scene").reset_index(drop=True))
+    for scene in ("line", "one"):
+        assert_not_blank(tmp_path / f"results/figures/{scene}.png")
+        for cell in sw.scenes[scene].cells():
+            assert_not_blank(tmp_path / f"results/figures/{scene}/{cell['id']}.png")
+            rec = json.loads((tmp_path / f"results/attractors/{cell['id']}.json").read_text())
+            assert rec["status"] == "ok" and len(rec["from_runs"]) == 3
+    # the scene's own table is the ordinary outcome table of its runs
+    assert len(pd.read_csv(tmp_path / "results/tables/line.csv")) == 6
+    again = snakemake(tmp_path, "-n", "--profile", str(PROFILE), config=E2E)
+    assert "Nothing to be done" in again.stdout + again.stderr
