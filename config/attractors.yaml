@@ -9,14 +9,17 @@
 #      and basin fractions), results/attractors/<cell>.json (the steady states)
 #
 # Estimated cost (solver.study.attractors.scene_cost; checked by tests/test_attractors.py):
-#   fig02_attractors: 6 runs 56 CPU min + engine 23 CPU min = 79 CPU min
-# i.e. 1.3 CPU hours, about 50 minutes on 2 cores (the six runs two at a time, then the engine
-# job). The runs by solver.study.cost.estimate_runtime_minutes (9.3 CPU min each at 20 x 40 to
-# t = 300; runs that settle need fewer iterations late and cost less); the engine job is an
-# upper bound by solver.study.cost.estimate_steady_minutes: 10 Newton starts (4 hump guesses +
-# 6 late states) at newton_seconds_per_start = 120 s (issue 37's target for Newton at 20 x 40 on
-# one core, not yet measured) and modes about as many states at eigen_seconds_per_point = 20 s.
-# Without the stop rule "settled" (issue 37, item 6) every run goes to t = 300.
+#   fig02_attractors: 6 runs 56 CPU min + engine 128 CPU min = 184 CPU min
+# i.e. 3.1 CPU hours, about 2.6 hours on 2 cores (the six runs two at a time, 28 min, then the
+# engine job, one process). The runs by solver.study.cost.estimate_runtime_minutes (9.3 CPU min
+# each at 20 x 40 to t = 300; runs that settle need fewer iterations late and cost less). The
+# engine job by solver.study.cost.estimate_steady_minutes: 10 Newton starts (4 hump guesses + 6
+# late states) at newton_seconds_per_start = 120 s (issue 37's target at 20 x 40, an upper bound:
+# the continuation's Newton-Krylov corrector takes ~4 s a point there), 20 min, and the modes
+# about the 4 expected steady states, 27 min each (solver.study.cost.deflected_modes_minutes:
+# ~60 applications of the stepper's map over 5 time units, each 200 steps at tol 1e-12, costed as
+# a run's steps; not yet measured at 20 x 40). Most of the cost is the stability of the steady
+# states; without the stop rule "settled" (issue 37, item 6) every run goes to t = 300.
 #
 # The starts (ensemble): the paper's two ICs (skewed, symmetric), the symmetric start seeded with
 # asymmetry_seed = +-1e-3 (breaks its spanwise mirror symmetry, either side in z), and two small

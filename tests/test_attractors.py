@@ -484,6 +484,49 @@ def test_table_and_figures_of_a_cell(synthetic_cell, tmp_path, engine):
     assert set(df2["stability"].dropna()) == {"untested"}
 
 
+def test_compute_cell_with_the_real_newton_at_4x4(tmp_path, monkeypatch):
+    """The real steady_states at 4 x 4 (a few seconds) from the hump guesses and a real run's
+    late state; the modes about each state stubbed (the deflected map costs ~1 min at 4 x 4)."""
+    import solver.stability
+    from solver import simulate
+    from solver.steady import SteadyState
+
+    cfg = {
+        "defaults": {"n_chord": 4, "n_span": 4, "t_end": 2.0, "wake_length": 2.0},
+        "scenes": {
+            "att": {
+                "kind": "attractors",
+                "fixed": {"bc": "FFFF", "R1": 10**-0.5, "T0": 10**-0.5},
+                "ensemble": {"ics": ["symmetric"]},
+            }
+        },
+    }
+    sc = Sweep(cfg).scenes["att"]
+    (cell,) = sc.cells()
+    (run,) = sc.runs
+    store = tmp_path / f"{run.run_id}.zarr"
+    simulate(run.case, store=str(store))
+    seen = []
+
+    def modes(case, k=4, about=None):
+        seen.append(about)
+        return pd.DataFrame(
+            [{"growth_rate": -0.01, "frequency": 0.0, "frequency_cycles": 0.0, "symmetric": True}]
+        )
+
+    monkeypatch.setattr(solver.stability, "modes", modes)
+    out = compute_cell(cell, {run.run_id: str(store)}.get, progress=lambda m: None)
+    assert out["status"] == "ok" and out["from_runs"] == [run.run_id]
+    zc = {s["label"]: s["z_center"] for s in out["states"]}
+    assert {"hump_up", "hump_down"} <= set(zc) and zc["hump_up"] == pytest.approx(-zc["hump_down"], rel=1e-6)
+    assert zc["hump_up"] > 0.1
+    for s in out["states"]:
+        assert s["converged"] and s["residual"] < 1e-10 and s["stability"] == "stable"
+    up = next(s for s in out["states"] if s["label"] == "hump_up")
+    assert up["z_asymm"] < 1e-8 and up["amplitude"] >= abs(up["z_center"])
+    assert all(isinstance(a, SteadyState) for a in seen) and len(seen) == len(out["states"])
+
+
 def test_the_continuation_hook_is_a_stub_until_the_engine_has_it():
     assert att.continued_branch({"cells": []}, {}) is None
 
@@ -501,14 +544,17 @@ def test_scene_cost_and_the_config_header():
     assert e["runs"] == 10 and e["cells"] == 2 and e["run_minutes"] == pytest.approx(runs)
     case0 = sw.scenes["att"].runs[0].case
     assert e["steady_minutes"] == pytest.approx(2 * estimate_steady_minutes(case0, 5))
-    # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 2 min a Newton start
+    # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 2 min a Newton start,
+    # modes about the 4 expected states (27 minutes each by the run cost model)
     from solver import Case
+    from solver.study.cost import deflected_modes_minutes
 
     fig2 = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5)
+    modes = deflected_modes_minutes(fig2)
+    assert 20 < modes < 40
     est = estimate_steady_minutes(fig2, 6)
     assert est == pytest.approx(
-        COST["overhead_minutes"]
-        + 10 * (COST["newton_seconds_per_start"] + COST["eigen_seconds_per_point"]) / 60
+        COST["overhead_minutes"] + 10 * COST["newton_seconds_per_start"] / 60 + 4 * modes
     )
     cfg = load_config(ROOT / "config" / "attractors.yaml")
     sw = Sweep(cfg)

@@ -116,8 +116,9 @@ and the figure draws the per-cell Newton points only.
 Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
 :func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
 :func:`solver.study.cost.estimate_steady_minutes` (Newton from the hump guesses and from every
-run it may start from, modes about as many states: an upper bound). A config states it in its
-header (tests/test_attractors.py checks config/attractors.yaml's).
+run it may start from, and the modes about the expected steady states, which dominate: ~27 CPU
+minutes a state at 20 x 40 by :func:`solver.study.cost.deflected_modes_minutes`). A config
+states it in its header (tests/test_attractors.py checks config/attractors.yaml's).
 """
 
 from __future__ import annotations
@@ -874,9 +875,8 @@ def continued_branch(spec: dict, results: dict):
 
 def scene_cost(scene, cost: dict | None = None) -> dict:
     """The cost-model estimate of an attractors scene (a :class:`Scene`): CPU minutes of its
-    runs (distinct run ids), of its cells' engine jobs (:func:`estimate_steady_minutes`: Newton
-    from the hump guesses and every run it may start from, modes about each state: an upper
-    bound), and in all."""
+    runs (distinct run ids), of its cells' engine jobs (:func:`estimate_steady_minutes`), and in
+    all."""
     c = {**COST, **(cost or {})}
     runs = {r.run_id: r.case for r in scene.runs}
     run_min = sum(estimate_runtime_minutes(case, c) for case in runs.values())

@@ -24,6 +24,7 @@ __all__ = [
     "estimate_mem_mb",
     "estimate_eigen_minutes",
     "estimate_steady_minutes",
+    "deflected_modes_minutes",
 ]
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
@@ -93,9 +94,17 @@ COST = {
     "eigen_seconds_per_point": 20.0,
     # steady states (solver.steady.steady_states, one cell of an attractors scene): seconds per
     # Newton start at 20 x 40 panels, scaled by (panels / 800)^2. Not yet measured: issue 37's
-    # target for Newton-Krylov to a residual <= 1e-10 at 20 x 40 on one core (<= 2 min); the
-    # modes about each state found cost eigen_seconds_per_point
+    # target for Newton-Krylov to a residual <= 1e-10 at 20 x 40 on one core (<= 2 min; the
+    # continuation's corrector, the same Newton-Krylov, takes ~4 s a point there)
     "newton_seconds_per_start": 120.0,
+    # modes about a deflected steady state (solver.deflected, matrix free): applications of the
+    # stepper's map by the Arnoldi iteration for k = 4 (~60: solver.deflected), each
+    # 2 HORIZON / dt steps at the linearization's tolerance, costed as a run's steps (with a
+    # saturated wake); and the distinct steady states a cell is expected to have (the hump
+    # guesses' up and down, spanwise symmetric and antisymmetric: modes are computed about each
+    # state found, so a cell with more costs more)
+    "deflected_applications": 60,
+    "steady_states_per_cell": 4,
 }
 
 #: Newton's own starts per cell: solver.steady.hump_guesses (up and down, spanwise symmetric
@@ -217,15 +226,29 @@ def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) 
     return c["overhead_minutes"] + n_points * c["eigen_seconds_per_point"] * (panels / 800.0) ** 1.5 / 60.0
 
 
+def deflected_modes_minutes(case: Case, cost: dict | None = None) -> float:
+    """Estimated wall minutes of the leading modes about one deflected steady state of ``case``
+    (:func:`solver.stability.modes` ``about=``): ``deflected_applications`` x 2 HORIZON / dt
+    steps of the time stepper at solver.deflected.TOL, by :func:`estimate_runtime_minutes`
+    (e.g. 27 minutes at 20 x 40, 1.5 at 4 x 4 with a wake of 2 half-chords: measured 0.85 there
+    with the machine loaded)."""
+    from ..deflected import HORIZON, TOL
+
+    c = {**COST, **(cost or {})}
+    steps = c["deflected_applications"] * 2 * round(HORIZON / case.dt)
+    proxy = case.replace(t_end=steps * case.dt, tol=TOL, stop="t_end")
+    return estimate_runtime_minutes(proxy, c) - c["overhead_minutes"]
+
+
 def estimate_steady_minutes(case: Case, n_from: int, cost: dict | None = None) -> float:
     """Estimated wall minutes of one cell's engine job of an attractors scene (one thread):
     Newton from the :data:`STEADY_GUESSES` hump guesses and ``n_from`` run states, each
     ``newton_seconds_per_start`` x (panels / 800)^2, and the leading modes about
-    as many steady states, each ``eigen_seconds_per_point`` x (panels / 800)^1.5 (an upper
-    bound: starts that find the same state or do not converge cost no modes)."""
+    ``steady_states_per_cell`` states (:func:`deflected_modes_minutes` each; a cell with more
+    distinct states costs more)."""
     c = {**COST, **(cost or {})}
     scale = case.n_chord * case.n_span / 800.0
     starts = STEADY_GUESSES + n_from
-    newton = starts * c["newton_seconds_per_start"] * scale**2
-    modes = starts * c["eigen_seconds_per_point"] * scale**1.5
-    return c["overhead_minutes"] + (newton + modes) / 60.0
+    newton = starts * c["newton_seconds_per_start"] * scale**2 / 60.0
+    states = min(starts, c["steady_states_per_cell"])
+    return c["overhead_minutes"] + newton + states * deflected_modes_minutes(case, c)

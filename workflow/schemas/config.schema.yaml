@@ -35,6 +35,8 @@ properties:
       seconds_per_point3: {type: number, minimum: 0}
       eigen_seconds_per_point: {type: number, minimum: 0}
       newton_seconds_per_start: {type: number, minimum: 0}
+      deflected_applications: {type: number, minimum: 0}
+      steady_states_per_cell: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
       min_runtime_minutes: {type: number, minimum: 0}
