@@ -30,8 +30,9 @@ Config (a scene of kind ``attractors``)::
         plot: {z_tol: 0.02, rel_tol: 0.1, freq_rtol: 0.05, newton: true, newton_from: all}
 
 The starts are the scene's ``variants`` (so each is an ordinary run with its own run id,
-simulated and classified by the ordinary rules, fanned out by the SLURM profile; coordinate
-``variant`` in the scene's tables); the cells are the scene's points x axis values, as in any
+simulated and classified by the ordinary rules, fanned out by the SLURM profile; a start's
+label, e.g. ``ic=symmetric, asymmetry_seed=-0.001``, is its coordinate ``variant`` and appears
+in the table's ``starts``); the cells are the scene's points x axis values, as in any
 scene. Start fields (ic, asymmetry_seed, perturbation_seed, ...) may not also be point or axis
 fields. ``plot`` options (:data:`PLOT_OPTIONS`): the grouping tolerances ``z_tol``, ``rel_tol``,
 ``freq_rtol`` (below); ``newton`` (true: the cell's steady states by the engine; false: the
@@ -65,7 +66,9 @@ when
 1. their ``long_time`` is the same (flat, steady, periodic or nonperiodic); two flat members
    always do (the flat state is one attractor);
 2. their ``symmetry`` is the same, and, for periodic and nonperiodic members, their
-   ``sidedness`` (for a steady member it is the sign of z_center_mean, compared in 3);
+   ``sidedness`` (a steady member's is the sign of its z_center_mean, compared in 3; for a
+   centred steady state, |z_center_mean| <= z_tol, that sign is round-off, and the attractor's
+   sidedness is left empty);
 3. close(z_center_mean; z_tol, rel_tol) and close(amplitude; z_tol, rel_tol);
 4. periodic members: close(frequency; 0, freq_rtol). (A nonperiodic member's frequency is not
    compared: its peak moves between runs of one chaotic attractor.)
@@ -94,8 +97,10 @@ side-blind comparisons (the paper often leaves the sign open) merge them.
 
 The table ``results/tables/attractors.csv`` (:data:`TABLE_COLUMNS`), one row per attractor:
 ``scene``, ``cell_id``, ``cell`` (the cell's coordinates as text), the cell's coordinates, the
-parameters (:data:`CELL_PARAMS`), then ``attractor`` (A1, A2, ... by basin fraction; ``unresolved``
-for the starts that reached none), ``long_time``, ``sidedness``, ``symmetry``,
+parameters (:data:`CELL_PARAMS`), then ``attractor`` (A1, A2, ...: the attractors, by basin
+fraction, then stable before untested, then z_center_mean descending; U1, U2, ...: unstable
+steady states that no run reached; ``unresolved``: the starts that reached none, with their
+statuses or late classes in ``long_time``), ``long_time``, ``sidedness``, ``symmetry``,
 ``z_center_mean``, ``z_center_amp``, ``amplitude``, ``frequency`` (cycles per unit time),
 ``z_asymm`` (the median over the members), ``mirror``, ``found_by`` (``ensemble``, ``newton``
 or ``ensemble+newton``), ``n_runs`` (starts that reached it), ``basin_fraction`` (n_runs /
@@ -110,8 +115,9 @@ ensemble's members (medians) where it has any, else the Newton state's.
 
 Along a line, the scene figure draws the steady states found at each cell (stable filled,
 unstable open). :func:`continued_branch` is the hook for the pseudo-arclength continuation of
-the branch (``solver.continuation.continue_branch``, to come): until it exists it returns None
-and the figure draws the per-cell Newton points only.
+the branch (:func:`solver.continuation.continue_branch`): not connected yet (it needs a job of
+its own per line and a start state per branch), so it returns None and the figure draws the
+per-cell Newton points only.
 
 Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
 :func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
@@ -859,15 +865,15 @@ def load_results(paths) -> dict:
 
 def continued_branch(spec: dict, results: dict):
     """Hook for the pseudo-arclength continuation of the steady branch along a line
-    (``solver.continuation.continue_branch``, to come; not written here): a DataFrame of branch
-    points (the line's parameter, z_center, stable) for the scene figure to draw as a line over
-    the per-cell Newton points. Until that function exists this returns None and the figure
-    draws the per-cell Newton points only."""
-    try:
-        from ..continuation import continue_branch  # noqa: F401  (the engine's, when it lands)
-    except ImportError:
-        return None
-    return None  # to be connected once continue_branch's signature is settled
+    (:func:`solver.continuation.continue_branch`): a DataFrame of branch points (columns: the
+    line's parameter, z_center, stable) for the scene figure to draw as a line over the per-cell
+    Newton points (:func:`solver.study.attractor_figures.draw_line` draws it when given).
+
+    Not connected yet: the continuation is an engine computation (~40 s a direction at 20 x 40
+    without stability, minutes a point with it), so it belongs in a job of its own per line and
+    steady state (like rule steady_cell), started from a cell's Newton state; until then this
+    returns None and the figure draws the per-cell Newton points only."""
+    return None
 
 
 # ----- cost -------------------------------------------------------------------------------------
