@@ -2,9 +2,10 @@
 # meant to finish end to end in about 10 minutes on 2 cores (JIT included). All numerics sit in the
 # one `defaults:` block below: tune them there (e.g. t_end, n_chord, n_span, wake_length).
 # Lattice: the Case default, `split_ring` on chordwise nodes clustered 0.5 toward both edges
-# (solver 0.7; the same thresholds as split_te, growth rates at second order: docs/fidelity.md
-# "The unsteady load on the ring's area"; its FFFF mosaic at 10 x 10 has the 20 x 40 class in
-# all 6 cells): at 10 x 10 its divergence thresholds are FFFF 0.5275 =
+# (solver 0.7; the same thresholds as split_te, growth rates at second order:
+# studies/panel-schemes/README.md, "`split_ring`: the unsteady load on the ring's area (solver
+# 0.7)"; its FFFF mosaic at 10 x 10 has the 20 x 40 class in all 6 cells): at 10 x 10 its
+# divergence thresholds are FFFF 0.5275 =
 # 10^-0.278 and FRFR 0.836, +0.35 % and -0.73 % off the converged 0.526 = 10^-0.279 and 0.842
 # (uniform nodes, solver 0.2: 0.535 and 0.842, +1.8 % and +0.02 %; the former `cubic` of this
 # config: 0.509 and 0.784, -3.2 % and -6.9 %; `cubic_te`: 0.485 = 10^-0.314, so the paper's
@@ -16,11 +17,12 @@
 # compressed for 52.5 of 80 time units (studies/compression-and-wrinkling/low_t0_row.py). Where a region loses its
 # tension the bending-free membrane in flow is ill-posed (growth unbounded under refinement,
 # studies/compression-and-wrinkling/tensionless.py); relaxing the compression (wrinkling: tension_field) or a small
-# bending term does not carry the run through (docs/fidelity.md, last section). No lattice gives
+# bending term does not carry the run through (studies/compression-and-wrinkling/README.md,
+# "Relaxing the stress, adding bending (solver 0.7)"). No lattice gives
 # that row a class a finer one keeps, so it stays out. The snapshot mosaics use the symmetric IC: the
 # skewed perturbation is exactly antisymmetric, the solver keeps the spanwise reflection symmetry
 # to round-off, and skewed runs stay flat until round-off seeds the symmetric mode
-# (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/pipeline.md.
+# (Case.asymmetry_seed breaks the symmetry on purpose). Format: docs/user-guide/config.md, "The format".
 
 # Numerics chosen from the accuracy scene below (results/tables/accuracy_errors.csv; measured
 # against dt = 0.0125, a 40 half-chord wake and tol = 1e-8 at the same 10 x 10 panels, t = 60;
@@ -184,7 +186,8 @@ scenes:
   # Five claims of config/paper_check.yaml's kind on runs this config already makes (the
   # stability_map and ic_comparison runs, 10 x 10 panels): no extra runs, only the paper_check
   # table (results/tables/paper_check.csv) and its figure, seconds. The full set, at the paper's
-  # 20 x 40: snakemake --configfile config/paper_check.yaml --cores 2 (docs/paper_check.md).
+  # 20 x 40: snakemake --configfile config/paper_check.yaml --cores 2 (docs/paper.md,
+  # "The full check at the paper's resolution").
   # BEGIN paper_check_quick
   paper_check_quick:
     kind: paper_check

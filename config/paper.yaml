@@ -279,7 +279,7 @@ scenes:
     description: >-
       Fig. 19: stability and instability type (divergence / flutter / both), FFFF and FRFR,
       nu = 0 and 0.5, chi = 1, 2, 4; leading eigenvalues of the linearized time stepper
-      (the default split_ring lattice: docs/fidelity.md)
+      (the default split_ring lattice: docs/model/numerics.md, "Panel schemes")
     axes:
       bc: [FFFF, FRFR]
       nu: [0.0, 0.5]

@@ -9,7 +9,7 @@
 # (cost model of solver 0.6, whose refactorization costs half of solver 0.5's, with solver 0.8's
 # predictor order 2: 369 CPU minutes with the order 4 of solver 0.5-0.7, which the model
 # charges fewer iterations but which costs light membranes 1.2-2.5x in rejected steps
-# (docs/fidelity.md "The predictor"); 395 with solver 0.5's constants; tol 1e-4 by default,
+# (docs/findings/predictor-instability.md, "Evidence"); 395 with solver 0.5's constants; tol 1e-4 by default,
 # rescaled on whole real runs measured two at a time, studies/time-stepping/README.md "What sets the iteration count":
 # 508 CPU minutes with solver 0.2's model at tol 1e-6, 584 before that; with the
 # solver-0.1 cubic_te fit: 403 CPU minutes, and the full run of 2026-12-15 with cubic_te
@@ -21,7 +21,8 @@
 # Paper checks of "Spanwise variations in membrane flutter dynamics": the statements of the
 # captions and text of figs. 2-16 and of the appendix "Stability boundaries" about named
 # parameter points, each with the outcome it predicts (solver.study.paper_check; format and
-# meaning of each check: docs/paper_check.md). Figure numbers as in the paper's source
+# meaning of each check: docs/user-guide/paper-checks.md, "Writing a claim" and "What each check
+# means"). Figure numbers as in the paper's source
 # (fig. 19 stability map, fig. 20 log10|z_center| mosaic).
 #
 #   snakemake --configfile config/paper_check.yaml --cores 2
@@ -382,7 +383,7 @@ scenes:
           figure: "4"
           panel: "(e)"
           quote: "Eventually both membranes reach the same spanwise-asymmetric upward-deflected periodic oscillations."
-          note: "up or down is set by the sign round-off gives the symmetric mode (exact symmetry of the skewed start, benchmarks/SEED.md): either side accepted; late window [420, 600]"
+          note: "up or down is set by the sign round-off gives the symmetric mode (exact symmetry of the skewed start, studies/fig2-two-attractors/README.md): either side accepted; late window [420, 600]"
           expect:
             long_time: periodic
             symmetry: asymmetric

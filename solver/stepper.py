@@ -103,9 +103,10 @@ GROW_AFTER = 8
 #: a step reduced to dt / 2**FD_JACOBIAN_AFTER or less (after repeated rejections) refactors with
 #: the finite-difference Jacobian of the full residual instead of the approximate one: one
 #: residual evaluation per free DOF (~8 s at 20 x 40), for the rare states where the approximate
-#: fluid linearization misses a strong geometric sensitivity of the load (docs/fidelity.md:
-#: ||J^-1 J_fd - I|| = 24 at the trailing edge of a large-amplitude FRFR state, where
-#: quasi-Newton diverged at every dt)
+#: fluid linearization misses a strong geometric sensitivity of the load (docs/model/numerics.md,
+#: "Time stepping"; diagnosed on solver 0.1: ||J^-1 J_fd - I|| = 24 at the trailing edge of a
+#: large-amplitude FRFR state, where quasi-Newton diverged at every dt, in the removed
+#: fidelity page's "The large-amplitude FRFR failure, diagnosed": git show dcff655^:docs/fidelity.md)
 FD_JACOBIAN_AFTER = 2
 #: relative step of the finite-difference Jacobian (displacements in half-chords)
 FD_EPS = 1e-7

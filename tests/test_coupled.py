@@ -3,8 +3,9 @@
 Measured numbers behind the tolerances (8 x 8 panels unless stated; `pytest -s` prints them):
   * divergence threshold T0* from linear theory (solver.linear), default panel scheme "split_te":
     FFFF 0.53870, FRFR 0.84202 at 8 x 8 (the former default "cubic_te": 0.45562, 0.74477; the
-    first "bilinear" scheme: 0.1981, 0.6172); refinement in docs/fidelity.md (split_te within
-    +0.14 .. +0.53 % at 20 x 40 of the converged 0.5256 and 0.8417);
+    first "bilinear" scheme: 0.1981, 0.6172); refinement in studies/panel-schemes/README.md,
+    "`split_te`: each part of the pressure where it lives (solver 0.1 option, default 0.2–0.6)"
+    (split_te within +0.14 .. +0.53 % at 20 x 40 of the converged 0.5256 and 0.8417);
   * time domain at 0.8 T0*: growth for R1 = 0.1 and 1; at 4 T0* (above the smooth flutter that
     follows the divergence threshold): decay. With the former equal-quarter load transfer FFFF
     at R1 = 1 grew above T0* in a chordwise node-to-node sawtooth (a spurious grid-scale
@@ -70,8 +71,8 @@ def thresholds():
 def test_divergence_threshold_values(thresholds):
     print("T0* at 8 x 8:", thresholds)
     # regression values of the default lattice (split_te, chord_clustering 0.5) at 8 x 8, +0.44 %
-    # and -1.08 % off the converged 0.5256, 0.8417 (docs/fidelity.md); uniform nodes (solver
-    # 0.2): 0.53870, 0.84202; the former default "cubic_te" (uniform): 0.45562, 0.74477;
+    # and -1.08 % off the converged 0.5256, 0.8417 (docs/model/numerics.md, "Panel schemes");
+    # uniform nodes (solver 0.2): 0.53870, 0.84202; the former default "cubic_te" (uniform): 0.45562, 0.74477;
     # one-sided "cubic" (uniform): 0.49927, 0.76150
     assert thresholds["FFFF"] == pytest.approx(0.52792, rel=2e-4)
     assert thresholds["FRFR"] == pytest.approx(0.83261, rel=2e-4)
@@ -91,7 +92,8 @@ def test_growth_below_threshold(thresholds, bc, R1):
 @pytest.mark.parametrize("R1", [0.1, 1.0])
 def test_decay_above_the_flutter_boundary(thresholds, bc, R1):
     # Above the divergence threshold the model first flutters in a smooth mode (the converged
-    # model too: docs/fidelity.md); at 8 x 8 that flutter reaches up to ~2.2 T0* (engine, FFFF:
+    # model too: docs/findings/flutter-above-divergence.md); at 8 x 8 that flutter reaches up to
+    # ~2.2 T0* (engine, FFFF:
     # +0.006 at R1 = 1, 2 T0*). At 4 T0* the engine's leading symmetric rates are -0.01 .. -0.05.
     # FFFF, R1 = 1 is the case that showed spurious grid-scale flutter before the load transfer
     # was made the transpose of the collocation interpolation
@@ -132,7 +134,7 @@ def test_steady_symmetric_single_hump_ffff():
     # this T0 too close to its threshold at coarser resolution). The default split_te swings
     # up-down from this start at every resolution tried, to a periodic state, although its own
     # (more accurate) hump is a stable state: an open disagreement with the paper
-    # (docs/fidelity.md, "The bound vortex where it is"; studies/fig2-two-attractors/fig2_schemes.py)
+    # (docs/findings/fig2-two-attractors.md, "Evidence"; studies/fig2-two-attractors/fig2_schemes.py)
     c = Case(
         bc="FFFF",
         R1=10**-0.5,
@@ -226,7 +228,9 @@ def test_threshold_converges_under_refinement(scheme, max_err, side):
     # uniform nodes (the measured values below; the default clustered lattice: next test)
     # measured (n x n panels, n = 10, 16, 20): split_te 0.53502, 0.52978, 0.52835,
     # observed order 1.57, +0.52 % at n = 20 (from above; at n x 2n the order is 1.8-2.1,
-    # docs/fidelity.md); default cubic_te 0.48493, 0.51333, 0.51899, order 2.39, -1.26 % (from below);
+    # studies/panel-schemes/README.md, "`split_te`: each part of the pressure where it lives (solver
+    # 0.1 option, default 0.2–0.6)"); default cubic_te 0.48493, 0.51333, 0.51899, order 2.39,
+    # -1.26 % (from below);
     # one-sided cubic 0.50895, 0.51933, 0.52210, order 1.61, -0.67 % (bilinear: 0.3226, 0.4480,
     # 0.4757, order 2.1, 9 % low)
     vals = [
@@ -270,8 +274,9 @@ def test_growth_rate_converges_under_panel_refinement():
     # with the default split_te scheme 0.5226, 0.5111, 0.5056, 0.5019 at n = 12, 16, 20, 24:
     # monotone from above, increments shrinking (-0.0115, -0.0055, -0.0037: ratio 0.32 over two
     # steps), 4.1 % change from n = 12 to 24, towards the ~0.48 of the n x 2n study
-    # (docs/fidelity.md). The former default cubic_te: 0.3624, 0.4054, 0.4266, 0.4394 (from
-    # below, 17.5 % change); one-sided cubic 0.4172, 0.4327, 0.4417, 0.4486 (7.5 %); bilinear
+    # (studies/panel-schemes/README.md, "`split_te`: each part of the pressure where it lives (solver
+    # 0.1 option, default 0.2–0.6)"). The former default cubic_te: 0.3624, 0.4054, 0.4266, 0.4394
+    # (from below, 17.5 % change); one-sided cubic 0.4172, 0.4327, 0.4417, 0.4486 (7.5 %); bilinear
     # 0.179, 0.259, 0.308, 0.341 (order ~1, 90 % change). The issue's target of order >= 1.5 is
     # not met (split_te: order ~1.1-1.3 in the chordwise panel count).
     ns = (12, 16, 20, 24)

@@ -3,8 +3,9 @@
 The potential jump of a vortex-ring lattice is the ring strength Gamma_i on ring i, which spans
 from its bound vortex (x_i + h_i/4) to the next one; so d Gamma_i/dt acts on the ring's area, not
 on panel i's. "split_te" used the panel's: on clustered nodes an O(h) error of the unsteady
-aerodynamic force (studies/panel-schemes/ring_load.py, docs/fidelity.md "The unsteady load on the ring's
-area"). Every number below is measured there.
+aerodynamic force (studies/panel-schemes/ring_load.py; studies/panel-schemes/README.md,
+"`split_ring`: the unsteady load on the ring's area (solver 0.7)"). Every number below is measured
+there.
 """
 
 import numpy as np

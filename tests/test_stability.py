@@ -367,7 +367,8 @@ def test_split_te_places_both_parts_of_the_pressure_at_second_order():
     first order (measured 1.924, 1.991, 2.022: order 1.08); split_te puts that part on the bound
     vortex and the wake's first line on the trailing edge: stiffness order 1.9 (2.0450, 2.0507,
     2.0522), damping order 1.4 (-0.0447, -0.0476, -0.0487), both to the same limits (2.053,
-    -0.049) (docs/fidelity.md)."""
+    -0.049) (studies/panel-schemes/README.md, "`split_te`: each part of the pressure where it lives
+    (solver 0.1 option, default 0.2–0.6)")."""
 
     def order(v):
         return math.log2(abs(v[1] - v[0]) / abs(v[2] - v[1]))

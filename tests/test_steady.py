@@ -21,7 +21,8 @@ def _cosine_start(case, amplitude=0.35):
 
 def test_newton_hump_is_where_the_time_domain_settles():
     # cubic_te (whose 8 x 8 time domain settles on its hump; split_te's swings up-down, as at fig. 2,
-    # docs/fidelity.md), 8 x 8: Newton from a cosine hump, and the time stepper from the flat start
+    # studies/fig2-two-attractors/README.md, "Fig. 2(b) in the time domain, by scheme (solver
+    # 0.1–0.7)"), 8 x 8: Newton from a cosine hump, and the time stepper from the flat start
     # (symmetric IC) to t = 150. Measured z_center 0.188744 (Newton, 7 iterations) vs 0.188700
     # (time domain, still creeping up by 4e-7 per 20 time units): 4.4e-5 apart, the time domain's
     # finite wake (20 half-chords and a lumped far ring) against the steady solve's 1e5
@@ -53,9 +54,10 @@ def test_split_te_hump_converges_at_second_order_to_the_common_limit():
     # split_te's steady hump under refinement, each lattice started from the previous solution
     # (8 x 8 from a cosine). Measured z_center 0.38033, 0.37393, 0.36723, 0.36298 at n = 8, 10,
     # 14, 20 (and 0.36073 at 28: order 1.66 from 14/20/28, limit 0.3577, studies/fig2-two-attractors/steady_hump.py)
-    # -- the limit both older schemes tended to from opposite sides at first order (docs/fidelity.md,
-    # "The bound vortex where it is"); before the bound vortex's line, normal and velocity were
-    # taken at it, 0.3963, 0.3838, 0.3756 at 14, 20, 28 (order ~1, +7.3 % at 20).
+    # -- the limit both older schemes tended to from opposite sides at first order
+    # (studies/fig2-two-attractors/README.md, "The steady hump: converged and stable"); before the
+    # bound vortex's line, normal and velocity were taken at it, 0.3963, 0.3838, 0.3756 at 14, 20,
+    # 28 (order ~1, +7.3 % at 20).
     u, zs = None, []
     ns = (8, 10, 14, 20)
     for n in ns:

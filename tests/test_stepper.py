@@ -1,7 +1,10 @@
 """In-vacuo checks of the implicit time stepping (fluid='none').
 
-Numbers behind the tolerances (8 x 8 panels, R1 = 1, T0 = 0.3, mode (1, 1), measured with
-`python benchmarks/stepper_orders.py`):
+Numbers behind the tolerances (8 x 8 panels, R1 = 1, T0 = 0.3, mode (1, 1); measured with a
+script that was never committed; test_time_step_convergence_order_is_two and
+test_large_amplitude_energy_dissipation_converges_away measure the frequency errors and the
+large-amplitude losses again, `pytest -s` prints them, and test_small_amplitude_energy_bound the
+small-amplitude loss):
   small amplitude, frequency error vs dt = 0.1/0.05/0.025/0.0125 (against dt = 0.00625):
       ratios 3.9, 4.0, 4.0 -> observed order 2.0;
   energy loss over t in [5, 30], small amplitude: ratios ~6 per halving (order ~2.6);
@@ -352,8 +355,8 @@ def test_higher_order_predictor_changes_only_where_the_iteration_starts():
 @pytest.mark.slow
 def test_the_default_predictor_keeps_a_light_membrane_stable_on_its_hump():
     """Orders 3 and 4 of the predictor make the per-step flow (frozen at the predictor) unstable
-    for light membranes at large deflection (docs/fidelity.md "The predictor"); the default,
-    order 2, is stable. Item 3's FRFR cell (nu = 0.5, T0 = 10^-0.5, R1 = 10^-2) at 20 x 20: the
+    for light membranes at large deflection (docs/findings/predictor-instability.md, "Evidence");
+    the default, order 2, is stable. Item 3's FRFR cell (nu = 0.5, T0 = 10^-0.5, R1 = 10^-2) at 20 x 20: the
     time stepper at rest on Newton's hump on its saturated wake, plus a spanwise-antisymmetric
     random dz of 1e-4, for 8 time units. Measured (t > 2): the antisymmetric part of z peaks at
     9.9e-6 and decays (4.6e-6 at t = 8) with order 2, no rejected step after t = 1 (order 4 with

@@ -529,13 +529,13 @@ def test_load_transfer_is_the_adjoint_of_the_interpolation_to_its_load_point(sch
 
 
 def test_split_te_bound_vortex_sits_on_the_cubic_surface_and_sees_the_flow_there():
-    """split_te evaluates its convective load where the bound vortex is (docs/fidelity.md, "The
-    bound vortex where it is"): the bound lines (ring corners) on the cubic surface through the
-    node rows, the normal of that surface there, and the flow's tangential velocity taken from
-    the collocation points either side. Each is exact for the polynomials it should be (cubic
-    surface at the interior 1/4 lines, quadratic at the trailing-edge panel, linear velocity),
-    and on the flat state nothing changes: the linearization about it (thresholds, the engine)
-    is the same as before."""
+    """split_te evaluates its convective load where the bound vortex is
+    (studies/fig2-two-attractors/README.md, "The steady hump: converged and stable"): the bound
+    lines (ring corners) on the cubic surface through the node rows, the normal of that surface
+    there, and the flow's tangential velocity taken from the collocation points either side. Each
+    is exact for the polynomials it should be (cubic surface at the interior 1/4 lines, quadratic
+    at the trailing-edge panel, linear velocity), and on the flat state nothing changes: the
+    linearization about it (thresholds, the engine) is the same as before."""
     from solver.fluid.geometry import Stencil, flat_nodes, panel_geometry
 
     nc, ns, chi = 8, 4, 1.0

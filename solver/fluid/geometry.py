@@ -151,7 +151,8 @@ SPLIT_SCHEMES = tuple(k for k, v in _PARTS.items() if v[1] in ("split", "split_r
 #: edge, in panel lengths h1: the classic lattice's quarter panel, or (split_te) the trailing
 #: edge itself, where the continuum sheds its vorticity (the steady problem is the same: that
 #: line carries no vorticity in steady flow; in unsteady flow the quarter panel is an O(h)
-#: error of the aerodynamic damping, docs/fidelity.md)
+#: error of the aerodynamic damping; studies/panel-schemes/README.md, "`split_te`: each part of the
+#: pressure where it lives (solver 0.1 option, default 0.2–0.6)")
 WAKE_OFFSET = {"split_te": 0.0, "split_ring": 0.0}
 
 
@@ -245,10 +246,12 @@ class Stencil:
     (``PanelGeometry.bound_an``); the flow's tangential velocity midway between the collocation
     points either side (``to_bound``). About the flat state these are the same as at the
     collocation point; at large deflection each was an O(h) error of the load (the steady hump
-    of fig. 2: +7.5 % at 20 x 20 with all three at the collocation point, docs/fidelity.md). Each of
+    of fig. 2: +7.5 % at 20 x 20 with all three at the collocation point;
+    studies/fig2-two-attractors/README.md, "The steady hump: converged and stable"). Each of
     "cubic_te" and "bound_cubic" misplaces one of the two by h/2: the first-order error of the
     aerodynamic stiffness (cubic_te) or damping (bound_cubic) of smooth modes
-    (docs/fidelity.md).
+    (studies/panel-schemes/README.md, "`split_te`: each part of the pressure where it lives
+    (solver 0.1 option, default 0.2–0.6)").
 
     ``"split_ring"`` (the Case default since solver 0.7): as "split_te", with the unsteady and
     spanwise parts weighted by the area of the ring they live on instead of the panel's
@@ -257,7 +260,8 @@ class Stencil:
     its area is (3/4 h_i + 1/4 h_{i+1}) h2 (the last 3/4 h h2), and the leading quarter panel,
     where the potential jump is 0, carries none. The panel's area h_i h2 misplaces that part of
     the load by O(h) wherever h varies: a first-order error of the unsteady aerodynamic force on
-    clustered nodes (docs/fidelity.md, "The unsteady load on the ring's area"). About the flat
+    clustered nodes (studies/panel-schemes/README.md, "`split_ring`: the unsteady load on the
+    ring's area (solver 0.7)"). About the flat
     state at rest and in steady flow the two are the same.
     """
 

@@ -1,4 +1,4 @@
-"""Outcome of one run: what its Zarr store means, as one flat row (see docs/pipeline.md).
+"""Outcome of one run: what its Zarr store means, as one flat row (see docs/user-guide/outputs.md).
 
 :func:`classify` reads a store (or an opened :class:`xarray.Dataset`) with the layout of
 ``solver.simulate`` and returns a dict of plain values (``None`` for "not applicable"). Every
@@ -59,7 +59,7 @@ __all__ = [
     "open_run",
 ]
 
-#: classifier thresholds (documented in docs/pipeline.md)
+#: classifier thresholds (documented in docs/user-guide/outputs.md, "Classifier thresholds")
 DEFAULTS = {
     "t_transient": 1.0,  # ignore t < t_transient in the growth fit (start-up, prescribed steps)
     "linear_max": 0.05,  # the linear phase ends where max|z| reaches this (chord = 2) ...
@@ -81,7 +81,8 @@ DEFAULTS = {
     "min_late_points": 20,  # fewer samples than this in the late window -> long_time undetermined
 }
 
-#: outcome columns in table order (see docs/pipeline.md for their meaning)
+#: outcome columns in table order (see docs/user-guide/outputs.md, "Tables and their columns", for
+#: their meaning)
 COLUMNS = [
     "status",
     "reason",

@@ -1,7 +1,8 @@
 """Tables of a sweep: outcome rows (one JSON file per run) joined with the run parameters.
 
 ``results/tables/outcomes.csv`` holds every run, ``results/tables/<scene>.csv`` the runs of one
-scene in scene order with its coordinates first; the columns are documented in docs/pipeline.md.
+scene in scene order with its coordinates first; the columns are documented in
+docs/user-guide/outputs.md, "Tables and their columns".
 """
 
 from __future__ import annotations

@@ -32,8 +32,9 @@ from solver.stability import modes
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))  # jsonl.py
 from jsonl import emit, open_out  # noqa: E402
 
-#: converged values: thresholds from docs/fidelity.md (Richardson of the finest linear-model
-#: grids), growth rates extrapolated from the c = 1 and c = 0 series to n = 48 (their limits
+#: converged values: thresholds from studies/panel-schemes/README.md, "The flat-state threshold:
+#: where the load and the slope live (solver 0.1)" (Richardson of the finest linear-model grids),
+#: growth rates extrapolated from the c = 1 and c = 0 series to n = 48 (their limits
 #: agree to 0.2 %: 0.4893 / 0.4884, 2.253 / -; studies/chord-clustering/README.md)
 CONVERGED = {
     ("threshold", "FFFF"): 0.5256,
@@ -178,7 +179,8 @@ def spectrum(cs, out, scheme="split_te") -> None:
                         )
 
 
-#: the paper's start-ups that a sawtooth at the trailing edge once ended (docs/fidelity.md)
+#: the paper's start-ups that a sawtooth at the trailing edge once ended
+#: (studies/panel-schemes/README.md, "The trailing-edge panel: `cubic` → `cubic_te` (solver 0.1)")
 STARTUPS = {
     "chi2 hump": dict(bc="FFFF", chi=2.0, R1=1.0, T0=10**-0.3),
     "fig5 R1=10": dict(bc="FFFF", chi=1.0, R1=10.0, T0=10**-0.5),

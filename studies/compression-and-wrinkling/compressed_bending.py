@@ -1,5 +1,6 @@
-"""The paper-check runs that fail as `compressed` in the start-up (docs/paper_check.md: the wide
-membranes chi = 2, 4 at 20 x 40, skewed start) rerun with a small bending rigidity
+"""The paper-check runs that fail as `compressed` in the start-up
+(docs/findings/compression-and-wrinkling.md, "Evidence": the wide membranes chi = 2, 4 at
+20 x 40, skewed start) rerun with a small bending rigidity
 (Case.bending): does a bending term, which the bending-free model lacks, carry them through
 the compression? Per run: status, t reached, compression record, wall time.
 

@@ -11,7 +11,8 @@ put its bc, nu, chi or ic in the JSON (e.g. '{"bc": "FRFR"}' for fig. 3(a)).
 With ``--store`` the run is written there and checkpointed (``<store>.ckpt``, every
 ``Case.checkpoint_every`` steps): a long run stopped early resumes from its checkpoint, bit for bit.
 
-Lines in studies/large-amplitude-cells/fig5_cells.jsonl (docs/fidelity.md, "Fig. 5 cells at the paper's resolution").
+Lines in studies/large-amplitude-cells/fig5_cells.jsonl (studies/large-amplitude-cells/README.md,
+"One cell under refinement: R1 = 10^-1.5, T0 = 10^-0.5 (solver 0.4)").
 """
 
 import argparse

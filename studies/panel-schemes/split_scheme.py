@@ -1,4 +1,5 @@
-"""The split_te panel scheme against the default cubic_te (docs/fidelity.md, issue 10):
+"""The split_te panel scheme against the default cubic_te (issue 10; studies/panel-schemes/README.md,
+"`split_te`: each part of the pressure where it lives (solver 0.1 option, default 0.2–0.6)"):
 
     python studies/panel-schemes/split_scheme.py thresholds [--n 8 12 16 20]   # T0*, FFFF/FRFR, chi 1, 2, 4
     python studies/panel-schemes/split_scheme.py aero [--n 16 32 64]           # smooth-mode stiffness, damping

@@ -1,7 +1,8 @@
 """The paper's appendix statements on the linear phase (FFFF, chi = 1, nu = 0) by the stability
 engine at the paper's 20 x 40 panels: T0 = 10^-0.25 grows with oscillation ("divergence with
 flutter", close to the stability boundary), 10^-0.3 grows without sign changes, 10^-0.5 diverges,
-over R1 = 10^-1.5 ... 10 (issue 10's target; docs/fidelity.md).
+over R1 = 10^-1.5 ... 10 (issue 10's target; studies/stability-engine-validation/README.md,
+"What it finds").
 
     NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python studies/stability-engine-validation/appendix_linear.py \\
         [--c 0.5 1] [--n 20x40] [--out studies/stability-engine-validation/appendix_linear.jsonl]

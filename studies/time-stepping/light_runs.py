@@ -1,5 +1,6 @@
 """Whole runs of item 3's light FRFR cells from t = 0 under predictor orders / fluid updates
-(issue 10; docs/fidelity.md "The predictor").
+(issue 10; studies/time-stepping/README.md, "The predictor (solver 0.8: order 2 again)";
+docs/findings/predictor-instability.md).
 
     python studies/time-stepping/light_runs.py --R1 -2 -1.5 -1 --orders 2 4 [--t-end 40] [--n 20x40]
     python studies/time-stepping/light_runs.py --R1 -2 --orders 4 --case-kw '{"fluid_update": "iterate"}' \

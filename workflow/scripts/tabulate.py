@@ -1,5 +1,6 @@
 """Rules tabulate, tabulate_scene and crossing_table: outcome rows joined with run parameters;
-for an eigen scene the rows of its lines (see README.md, docs/pipeline.md)."""
+for an eigen scene the rows of its lines (see README.md, docs/user-guide/outputs.md, "Tables and
+their columns" and "Eigen scenes")."""
 
 import contextlib
 import json

@@ -11,7 +11,7 @@ retries: 2                # a run killed at its time limit resumes from its chec
 latency-wait: 60
 show-failed-logs: true
 rerun-triggers: [mtime, params, input]
-# Tested on a real (single-node) SLURM: tests/cluster, docs/cluster.md. Edit the partition and
+# Tested on a real (single-node) SLURM: tests/cluster, docs/user-guide/cluster.md. Edit the partition and
 # account here (or in a copy of this folder). A --default-resources on the command line REPLACES
 # this whole block (runtime and mem_mb fall back to none / 1000 MB for jit_warmup), so repeat
 # every key there. Set slurm_account where your site requires one: the plugin's guess (sacct)
