@@ -1,6 +1,8 @@
 """The documentation agrees with the code: the Model page's defaults table is Case's defaults, the
 cost-model table is the cost model's constants, no page is too long, and every relative link
-(Markdown links and ``{repo}`` links of README.md and docs/) points to an existing file.
+(Markdown links and ``{repo}`` links of README.md and docs/) points to an existing file, and so does
+every path under docs/, studies/ or benchmarks/ that a comment, docstring, config comment or page
+names.
 
 Fast and without Sphinx: the pages are read as text (``python -m pytest tests/test_docs.py``).
 """
@@ -10,6 +12,7 @@ from __future__ import annotations
 import ast
 import dataclasses
 import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -28,6 +31,18 @@ _MD_LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^()\s]+)\)")
 _REPO_LINK = re.compile(r"(?<!`)\{repo\}`([^`\n]+)`")
 _FENCE = re.compile(r"^(```|~~~)")
 _INLINE_CODE = re.compile(r"(\{[a-z:-]+\})?`[^`\n]*`")  # code spans, and {role}`...`
+
+#: where the code, the configs and the studies name repository paths in their text
+SOURCES = ("solver", "tests", "config", "workflow", "Snakefile", "studies", "benchmarks", "docs", "README.md")
+_SOURCE_SUFFIXES = {".py", ".md", ".yaml", ".yml", ".smk", ".toml", ".sh", ".js", ".html", ".css", ".cfg"}
+#: written by a build, not part of the repository
+GENERATED = ("docs/_build",)
+# a path under docs/, studies/ or benchmarks/, not inside a URL or after "rev:" (lookbehind);
+# patterns (studies/<topic>/README.md, benchmarks/*.py, f"studies/{name}") are matched whole and
+# skipped by _PATTERN
+_PATH_REF = re.compile(r"(?<![\w./:~$-])((?:docs|studies|benchmarks)/[\w./*?{}<>\[\]$-]*[\w/*?}>\]])")
+_PATTERN = re.compile(r"[*?{}<>\[\]$]")
+_GIT_SHOW = re.compile(r"git show [^\s:`'\"]+:([\w./-]+)")
 
 
 def _section(text: str, heading: str) -> str:
@@ -131,3 +146,45 @@ def test_the_paper_page_has_its_snapshot():
     meta = json.loads((DOCS / "data" / "paper_check.json").read_text())
     assert {"config", "solver_version", "date", "command"} <= set(meta)
     assert sum(meta["counts"].values()) == len(rows)
+
+
+def _source_files() -> list[Path]:
+    """The text files under SOURCES that git tracks (not yet added work in progress is not
+    checked); outside a git checkout every file there."""
+    try:
+        out = subprocess.run(
+            ["git", "ls-files", "-z", "--", *SOURCES], cwd=ROOT, capture_output=True, text=True, check=True
+        ).stdout
+        files = [ROOT / f for f in out.split("\0") if f]
+    except (OSError, subprocess.CalledProcessError):
+        files = [p for s in SOURCES for p in ((ROOT / s).rglob("*") if (ROOT / s).is_dir() else [ROOT / s])]
+    return sorted(
+        p
+        for p in files
+        if p.is_file() and "_build" not in p.parts and (p.suffix in _SOURCE_SUFFIXES or p.name == "Snakefile")
+    )
+
+
+def _missing_paths(path: Path) -> list[str]:
+    """'file:line: path' for every path ``path``'s text names that does not exist. A removed file
+    may be named where the same file says how to get it back (``git show <rev>:<path>``)."""
+    text = path.read_text(errors="replace")
+    restorable = {p.rstrip(".") for p in _GIT_SHOW.findall(text)}
+    out = []
+    for i, line in enumerate(text.splitlines(), 1):
+        for ref in _PATH_REF.findall(line):
+            if _PATTERN.search(ref) or ref in restorable or ref.startswith(GENERATED):
+                continue
+            if not (ROOT / ref).exists():
+                out.append(f"{path.relative_to(ROOT)}:{i}: {ref}")
+    return out
+
+
+def test_every_path_the_sources_name_exists():
+    """A docs/, studies/ or benchmarks/ path named in the code, tests, configs, workflow, studies,
+    benchmarks or pages (e.g. ``docs/findings/<page>.md, "<section>"`` in a comment) exists: pages
+    and experiments move, and the references must follow them."""
+    files = _source_files()
+    assert len(files) > 50, [str(f) for f in files]
+    missing = [m for f in files for m in _missing_paths(f)]
+    assert not missing, "paths named but not in the repository:\n" + "\n".join(missing)
