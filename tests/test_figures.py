@@ -15,6 +15,7 @@ import pytest  # noqa: E402
 from synthetic import synthetic_dataset  # noqa: E402
 
 from solver.store import write_store  # noqa: E402
+from solver.study.figure_layout import layout_problems, log_axis  # noqa: E402
 from solver.study.figures import (  # noqa: E402
     LOG_ZASYMM,
     LOG_ZCENTER,
@@ -24,6 +25,7 @@ from solver.study.figures import (  # noqa: E402
     draw_scene,
     format_value,
     math_value,
+    stability_bracket,
 )
 from solver.study.outcomes import classify  # noqa: E402
 from solver.study.scenes import Sweep  # noqa: E402
@@ -49,8 +51,20 @@ SCENES = {
     },
     "stability": {
         "kind": "stability_map",
+        # long enough to wrap to three lines over one panel: the title must not run into the axes
+        "description": "chi = 1, nu = 0; symmetric IC, sigma = 1e-5, stop once growth/decay is measured; "
+        "a description long enough to wrap to several lines",
         "axes": {"bc": ["FFFF"], **GRID},
         "plot": {"method": "time_domain"},
+    },
+    # eigen scenes: no runs; their lines' results are made up below (fake_lines)
+    "eigen": {
+        "kind": "stability_map",
+        "axes": {"bc": ["FFFF", "FRFR"], "R1": [0.1, 1.0, 10.0], "T0": [0.3, 1.0, 3.0]},
+    },
+    "boundary": {
+        "kind": "stability_boundary",
+        "axes": {"bc": ["FFFF", "FRFR"], "R1": [10**-1.5, 10**-0.5, 10**0.5], "T0": [0.3, 1.0, 3.0]},
     },
 }
 CONFIG = {"defaults": DEFAULTS, "scenes": SCENES}
@@ -231,6 +245,145 @@ def test_stability_map_axis_symbols(study):
     fig = draw(study, "stability")
     ax = fig.axes[0]
     assert ax.get_xlabel() == "$R_1$" and ax.get_ylabel() == "$T_0$"
+    plt.close(fig)
+
+
+def fake_lines(spec, crit_of=lambda R1, bc: 0.94 + 0.04 * np.log10(R1) + 0.1 * (bc == "FRFR")):
+    """Results of an eigen scene's lines as solver.study.stability_scene.compute_line gives
+    them: stable above a critical T0 (0.9 ... 1.06 as the default config's), flutter below it;
+    the R1 = 10 line of FRFR without a crossing (all unstable)."""
+    out = {}
+    for line in spec["lines"]:
+        pts, crossings = [], []
+        for pid, coords, cd in line["points"]:
+            crit = crit_of(cd.get("R1", 1.0), cd.get("bc", "FFFF"))
+            if cd.get("bc") == "FRFR" and cd.get("R1") == 10.0:
+                crit = 100.0
+            g = np.log10(crit / cd["T0"])
+            pts.append(
+                {"point_id": pid, "coords": coords, "value": cd["T0"], "status": "ok", "growth_rate": g,
+                 "stability": "stable" if g < 0 else "unstable", "instability": None if g < 0 else "flutter",
+                 "type": "stable" if g < 0 else "flutter"}
+            )  # fmt: skip
+        for a, b in zip(pts[:-1], pts[1:]):
+            if a["growth_rate"] * b["growth_rate"] <= 0:
+                cd = next(c for p, _, c in line["points"] if p == a["point_id"])
+                crossings.append(
+                    {"status": "ok", "critical": crit_of(cd.get("R1", 1.0), cd.get("bc", "FFFF")),
+                     "crossing": "flutter", "coords": {k: v for k, v in a["coords"].items() if k != "T0"}}
+                )  # fmt: skip
+        out[line["id"]] = {"id": line["id"], "points": pts, "crossings": crossings}
+    return out
+
+
+def draw_eigen(study, name):
+    from solver.study.stability_scene import crossing_table, point_table
+
+    sweep, _, _ = study
+    spec = sweep.scenes[name].spec()
+    lines = fake_lines(spec)
+    table = crossing_table(spec, lines) if spec["kind"] == "stability_boundary" else point_table(spec, lines)
+    return draw_scene(spec, table, lambda rid: None, lines=lines)
+
+
+def tick_labels(axis, which="both"):
+    """(value, text, font size) of the labelled ticks of ``axis`` inside its view."""
+    axis.axes.figure.canvas.draw()
+    lo, hi = sorted(axis.get_view_interval())
+    out = []
+    for minor in [False, True] if which == "both" else [which == "minor"]:
+        locs = axis.get_minorticklocs() if minor else axis.get_majorticklocs()
+        labs = axis.get_minorticklabels() if minor else axis.get_majorticklabels()
+        for v, lab in zip(locs, labs):
+            if lo * (1 - 1e-9) <= v <= hi * (1 + 1e-9) and lab.get_text() and lab.get_visible():
+                out.append((v, lab.get_text(), lab.get_fontsize()))
+    return out
+
+
+@pytest.mark.parametrize(
+    "name", ["mosaic", "zasymm", "zasymm_one", "zcenter", "detail", "ic", "stability", "eigen", "boundary"]
+)
+def test_layout_no_clipped_legend_no_title_over_axes(study, name):
+    """Measured with the renderer: every legend and text inside the figure, the (wrapped) title
+    clear of every axes, its ticks and labels."""
+    fig = draw_eigen(study, name) if name in ("eigen", "boundary") else draw(study, name)
+    assert layout_problems(fig) == []
+    plt.close(fig)
+
+
+def test_layout_problems_sees_the_defects():
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([1, 2], [1, 2], label="a long legend entry that cannot fit")
+    fig.legend(loc="lower left", bbox_to_anchor=(0.6, 0.0))
+    fig.suptitle("a title\nof three\nlines", y=0.98, va="top")
+    problems = layout_problems(fig)
+    assert any("legend past" in p for p in problems) and any("title over an axes" in p for p in problems)
+    plt.close(fig)
+
+
+def test_log_axis_labels_are_powers_of_ten_or_plain_numbers():
+    fig, (a, b, c) = plt.subplots(1, 3)
+    for ax, lim in ((a, (2e-4, 0.5)), (b, (0.93, 1.06)), (c, (0.02, 0.4))):
+        ax.set_yscale("log")
+        ax.set_ylim(*lim)
+        log_axis(ax.yaxis)
+    wide, narrow, mid = tick_labels(a.yaxis), tick_labels(b.yaxis), tick_labels(c.yaxis)
+    assert [t for _, t, _ in wide] == ["$\\mathdefault{10^{" + str(k) + "}}$" for k in (-3, -2, -1)]
+    assert [t for _, t, _ in narrow] == ["0.95", "1", "1.05"]
+    assert [t for _, t, _ in mid] == ["0.02", "0.05", "0.1", "0.2"]
+    for labs in (wide, narrow, mid):
+        assert len({s for *_, s in labs}) == 1  # one font size, minor labels none
+    a.set_xscale("log")  # a scene's grid values: at those, as powers of ten where they are
+    a.set_xlim(0.1, 3)
+    log_axis(a.xaxis, values=[10**-0.75, 10**-0.25, 1.0, 10**0.25, 0.3])
+    assert [t for _, t, _ in tick_labels(a.xaxis)] == [
+        "$10^{-0.75}$",
+        "0.3",
+        "$10^{-0.25}$",
+        "$1$",
+        "$10^{0.25}$",
+    ]
+    plt.close(fig)
+
+
+def test_stability_boundary_ticks_readable(study):
+    """Critical T0 in 0.9 ... 1.06 (less than a decade): plain numbers, not 9.4 x 10^-1."""
+    fig = draw_eigen(study, "boundary")
+    ax = fig.axes[0]
+    ys = tick_labels(ax.yaxis)
+    assert len(ys) >= 3 and all("times" not in t and float(t) > 0 for _, t, _ in ys), ys
+    assert [t for _, t, _ in tick_labels(ax.xaxis)] == ["$10^{-1.5}$", "$10^{-0.5}$", "$10^{0.5}$"]
+    assert len({s for *_, s in ys + tick_labels(ax.xaxis)}) == 1
+    plt.close(fig)
+
+
+def test_stability_map_boundary_only_where_resolved(study):
+    """Time-domain map: per R1 a bar between the last unstable and the first stable T0 (the grid
+    resolves no more), never a line across R1 values; eigen map: the root-found T0 joined along
+    R1, broken where a line has no crossing."""
+    assert stability_bracket([(1, 0.3, "unstable"), (1, 0.5, "stable"), (2, 0.3, "stable")]) == [
+        (1, 0.3, 0.5)
+    ]
+    sweep, _, _ = study
+    spec = sweep.scenes["stability"].spec()
+    rows = [
+        {"run_id": rid, "status": "ok", "stability": "unstable" if c["T0"] < 0.4 else "stable",
+         "instability": "divergence" if c["T0"] < 0.4 else None}
+        for rid, c in spec["runs"]
+    ]  # fmt: skip
+    fig = draw_scene(spec, pd.DataFrame(rows), lambda rid: None)
+    ax = fig.axes[0]
+    bars = [ln for ln in ax.lines if ln.get_gid() == "bracket"]
+    assert len(bars) == 2 and all(np.allclose(sorted(b.get_ydata()), [0.3, 0.5]) for b in bars)
+    assert all(len(set(np.round(ln.get_xdata(), 9))) == 1 for ln in ax.lines)  # nothing joins R1 values
+    assert [t for _, t, _ in tick_labels(ax.xaxis)] == ["$10^{-1}$", "$1$"]
+    assert [t for _, t, _ in tick_labels(ax.yaxis)] == ["0.3", "0.5"]
+    plt.close(fig)
+    fig = draw_eigen(study, "eigen")
+    joined = [ln for ax in fig.axes for ln in ax.lines if len(ln.get_xdata()) > 1]
+    assert len(joined) == 2  # one boundary per bc
+    frfr = [ln for ln in joined if "FRFR" in ln.get_label()][0]
+    assert np.isnan(frfr.get_ydata()[-1]) and np.isfinite(frfr.get_ydata()[:-1]).all()
     plt.close(fig)
 
 

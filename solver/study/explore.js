@@ -37,12 +37,17 @@
   const R = D.runs;
   const nRuns = R.id.length;
 
+  let extraOf = null; // classes without a fixed colour -> one of EXTRA (computed once)
   function colourOf(v) {
     if (v === null || v === undefined) return "#ffffff";
     if (COLOURS[v]) return COLOURS[v];
-    const all = D.colour_by.flatMap((c) => R["c_" + c] || []);
-    const uniq = [...new Set(all.filter((x) => x !== null && !COLOURS[x]))];
-    return EXTRA[Math.max(0, uniq.indexOf(v)) % EXTRA.length];
+    if (extraOf === null) {
+      extraOf = {};
+      for (const c of D.colour_by) for (const x of R["c_" + c] || []) {
+        if (x !== null && !COLOURS[x] && !(x in extraOf)) extraOf[x] = EXTRA[Object.keys(extraOf).length % EXTRA.length];
+      }
+    }
+    return extraOf[v] || "#cccccc";
   }
   function fmt(v) {
     if (typeof v === "number") {
@@ -103,21 +108,21 @@
     state.visible = vis;
     const col = R["c_" + state.colour] || [];
     const small = xs.length <= 14 && ys.length <= 16;
-    const data = { x: [], y: [], fill: [], line: [], hatch: [], width: [], dash: [], text: [], id: [], tip: [], cls: [], status: [] };
+    const data = { x: [], y: [], fill: [], text: [], id: [], tip: [], cls: [], status: [] };
+    const bad = { x: [], y: [] }, miss = { x: [], y: [] };
     const counts = {};
     let failed = 0, missing = 0;
     for (const k of vis) {
       const st = R.status[k];
       const cls = col[k] === undefined ? null : col[k];
-      const bad = st !== "ok" && st !== "missing";
-      data.x.push(D.x ? xs[R.coord[D.x][k]] : "-");
-      data.y.push(D.y ? ys[R.coord[D.y][k]] : "-");
+      const isBad = st !== "ok" && st !== "missing";
+      const cx = D.x ? xs[R.coord[D.x][k]] : "-", cy = D.y ? ys[R.coord[D.y][k]] : "-";
+      data.x.push(cx);
+      data.y.push(cy);
+      if (isBad) { bad.x.push(cx); bad.y.push(cy); }
+      if (st === "missing") { miss.x.push(cx); miss.y.push(cy); }
       data.fill.push(st === "missing" ? "#ffffff" : colourOf(cls));
-      data.line.push(bad ? "crimson" : st === "missing" ? "#999999" : "#ffffff");
-      data.width.push(bad ? 2 : 1);
-      data.dash.push(st === "missing" ? [4, 3] : []);
-      data.hatch.push(bad ? "x" : " ");
-      data.text.push(small ? (bad ? (ABBR[st] || st) : st === "missing" ? "missing" : (ABBR[cls] !== undefined ? ABBR[cls] : (cls === null ? "" : String(cls)))) : "");
+      data.text.push(small ? (isBad ? (ABBR[st] || st) : st === "missing" ? "missing" : (ABBR[cls] !== undefined ? ABBR[cls] : (cls === null ? "" : String(cls)))) : "");
       data.id.push(R.id[k]);
       data.cls.push(cls === null ? "" : String(cls));
       data.status.push(st);
@@ -127,7 +132,7 @@
       else {
         const key = cls === null ? "n/a" : cls;
         counts[key] = (counts[key] || 0) + 1;
-        if (bad) failed++;
+        if (isBad) failed++;
       }
     }
     const grid = M("grid");
@@ -136,6 +141,8 @@
     const src = M("grid_src");
     src.selected.indices = [];
     src.data = data;
+    M("bad_src").data = bad;
+    M("miss_src").data = miss;
     state.guard = false;
     const leg = Object.entries(counts).map(([c, n]) =>
       `<span class="sw" style="background:${c === "n/a" ? "#ffffff" : colourOf(c)}"></span>${esc(c)} ${n}`);

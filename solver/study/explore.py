@@ -656,6 +656,8 @@ def _bokeh_parts(grid_data: dict):
     grid.toolbar.logo = None
     grid.xaxis.major_label_orientation = 0.8
     grid.grid.visible = False
+    # fill only: vectorized hatch patterns or dashes would cost a canvas per cell (Bokeh 3.9), so
+    # the failed and the missing cells are drawn on top by renderers of their own, with scalars
     cells = grid.rect(
         "x",
         "y",
@@ -663,19 +665,22 @@ def _bokeh_parts(grid_data: dict):
         0.94,
         source=grid_src,
         fill_color="fill",
-        line_color="line",
-        line_width="width",
-        line_dash="dash",
-        hatch_pattern="hatch",
-        hatch_color="crimson",
-        hatch_alpha=0.7,
-        hatch_scale=8,
+        line_color="#ffffff",
         selection_fill_alpha=1.0,
         nonselection_fill_alpha=1.0,
-        selection_line_color="line",
-        nonselection_line_color="line",
+        selection_line_color="#ffffff",
+        nonselection_line_color="#ffffff",
         name="cells",
     )
+    bad_src = ColumnDataSource({"x": [], "y": []}, name="bad_src")
+    grid.rect(
+        "x", "y", 0.94, 0.94, source=bad_src, fill_alpha=0, line_color="crimson", line_width=2,
+        hatch_pattern="x", hatch_color="crimson", hatch_alpha=0.7, hatch_scale=8,
+    )  # fmt: skip
+    miss_src = ColumnDataSource({"x": [], "y": []}, name="miss_src")
+    grid.rect(
+        "x", "y", 0.94, 0.94, source=miss_src, fill_alpha=0, line_color="#999999", line_dash=[4, 3],
+    )  # fmt: skip
     grid.text(
         "x",
         "y",

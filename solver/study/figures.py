@@ -26,6 +26,7 @@ import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.gridspec import GridSpecFromSubplotSpec  # noqa: E402
 
+from .figure_layout import layout_with_title, legend_below, log_axis  # noqa: E402
 from .outcomes import open_run  # noqa: E402
 from .scenes import KINDS  # noqa: E402
 
@@ -251,18 +252,34 @@ def _grid(runs: _Runs, x: str, y: str, skip=()):
     return xs, rows_, cells, labels
 
 
-def _suptitle(fig, spec, y_in=0.12):
-    """The scene's title (and description), wrapped to the figure's width, ``y_in`` inches below
-    its top edge."""
+TITLE_FONTSIZE = 9
+
+
+def _title_lines(spec, width_in) -> list[str]:
+    """The scene's title (and description) wrapped to a figure ``width_in`` inches wide."""
     import textwrap
 
     title = spec["plot"].get("title") or spec["name"]
     if spec.get("description"):
         title += f" -- {spec['description']}"
-    width = max(30, int(fig.get_figwidth() * 11))
+    return textwrap.wrap(title, max(30, int(width_in * 11)))
+
+
+def _title_depth(spec, width_in, y_in=0.12) -> float:
+    """How far (inches) the wrapped title of :func:`_suptitle` reaches below the figure's top."""
+    return y_in + len(_title_lines(spec, width_in)) * 1.25 * TITLE_FONTSIZE / 72
+
+
+def _suptitle(fig, spec, y_in=0.12) -> float:
+    """The scene's title (and description), wrapped to the figure's width, ``y_in`` inches below
+    its top edge. Returns the depth (inches) it reaches below the top."""
     fig.suptitle(
-        "\n".join(textwrap.wrap(title, width)), fontsize=9, va="top", y=1 - y_in / fig.get_figheight()
+        "\n".join(_title_lines(spec, fig.get_figwidth())),
+        fontsize=TITLE_FONTSIZE,
+        va="top",
+        y=1 - y_in / fig.get_figheight(),
     )
+    return _title_depth(spec, fig.get_figwidth(), y_in)
 
 
 def _wrap(text, width_in, fontsize=6.5):
@@ -382,6 +399,7 @@ def _mosaic_frame(
     xs, rks, cells, labels = _grid(runs, x, y, skip)
     nc, nr = max(len(xs), 1), max(len(rks), 1)
     W = left + cell_w * nc + 0.15
+    top = max(top, _title_depth(runs.spec, W) + 0.3)  # a title wrapped to several lines
     key_h = (_wrap(key, W)[1] + 0.12) if key else 0.05
     bottom += key_h + 0.2 * legend_rows
     H = top + cell_h * nr + bottom
@@ -691,9 +709,10 @@ LINE_STYLES = [
 ]
 
 
-def stability_boundary(points):
-    """[(x, y_boundary)]: per x, the geometric mean of the largest unstable y below the smallest
-    stable y above it (stable at large y, e.g. pretension)."""
+def stability_bracket(points):
+    """[(x, y_unstable, y_stable)]: per x, the largest unstable y below the smallest stable y
+    above it (stable at large y, e.g. pretension) -- the boundary lies between the two, and the
+    grid says no more than that. x values without such a pair are left out."""
     out = []
     for xv in sorted({p[0] for p in points}):
         col = sorted((p[1], p[2]) for p in points if p[0] == xv and p[2] in ("stable", "unstable"))
@@ -701,12 +720,22 @@ def stability_boundary(points):
         un = [yv for yv, s in col if s == "unstable"]
         if not st or not un:
             continue
-        ymin_st = min(yv for yv in st if yv > max(un)) if any(yv > max(un) for yv in st) else None
-        if ymin_st is None:
+        above = [yv for yv in st if yv > max(un)]
+        if not above:
             continue
+        ymin_st = min(above)
         below = max(yv for yv in un if yv < ymin_st)
-        out.append((xv, math.sqrt(below * ymin_st) if below > 0 and ymin_st > 0 else 0.5 * (below + ymin_st)))
+        out.append((xv, below, ymin_st))
     return out
+
+
+def stability_boundary(points):
+    """[(x, y_boundary)]: per x, the geometric mean of the bracket of :func:`stability_bracket`
+    (a point estimate; the maps draw the bracket itself)."""
+    return [
+        (xv, math.sqrt(lo * hi) if lo > 0 and hi > 0 else 0.5 * (lo + hi))
+        for xv, lo, hi in stability_bracket(points)
+    ]
 
 
 def _crossing_rows(lines):
@@ -734,10 +763,59 @@ def _root_boundary(lines, panel_coords, pk, cb, group, x):
     return sorted(best.items())
 
 
+def _grid_values(runs: _Runs, key: str) -> list:
+    vals = []
+    for r in runs.rows:
+        v = r["coords"].get(key)
+        if isinstance(v, (int, float)) and v > 0 and _key(v) not in [_key(u) for u in vals]:
+            vals.append(v)
+    return sorted(vals)
+
+
+def _pad_log(ax, axis: str, values, frac=0.5):
+    """Limits of a log axis: the values, padded by ``frac`` of their smallest step (0.15 decades
+    for a single value)."""
+    v = np.log10(np.asarray(sorted(values), float))
+    if not len(v):
+        return
+    step = np.min(np.diff(v)) if len(v) > 1 else 0.3
+    lo, hi = 10 ** (v[0] - frac * step), 10 ** (v[-1] + frac * step)
+    (ax.set_xlim if axis == "x" else ax.set_ylim)(lo, hi)
+
+
+def _map_figure(runs: _Runs, n_panels: int, legend_rows_guess: int = 2):
+    """Figure and axes of a stability map / boundary: panels of 3.6 x 3.0 inches (at least 4.8
+    inches wide in all), the wrapped title on top. Returns (fig, axes, ncol, title depth)."""
+    ncol = min(max(n_panels, 1), 3)
+    nrow = math.ceil(max(n_panels, 1) / ncol)
+    W = max(3.6 * ncol, 4.8)
+    depth = _title_depth(runs.spec, W)
+    H = depth + 3.0 * nrow + 0.25 * legend_rows_guess + 0.3
+    fig, axes = plt.subplots(nrow, ncol, figsize=(W, H), dpi=DPI, squeeze=False)
+    return fig, axes, ncol, depth
+
+
+def _finish_map(fig, runs, handles, labels, depth, max_ncol, legend_guess_in=0.5):
+    """Legend under the panels (as many columns as fit), the title on top, the panels between;
+    the figure's height follows the legend's (``legend_guess_in``: what :func:`_map_figure`
+    reserved for it)."""
+    leg, leg_h = legend_below(fig, handles, labels, fontsize=7, max_ncol=max_ncol)
+    if leg is not None:
+        leg.remove()
+        fig.set_figheight(fig.get_figheight() - legend_guess_in + leg_h)
+        leg, leg_h = legend_below(fig, handles, labels, fontsize=7, max_ncol=max_ncol)
+    layout_with_title(fig, depth, leg_h + 0.1)  # before the title: tight_layout would count it twice
+    _suptitle(fig, runs.spec)
+
+
 def draw_stability_boundary(runs: _Runs):
     """Critical y (T0) against x (R1) from the eigen lines, one curve per color_by group and one
     panel per other coordinate; marker by the crossing's kind (divergence: dot, flutter:
-    triangle), every crossing of a line drawn (the largest joined)."""
+    triangle), every crossing of a line drawn (the largest joined, broken where a line has
+    none). Ticks at the scanned x values; y in plain numbers when it spans less than two
+    decades."""
+    from matplotlib.lines import Line2D
+
     p = runs.spec["plot"]
     x, y, cb = p["x"], p["y"], p["color_by"]
     crossings = _crossing_rows(runs.lines)
@@ -748,21 +826,24 @@ def draw_stability_boundary(runs: _Runs):
         if pk not in panels:
             panels.append(pk)
     groups = list(dict.fromkeys(coords.get(cb) if cb else None for coords, _ in crossings))
-    n = max(len(panels), 1)
-    ncol = min(n, 3)
-    nrow = math.ceil(n / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 3.0 * nrow + 0.6), dpi=DPI, squeeze=False)
+    fig, axes, ncol, depth = _map_figure(runs, len(panels))
+    xs_all = _grid_values(runs, x)
+    kinds = set()
     for ip, pk in enumerate(panels or [()]):
         ax = axes[ip // ncol][ip % ncol]
         for ig, g in enumerate(groups):
             style = LINE_STYLES[ig % len(LINE_STYLES)]
-            curve = _root_boundary(runs.lines, panel_coords, pk, cb, g, x)
+            curve = dict(_root_boundary(runs.lines, panel_coords, pk, cb, g, x))
             if curve:
-                bx, by = zip(*curve)
-                ax.plot(bx, by, lw=1.2, color=style["color"], label=f"{y}* {g}" if g else f"{y}*")
+                bx = xs_all or sorted(curve)
+                by = [curve.get(_key(v), curve.get(v, np.nan)) for v in bx]
+                ax.plot(
+                    bx, by, lw=1.2, color=style["color"], label=f"critical {y}, {g}" if g else f"critical {y}"
+                )
             for coords, c in crossings:
                 if tuple(_key(coords.get(k)) for k in panel_coords) != pk or (cb and coords.get(cb) != g):
                     continue
+                kinds.add(c["crossing"])
                 ax.plot(
                     coords.get(x),
                     c["critical"],
@@ -773,22 +854,40 @@ def draw_stability_boundary(runs: _Runs):
                 )
         if not crossings:
             _blank(ax, "no crossing in the scanned range")
+            continue
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(symbol(x), fontsize=9)
         ax.set_ylabel(f"critical {symbol(y)}", fontsize=9)
-        ax.tick_params(labelsize=7)
+        if xs_all:
+            _pad_log(ax, "x", xs_all, 0.3)
+            log_axis(ax.xaxis, xs_all)
+        ax.margins(y=0.12)
+        ax.autoscale_view(scalex=False)
+        log_axis(ax.yaxis)
         ax.set_title(", ".join(math_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7, frameon=False, title="dot: divergence, triangle: flutter", title_fontsize=6)
-    for k in range(len(panels or [()]), nrow * ncol):
-        axes[k // ncol][k % ncol].set_axis_off()
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
-    _suptitle(fig, runs.spec)
+    for k in range(len(panels or [()]), axes.size):
+        axes.flat[k].set_axis_off()
+    handles, labels = [], []
+    for ax in axes.ravel():
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    for kind, marker in (("divergence", "o"), ("flutter", "^")):
+        if kind in kinds:
+            handles.append(Line2D([], [], ls="none", marker=marker, color="0.3", ms=4))
+            labels.append(f"{kind} crossing")
+    _finish_map(fig, runs, handles, labels, depth, max_ncol=2 * ncol)
     return fig
 
 
 def draw_stability_map(runs: _Runs):
+    """Stable / unstable points on x (R1) and y (T0), the marker by the type of instability, one
+    colour group per ``color_by`` value (side by side), one panel per other coordinate, and the
+    boundary where the data resolve it: with the eigen engine the root-found critical y of each
+    line (joined, broken where a line has none); from time-domain runs only the bracket between
+    the last unstable and the first stable grid value, as a bar (the grid says no more)."""
     p = runs.spec["plot"]
     x, y, cb = p["x"], p["y"], p["color_by"]
     panel_coords = [
@@ -802,10 +901,8 @@ def draw_stability_map(runs: _Runs):
         g = r["coords"].get(cb, r.get(cb)) if cb else None
         if g not in groups:
             groups.append(g)
-    n = max(len(panels), 1)
-    ncol = min(n, 3)
-    nrow = math.ceil(n / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 3.0 * nrow + 0.6), dpi=DPI, squeeze=False)
+    fig, axes, ncol, depth = _map_figure(runs, len(panels))
+    xs_all, ys_all = _grid_values(runs, x), _grid_values(runs, y)
     used_labels = set()
     for ip, pk in enumerate(panels):
         ax = axes[ip // ncol][ip % ncol]
@@ -836,36 +933,48 @@ def draw_stability_map(runs: _Runs):
                     )
                     used_labels.add(lab2)
                 pts.append((xv, yv, stab))
-            bnd = (
-                _root_boundary(runs.lines, panel_coords, pk, cb, g, x)
-                if runs.lines is not None
-                else stability_boundary(pts)
-            )
-            if bnd:
-                bx, by = zip(*bnd)
-                style = LINE_STYLES[ig % len(LINE_STYLES)]
-                lab3 = f"boundary {g}" if g is not None else "boundary"
-                ax.plot(bx, by, lw=1.2, label=lab3, **style)
+            style = LINE_STYLES[ig % len(LINE_STYLES)]
+            name = f" {g}" if g is not None else ""
+            if runs.lines is not None:
+                bnd = dict(_root_boundary(runs.lines, panel_coords, pk, cb, g, x))
+                if bnd:
+                    bx = xs_all or sorted(bnd)
+                    by = [bnd.get(_key(v), bnd.get(v, np.nan)) for v in bx]
+                    ax.plot(bx, by, lw=1.2, label=f"boundary{name} (root-found)", **style)
+            else:
+                lab3 = f"boundary{name} lies in this bracket"
+                for xv, lo, hi in stability_bracket(pts):
+                    ax.plot(
+                        [xv * shift, xv * shift],
+                        [lo, hi],
+                        color=style["color"],
+                        lw=5,
+                        alpha=0.35,
+                        solid_capstyle="butt",
+                        label=None if lab3 in used_labels else lab3,
+                        gid="bracket",
+                    )
+                    used_labels.add(lab3)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(symbol(x), fontsize=9)
         ax.set_ylabel(symbol(y), fontsize=9)
-        ax.tick_params(labelsize=7)
+        if xs_all:
+            _pad_log(ax, "x", xs_all)
+            log_axis(ax.xaxis, xs_all)
+        if ys_all:
+            _pad_log(ax, "y", ys_all)
+            log_axis(ax.yaxis, ys_all)
         ax.set_title(", ".join(math_value(c, v) for c, v in zip(panel_coords, pk)), fontsize=8)
-    for k in range(len(panels), nrow * ncol):
-        axes[k // ncol][k % ncol].set_axis_off()
+    for k in range(len(panels), axes.size):
+        axes.flat[k].set_axis_off()
     handles, labels = [], []
     for ax in axes.ravel():
         for h, lab in zip(*ax.get_legend_handles_labels()):
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    ncol_leg = max(1, min(len(labels), 3 * ncol))
-    fig.set_figheight(fig.get_figheight() + 0.22 * math.ceil(len(labels) / ncol_leg))
-    bottom = (0.22 * math.ceil(len(labels) / ncol_leg) + 0.1) / fig.get_figheight()
-    fig.legend(handles, labels, loc="lower center", ncol=ncol_leg, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, bottom, 1, 0.95))
-    _suptitle(fig, runs.spec)
+    _finish_map(fig, runs, handles, labels, depth, max_ncol=3 * ncol)
     return fig
 
 
@@ -889,9 +998,12 @@ def draw_detail(runs: _Runs):
     nwin = cw if isinstance(cw, int) else len(cw)
     heights = [1.6] + [0.45] * ns + [1.1, 1.2]
     H = sum(heights) + 2.0
-    fig = plt.figure(figsize=(max(3.6 * n, 4.8), H), dpi=DPI)
-    outer = fig.add_gridspec(
-        1, n, left=0.06 if n > 1 else 0.12, right=0.97, top=1 - 0.75 / H, bottom=0.85 / H, wspace=0.3
+    W = max(3.6 * n, 4.8)
+    top_in = max(0.75, _title_depth(runs.spec, W) + 0.45)
+    fig = plt.figure(figsize=(W, H - 0.75 + top_in), dpi=DPI)
+    H = fig.get_figheight()
+    outer = fig.add_gridspec(  # the right margin holds the last colour bar's label
+        1, n, left=0.06 if n > 1 else 0.12, right=1 - 0.5 / W, top=1 - top_in / H, bottom=0.85 / H, wspace=0.3
     )
     for c, row in enumerate(rows):
         col = GridSpecFromSubplotSpec(len(heights), 1, outer[0, c], height_ratios=heights, hspace=0.45)
@@ -1006,15 +1118,17 @@ def draw_ic_comparison(runs: _Runs):
     times = p["times"]
     nt = times if isinstance(times, int) else len(times)
     nr = max(len(rows), 1)
-    H = 1.7 * nr + 1.0
-    fig = plt.figure(figsize=(1.6 * nt + 1.5, H), dpi=DPI)
+    W = 1.6 * nt + 1.5
+    top_in = max(0.55, _title_depth(runs.spec, W) + 0.32)  # the snapshots' t, dz above the first row
+    H = 1.7 * nr + 0.45 + top_in
+    fig = plt.figure(figsize=(W, H), dpi=DPI)
     gs = fig.add_gridspec(
         nr,
         nt + 1,
         width_ratios=[1.0] + [1.6] * nt,
         left=0.01,
         right=0.99,
-        top=1 - 0.55 / H,
+        top=1 - top_in / H,
         bottom=0.4 / H,
         wspace=0.02,
         hspace=0.35,
@@ -1054,20 +1168,56 @@ def draw_ic_comparison(runs: _Runs):
     return fig
 
 
+def _clusters(xs, ys, lx, ly, near=(0.06, 0.07)):
+    """Groups of point indices within ``near`` (fractions of the axes' log ranges ``lx``, ``ly``)
+    of the group's first point, in order of x."""
+    order = np.argsort(xs)
+    groups: list[list[int]] = []
+    for k in order:
+        for g in groups:
+            dx = abs(math.log10(xs[k] / xs[g[0]])) / max(lx, 1e-12)
+            dy = abs(math.log10(ys[k] / ys[g[0]])) / max(ly, 1e-12)
+            if dx < near[0] and dy < near[1]:
+                g.append(int(k))
+                break
+        else:
+            groups.append([int(k)])
+    return groups
+
+
 def draw_accuracy(runs: _Runs):
     """Error against wall time per point (rows) and measure (columns), log-log; every variant
-    labelled, the Pareto front joined, the reference's wall time dashed (solver.study.accuracy)."""
+    numbered (the key under the figure gives each number's variant; runs that land on the same
+    spot share one label), the Pareto front joined, the reference's wall time dashed
+    (solver.study.accuracy)."""
     import pandas as pd
+    from matplotlib.lines import Line2D
 
     from .accuracy import MEASURES, error_table
 
     table = pd.DataFrame([{k: v for k, v in r.items() if k != "coords"} for r in runs.rows])
     df = error_table(runs.spec, table, lambda rid: runs.store_of(rid))
     points = list(dict.fromkeys(df["point"]))
+    coords_of = {}  # the point's label in error_table -> its coordinates (for a mathtext title)
+    for _, coords in runs.spec["runs"]:
+        c = {k: v for k, v in coords.items() if k != "variant"}
+        lab = (
+            ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in c.items()) or "case"
+        )
+        coords_of.setdefault(lab, c)
+    variants = list(dict.fromkeys(df["variant"]))
+    number = {v: k + 1 for k, v in enumerate(variants)}
     measures = [m for m in MEASURES if np.isfinite(df[f"err_{m}"]).any()] or list(MEASURES[:1])
-    fig, axes = plt.subplots(
-        len(points), len(measures), squeeze=False, figsize=(3.3 * len(measures), 3.0 * len(points) + 0.6)
+    W = max(3.3 * len(measures), 4.8)
+    key = (
+        "Variants: "
+        + "; ".join(f"{number[v]} {v}" for v in variants)
+        + ". Errors relative to the reference run of the point; wall time of one run."
     )
+    key_text, key_h = _wrap(key, W, 6.5)
+    depth = _title_depth(runs.spec, W)
+    H = depth + 3.0 * len(points) + key_h + 0.5
+    fig, axes = plt.subplots(len(points), len(measures), squeeze=False, figsize=(W, H), dpi=DPI)
     for i, point in enumerate(points):
         sub = df[df["point"] == point]
         ref = sub[sub["reference"]]
@@ -1082,20 +1232,38 @@ def draw_accuracy(runs: _Runs):
             ax.loglog(w[ok], e[ok], "o", color="tab:blue", ms=4)
             front = sub[f"pareto_{m}"].to_numpy(bool) & ok
             order = np.argsort(w[front])
-            ax.loglog(w[front][order], e[front][order], "-", color="tab:red", lw=1, label="Pareto front")
-            for wk, ek, lab in zip(w[ok], e[ok], sub["variant"].to_numpy()[ok]):
-                ax.annotate(lab, (wk, ek), fontsize=5, xytext=(2, 2), textcoords="offset points")
+            ax.loglog(w[front][order], e[front][order], "-", color="tab:red", lw=1)
             if len(ref) and np.isfinite(ref["wall_time"].iloc[0]):
-                ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8, label="reference")
-            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-            ax.set_xlabel("wall time [s]", fontsize=7)
+                ax.axvline(ref["wall_time"].iloc[0], color="gray", ls="--", lw=0.8)
+            ax.margins(x=0.12, y=0.15)
+            ax.autoscale_view()
+            x0, x1 = ax.get_xlim()
+            y0, y1 = ax.get_ylim()
+            lx, ly = math.log10(x1 / x0), math.log10(y1 / y0)
+            ww, ee, labs = w[ok], e[ok], sub["variant"].to_numpy()[ok]
+            for g in _clusters(ww, ee, lx, ly):
+                k = g[0]
+                text = ",".join(str(number[labs[q]]) for q in sorted(g, key=lambda q: number[labs[q]]))
+                right = math.log10(ww[k] / x0) / lx > 0.7  # near the right edge: the label to the left
+                ax.annotate(
+                    text,
+                    (ww[k], ee[k]),
+                    fontsize=6,
+                    xytext=(-3, 3) if right else (3, 3),
+                    textcoords="offset points",
+                    ha="right" if right else "left",
+                    gid="variant-label",
+                )
+            log_axis(ax.xaxis, labelsize=7)
+            log_axis(ax.yaxis, labelsize=7)
+            ax.set_xlabel("wall time (s)", fontsize=7)
             ax.set_ylabel(f"relative error: {m}", fontsize=7)
-            ax.tick_params(labelsize=6)
-            ax.set_title(point, fontsize=7)
-            if i == 0 and j == 0:
-                ax.legend(fontsize=6)
+            ax.set_title(_label(coords_of.get(point, {})) or point, fontsize=7.5)
+    handles = [Line2D([], [], color="tab:red", lw=1), Line2D([], [], color="gray", ls="--", lw=0.8)]
+    fig.text(0.5, 0.06 / H, key_text, ha="center", va="bottom", fontsize=6.5, color="0.25")
+    leg, leg_h = legend_below(fig, handles, ["Pareto front", "wall time of the reference"], y_in=key_h + 0.1)
+    layout_with_title(fig, depth, key_h + leg_h + 0.15)
     _suptitle(fig, runs.spec)
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
     return fig
 
 
