@@ -36,7 +36,7 @@ ICS = ("skewed", "symmetric", "flat")
 FLUIDS = ("vortex_lattice", "none")
 MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
-STOPS = ("t_end", "growth_measured")
+STOPS = ("t_end", "growth_measured", "settled")
 SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
@@ -173,6 +173,15 @@ class Case:
             compressed step.
     Effects:
         fluid, membrane ("dynamic" | "prescribed"), strain, inplane (False freezes x, y).
+    Stop rule:
+        stop: ``"t_end"`` (default), ``"growth_measured"`` (once the amplitude has grown or
+            decayed by ``stop_growth``: a stability probe) or ``"settled"`` (once the state is
+            within ``settle_tol`` of a steady state that the engine finds linearly stable,
+            checked every ``settle_every`` time units: solver.simulation._Run.check_settled).
+        settle_every: time units between two checks of ``"settled"`` (default 10).
+        settle_tol: half-chords: the largest |dz/dt| (per time unit) at which a check runs
+            Newton from the current state, and the largest |z - z_steady| at which the run
+            counts as on that steady state (default 1e-3).
     Output:
         output_every: steps between stored full-field snapshots; checkpoint_every: steps between
         checkpoints of a stored run.
@@ -228,6 +237,8 @@ class Case:
     # stop rule and output
     stop: str = "t_end"
     stop_growth: float = 100.0
+    settle_every: float = 10.0
+    settle_tol: float = 1e-3
     output_every: int = 10
     checkpoint_every: int = 2000
 
@@ -400,6 +411,8 @@ def _validate(c: Case) -> None:
     _number(c, "compression_limit", lo=0.0)
     _number(c, "alpha_deg", lo=-30.0, hi=30.0)
     _number(c, "stop_growth", lo=1.0, lo_open=True)
+    _number(c, "settle_every", lo=0.0, lo_open=True)
+    _number(c, "settle_tol", lo=0.0, lo_open=True)
     _integer(c, "n_chord", 2)
     _integer(c, "n_span", 2)
     _integer(c, "max_iter", 1)

@@ -91,6 +91,24 @@ class DeflectedMap:
         self.n_steps = 0
         self._factor = None
 
+    def deviation(self, state: dict):
+        """An integrator state (``Integrator.get_state()``) as a deviation from the base state in
+        the map's coordinates; None if its layout differs (e.g. a wake not yet saturated)."""
+        fs = state.get("fluid")
+        u = np.asarray(state["u"])
+        if fs is None or u.shape[0] != self.n_u or len(fs["hist_gamma"]) != self.n_g:
+            return None
+        if np.asarray(fs["wake_gamma"]).shape[0] != self.wake_rows:
+            return None
+        x = np.concatenate(
+            [
+                u[:, self.free].ravel(),
+                np.asarray(fs["hist_gamma"]).ravel(),
+                np.asarray(fs["wake_gamma"]).ravel(),
+            ]
+        )
+        return x - self.x0
+
     def split(self, x) -> dict:
         out, k = {}, 0
         for (name, shape), size in zip(self.parts, self.sizes):
@@ -179,13 +197,19 @@ def deflected_modes(
     eps: float = EPS,
     seed: int = 0,
     tol: float = 1e-6,
+    start=None,
 ):
     """The k fastest-growing modes of ``case`` linearized about the steady state ``steady``, as a
     pandas DataFrame sorted by growth rate (descending), the columns of
     :func:`solver.stability.modes`: growth_rate (1/time), frequency (angular, >= 0),
     frequency_cycles, symmetric (spanwise parity of the mode's z), real, mu (eigenvalue of the
     one-step map), abs_mu, z_fraction (share of the eigenvector on the newest z). ``attrs``:
-    about ("steady"), z_center of the base, horizon, steps, n_state, n_applied, n_steps."""
+    about ("steady"), z_center of the base, horizon, steps, n_state, n_applied, n_steps.
+
+    ``start``: the Arnoldi start vector, as an integrator state (``Integrator.get_state()`` of
+    the same case, e.g. a run's state near the steady one: its deviation from the base, rich in
+    the slowest modes, converges in far fewer applications than a random vector); default a
+    seeded random vector."""
     import pandas as pd
     import scipy.sparse.linalg as spla
 
@@ -194,8 +218,9 @@ def deflected_modes(
     M = DeflectedMap(case, steady, eps=eps)
     steps = max(1, int(round(horizon / M.dt)))
     op = spla.LinearOperator((M.n, M.n), matvec=lambda x: M.apply(x, steps), dtype=float)
-    rng = np.random.default_rng(seed)
-    v0 = rng.standard_normal(M.n)
+    v0 = None if start is None else M.deviation(start)
+    if v0 is None or not np.any(v0):
+        v0 = np.random.default_rng(seed).standard_normal(M.n)
     ncv = min(M.n - 1, max(2 * k + 1, 20))
     mu_m, V = spla.eigs(op, k=min(k, M.n - 2), which="LM", v0=v0, ncv=ncv, tol=tol)
     rows, seen = [], []

@@ -137,6 +137,9 @@ class _Run:
         # compression episodes (on_compression="record"): first and last compressed step, total
         # compressed time, smallest tension and when
         self.compression = {"first_t": None, "last_t": None, "time": 0.0, "min": None, "min_t": None}
+        # stop="settled": the next check's time, the steady states tested so far (z_center,
+        # leading growth rate), the checks that ran Newton, their wall time, the settled state
+        self.settle = {"next": case.settle_every, "tested": [], "newton": 0, "wall": 0.0, "state": None}
 
     def nominal(self, t: float) -> int:
         """Index of the nominal step (multiple of case.dt) at or just below t."""
@@ -159,6 +162,7 @@ class _Run:
             "wall": wall,
             "resumed_from": self.resumed_from,
             "compression": self.compression,
+            "settle": self.settle,
         }
         tmp = self.ckpt_path.with_name(self.ckpt_path.name + ".tmp")
         with open(tmp, "wb") as fh:
@@ -186,6 +190,7 @@ class _Run:
         self.wall_before = blob["wall"]
         self.resumed_from = list(blob.get("resumed_from", [])) + [float(self.integ.t)]
         self.compression = dict(blob.get("compression", self.compression))  # older checkpoints
+        self.settle = dict(blob.get("settle", self.settle))
         return True
 
     def remove_checkpoint(self) -> None:
@@ -212,6 +217,11 @@ class _Run:
 
     def check_stop(self) -> bool:
         c, I = self.case, self.integ
+        if c.stop == "settled":
+            if I.t < self.settle["next"] - 1e-9:
+                return False
+            self.settle["next"] += c.settle_every
+            return self.check_settled()
         if c.stop != "growth_measured" or I.t < T_GROWTH_REF:
             return False
         A = float(np.max(np.abs(I.u[0][I.z_dofs])))
@@ -225,6 +235,63 @@ class _Run:
             self.stop_reason = "decayed"
             return True
         return False
+
+    def check_settled(self) -> bool:
+        """The settled stop (``stop="settled"``): is the run on a linearly stable steady state?
+
+        Cheap first: the membrane must be nearly at rest (max |dz/dt| < settle_tol over the last
+        step). Then Newton (solver.steady, from the current displacements) must converge to a
+        steady state within settle_tol of the current z (max over the nodes; the run's finite
+        wake puts it ~1e-4 off Newton's, whose wake is 1e5 long). Then the engine must find
+        its leading growth rate negative: solver.deflected (the stepper's map linearized about
+        the state; k = 1, over a horizon of 2 time units, Arnoldi started from the run's own
+        deviation; minutes at 20 x 40) for a deflected state, solver.stability.modes (seconds)
+        for the flat one. A steady state
+        found unstable, or whose test fails, does not stop the run; each state is tested once
+        (the rates are kept, attrs ``settle``)."""
+        from .deflected import deflected_modes
+        from .stability import modes
+        from .steady import steady_state
+
+        c, I = self.case, self.integ
+        if I.fluid is None or c.membrane != "dynamic":
+            return False
+        z0, z1 = I.u[0][I.z_dofs], I.u[1][I.z_dofs]
+        if np.max(np.abs(z0 - z1)) > c.settle_tol * I.dt_cur:
+            return False
+        t0 = time.perf_counter()
+        try:
+            self.settle["newton"] += 1
+            st = steady_state(c, I.u[0].reshape(I.shape), max_iter=10)
+            dist = float(np.max(np.abs(st.u[..., 2].reshape(-1) - z0))) if st.converged else math.inf
+            if not st.converged or dist > c.settle_tol:
+                return False
+            known = [r for zc, r in self.settle["tested"] if abs(zc - st.z_center) < c.settle_tol]
+            if known:
+                rate = known[0]
+            elif np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
+                rate = float(modes(c, k=1).growth_rate.iloc[0])
+                self.settle["tested"].append((0.0, rate))
+            else:
+                # Arnoldi from the run's own deviation from the state: its slowest modes
+                m = deflected_modes(c, st, k=1, horizon=2.0, tol=1e-4, start=I.get_state())
+                rate = float(m.growth_rate.iloc[0])
+                self.settle["tested"].append((st.z_center, rate))
+        except Exception as err:  # an untested state does not stop the run
+            self.settle["tested"].append((math.nan, f"{type(err).__name__}: {err}"))
+            return False
+        finally:
+            self.settle["wall"] += time.perf_counter() - t0
+        if not rate < 0:
+            return False
+        self.settle["state"] = {
+            "t": float(I.t),
+            "z_center": st.z_center,
+            "distance": dist,
+            "growth_rate": rate,
+        }
+        self.stop_reason = "settled"
+        return True
 
     # ----- main loop -------------------------------------------------------------------------
     def execute(self, progress: bool) -> xr.Dataset:
@@ -376,4 +443,7 @@ class _Run:
             compressed_min=_nan(self.compression["min"]),
             rejection_reasons=json.dumps(sorted({r[2].split(" at t =")[0] for r in rej})),
         )
+        if c.stop == "settled":  # what the settled checks found (the stop rule's record)
+            ds.attrs["settle"] = json.dumps({k: v for k, v in self.settle.items() if k != "wall"})
+            ds.attrs["settle_wall"] = float(self.settle["wall"])
         return ds

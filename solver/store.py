@@ -150,7 +150,7 @@ def error_dataset(case, reason: str, wall_time: float = 0.0) -> xr.Dataset:
 
 #: wall-clock fields of a run store: the only ones two runs of one case may differ in
 WALL_VARS = frozenset({"wall_step"})
-WALL_ATTRS = frozenset({"wall_time"})
+WALL_ATTRS = frozenset({"wall_time", "settle_wall"})
 
 
 def store_differences(a, b, ignore_vars=WALL_VARS, ignore_attrs=WALL_ATTRS) -> list[str]:

@@ -130,8 +130,10 @@ $defs:
       inplane: {type: boolean}
       kinematics: {type: string}
       alpha_deg: {$ref: "#/$defs/number"}
-      stop: {enum: [t_end, growth_measured]}
+      stop: {enum: [t_end, growth_measured, settled]}
       stop_growth: {$ref: "#/$defs/positive"}
+      settle_every: {$ref: "#/$defs/positive"}
+      settle_tol: {$ref: "#/$defs/positive"}
       output_every: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
   axis:
