@@ -200,9 +200,10 @@ def _click_cell(page, rid: str):
 
 def _lengths(page) -> dict:
     return page.evaluate(
-        """() => { const d = Bokeh.documents[Bokeh.documents.length - 1]; const out = {};
+        """() => { const out = {};
+        const get = (n) => Bokeh.documents.map((d) => d.get_model_by_name(n)).find((m) => m);
         for (const n of ["grid_src", "zc_src", "za_src", "ms_src", "mc_src", "surf_src"])
-          out[n] = d.get_model_by_name(n).data[n.startsWith("grid") ? "id" : (n.startsWith("z") ? "t" : "xs")].length;
+          out[n] = get(n).data[n.startsWith("grid") ? "id" : (n.startsWith("z") ? "t" : "xs")].length;
         return out; }"""
     )
 

@@ -30,8 +30,11 @@
 
   const state = { sel: {}, colour: D.default_colour, visible: [], current: null, cache: {},
     body: null, frame: 0, azim: -60, guard: false, decoded: null };
-  let doc = null;
-  const M = (name) => doc.get_model_by_name(name);
+  // the models by name, in the grid's document or the run plots' (embedded after the grid)
+  const M = (name) => {
+    for (const d of Bokeh.documents) { const m = d.get_model_by_name(name); if (m) return m; }
+    return null;
+  };
   const $ = (id) => document.getElementById(id);
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
   const R = D.runs;
@@ -195,6 +198,12 @@
     if (state.current !== null && R.id[state.current] === id) renderRun(body);
   }
 
+  let plotsReady = false, pending = null;
+  function onPlotsReady() {
+    plotsReady = true;
+    if (pending) { const b = pending; pending = null; renderRun(b); }
+  }
+
   function f32(b64) {
     const bin = atob(b64);
     const u8 = new Uint8Array(bin.length);
@@ -223,6 +232,7 @@
   }
 
   function renderRun(body) {
+    if (!plotsReady) { pending = body; return; }
     state.body = body;
     const k = state.current;
     const row = body.row || {};
@@ -401,17 +411,22 @@
     return { x: box.left + sx + window.scrollX, y: box.top + sy + window.scrollY };
   }
   function init() {
-    doc = Bokeh.documents[Bokeh.documents.length - 1];
+    try { performance.mark("mfx-init"); } catch (e) { /* ignore */ }
     buildControls();
     renderGrid();
+    try { performance.mark("mfx-grid-filled"); } catch (e) { /* ignore */ }
     const m = /run=([0-9a-f]+)/.exec(location.hash);
     if (m && R.id.includes(m[1])) select(R.id.indexOf(m[1]));
     requestAnimationFrame(() => requestAnimationFrame(() => {
       try { performance.mark("mfx-interactive"); } catch (e) { /* ignore */ }
       window.MFX_READY = performance.now();
       document.body.dataset.mfxReady = "1";
+      // now the run's plots (a second Bokeh document, its script kept as text until here)
+      const el = document.getElementById("mfx-plots-script");
+      if (el) new Function(el.textContent)();
+      else onPlotsReady();
     }));
   }
 
-  window.MFX = { init, receive, onTap, select: (id) => select(R.id.indexOf(id)), cellCenter, state };
+  window.MFX = { init, plotsReady: onPlotsReady, receive, onTap, select: (id) => select(R.id.indexOf(id)), cellCenter, state };
 })();

@@ -757,15 +757,25 @@ def _bokeh_parts(grid_data: dict):
     sf.grid.visible = False
     sf.add_layout(ColorBar(color_mapper=mapper, width=8, title="z (L)", title_text_font_size="9px"), "right")
 
-    plots = {"grid": grid, "zc": zc, "za": za, "ms": ms, "mc": mc, "surf": sf}
+    # two documents: the grid first (interactive as soon as it is drawn), the run's plots embedded
+    # after it (explore.js runs their script once the grid is ready)
     from bokeh.document import Document
 
-    doc = Document()
+    grid_doc, plots_doc = Document(), Document()
+    grid_doc.add_root(grid)
+    grid_doc.js_on_event(DocumentReady, CustomJS(code="window.MFX && MFX.init()"))
+    plots = {"zc": zc, "za": za, "ms": ms, "mc": mc, "surf": sf}
     for p in plots.values():
-        doc.add_root(p)
-    doc.js_on_event(DocumentReady, CustomJS(code="window.MFX && MFX.init()"))
-    script, divs = components(plots)
-    return script, divs
+        plots_doc.add_root(p)
+    plots_doc.js_on_event(DocumentReady, CustomJS(code="window.MFX && MFX.plotsReady()"))
+    grid_script, grid_div = components(grid)
+    plots_script, divs = components(plots)
+    divs["grid"] = grid_div
+    inner = plots_script.strip()
+    if inner.startswith("<script"):
+        inner = inner[inner.index(">") + 1 : inner.rindex("</script>")]
+    deferred = '<script type="text/plain" id="mfx-plots-script">' + inner.replace("</", "<\\/") + "</script>"
+    return grid_script + "\n" + deferred, divs
 
 
 def _bokeh_js() -> str:
