@@ -248,6 +248,7 @@ def deflected_modes(
                 "abs_mu": float(np.exp(rate * M.dt)),
                 "z_fraction": float(np.linalg.norm(M.split(v)["u"][0]) / max(np.linalg.norm(v), 1e-300)),
                 "_z": z,
+                "_v": v,
             }
         )
     rows.sort(key=lambda r: -r["growth_rate"])
@@ -264,5 +265,6 @@ def deflected_modes(
         n_steps=M.n_steps,
         dt=M.dt,
     )
-    df.attrs["_shapes"] = [r["_z"] for r in rows]
+    df.attrs["_shapes"] = [r["_z"] for r in rows]  # the modes' z on the nodes, and their
+    df.attrs["_vectors"] = [r["_v"] for r in rows]  # state vectors (DeflectedMap coordinates)
     return df

@@ -396,3 +396,35 @@ def test_the_map_about_a_steady_state_at_the_flat_state_is_the_flat_engine():
     assert about.growth_rate == pytest.approx(flat.growth_rate, rel=1e-4)
     assert about.real and flat.real and about.symmetric and flat.symmetric
     assert d.attrs["about"] == "steady" and d.attrs["z_center"] == 0.0
+
+
+@pytest.mark.slow
+def test_a_humps_leading_rate_is_the_decay_of_a_time_domain_perturbation():
+    # fig. 2's hump (cubic_te at 6 x 6, where it is the settled state): the deflected engine's
+    # leading mode, and the same stepper started on the hump plus 1e-6 of that mode's real part
+    # beside an unperturbed copy; the gap between the two decays at the engine's rate. Measured:
+    # engine -0.07256 (omega 5.55, symmetric), time domain -0.07246 (fit over t in [7.5, 30])
+    # and -0.07260 (its peaks): 0.15 %
+    from solver.deflected import DeflectedMap, deflected_modes
+    from solver.steady import hump_guesses, steady_state
+
+    c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, n_chord=6, n_span=6, panel_scheme="cubic_te")
+    st = steady_state(c, hump_guesses(c)["hump_up"])
+    df = deflected_modes(c, st, k=2, horizon=2.0)
+    rate = float(df.growth_rate.iloc[0])
+    assert rate < 0 and df.symmetric.iloc[0]
+    v = df.attrs["_vectors"][0]
+    v = v.real if np.linalg.norm(v.real) >= np.linalg.norm(v.imag) else v.imag
+    pert, base = DeflectedMap(c, st), DeflectedMap(c, st)
+    pert._write(pert.x0 + 1e-6 * v / np.abs(v).max())
+    base._write(base.x0)
+    t, gap = [], []
+    for k in range(int(30 / c.dt)):
+        pert.integ.step()
+        base.integ.step()
+        t.append(k * c.dt)
+        gap.append(np.linalg.norm(pert._read() - base._read()))
+    t, gap = np.array(t), np.array(gap)
+    late = t >= 7.5
+    measured = np.polyfit(t[late], np.log(gap[late]), 1)[0]
+    assert measured == pytest.approx(rate, rel=0.02)
