@@ -69,8 +69,9 @@ FILTERS = ("bc", "ic", "nu", "chi")
 #: outcome columns the cells can be coloured by (``type``: instability, or stability, or the
 #: eigen table's type)
 COLOUR_BY = ("long_time", "type", "stability", "symmetry", "sidedness", "waves", "status")
-#: rows of runs processed together when reading the stores
-BATCH = 32
+#: bytes of ``r`` (all stored times) read together when the stores are read: runs go in
+#: batches of at most this much, and at least 8 runs
+BATCH_BYTES = 256e6
 
 _STATIC = Path(__file__).with_name("explore.js")
 
@@ -533,7 +534,7 @@ def _same(a, b) -> bool:
 
 def _scene_payloads(name, results, cfg, scene, want: list[str], progress) -> dict:
     """run id -> payload of the runs ``want`` of a scene, read through :func:`open_scene` in
-    batches of :data:`BATCH` runs; runs whose node variables open_scene dropped (node counts differ
+    batches of :data:`BATCH_BYTES`; runs whose node variables open_scene dropped (node counts differ
     between the scene's runs) are read from their own store."""
     import warnings
 
@@ -555,8 +556,10 @@ def _scene_payloads(name, results, cfg, scene, want: list[str], progress) -> dic
     pos = [k for k, rid in enumerate(rid_of) if rid in wanted and (results / "runs" / f"{rid}.zarr").exists()]
     out = {}
     dropped = json.loads(ds.attrs.get("dropped", "[]"))
-    for b in range(0, len(pos), BATCH):
-        chunk = pos[b : b + BATCH]
+    per_run = 8 * 3 * np.prod([flat.sizes.get(d, 1) for d in ("t", "i", "j")])
+    batch = int(max(8, BATCH_BYTES // max(per_run, 1)))
+    for b in range(0, len(pos), batch):
+        chunk = pos[b : b + batch]
         if "r" in dropped or "r" not in flat:
             for k in chunk:
                 one = _open_store(results / "runs" / f"{rid_of[k]}.zarr").expand_dims("run")
@@ -565,8 +568,8 @@ def _scene_payloads(name, results, cfg, scene, want: list[str], progress) -> dic
         sub = flat.isel(run=chunk)
         for k, p in zip(chunk, _payloads_of_batch(sub)):
             out[rid_of[k]] = p
-        if len(pos) > 4 * BATCH:
-            progress(f"  {name}: {min(b + BATCH, len(pos))}/{len(pos)} runs read")
+        if len(pos) > batch:
+            progress(f"  {name}: {min(b + batch, len(pos))}/{len(pos)} runs read")
     return out
 
 
