@@ -74,9 +74,10 @@
     const dims = [...D.selectors];
     for (const f of D.filters) if (!dims.includes(f)) dims.push(f);
     for (const d of dims) {
-      const labels = D.labels[d] || [];
+      const onGrid = d === D.x || d === D.y;
+      const labels = onGrid ? [`all (${d === D.x ? "x" : "y"} axis)`] : D.labels[d] || [];
       const fixed = !D.selectors.includes(d);
-      html.push(`<span class="ctl"><label for="mfx-sel-${esc(d)}">${esc(d)}</label><select id="mfx-sel-${esc(d)}" data-dim="${esc(d)}"${fixed ? " disabled title=\"fixed by the scene\"" : ""}>` +
+      html.push(`<span class="ctl"><label for="mfx-sel-${esc(d)}">${esc(d)}</label><select id="mfx-sel-${esc(d)}" data-dim="${esc(d)}"${fixed ? ` disabled title="${onGrid ? "an axis of the grid" : "fixed by the scene"}"` : ""}>` +
         labels.map((l, i) => `<option value="${i}">${esc(l)}</option>`).join("") +
         (labels.length ? "" : "<option>-</option>") + "</select></span>");
       if (!fixed) state.sel[d] = 0;
