@@ -67,6 +67,7 @@ napoleon_custom_sections = [
     ("Physical parameters", "params_style"),
     ("Numerics", "params_style"),
     ("Effects", "params_style"),
+    ("Stop rule", "params_style"),
     ("Output", "params_style"),
 ]
 

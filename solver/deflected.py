@@ -213,7 +213,8 @@ def deflected_modes(
     import pandas as pd
     import scipy.sparse.linalg as spla
 
-    from .stability import FREQ_ZERO, _symmetric
+    from .modal import FREQ_ZERO
+    from .modal import symmetric as _symmetric
 
     M = DeflectedMap(case, steady, eps=eps)
     steps = max(1, int(round(horizon / M.dt)))

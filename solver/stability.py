@@ -70,13 +70,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .case import Case
+from .modal import FREQ_ZERO
+from .modal import symmetric as _symmetric
 
 #: amplitude (max |x|) at which StepMap applies the nonlinear step
 EPS = 1e-6
 #: nonlinear tolerance of StepMap's steps (case.tol is the time stepper's)
 TOL = 1e-12
-#: a frequency below this times 1/dt (|arg mu| < FREQ_ZERO) counts as zero (a real eigenvalue)
-FREQ_ZERO = 1e-9
 #: default shift of the shift-invert, a growth rate (1 / time unit): right of the modes sought
 SHIFT = 0.5
 #: eigenvalues the Arnoldi iteration first converges per shift (nearest the shift); doubled,
@@ -708,12 +708,6 @@ class LinearStep(_MapState):
         mu = sigma + 1.0 / nu
         order = np.argsort(np.abs(mu - sigma))
         return mu[order], V[:, order], float(np.max(np.abs(mu - sigma)))
-
-
-def _symmetric(z: np.ndarray) -> bool:
-    """Spanwise symmetry of a mode shape z(alpha1, alpha2): z(a2) = z(-a2) rather than -z(-a2)."""
-    f = z[:, ::-1]
-    return bool(np.linalg.norm(z - f) <= np.linalg.norm(z + f))
 
 
 def _rows(m: LinearStep, mu, V):

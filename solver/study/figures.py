@@ -1239,7 +1239,8 @@ def draw_accuracy(runs: _Runs):
             ax.autoscale_view()
             x0, x1 = ax.get_xlim()
             y0, y1 = ax.get_ylim()
-            lx, ly = math.log10(x1 / x0), math.log10(y1 / y0)
+            # decades spanned (at least a tiny one: equal wall times give a zero-width axis)
+            lx, ly = max(math.log10(x1 / x0), 1e-9), max(math.log10(y1 / y0), 1e-9)
             ww, ee, labs = w[ok], e[ok], sub["variant"].to_numpy()[ok]
             for g in _clusters(ww, ee, lx, ly):
                 k = g[0]
