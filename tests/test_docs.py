@@ -133,16 +133,17 @@ def test_every_relative_link_points_to_an_existing_file(page):
 
 def test_the_paper_page_has_its_snapshot():
     """The generated page's data: the committed snapshot of the pipeline's paper-check table, in
-    the columns the pipeline writes, with its provenance."""
+    the columns the pipeline writes (with the census columns where it had a census), with its
+    provenance."""
     import csv
     import json
 
-    from solver.study.paper_check import TABLE_COLUMNS
+    from solver.study.paper_check import table_columns
 
     with open(DOCS / "data" / "paper_check.csv", newline="") as f:
         reader = csv.DictReader(f)
         rows = list(reader)
-    assert reader.fieldnames == TABLE_COLUMNS and rows
+    assert reader.fieldnames in (table_columns(), table_columns(census=True)) and rows
     meta = json.loads((DOCS / "data" / "paper_check.json").read_text())
     assert {"config", "solver_version", "date", "command"} <= set(meta)
     assert sum(meta["counts"].values()) == len(rows)

@@ -15,16 +15,25 @@ from snakemake.exceptions import WorkflowError
 from synthetic import synthetic_dataset
 
 from solver.case import Case
+from solver.study.attractors import CELL_KEY_EXCLUDED, cell_key
 from solver.study.cost import estimate_runtime_minutes
 from solver.study.paper_check import (
+    ATTRACTOR_FEATURES,
     TABLE_COLUMNS,
+    VERDICTS,
+    attractor_outcome,
     check_scene,
     crossing_time,
     evaluate,
+    is_attractor,
+    on_attractors,
     paper_check_table,
     parse_claims,
     profile_shape,
+    satisfying_attractors,
+    table_columns,
     turning_points,
+    verdict_counts,
 )
 from solver.study.scenes import ConfigError, Sweep, load_config
 
@@ -307,6 +316,389 @@ def test_shape_sections_of_a_store(tmp_path):
         for at in ("mean", "last", 10.0):
             (ch,) = checks({"shape": {"is": shape, "section": section, "at": at}}, case)
             assert evaluate(ch, row, ds)["verdict"] == "agree", (section, at)
+
+
+# ----- the cell's attractors (issue 37) ----------------------------------------------------------
+
+
+def cell_of(**kw):
+    """The cell key of a case at the attractor tests' resolution (6 x 8, R1 = 0.1)."""
+    return cell_key(Case.from_dict({"R1": 0.1, "n_chord": 6, "n_span": 8, **kw}))
+
+
+def att_row(key, attractor, long_time, symmetry=None, sidedness=None, scene="census", **kw):
+    """A synthetic row of results/tables/attractors.csv (the columns the paper check reads)."""
+    row = {
+        "scene": scene,
+        "cell_id": "0" * 16,
+        "cell_key": key,
+        "attractor": attractor,
+        "long_time": long_time,
+        "symmetry": symmetry,
+        "sidedness": sidedness,
+        "z_center_mean": None,
+        "z_center_amp": None,
+        "amplitude": None,
+        "frequency": None,
+        "z_asymm": None,
+        "n_runs": 1,
+        "stability": None,
+    }
+    row.update(kw)
+    return row
+
+
+def test_cell_key_is_the_case_without_its_start_and_run_length():
+    base = Case(R1=0.1, T0=0.2, n_chord=6, n_span=8)
+    same = [
+        base.replace(ic="symmetric", sigma=1e-5),
+        base.replace(ic="flat", perturbation_seed=2, perturbation_amplitude=1e-2),
+        base.replace(asymmetry_seed=-1e-3, t_end=300.0, stop="settled", output_every=5),
+        base.replace(T0=None, T0c=0.2, T0s=0.2),  # the isotropic pretension is the pair (T0, T0)
+    ]
+    other = [
+        base.replace(T0=0.3),
+        base.replace(n_chord=8),
+        base.replace(dt=0.025),
+        base.replace(panel_scheme="cubic_te"),
+        base.replace(bc="FRFR"),
+        base.replace(nu=0.5),
+        base.replace(chi=2.0),
+        base.replace(T0=None, T0c=0.2, T0s=0.3),
+    ]
+    assert {cell_key(c) for c in same} == {cell_key(base)}
+    assert len({cell_key(c) for c in [base, *other]}) == 1 + len(other)
+    assert not set(CELL_KEY_EXCLUDED) & {
+        "bc",
+        "R1",
+        "T0",
+        "nu",
+        "chi",
+        "n_chord",
+        "n_span",
+        "dt",
+        "panel_scheme",
+    }
+    # a claim's entry carries its cell's key
+    spec = scene_spec(
+        [{"R1": 0.1, "T0": 0.2, "n_chord": 6, "n_span": 8, "ic": "symmetric", "claim": CLAIM_SYM}]
+    )
+    assert spec["claims"][0]["cell_key"] == cell_key(base)
+
+
+CLAIM_SYM = {"id": "sym", "figure": "2", "quote": "q", "expect": {"symmetry": "symmetric"}}
+
+
+def test_satisfying_attractors_maps_the_features_and_needs_every_check():
+    key = cell_of(T0=0.2)
+    rows = [
+        att_row(
+            key, "A1", "periodic", "asymmetric", "up_down", frequency=0.12, z_asymm=0.8, z_center_mean=0.01
+        ),
+        att_row(key, "A2", "steady", "symmetric", "one_sided_down", z_center_mean=-0.45, z_asymm=0.001),
+        att_row(
+            key, "A3", "steady", "symmetric", "one_sided_up", z_center_mean=0.45, n_runs=0, stability="stable"
+        ),
+        # not attractors: an unstable steady state, a Newton state of untested stability, the unresolved starts
+        att_row(
+            key,
+            "U1",
+            "steady",
+            "symmetric",
+            "one_sided_up",
+            z_center_mean=0.2,
+            n_runs=0,
+            stability="unstable",
+        ),
+        att_row(
+            key,
+            "A4",
+            "steady",
+            "symmetric",
+            "one_sided_up",
+            z_center_mean=0.3,
+            n_runs=0,
+            stability="untested",
+        ),
+        att_row(key, "unresolved", "growing", n_runs=2),
+    ]
+    assert [is_attractor(r) for r in rows] == [True, True, True, False, False, False]
+    assert attractor_outcome(rows[0])["z_asymm_late"] == 0.8  # the table's z_asymm
+    assert satisfying_attractors(checks({"long_time": "steady"}), rows) == ["A2", "A3"]
+    assert satisfying_attractors(checks({"z_center_mean": {"min": 0.4, "abs": True}}), rows) == ["A2", "A3"]
+    assert satisfying_attractors(checks({"z_center_mean": {"min": 0.1}}), rows) == ["A3"]
+    assert satisfying_attractors(checks({"z_asymm_late": {"min": 0.1}}), rows) == ["A1"]
+    assert satisfying_attractors(checks({"frequency": {"value": 0.1, "tol": 0.03}}), rows) == ["A1"]
+    # the paper's state is the conjunction: up-down and symmetric is none of them
+    assert satisfying_attractors(checks({"sidedness": "up_down", "symmetry": "symmetric"}), rows) == []
+    assert satisfying_attractors(checks({"sidedness": "up_down"}), rows) == ["A1"]
+    (one,) = checks({"symmetry": "asymmetric"})
+    assert satisfying_attractors(one, rows) == ["A1"]  # one check
+    for quantity in ("stability", "waves", "period", "shape", "switch_time"):
+        assert quantity not in ATTRACTOR_FEATURES
+    (shape,) = checks({"shape": "single_hump"})
+    assert not on_attractors(shape)
+    with pytest.raises(ValueError, match="judged on the run only"):
+        satisfying_attractors(shape, rows)
+
+
+def two_bumps(t, a1, a2, chi=1.0):
+    """An antisymmetric two-bump shape along the span (steady after t ~ 5)."""
+    return 0.3 * (1 - np.exp(-t)) * np.cos(0.5 * np.pi * a1) * np.sin(np.pi * a2 / chi)
+
+
+def test_verdicts_from_the_attractors_of_the_cell(tmp_path):
+    """The three verdicts of a large-amplitude claim, a cell without a census, a census without
+    an attractor, and a store-based check judged on the run only."""
+    pt = {"R1": 0.1, "n_chord": 6, "n_span": 8, "t_end": 60.0}
+    spec = scene_spec(
+        [
+            # the run shows the paper's state: agree
+            {
+                **pt,
+                "T0": 0.2,
+                "claim": {
+                    "id": "same",
+                    "figure": "2",
+                    "quote": "q",
+                    "expect": {"long_time": "steady", "symmetry": "asymmetric"},
+                },
+            },
+            # the run swings; the census has the paper's steady symmetric hump (Newton, stable): coexisting
+            {
+                **pt,
+                "T0": 0.3,
+                "ic": "symmetric",
+                "claim": {
+                    "id": "hump",
+                    "figure": "2",
+                    "quote": "q",
+                    "expect": {
+                        "long_time": "steady",
+                        "symmetry": "symmetric",
+                        "shape": "single_hump",
+                        "stability": "stable",
+                    },
+                },
+            },
+            # no attractor of the cell is up-down and asymmetric: no such attractor
+            {
+                **pt,
+                "T0": 0.4,
+                "claim": {
+                    "id": "updown",
+                    "figure": "5",
+                    "quote": "q",
+                    "expect": {"sidedness": "up_down", "symmetry": "asymmetric"},
+                },
+            },
+            # the census is at another resolution: no census of this cell
+            {
+                **pt,
+                "T0": 0.5,
+                "claim": {"id": "nocensus", "figure": "9", "quote": "q", "expect": {"long_time": "periodic"}},
+            },
+            # every start of the census unresolved
+            {
+                **pt,
+                "T0": 0.6,
+                "claim": {
+                    "id": "unsettled",
+                    "figure": "9",
+                    "quote": "q",
+                    "expect": {"long_time": "periodic"},
+                },
+            },
+        ]
+    )
+    ids = [rid for rid, _ in spec["runs"]]
+    ok = {"status": "ok", "t_reached": 60.0, "stability": "unstable"}
+    table = pd.DataFrame(
+        [
+            {
+                **ok,
+                "run_id": ids[0],
+                "long_time": "steady",
+                "symmetry": "asymmetric",
+                "sidedness": "one_sided_up",
+            },
+            {
+                **ok,
+                "run_id": ids[1],
+                "long_time": "periodic",
+                "symmetry": "asymmetric",
+                "sidedness": "up_down",
+            },
+            {
+                **ok,
+                "run_id": ids[2],
+                "long_time": "steady",
+                "symmetry": "asymmetric",
+                "sidedness": "one_sided_down",
+            },
+            {
+                **ok,
+                "run_id": ids[3],
+                "long_time": "steady",
+                "symmetry": "symmetric",
+                "sidedness": "one_sided_up",
+            },
+            {
+                **ok,
+                "run_id": ids[4],
+                "long_time": "steady",
+                "symmetry": "symmetric",
+                "sidedness": "one_sided_up",
+            },
+        ]
+    )
+    case1 = Case.from_dict({**pt, "T0": 0.3, "ic": "symmetric"})
+    store = tmp_path / f"{ids[1]}.zarr"
+    synthetic_dataset(case1, two_bumps).to_zarr(store)
+    k2, k3, k4, k6 = (cell_of(T0=t) for t in (0.2, 0.3, 0.4, 0.6))
+    census = pd.DataFrame(
+        [
+            att_row(k2, "A1", "steady", "asymmetric", "one_sided_up"),
+            att_row(k3, "A1", "periodic", "asymmetric", "up_down", n_runs=5),
+            att_row(k3, "A2", "steady", "symmetric", "one_sided_up", n_runs=0, stability="stable"),
+            att_row(k4, "A1", "steady", "asymmetric", "one_sided_down", n_runs=3),
+            att_row(k4, "A2", "periodic", "symmetric", "up_down", n_runs=3),
+            att_row(k4, "U1", "steady", "asymmetric", "up_down", n_runs=0, stability="unstable"),
+            att_row(
+                cell_key(Case(R1=0.1, T0=0.5, n_chord=8, n_span=8)), "A1", "periodic", "symmetric", "up_down"
+            ),
+            att_row(k6, "unresolved", "growing", n_runs=6),
+        ]
+    )
+    path = tmp_path / "attractors.csv"
+    census.to_csv(path, index=False)
+    df = paper_check_table([spec], {"pc": table}, lambda r: str(tmp_path / f"{r}.zarr"), attractors=str(path))
+    assert list(df.columns) == table_columns(census=True)
+    assert list(df.columns[7:10]) == ["verdict", "census", "attractor"]
+    got = {
+        (r.claim_id, r.quantity): (r.verdict, r.census, r.attractor if isinstance(r.attractor, str) else None)
+        for r in df.itertuples()
+    }
+    assert got == {
+        ("same", "long_time"): ("agree", True, None),
+        ("same", "symmetry"): ("agree", True, None),
+        ("hump", "long_time"): ("agree: coexisting attractor", True, "A2"),
+        ("hump", "symmetry"): ("agree: coexisting attractor", True, "A2"),
+        ("hump", "shape"): ("disagree", True, None),  # needs the store: judged on the run only
+        ("hump", "stability"): ("disagree", True, None),  # the growth phase: the run only
+        ("updown", "sidedness"): ("disagree: no such attractor", True, None),
+        ("updown", "symmetry"): ("agree", True, None),
+        ("nocensus", "long_time"): ("disagree", False, None),
+        ("unsettled", "long_time"): ("disagree", True, None),
+    }
+    shape = df[(df.claim_id == "hump") & (df.quantity == "shape")].iloc[0]
+    assert shape.measured.startswith("two_bumps")
+    note = df[df.claim_id == "unsettled"].iloc[0].note
+    assert "census of this cell has no attractor" in note
+    counts = verdict_counts(df)
+    assert list(counts) == list(VERDICTS)
+    assert counts == {
+        "agree": 3,
+        "agree: coexisting attractor": 2,
+        "disagree": 4,
+        "disagree: no such attractor": 1,
+        "not computed": 0,
+    }
+    # a cell with censuses in two scenes: the ids say which
+    census2 = pd.concat(
+        [census, pd.DataFrame([att_row(k3, "A1", "steady", "symmetric", "one_sided_up", scene="fine")])]
+    )
+    df2 = paper_check_table([spec], {"pc": table}, None, attractors=census2)
+    hump = df2[(df2.claim_id == "hump") & (df2.quantity == "long_time")].iloc[0]
+    assert (hump.verdict, hump.attractor) == ("agree: coexisting attractor", "census:A2;fine:A1")
+    # a table from before cell_key
+    with pytest.raises(ValueError, match="cell_key"):
+        paper_check_table([spec], {"pc": table}, None, attractors=census.drop(columns="cell_key"))
+
+
+def test_table_unchanged_without_attractors(tmp_path):
+    """Without an attractors table the paper check is the run-only table (the default pipeline,
+    which has no census); with a census of other cells only the two columns are added."""
+    spec = scene_spec(
+        [
+            {
+                "R1": 0.1,
+                "T0": 0.2,
+                "n_chord": 6,
+                "n_span": 8,
+                "claim": {
+                    "id": "a",
+                    "figure": "2",
+                    "quote": "q",
+                    "expect": {"long_time": "steady", "symmetry": "symmetric"},
+                },
+            },
+            {
+                "R1": 0.1,
+                "T0": 0.3,
+                "n_chord": 6,
+                "n_span": 8,
+                "claim": {"id": "b", "figure": "2", "quote": "q", "expect": {"stability": "stable"}},
+            },
+        ]
+    )
+    ids = [rid for rid, _ in spec["runs"]]
+    table = pd.DataFrame(
+        [
+            {
+                "run_id": ids[0],
+                "status": "ok",
+                "long_time": "periodic",
+                "symmetry": "symmetric",
+                "t_reached": 100.0,
+            }
+        ]
+    )
+    plain = paper_check_table([spec], {"pc": table}, None)
+    assert list(plain.columns) == TABLE_COLUMNS
+    assert list(plain.verdict) == ["disagree", "agree", "not computed"]
+    other = pd.DataFrame([att_row(cell_of(T0=0.9), "A1", "steady", "symmetric", "one_sided_up")])
+    with_census = paper_check_table([spec], {"pc": table}, None, attractors=other)
+    assert list(with_census.columns) == table_columns(census=True)
+    assert not with_census.census.any() and with_census.attractor.isna().all()
+    pd.testing.assert_frame_equal(with_census[TABLE_COLUMNS], plain)
+    assert plain.to_csv(index=False) == with_census[TABLE_COLUMNS].to_csv(index=False)
+    empty = paper_check_table([spec], {"pc": table}, None, attractors=other.iloc[:0])
+    assert list(empty.columns) == table_columns(census=True)
+    assert verdict_counts(plain) == {
+        "agree": 1,
+        "agree: coexisting attractor": 0,
+        "disagree": 1,
+        "disagree: no such attractor": 0,
+        "not computed": 1,
+    }
+
+
+def test_docs_generator_counts_the_verdicts_of_the_csv():
+    """docs/_ext/paper_check_table.py (the page docs/paper.md) counts every verdict of
+    solver.study.paper_check, the attractor verdicts where the snapshot has a census."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("pct", ROOT / "docs" / "_ext" / "paper_check_table.py")
+    pct = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pct)
+    assert pct.VERDICTS == VERDICTS
+    plain = [{"verdict": "agree"}, {"verdict": "disagree"}]
+    assert pct.shown_verdicts(plain) == ("agree", "disagree", "not computed")
+    rows = [
+        {"verdict": "agree", "census": "True", "attractor": ""},
+        {"verdict": "agree: coexisting attractor", "census": "True", "attractor": "A2"},
+        {"verdict": "disagree", "census": "False", "attractor": ""},
+        {"verdict": "disagree: no such attractor", "census": "True", "attractor": ""},
+    ]
+    assert pct.shown_verdicts(rows) == VERDICTS
+    assert pct.counts(rows) == {v: (0 if v == "not computed" else 1) for v in VERDICTS}
+    assert [pct.verdict_text(r) for r in rows] == [
+        "agree",
+        "agree: coexisting attractor (A2)",
+        "disagree (no census)",
+        "disagree: no such attractor",
+    ]
 
 
 # ----- config validation -------------------------------------------------------------------------
@@ -650,3 +1042,70 @@ def test_paper_check_config_dag(tmp_path):
     sw = Sweep.from_config(ROOT / "config" / "paper_check.yaml")
     assert counts["simulate"] == counts["classify"] == len(sw.runs)
     assert counts["paper_check"] == 1 and counts["figure"] == counts["tabulate_scene"] == len(sw.scenes)
+
+
+E2E_CENSUS = {
+    "simulator": "synthetic_attractors:ensemble_simulate",
+    "defaults": {"n_chord": 4, "n_span": 4, "t_end": 60.0, "output_every": 2},
+    "scenes": {
+        "census": {
+            "kind": "attractors",
+            "fixed": {"bc": "FFFF", "R1": 0.1},
+            "points": [{"T0": 0.2}],
+            "ensemble": {"perturbations": 1},
+            "plot": {"engine": "synthetic_attractors"},
+        },
+        "checks": {
+            "kind": "paper_check",
+            "fixed": {"bc": "FFFF", "R1": 0.1},
+            "points": [
+                {
+                    "T0": 0.2,
+                    "ic": "symmetric",
+                    "claim": [
+                        {
+                            "id": "hump",
+                            "figure": "2",
+                            "quote": "a steady symmetric hump",
+                            "expect": {"long_time": "steady", "symmetry": "symmetric"},
+                        },
+                        {"id": "chaos", "figure": "5", "quote": "q", "expect": {"long_time": "nonperiodic"}},
+                    ],
+                },
+                {
+                    "T0": 0.5,
+                    "claim": {
+                        "id": "nocensus",
+                        "figure": "9",
+                        "quote": "q",
+                        "expect": {"long_time": "periodic"},
+                    },
+                },
+            ],
+        },
+    },
+}
+
+
+def test_synthetic_end_to_end_paper_check_reads_the_census(tmp_path):
+    """Through Snakemake with the synthetic attractors simulator and stand-in engine: a config
+    with an attractors scene builds results/tables/attractors.csv before the paper check, which
+    then has the columns census and attractor and the attractor verdicts (the symmetric start
+    swings up and down; the census has the steady humps)."""
+    from test_workflow import PROFILE, assert_not_blank, snakemake
+
+    snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=E2E_CENSUS)
+    df = pd.read_csv(tmp_path / "results/tables/paper_check.csv")
+    assert list(df.columns) == table_columns(census=True)
+    got = {(r.claim_id, r.quantity): (r.verdict, r.census) for r in df.itertuples()}
+    assert got == {
+        ("hump", "long_time"): ("agree: coexisting attractor", True),
+        ("hump", "symmetry"): ("agree", True),
+        ("chaos", "long_time"): ("disagree: no such attractor", True),
+        ("nocensus", "long_time"): ("disagree", False),
+    }
+    att = pd.read_csv(tmp_path / "results/tables/attractors.csv", dtype={"cell_key": str})
+    hump = df[(df.claim_id == "hump") & (df.quantity == "long_time")].iloc[0]
+    steady = att[(att.long_time == "steady") & att.attractor.str.startswith("A")]
+    assert hump.attractor.split(";") == list(steady.attractor)
+    assert_not_blank(tmp_path / "results/figures/checks.png")

@@ -1,12 +1,14 @@
 """The paper-check page, generated at build time from a committed snapshot of the pipeline's table.
 
 ``results/`` is not committed, so ``docs/data/paper_check.csv`` is a copy of
-``results/tables/paper_check.csv`` (columns: ``solver.study.paper_check.TABLE_COLUMNS``) of one
-pipeline run, and ``docs/data/paper_check.json`` says which: the config, the solver version of its
-runs, the date and the command. Directives (MyST: ```` ```{paper-check-summary} ```` ...):
+``results/tables/paper_check.csv`` (columns: ``solver.study.paper_check.table_columns``: with
+``census`` and ``attractor`` where that run had an attractor census) of one pipeline run, and
+``docs/data/paper_check.json`` says which: the config, the solver version of its runs, the date
+and the command. Directives (MyST: ```` ```{paper-check-summary} ```` ...):
 
 * ``paper-check-provenance``: where the snapshot came from and how to refresh it;
-* ``paper-check-summary``: the verdict counts, overall and by figure;
+* ``paper-check-summary``: the verdict counts, overall and by figure (the attractor verdicts
+  where the snapshot has a census);
 * ``paper-check-claims``: one row per claim (the paper's words and the case);
 * ``paper-check-table``: one row per checked expectation.
 
@@ -31,7 +33,10 @@ ROOT = DOCS.parent
 DATA = DOCS / "data"
 CSV = DATA / "paper_check.csv"
 META = DATA / "paper_check.json"
-VERDICTS = ("agree", "disagree", "not computed")
+#: solver.study.paper_check.VERDICTS (tests/test_paper_check.py checks they are the same); the
+#: two attractor verdicts are only possible in a table built with an attractor census
+VERDICTS = ("agree", "agree: coexisting attractor", "disagree", "disagree: no such attractor", "not computed")
+BASE_VERDICTS = ("agree", "disagree", "not computed")
 REFRESH = "python docs/_ext/paper_check_table.py results --config {config}"
 
 
@@ -49,6 +54,30 @@ def read_meta(path: Path = META) -> dict:
 
 def counts(rows: list[dict]) -> dict:
     return {v: sum(r["verdict"] == v for r in rows) for v in VERDICTS}
+
+
+def has_census(rows: list[dict]) -> bool:
+    """Whether the table was built with an attractor census (it has the column ``census``)."""
+    return bool(rows) and "census" in rows[0]
+
+
+def shown_verdicts(rows: list[dict]) -> tuple:
+    """The verdicts the summary counts: all of them for a table with a census (or any attractor
+    verdict), the three of a run-only table otherwise."""
+    c = counts(rows)
+    if has_census(rows) or any(c[v] for v in VERDICTS if v not in BASE_VERDICTS):
+        return VERDICTS
+    return BASE_VERDICTS
+
+
+def verdict_text(r: dict) -> str:
+    """A row's verdict with what the census says: the attractor's id, or that there is none."""
+    v = r["verdict"]
+    if r.get("attractor"):
+        return f"{v} ({r['attractor']})"
+    if has_census([r]) and v == "disagree" and r.get("census") in ("False", "false", "0", ""):
+        return f"{v} (no census)"
+    return v
 
 
 def _num(text: str) -> str:
@@ -135,12 +164,19 @@ def _directives():
         def run(self):
             rows, meta = self.load()
             total = counts(rows)
+            kinds = shown_verdicts(rows)
+            census = ""
+            if has_census(rows):
+                cells = {r["run_id"] for r in rows if r.get("census") in ("True", "true", "1")}
+                runs = {r["run_id"] for r in rows}
+                census = f" An attractor census exists for the cells of {len(cells)} of the {len(runs)} runs."
             out = [
                 nodes.paragraph(
                     text=(
                         f"Solver {meta['solver_version']}, {meta['config']}: "
-                        + ", ".join(f"{n} {v}" for v, n in total.items())
+                        + ", ".join(f"{total[v]} {v}" for v in kinds)
                         + f" of {len(rows)} checks."
+                        + census
                     )
                 )
             ]
@@ -148,9 +184,10 @@ def _directives():
             body = []
             for fig in figures:
                 c = counts([r for r in rows if r["figure"] == fig])
-                body.append([fig, *(str(c[v]) for v in VERDICTS), str(sum(c.values()))])
-            body.append(["all", *(str(total[v]) for v in VERDICTS), str(len(rows))])
-            out.append(_table(["figure", *VERDICTS, "checks"], body, [10, 10, 10, 14, 10]))
+                body.append([fig, *(str(c[v]) for v in kinds), str(sum(c.values()))])
+            body.append(["all", *(str(total[v]) for v in kinds), str(len(rows))])
+            widths = [10] + [14 if ":" in v or v == "not computed" else 10 for v in kinds] + [10]
+            out.append(_table(["figure", *kinds, "checks"], body, widths))
             return out
 
     class Claims(_Base):
@@ -178,7 +215,7 @@ def _directives():
                     r["quantity"],
                     r["expected"],
                     r["measured"] or "–",
-                    r["verdict"],
+                    verdict_text(r),
                     r["status"] + (f" (t = {_num(r['t_reached'])})" if r["t_reached"] else ""),
                 ]
                 for r in rows

@@ -97,10 +97,12 @@ side-blind comparisons (the paper often leaves the sign open) merge them.
 
 The table ``results/tables/attractors.csv`` (:data:`TABLE_COLUMNS`), one row per attractor:
 ``scene``, ``cell_id``, ``cell`` (the cell's coordinates as text), the cell's coordinates, the
-parameters (:data:`CELL_PARAMS`), then ``attractor`` (A1, A2, ...: the attractors, by basin
-fraction, then stable before untested, then z_center_mean descending; U1, U2, ...: unstable
-steady states that no run reached; ``unresolved``: the starts that reached none, with their
-statuses or late classes in ``long_time``), ``long_time``, ``sidedness``, ``symmetry``,
+parameters (:data:`CELL_PARAMS`), ``cell_key`` (:func:`cell_key`: the cell's physics and
+numerics without its starts, by which the paper check finds a claim's cell), then ``attractor``
+(A1, A2, ...: the attractors, by basin fraction, then stable before untested, then
+z_center_mean descending; U1, U2, ...: unstable steady states that no run reached;
+``unresolved``: the starts that reached none, with their statuses or late classes in
+``long_time``), ``long_time``, ``sidedness``, ``symmetry``,
 ``z_center_mean``, ``z_center_amp``, ``amplitude``, ``frequency`` (cycles per unit time),
 ``z_asymm`` (the median over the members), ``mirror``, ``found_by`` (``ensemble``, ``newton``
 or ``ensemble+newton``), ``n_runs`` (starts that reached it), ``basin_fraction`` (n_runs /
@@ -156,6 +158,8 @@ __all__ = [
     "attractor_table",
     "scene_cost",
     "continued_branch",
+    "CELL_KEY_EXCLUDED",
+    "cell_key",
 ]
 
 #: the grouping rule's tolerances (module doc): absolute (half-chords) and relative on
@@ -198,6 +202,29 @@ CELL_PARAMS = (
     "n_span",
     "dt",
     "t_end",
+)
+#: Case fields that do not identify a cell (:func:`cell_key`): the start, which the census varies
+#: (ic and its amplitudes, seeds and modes), and how long a run goes, when it stops and what it
+#: stores (t_end, the stop rules, output and checkpoints, the compression record and its stop)
+CELL_KEY_EXCLUDED = (
+    "ic",
+    "sigma",
+    "eta",
+    "skew",
+    "mode",
+    "mode_amplitude",
+    "asymmetry_seed",
+    "perturbation_seed",
+    "perturbation_amplitude",
+    "t_end",
+    "stop",
+    "stop_growth",
+    "settle_every",
+    "settle_tol",
+    "output_every",
+    "checkpoint_every",
+    "compression_limit",
+    "on_compression",
 )
 #: the columns of one attractor (module doc)
 ATTRACTOR_COLUMNS = [
@@ -366,6 +393,24 @@ def scene_cells(scene) -> list[dict]:
         cid = hashlib.sha1(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()[:16]
         out.append({"id": cid, "coords": coords, "label": format_coords(coords) or "cell", **body})
     return out
+
+
+def cell_key(case) -> str:
+    """The identity of a case's cell, the same for every start and run length: a hash of the
+    Case's fields other than :data:`CELL_KEY_EXCLUDED` (the physics: bc, R1, R3, the pretensions,
+    nu, chi, ...; the numerics: n_chord, n_span, dt, panel_scheme, tol, the fluid's options, ...)
+    that differ from their defaults, floats to 12 significant digits as in a run id, the
+    pretension as the pair (T0c, T0s) (an isotropic T0 is the pair (T0, T0)), and the defaults'
+    revision. Column ``cell_key`` of results/tables/attractors.csv; the paper check matches a
+    claim's case to its cell's attractors by it (:mod:`solver.study.paper_check`). ``cell_id``
+    is not that: it also hashes the starts and the engine options."""
+    from ..case import DEFAULTS_REVISION, _sig
+
+    t0c, t0s = case.tensions
+    d = case.replace(T0=None, T0c=t0c, T0s=t0s).to_dict(drop_defaults=True)
+    canon = {k: (_sig(v) if isinstance(v, float) else v) for k, v in d.items() if k not in CELL_KEY_EXCLUDED}
+    blob = f"cell-{DEFAULTS_REVISION}:" + json.dumps(canon, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 
 def _format_value(name: str, v) -> str:
@@ -821,6 +866,7 @@ def cell_rows(spec: dict, cell: dict, table, result: dict | None, params: dict |
     case = Case.from_dict(cell["case"])
     head = {"scene": spec["name"], "cell_id": cell["id"], "cell": cell["label"], **cell["coords"]}
     head.update({k: getattr(case, k) for k in CELL_PARAMS})
+    head["cell_key"] = cell_key(case)
     out = []
     for a in cell_attractors(rows, states, tol=tol, starts=starts, params=params):
         if result is not None and result.get("status") not in ("ok", None):
@@ -846,7 +892,7 @@ def attractor_table(specs, tables: dict, results: dict, params: dict | None = No
                     res = json.load(fh)
             coord_cols += [c for c in cell["coords"] if c not in coord_cols and c not in CELL_PARAMS]
             rows += cell_rows(spec, cell, recs, res, params)
-    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + ATTRACTOR_COLUMNS
+    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + ["cell_key"] + ATTRACTOR_COLUMNS
     return pd.DataFrame(rows, columns=cols)
 
 

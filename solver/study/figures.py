@@ -1268,12 +1268,19 @@ def draw_accuracy(runs: _Runs):
     return fig
 
 
-VERDICT_COLORS = {"agree": "#b7e4b0", "disagree": "#f4b6b6", "not computed": "#dddddd"}
+VERDICT_COLORS = {
+    "agree": "#b7e4b0",
+    "agree: coexisting attractor": "#dcf0c8",
+    "disagree": "#f4b6b6",
+    "disagree: no such attractor": "#e08a8a",
+    "not computed": "#dddddd",
+}
 
 
 def draw_paper_check(runs: _Runs, checks=None):
     """The verdict table of a paper_check scene: one line per checked expectation (claim,
-    quantity, expected, measured, verdict coloured green / red / gray), the counts in the title.
+    quantity, expected, measured, verdict coloured green / red / gray; the attractor verdicts
+    pale green and dark red, with the attractor's id), the counts in the title.
     ``checks``: its rows of results/tables/paper_check.csv (computed from the runs when None)."""
     import pandas as pd
 
@@ -1301,6 +1308,9 @@ def draw_paper_check(runs: _Runs, checks=None):
     cells, colours = [], []
     for r in checks.to_dict("records"):
         verdict = r["verdict"] if r["status"] == "ok" else f"not computed ({r['status']})"
+        att = r.get("attractor")
+        if isinstance(att, str) and att:
+            verdict = f"{verdict} {att}"
         cells.append(
             [
                 short(r["claim_id"], 28),
@@ -1326,11 +1336,9 @@ def draw_paper_check(runs: _Runs, checks=None):
     counts = verdict_counts(checks)
     title = runs.spec["plot"].get("title") or runs.spec["name"]
     desc = f" -- {runs.spec['description']}" if runs.spec.get("description") else ""
-    fig.suptitle(
-        f"{title}{desc}\nagree {counts['agree']}, disagree {counts['disagree']}, "
-        f"not computed {counts['not computed']}",
-        fontsize=9,
-    )
+    # the attractor verdicts are counted where the table has any (a census: solver.study.paper_check)
+    shown = [v for v, n in counts.items() if n or v in ("agree", "disagree", "not computed")]
+    fig.suptitle(f"{title}{desc}\n" + ", ".join(f"{v} {counts[v]}" for v in shown), fontsize=9)
     return fig
 
 

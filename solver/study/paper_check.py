@@ -39,11 +39,39 @@ What an expectation checks (:data:`QUANTITIES`):
   (its absolute value); the expected window is ``{min, max}`` or ``{value, tol}`` as above. A
   record without such a crossing disagrees.
 
-Verdicts: ``agree`` (the measured value is in the expected set or window), ``disagree``, or
-``not computed``: the run is missing or did not finish (status other than ``ok``); the row then
-carries the run's status and time reached. A late-time class that the classifier leaves empty
-for a finished run (e.g. ``symmetry`` of a run that decayed to flat) is measured as ``none`` and
-disagrees. Every row names the resolution that produced it (panels, dt) and t_end.
+Verdicts (:data:`VERDICTS`): ``agree`` (the measured value is in the expected set or window),
+``disagree``, or ``not computed``: the run is missing or did not finish (status other than
+``ok``); the row then carries the run's status and time reached. A late-time class that the
+classifier leaves empty for a finished run (e.g. ``symmetry`` of a run that decayed to flat) is
+measured as ``none`` and disagrees. Every row names the resolution that produced it (panels, dt)
+and t_end.
+
+The attractors of the cell (issue 37). One run from the paper's start is one trajectory of a
+possibly multistable cell; with an attractor census (``results/tables/attractors.csv`` of the
+scenes of kind ``attractors``, :mod:`solver.study.attractors`) a disagreeing check is also
+judged on the cell's attractors:
+
+* ``agree: coexisting attractor``: the run disagrees, but an attractor of the cell (an
+  attractors-table row ``A1``, ``A2``, ... that some start reached, or that no start reached and
+  Newton found linearly stable) satisfies *every* check of the claim that is a feature of an
+  attractor (:data:`ATTRACTOR_FEATURES`: the paper's state is that conjunction); column
+  ``attractor`` names it (``;``-separated when several do; ``scene:A2`` when the cell has
+  censuses in several scenes);
+* ``disagree: no such attractor``: the cell has a census and none of its attractors does;
+* ``disagree`` stays where the cell has no census (column ``census`` false), where the census has
+  no attractor (no start settled, no stable Newton state: said in ``note``), and for checks that
+  are not attractor features: the growth phase (stability, instability, growth rates), the
+  spanwise waves, ``period`` (a run's autocorrelation lag, a multiple of the period of
+  ``frequency``), ``dz_mean``, and the checks that need the run's store (``shape``,
+  ``switch_time``): these are judged on the run only.
+
+A claim's case and a census cell are the same cell when their
+:func:`solver.study.attractors.cell_key` is (every Case field but the start and the run's length,
+stop rule and output: bc, R1, R3, the pretensions, nu, chi, n_chord, n_span, dt, panel_scheme,
+the solver's options, ...; a census to t = 300 serves a claim at t_end = 100). The columns
+``census`` and ``attractor`` (after ``verdict``) are in the table only when it is built with an
+attractors table (``attractors=`` of :func:`paper_check_table`); without one it is the table of
+:data:`TABLE_COLUMNS`, as before.
 
 :func:`parse_claims` normalizes and checks one point's claims at config expansion (errors are
 :class:`solver.study.config_errors.ConfigError` naming the scene, the point and the key);
@@ -66,13 +94,23 @@ __all__ = [
     "SHAPES",
     "QUANTITIES",
     "TABLE_COLUMNS",
+    "CENSUS_COLUMNS",
+    "VERDICTS",
+    "ATTRACTOR_FEATURES",
     "turning_points",
     "profile_shape",
     "crossing_time",
     "parse_claims",
     "evaluate",
+    "table_columns",
+    "on_attractors",
+    "is_attractor",
+    "attractor_outcome",
+    "satisfying_attractors",
+    "census_of",
     "check_scene",
     "paper_check_table",
+    "verdict_counts",
 ]
 
 #: categorical outcome columns and their classes (solver.study.outcomes)
@@ -137,6 +175,23 @@ TABLE_COLUMNS = [
     "asymmetry_seed",
     "note",
 ]
+#: columns after ``verdict`` of a table built with an attractors table (module doc)
+CENSUS_COLUMNS = ["census", "attractor"]
+#: the verdicts of a check (module doc), in the order the counts list them
+VERDICTS = ("agree", "agree: coexisting attractor", "disagree", "disagree: no such attractor", "not computed")
+#: the check quantities that are features of an attractor: quantity -> its column in
+#: results/tables/attractors.csv (solver.study.attractors: the medians over the runs that reached
+#: it, else the Newton state's); every other quantity is judged on the run only
+ATTRACTOR_FEATURES = {
+    "long_time": "long_time",
+    "symmetry": "symmetry",
+    "sidedness": "sidedness",
+    "z_center_mean": "z_center_mean",
+    "z_center_amp": "z_center_amp",
+    "amplitude": "amplitude",
+    "frequency": "frequency",
+    "z_asymm_late": "z_asymm",
+}
 #: case fields copied into the claim entries of a scene spec (and the table)
 CASE_SUMMARY = (
     "bc",
@@ -584,17 +639,119 @@ def _clean(v):
     return v
 
 
-def check_scene(spec: dict, table, store_of, params=None) -> list[dict]:
+# ----- the cell's attractors ---------------------------------------------------------------------
+
+
+def table_columns(census: bool = False) -> list[str]:
+    """Columns of results/tables/paper_check.csv: :data:`TABLE_COLUMNS`, with
+    :data:`CENSUS_COLUMNS` after ``verdict`` when built with an attractors table."""
+    if not census:
+        return list(TABLE_COLUMNS)
+    k = TABLE_COLUMNS.index("verdict") + 1
+    return TABLE_COLUMNS[:k] + CENSUS_COLUMNS + TABLE_COLUMNS[k:]
+
+
+def on_attractors(check: dict) -> bool:
+    """Whether a check can be judged on an attractors-table row (its quantity is a feature of an
+    attractor: :data:`ATTRACTOR_FEATURES`); the others are judged on the run only."""
+    return check["kind"] in ("categorical", "numeric") and check["quantity"] in ATTRACTOR_FEATURES
+
+
+def is_attractor(row: dict) -> bool:
+    """Whether an attractors-table row is an attractor of the model: ``A1``, ``A2``, ... that a
+    start reached, or that none reached and Newton found linearly stable (not ``U1``, ... (an
+    unstable steady state), not ``unresolved``, not a Newton state of untested stability)."""
+    aid = _clean(row.get("attractor"))
+    if not isinstance(aid, str) or not aid.startswith("A"):
+        return False
+    n = _clean(row.get("n_runs"))
+    return (n is not None and float(n) > 0) or _clean(row.get("stability")) == "stable"
+
+
+def attractor_outcome(row: dict) -> dict:
+    """An attractors-table row as an outcome row for :func:`evaluate`: status ``ok`` and each
+    check quantity of :data:`ATTRACTOR_FEATURES` from its column (``z_asymm_late`` from
+    ``z_asymm``; an empty class is None, as a run's)."""
+    out = {"status": "ok"}
+    for q, col in ATTRACTOR_FEATURES.items():
+        out[q] = _clean(row.get(col))
+    return out
+
+
+def satisfying_attractors(checks, rows) -> list[str]:
+    """The ids (column ``attractor``; ``scene:A2`` where :func:`census_of` found the cell in
+    several scenes) of the attractors among ``rows`` (attractors-table rows of one cell, dicts)
+    that satisfy every one of ``checks`` (a check or a list of them, each
+    :func:`on_attractors`), in table order; [] where none does. A check that is not a feature of
+    an attractor raises ValueError."""
+    checks = [checks] if isinstance(checks, dict) else list(checks)
+    for ch in checks:
+        if not on_attractors(ch):
+            raise ValueError(
+                f"check of {ch['quantity']!r} is not a feature of an attractor: judged on the run only"
+            )
+    out = []
+    for r in rows:
+        if not is_attractor(r):
+            continue
+        o = attractor_outcome(r)
+        if all(evaluate(ch, o)["verdict"] == "agree" for ch in checks):
+            out.append(str(r.get("_label") or r["attractor"]))
+    return out
+
+
+def census_of(attractors) -> dict:
+    """cell_key -> the attractors-table rows (dicts) of that cell, from results/tables/attractors.csv
+    (a path or a DataFrame). Each row's ``_label`` is its ``attractor``, or ``scene:A2`` where the
+    cell has censuses in more than one scene (the ids are per scene). A table without ``cell_key`` (built
+    before it had one) raises ValueError."""
+    import pandas as pd
+
+    df = attractors
+    if not isinstance(df, pd.DataFrame):
+        df = pd.read_csv(df, dtype={"cell_id": str, "cell_key": str, "runs": str})
+    if len(df) and "cell_key" not in df.columns:
+        raise ValueError(
+            "the attractors table has no column cell_key (built by an older solver.study.attractors): "
+            "rebuild it (snakemake --forcerun attractor_table)"
+        )
+    out: dict = {}
+    for rec in df.to_dict("records"):
+        out.setdefault(str(rec["cell_key"]), []).append({k: _clean(v) for k, v in rec.items()})
+    for rows in out.values():
+        several = len({r.get("scene") for r in rows}) > 1
+        for r in rows:
+            r["_label"] = f"{r.get('scene')}:{r['attractor']}" if several else str(r["attractor"])
+    return out
+
+
+def _census_note(rows) -> str:
+    """Why a census cannot say which attractors a cell has, or '' where it can."""
+    if not rows or any(is_attractor(r) for r in rows):
+        return ""
+    return "the census of this cell has no attractor (no start settled, no stable Newton state)"
+
+
+# ----- a scene and the table ---------------------------------------------------------------------
+
+
+def check_scene(spec: dict, table, store_of, params=None, attractors=None) -> list[dict]:
     """Rows of results/tables/paper_check.csv for one paper_check scene.
 
     spec: :meth:`solver.study.scenes.Scene.spec` (with ``claims``); table: its outcome table
     (pandas DataFrame with ``run_id`` and the outcome columns; None or missing rows: missing
-    runs); store_of: run_id -> store path (or None); params: classifier thresholds.
+    runs); store_of: run_id -> store path (or None); params: classifier thresholds; attractors:
+    None (no census: the rows of :data:`TABLE_COLUMNS`) or the attractor census
+    (results/tables/attractors.csv as a path or DataFrame, or :func:`census_of`'s dict): the
+    rows then also have ``census`` and ``attractor`` and the attractor verdicts (module doc).
     """
     import os
 
     from .outcomes import open_run
 
+    census = None
+    if attractors is not None:
+        census = attractors if isinstance(attractors, dict) else census_of(attractors)
     rows_of = {}
     if table is not None and len(table):
         for rec in table.to_dict("records"):
@@ -604,32 +761,49 @@ def check_scene(spec: dict, table, store_of, params=None) -> list[dict]:
         rid, case = entry["run_id"], entry["case"]
         row = rows_of.get(rid)
         status = (row or {}).get("status") or "missing"
+        cell = None if census is None else census.get(entry.get("cell_key"), [])
         ds = None
         needs_store = any(ch["kind"] in ("shape", "switch") for c in entry["claims"] for ch in c["checks"])
         if status == "ok" and needs_store:
             path = store_of(rid) if store_of else None
             ds = open_run(path) if path and os.path.exists(path) else None
         for claim in entry["claims"]:
+            # the paper's state: every check of the claim that is a feature of an attractor
+            state = [ch for ch in claim["checks"] if on_attractors(ch)]
+            found = satisfying_attractors(state, cell) if cell and state else []
             for check in claim["checks"]:
                 res = evaluate(check, row, ds, params)
+                verdict, attractor = res["verdict"], None
                 note = claim["note"]
-                if res["verdict"] == "not computed":
+                if verdict == "not computed":
                     tr = (row or {}).get("t_reached")
                     why = f"run {status}" + (f" at t = {_g(tr)}" if isinstance(tr, (int, float)) else "")
                     reason = (row or {}).get("reason")
                     if reason:
                         why += f": {reason}"
                     note = f"{why}; {note}" if note else why
-                out.append(
+                if verdict == "disagree" and cell and on_attractors(check):
+                    why = _census_note(cell)
+                    if found:
+                        verdict, attractor = "agree: coexisting attractor", ";".join(found)
+                    elif why:
+                        note = f"{why}; {note}" if note else why
+                    else:
+                        verdict = "disagree: no such attractor"
+                rec = {
+                    "claim_id": claim["id"],
+                    "figure": claim["figure"],
+                    "panel": claim["panel"],
+                    "quote": claim["quote"],
+                    "quantity": check["quantity"],
+                    "expected": expected_text(check),
+                    "measured": res["measured"],
+                    "verdict": verdict,
+                }
+                if census is not None:
+                    rec.update(census=bool(cell), attractor=attractor)
+                rec.update(
                     {
-                        "claim_id": claim["id"],
-                        "figure": claim["figure"],
-                        "panel": claim["panel"],
-                        "quote": claim["quote"],
-                        "quantity": check["quantity"],
-                        "expected": expected_text(check),
-                        "measured": res["measured"],
-                        "verdict": res["verdict"],
                         "status": status,
                         "t_reached": (row or {}).get("t_reached"),
                         "resolution": f"{case['n_chord']} x {case['n_span']}, dt = {case['dt']:g}",
@@ -643,26 +817,31 @@ def check_scene(spec: dict, table, store_of, params=None) -> list[dict]:
                         "note": note,
                     }
                 )
+                out.append(rec)
         if ds is not None:
             ds.close()
     return out
 
 
-def paper_check_table(specs, tables, store_of, params=None):
+def paper_check_table(specs, tables, store_of, params=None, attractors=None):
     """results/tables/paper_check.csv: one row per checked expectation of every claim of the
     paper_check scenes ``specs`` (scene specs), from their outcome ``tables`` (scene name ->
-    DataFrame or CSV path) and run stores (``store_of``: run_id -> path)."""
+    DataFrame or CSV path) and run stores (``store_of``: run_id -> path). ``attractors``: the
+    attractor census (results/tables/attractors.csv, a path or DataFrame) or None (none: the
+    table of :data:`TABLE_COLUMNS`, without the columns census and attractor)."""
     import pandas as pd
 
+    census = None if attractors is None else census_of(attractors)
     rows = []
     for spec in specs:
         tab = tables.get(spec["name"]) if tables else None
         if isinstance(tab, (str, bytes)) or hasattr(tab, "__fspath__"):
             tab = pd.read_csv(tab, dtype={"run_id": str})
-        rows += check_scene(spec, tab, store_of, params)
-    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+        rows += check_scene(spec, tab, store_of, params, attractors=census)
+    return pd.DataFrame(rows, columns=table_columns(census is not None))
 
 
 def verdict_counts(df) -> dict:
-    """{"agree": n, "disagree": n, "not computed": n} of a paper_check table."""
-    return {v: int((df["verdict"] == v).sum()) for v in ("agree", "disagree", "not computed")}
+    """{verdict: n} of a paper_check table, for every verdict of :data:`VERDICTS` (zeros
+    included)."""
+    return {v: int((df["verdict"] == v).sum()) for v in VERDICTS}

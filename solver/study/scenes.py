@@ -342,7 +342,7 @@ class Scene:
     point_keys: list
     runs: list = field(default_factory=list)
     variants: list = field(default_factory=list)  # labels (the "variant" coordinate), if any
-    # paper_check scenes: per point {point, run_id, case (summary), claims (normalized)}
+    # paper_check scenes: per point {point, run_id, case (summary), cell_key, claims (normalized)}
     claims: list = field(default_factory=list)
 
     @property
@@ -676,6 +676,7 @@ def _expand_scene(name: str, sc: dict, defaults: dict) -> Scene:
                     "point": i,
                     "run_id": run.run_id,
                     "case": case_summary(run.case),
+                    "cell_key": _attractors.cell_key(run.case),  # its cell in an attractor census
                     "claims": parse_claims(f"{where}: points[{i}]", raw, run.case),
                 }
             )

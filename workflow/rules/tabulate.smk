@@ -65,7 +65,10 @@ rule accuracy_table:
 
 
 # The paper's claims of every paper_check scene against the outcomes (solver.study.paper_check).
-# Built as an input of those scenes' figures (rule figure), so the default target makes it.
+# Built as an input of those scenes' figures (rule figure), so the default target makes it. With
+# attractors scenes in the config, also against their census (results/tables/attractors.csv:
+# the verdicts 'agree: coexisting attractor' and 'disagree: no such attractor'); without, the
+# input is empty and the table is as before.
 localrules:
     paper_check,
 
@@ -74,6 +77,7 @@ rule paper_check:
     input:
         tables=expand("results/tables/{scene}.csv", scene=PAPER_CHECK_SCENES),
         stores=paper_check_stores(),
+        attractors=attractor_table_files(),
     output:
         "results/tables/paper_check.csv",
     params:

@@ -11,6 +11,9 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     specs = json.loads(sm.params.specs)
     tables = {s.rsplit("/", 1)[-1][: -len(".csv")]: s for s in sm.input.tables}
     stores = {s.rsplit("/", 1)[-1][: -len(".zarr")]: s for s in sm.input.stores}
-    df = paper_check_table(specs, tables, stores.get, params=dict(sm.params.classify))
+    census = list(getattr(sm.input, "attractors", None) or [])  # the attractors table, if any
+    df = paper_check_table(
+        specs, tables, stores.get, params=dict(sm.params.classify), attractors=census[0] if census else None
+    )
     df.to_csv(sm.output[0], index=False)
     print(f"{len(df)} checks of {df['claim_id'].nunique()} claims: {verdict_counts(df)}")
