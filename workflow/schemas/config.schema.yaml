@@ -236,4 +236,4 @@ $defs:
     enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed,
            perturbation_seed, perturbation_amplitude, n_chord,
            n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
-           kinematics, alpha_deg, stop, stop_growth, output_every, checkpoint_every]
+           kinematics, alpha_deg, stop, stop_growth, settle_every, settle_tol, output_every, checkpoint_every]
