@@ -9,17 +9,16 @@
 #      and basin fractions), results/attractors/<cell>.json (the steady states)
 #
 # Estimated cost (solver.study.attractors.scene_cost; checked by tests/test_attractors.py):
-#   fig02_attractors: 6 runs 56 CPU min + engine 128 CPU min = 184 CPU min
-# i.e. 3.1 CPU hours, about 2.6 hours on 2 cores (the six runs two at a time, 28 min, then the
+#   fig02_attractors: 6 runs 56 CPU min + engine 33 CPU min = 89 CPU min
+# i.e. 1.5 CPU hours, about 1 hour on 2 cores (the six runs two at a time, 28 min, then the
 # engine job, one process). The runs by solver.study.cost.estimate_runtime_minutes (9.3 CPU min
 # each at 20 x 40 to t = 300; runs that settle need fewer iterations late and cost less). The
 # engine job by solver.study.cost.estimate_steady_minutes: 10 Newton starts (4 hump guesses + 6
-# late states) at newton_seconds_per_start = 120 s (issue 37's target at 20 x 40, an upper bound:
-# the continuation's Newton-Krylov corrector takes ~4 s a point there), 20 min, and the modes
-# about the 4 expected steady states, 27 min each (solver.study.cost.deflected_modes_minutes:
-# ~60 applications of the stepper's map over 5 time units, each 200 steps at tol 1e-12, costed as
-# a run's steps; not yet measured at 20 x 40). Most of the cost is the stability of the steady
-# states; without the stop rule "settled" (issue 37, item 6) every run goes to t = 300.
+# late states) at newton_seconds_per_start = 15 s (measured 11 s for fig. 2's hump at 20 x 40),
+# and the modes about the 4 expected steady states, ~8 min each (solver.study.cost.
+# deflected_modes_minutes: 85 applications of the stepper's map over 2 time units, 40 steps
+# each at tol 1e-12, costed as a run's steps; measured 0.7-2.3 min at 8 x 8 on a loaded machine
+# against the model's 0.5). Without the stop rule "settled" every run goes to t = 300.
 #
 # The starts (ensemble): the paper's two ICs (skewed, symmetric), the symmetric start seeded with
 # asymmetry_seed = +-1e-3 (breaks its spanwise mirror symmetry, either side in z), and two small

@@ -32,7 +32,8 @@ Eigenvalues: Arnoldi (ARPACK) on Phi^m, m = round(``horizon`` / dt), for the k o
 modulus, i.e. the fastest growing modes (|mu| = exp(Re s m dt)): the horizon separates the
 growth rates that crowd near |mu| = 1 in one step. The frequency is the angle of the one-step
 Rayleigh quotient of each eigenvector (the angle of mu over m steps aliases above pi / (m dt)).
-Cost: 2 m steps per application; ~60 applications for k = 4.
+Cost: m steps per application (one-sided differences); 77-89 applications for k = 1-4 at
+6 x 6 and 8 x 8 (HORIZON 2), i.e. ~3,500 steps at the tolerance TOL.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ EPS = 1e-6
 #: nonlinear tolerance of the linearization's steps
 TOL = 1e-12
 #: time spanned by one application of the map (the eigenproblem is on Phi^m, m dt = HORIZON)
-HORIZON = 5.0
+HORIZON = 2.0
 
 
 class DeflectedMap:

@@ -544,14 +544,15 @@ def test_scene_cost_and_the_config_header():
     assert e["runs"] == 10 and e["cells"] == 2 and e["run_minutes"] == pytest.approx(runs)
     case0 = sw.scenes["att"].runs[0].case
     assert e["steady_minutes"] == pytest.approx(2 * estimate_steady_minutes(case0, 5))
-    # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 2 min a Newton start,
-    # modes about the 4 expected states (27 minutes each by the run cost model)
+    # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 15 s a Newton start,
+    # modes about the 4 expected states (~8 minutes each by the run cost model: 85 applications
+    # of 40 steps at tol 1e-12)
     from solver import Case
     from solver.study.cost import deflected_modes_minutes
 
     fig2 = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5)
     modes = deflected_modes_minutes(fig2)
-    assert 20 < modes < 40
+    assert 4 < modes < 15
     est = estimate_steady_minutes(fig2, 6)
     assert est == pytest.approx(
         COST["overhead_minutes"] + 10 * COST["newton_seconds_per_start"] / 60 + 4 * modes

@@ -93,17 +93,17 @@ COST = {
     # ~60 s), scaled by (panels / 800)^1.5 (the dense reduced solves and the wake matrix)
     "eigen_seconds_per_point": 20.0,
     # steady states (solver.steady.steady_states, one cell of an attractors scene): seconds per
-    # Newton start at 20 x 40 panels, scaled by (panels / 800)^2. Not yet measured: issue 37's
-    # target for Newton-Krylov to a residual <= 1e-10 at 20 x 40 on one core (<= 2 min; the
-    # continuation's corrector, the same Newton-Krylov, takes ~4 s a point there)
-    "newton_seconds_per_start": 120.0,
+    # Newton start at 20 x 40 panels, scaled by (panels / 800)^2. Measured: fig. 2's hump by
+    # Newton-Krylov from the cosine guess, 7 iterations, 65 steady solves, 11 s on one core of a
+    # loaded machine (solver.steady.steady_state); 15 s allows for starts farther off
+    "newton_seconds_per_start": 15.0,
     # modes about a deflected steady state (solver.deflected, matrix free): applications of the
-    # stepper's map by the Arnoldi iteration for k = 4 (~60: solver.deflected), each
-    # 2 HORIZON / dt steps at the linearization's tolerance, costed as a run's steps (with a
-    # saturated wake); and the distinct steady states a cell is expected to have (the hump
-    # guesses' up and down, spanwise symmetric and antisymmetric: modes are computed about each
-    # state found, so a cell with more costs more)
-    "deflected_applications": 60,
+    # stepper's map by the Arnoldi iteration (measured 77-89 for k = 1-4 at 6 x 6 and 8 x 8),
+    # each HORIZON / dt steps (one-sided differences) at the linearization's tolerance, costed as
+    # a run's steps (with a saturated wake); and the distinct steady states a cell is expected to
+    # have (the hump guesses' up and down, spanwise symmetric and antisymmetric: modes are
+    # computed about each state found, so a cell with more costs more)
+    "deflected_applications": 85,
     "steady_states_per_cell": 4,
 }
 
@@ -228,14 +228,12 @@ def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) 
 
 def deflected_modes_minutes(case: Case, cost: dict | None = None) -> float:
     """Estimated wall minutes of the leading modes about one deflected steady state of ``case``
-    (:func:`solver.stability.modes` ``about=``): ``deflected_applications`` x 2 HORIZON / dt
-    steps of the time stepper at solver.deflected.TOL, by :func:`estimate_runtime_minutes`
-    (e.g. 27 minutes at 20 x 40, 1.5 at 4 x 4 with a wake of 2 half-chords: measured 0.85 there
-    with the machine loaded)."""
+    (:func:`solver.stability.modes` ``about=``): ``deflected_applications`` x HORIZON / dt
+    steps of the time stepper at solver.deflected.TOL, by :func:`estimate_runtime_minutes`."""
     from ..deflected import HORIZON, TOL
 
     c = {**COST, **(cost or {})}
-    steps = c["deflected_applications"] * 2 * round(HORIZON / case.dt)
+    steps = c["deflected_applications"] * round(HORIZON / case.dt)
     proxy = case.replace(t_end=steps * case.dt, tol=TOL, stop="t_end")
     return estimate_runtime_minutes(proxy, c) - c["overhead_minutes"]
 
