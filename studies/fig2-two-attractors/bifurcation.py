@@ -3,6 +3,7 @@ continuation, the flat state's stability by the flat engine, the hump's by the d
 
     python studies/fig2-two-attractors/bifurcation.py branch [--n 20 40]       # ~2 min at 20 x 40
     python studies/fig2-two-attractors/bifurcation.py stability [--n 8 8]      # the hump's modes
+    python studies/fig2-two-attractors/bifurcation.py stability --n 20 40 --T0 0.316   # one point
     python studies/fig2-two-attractors/bifurcation.py figure                   # bifurcation.png
 
 FFFF, R1 = 10^-0.5 (R1 does not enter the steady problem, only the stability), nu = 0, chi = 1,
@@ -51,7 +52,10 @@ def branch(nc: int, ns: int) -> pd.DataFrame:
     return df
 
 
-def stability(nc: int, ns: int, k: int = 2) -> pd.DataFrame:
+def stability(nc: int, ns: int, k: int = 2, only=None) -> pd.DataFrame:
+    """The leading mode of every branch point (``only``: the points nearest these T0 values,
+    and no flat-state rows) and of the flat state at the same T0; rows appended to
+    stability_<nc>x<ns>.csv as they come."""
     from solver import Case
     from solver.deflected import deflected_modes
     from solver.linear import divergence_threshold
@@ -61,8 +65,15 @@ def stability(nc: int, ns: int, k: int = 2) -> pd.DataFrame:
     states = np.load(HERE / f"bifurcation_{nc}x{ns}_states.npy")
     c = Case(**CELL, n_chord=nc, n_span=ns)
     rows = []
-    for T0 in np.unique(
-        np.round(np.r_[br["T0"].to_numpy(), divergence_threshold(c)[0] * np.array([0.98, 1.02])], 6)
+    if only:
+        keep = {int(np.argmin(np.abs(br["T0"] - v))) for v in only}
+        br, states = br.iloc[sorted(keep)], states[sorted(keep)]
+    for T0 in (
+        []
+        if only
+        else np.unique(
+            np.round(np.r_[br["T0"].to_numpy(), divergence_threshold(c)[0] * np.array([0.98, 1.02])], 6)
+        )
     ):
         m = modes(c.replace(T0=float(T0)), k=k).iloc[0]
         rows.append({"state": "flat", "T0": T0, "z_center": 0.0, "growth_rate": m.growth_rate,
@@ -156,11 +167,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["branch", "stability", "figure"])
     ap.add_argument("--n", type=int, nargs=2, default=None, help="panels (chordwise, spanwise)")
+    ap.add_argument("--T0", type=float, nargs="*", help="stability: only the branch points nearest these T0")
     a = ap.parse_args()
     if a.what == "branch":
         branch(*(a.n or (20, 40)))
     elif a.what == "stability":
-        stability(*(a.n or (8, 8)))
+        stability(*(a.n or (8, 8)), only=a.T0)
     else:
         figure()
 
