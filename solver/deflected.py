@@ -1,7 +1,7 @@
 """Linear stability of a deflected steady state: the time stepper's map linearized about it.
 
-What is linearized
-------------------
+The map about a deflected state
+-------------------------------
 The same object as for the flat state (:mod:`solver.stability`): the time stepper
 (:class:`solver.stepper.Integrator` with its :class:`~solver.fluid.lattice.VortexLattice`) as a
 map Phi from the committed state at t_n to the one at t_{n+1}, here about a steady deflected
@@ -17,8 +17,8 @@ state the in-plane and out-of-plane motions couple, so the linear state is
 The lumped far ring keeps its base strength (its perturbation is dropped, as for the flat state:
 an exactly neutral, decoupled mode in the t -> infinity limit).
 
-How
----
+Matrix free, by the actual step
+-------------------------------
 Matrix free, by the actual nonlinear step (the reference implementation of the flat-state engine,
 :class:`solver.stability.StepMap`, generalized to a base state that is not the origin): x is
 scaled to max |x| = ``eps``, added to and subtracted from the base state, ``steps`` steps are
