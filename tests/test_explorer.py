@@ -194,8 +194,17 @@ def _click_cell(page, rid: str):
         xy = new
         page.wait_for_timeout(50)
     assert xy is not None, f"cell of {rid} not on the grid"
-    page.mouse.click(xy["x"], xy["y"])
-    page.wait_for_function("(id) => document.body.dataset.mfxRun === id", arg=rid, timeout=15_000)
+    # a click that lands while the page redraws the grid after the previous selection is lost
+    # (Bokeh re-renders the canvas): click again, a few times, before calling it a failure
+    for attempt in range(5):
+        page.mouse.click(xy["x"], xy["y"])
+        try:
+            page.wait_for_function("(id) => document.body.dataset.mfxRun === id", arg=rid, timeout=3_000)
+            return
+        except Exception:
+            if attempt == 4:
+                raise
+            xy = page.evaluate("(id) => MFX.cellCenter(id)", rid)
 
 
 def _lengths(page) -> dict:
