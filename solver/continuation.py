@@ -89,7 +89,7 @@ def continue_branch(
 
     Fig. 2's cell (FFFF, chi = 1) at 20 x 40 from T0 = 10^-0.5: up to the flat state in 10 points
     (pitchfork 0.526, the flat state's divergence threshold 0.5262), down to 10^-0.76 in 10
-    points, no fold, ~40 s each way on one core without stability."""
+    points, no fold, 20-40 s each way on one core without stability."""
     import pandas as pd
 
     from .steady import steady_state
@@ -143,7 +143,7 @@ def continue_branch(
         while not done and h >= ds_min:
             pred = y + h * t
             x = pred.copy()
-            solves, its = 0, 0
+            solves, its, lu = 0, 0, None
             while its < CORRECTOR_ITER:
                 its += 1
                 P = problem(x[-1])
@@ -158,7 +158,9 @@ def continue_branch(
                 def matvec(v, jv=jv, g_l=g_l, t=t):
                     return np.append(jv(v[:-1]) + g_l * v[-1], np.sum(w * t * v))
 
-                step = gmres(matvec, -np.append(g, c), P.preconditioner(full), extra=1)
+                if lu is None:  # one preconditioner per point: it only speeds GMRES up
+                    lu = P.preconditioner(full)
+                step = gmres(matvec, -np.append(g, c), lu, extra=1)
                 solves += P.n_fluid_solves + 1  # + the parameter difference's solve
                 x = x + step
                 if not np.all(np.isfinite(x)):

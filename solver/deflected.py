@@ -91,6 +91,7 @@ class DeflectedMap:
         self.n_applied = 0
         self.n_steps = 0
         self._factor = None
+        self._base: dict[int, np.ndarray] = {}  # Phi^steps(x_s) by steps
 
     def deviation(self, state: dict):
         """An integrator state (``Integrator.get_state()``) as a deviation from the base state in
@@ -167,10 +168,9 @@ class DeflectedMap:
     def base(self, steps: int) -> np.ndarray:
         """Phi^steps of the base state (cached per ``steps``): the reference of the one-sided
         difference."""
-        cache = self.__dict__.setdefault("_base", {})
-        if steps not in cache:
-            cache[steps] = self._advance(self.x0, steps)
-        return cache[steps]
+        if steps not in self._base:
+            self._base[steps] = self._advance(self.x0, steps)
+        return self._base[steps]
 
     def apply(self, x, steps: int = 1) -> np.ndarray:
         """DPhi^steps x (a complex x: its real and imaginary parts), by the one-sided difference

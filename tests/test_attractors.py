@@ -527,10 +527,6 @@ def test_compute_cell_with_the_real_newton_at_4x4(tmp_path, monkeypatch):
     assert all(isinstance(a, SteadyState) for a in seen) and len(seen) == len(out["states"])
 
 
-def test_the_continuation_hook_is_a_stub_until_the_engine_has_it():
-    assert att.continued_branch({"cells": []}, {}) is None
-
-
 # ----- cost -------------------------------------------------------------------------------------
 
 

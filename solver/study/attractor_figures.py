@@ -10,8 +10,7 @@
   z_center_mean against the line's parameter, coloured by its type (late class, sidedness,
   symmetry), the marker's area the basin fraction, bars of +-z_center_amp for oscillations;
   the steady states from Newton drawn over them (black: stable filled, unstable open, untested
-  grey); the continued branch as a line once :func:`solver.study.attractors.continued_branch`
-  gives one; below, the basin fractions per cell as stacked bars.
+  grey); below, the basin fractions per cell as stacked bars.
 * :func:`draw_cells` (the scene figure of a list of cells not on a line): the basin fractions per
   cell as stacked bars.
 """
@@ -27,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .attractors import continued_branch, load_results  # noqa: E402
+from .attractors import load_results  # noqa: E402
 from .outcomes import open_run  # noqa: E402
 
 __all__ = ["draw_cell", "draw_line", "draw_cells", "draw_attractor_scene", "load_inputs", "type_label"]
@@ -325,10 +324,6 @@ def draw_line(spec, df, results, along: str):
         ("Newton: unstable", dict(mfc="none", mec="k")),
     ):
         ax.plot([], [], "o", ms=5, label=lab, **style)
-    branch = continued_branch(spec, results)
-    if branch is not None and len(branch):
-        for stable, seg in branch.groupby("stable"):
-            ax.plot([X(v) for v in seg[along]], seg["z_center"], "-" if stable else "--", color="k", lw=1)
     ax.axhline(0.0, color="0.85", lw=0.6, zorder=0)
     ax.set_ylabel(r"mean $z_{center}$ (L)  (bars: $\pm$ half peak-to-peak)", fontsize=8)
     ax.legend(fontsize=6, loc="best")

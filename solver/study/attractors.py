@@ -116,10 +116,9 @@ failed), ``leading_growth_rate`` (1/time), ``leading_frequency`` (cycles per uni
 ensemble's members (medians) where it has any, else the Newton state's.
 
 Along a line, the scene figure draws the steady states found at each cell (stable filled,
-unstable open). :func:`continued_branch` is the hook for the pseudo-arclength continuation of
-the branch (:func:`solver.continuation.continue_branch`): not connected yet (it needs a job of
-its own per line and a start state per branch), so it returns None and the figure draws the
-per-cell Newton points only.
+unstable open). The pseudo-arclength continuation of the branch between the cells
+(:func:`solver.continuation.continue_branch`) is not part of the scene: run it directly from a
+cell's Newton state (e.g. studies/fig2-two-attractors/bifurcation.py).
 
 Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
 :func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
@@ -157,7 +156,6 @@ __all__ = [
     "compute_cell",
     "attractor_table",
     "scene_cost",
-    "continued_branch",
     "CELL_KEY_EXCLUDED",
     "cell_key",
 ]
@@ -904,22 +902,6 @@ def load_results(paths) -> dict:
             d = json.load(fh)
         out[d["cell_id"]] = d
     return out
-
-
-# ----- the steady branch along a line -----------------------------------------------------------
-
-
-def continued_branch(spec: dict, results: dict):
-    """Hook for the pseudo-arclength continuation of the steady branch along a line
-    (:func:`solver.continuation.continue_branch`): a DataFrame of branch points (columns: the
-    line's parameter, z_center, stable) for the scene figure to draw as a line over the per-cell
-    Newton points (:func:`solver.study.attractor_figures.draw_line` draws it when given).
-
-    Not connected yet: the continuation is an engine computation (~40 s a direction at 20 x 40
-    without stability, minutes a point with it), so it belongs in a job of its own per line and
-    steady state (like rule steady_cell), started from a cell's Newton state; until then this
-    returns None and the figure draws the per-cell Newton points only."""
-    return None
 
 
 # ----- cost -------------------------------------------------------------------------------------
