@@ -139,7 +139,10 @@ class _Run:
         self.compression = {"first_t": None, "last_t": None, "time": 0.0, "min": None, "min_t": None}
         # stop="settled": the next check's time, the steady states tested so far (z_center,
         # leading growth rate), the checks that ran Newton, their wall time, the settled state
-        self.settle = {"next": case.settle_every, "tested": [], "newton": 0, "wall": 0.0, "state": None}
+        # (and each tested state's z field and rate, the key of "tested once")
+        self.settle = {
+            "next": case.settle_every, "tested": [], "newton": 0, "wall": 0.0, "state": None, "z": [], "rates": [],
+        }  # fmt: skip
 
     def nominal(self, t: float) -> int:
         """Index of the nominal step (multiple of case.dt) at or just below t."""
@@ -266,16 +269,24 @@ class _Run:
             dist = float(np.max(np.abs(st.u[..., 2].reshape(-1) - z0))) if st.converged else math.inf
             if not st.converged or dist > c.settle_tol:
                 return False
-            known = [r for zc, r in self.settle["tested"] if abs(zc - st.z_center) < c.settle_tol]
+            # a state is known when its whole z field is within settle_tol of a tested one (not
+            # its z_center: the flat state and the antisymmetric ones all have z_center = 0)
+            zs = st.u[..., 2]
+            known = [
+                r
+                for z, r in zip(self.settle["z"], self.settle["rates"])
+                if np.max(np.abs(zs - z)) < c.settle_tol
+            ]
             if known:
                 rate = known[0]
-            elif np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
-                rate = float(modes(c, k=1).growth_rate.iloc[0])
-                self.settle["tested"].append((0.0, rate))
             else:
-                # Arnoldi from the run's own deviation from the state: its slowest modes
-                m = deflected_modes(c, st, k=1, horizon=2.0, tol=1e-4, start=I.get_state())
-                rate = float(m.growth_rate.iloc[0])
+                if np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
+                    rate = float(modes(c, k=1).growth_rate.iloc[0])
+                else:  # Arnoldi from the run's own deviation from the state: its slowest modes
+                    m = deflected_modes(c, st, k=1, horizon=2.0, tol=1e-4, start=I.get_state())
+                    rate = float(m.growth_rate.iloc[0])
+                self.settle["z"].append(zs)
+                self.settle["rates"].append(rate)
                 self.settle["tested"].append((st.z_center, rate))
         except Exception as err:  # an untested state does not stop the run
             self.settle["tested"].append((math.nan, f"{type(err).__name__}: {err}"))
@@ -444,6 +455,7 @@ class _Run:
             rejection_reasons=json.dumps(sorted({r[2].split(" at t =")[0] for r in rej})),
         )
         if c.stop == "settled":  # what the settled checks found (the stop rule's record)
-            ds.attrs["settle"] = json.dumps({k: v for k, v in self.settle.items() if k != "wall"})
+            rec = {k: v for k, v in self.settle.items() if k not in ("wall", "z", "rates")}
+            ds.attrs["settle"] = json.dumps(rec)
             ds.attrs["settle_wall"] = float(self.settle["wall"])
         return ds

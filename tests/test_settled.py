@@ -40,7 +40,9 @@ def test_a_run_does_not_stop_on_a_steady_state_the_engine_finds_unstable(monkeyp
     ds = simulate(Case(**{**DECAYS, "t_end": 60.0}, stop="settled"))
     assert ds.attrs["stop_reason"] == "t_end" and ds.attrs["t_reached"] == pytest.approx(60.0)
     rec = json.loads(ds.attrs["settle"])
-    assert rec["state"] is None and rec["tested"] == [[0.0, 0.1]]
+    assert rec["state"] is None and len(rec["tested"]) == 1
+    ((z_center, rate),) = rec["tested"]
+    assert abs(z_center) < 1e-12 and rate == 0.1  # the flat state, tested once
     assert len(calls) == 1  # each steady state is tested once, however often the run is on it
 
 
