@@ -41,6 +41,7 @@ SOLVERS = ("broyden", "newton")
 ON_COMPRESSION = ("record", "stop")
 FLUID_UPDATES = ("per_step", "wake_per_step", "iterate")
 PRESSURE_FORMS = ("bernoulli", "te_zero")
+STEP_CONTROLS = ("fixed", "adaptive")
 
 #: revision of the result-changing defaults, part of every run id: 1 = up to solver 0.1
 #: (panel_scheme "cubic_te"), 2 = panel_scheme "split_te" (solver 0.2, docs/changelog.md),
@@ -58,6 +59,8 @@ DEFAULTS_REVISION = 8
 #: highest Case.predictor_order: the extrapolation's weights grow like 2^order, and from order 7
 #: on it gains no iterations (studies/time-stepping/README.md, "The predictor")
 MAX_PREDICTOR_ORDER = 8
+#: default upper bound of the adaptive step, in units of Case.dt (Case.dt_max = None)
+ADAPTIVE_DT_MAX = 8.0
 
 
 def _sig(x: float) -> float:
@@ -105,7 +108,21 @@ class Case:
             1, 2, ...: small random perturbations of the flat state; solver.study.attractors).
     Numerics:
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
-        dt: time step; t_end: final time (the cap when ``stop="growth_measured"``).
+        dt: time step; t_end: final time (the cap when ``stop="growth_measured"``). ``dt:
+            adaptive`` (config or constructor) is short for ``step_control="adaptive"`` with the
+            default dt.
+        step_control: ``"fixed"`` (default, the paper's: every step dt, halved only when a step
+            fails) or ``"adaptive"`` (error-controlled, solver.stepper: the local error of the
+            membrane displacements, estimated from the corrector's difference to the cubic
+            extrapolation of the last four states, is kept below ``atol + rtol x max|z|``
+            (max over the nodes) by a PI step-size controller between ``dt_min`` and
+            ``dt_max``; dt is then the step of the prescribed start and the unit of
+            output_every and checkpoint_every, and snapshots are interpolated to that grid).
+        rtol, atol: the adaptive step's tolerances on the local error of the displacements
+            (relative to the largest deflection, absolute in half-chords).
+        dt_min, dt_max: the adaptive step's bounds (None: dt / 2**max_halvings and
+            :data:`ADAPTIVE_DT_MAX` x dt). rtol, atol, dt_min and dt_max are reset to their
+            defaults with step_control="fixed", where they mean nothing.
         wake_length: length of wake kept behind the trailing edge, in half-chords (units of L).
         wake_coarsening, wake_near: far-wake coarsening when the flow is evaluated: behind
             wake_near half-chords, wake rings are merged into blocks at least wake_coarsening x
@@ -211,6 +228,11 @@ class Case:
     n_chord: int = 20
     n_span: int = 40
     dt: float = 0.05
+    step_control: str = "fixed"
+    rtol: float = 1e-3
+    atol: float = 1e-6
+    dt_min: float | None = None
+    dt_max: float | None = None
     t_end: float = 100.0
     wake_length: float = 20.0
     wake_coarsening: float = 0.1
@@ -243,7 +265,13 @@ class Case:
     checkpoint_every: int = 2000
 
     def __post_init__(self) -> None:
+        if isinstance(self.dt, str) and self.dt.strip().lower() == "adaptive":
+            object.__setattr__(self, "dt", _DT_DEFAULT)
+            object.__setattr__(self, "step_control", "adaptive")
         _validate(self)
+        if self.step_control == "fixed":  # the adaptive step's settings mean nothing: no new id
+            for name in ("rtol", "atol", "dt_min", "dt_max"):
+                object.__setattr__(self, name, Case.__dataclass_fields__[name].default)
         # normalize the pretension spelling so that equal physics hashes equally
         if self.T0 is None and self.T0c is not None and _sig(self.T0c) == _sig(self.T0s):
             object.__setattr__(self, "T0", self.T0c)
@@ -274,7 +302,15 @@ class Case:
 
     @property
     def n_steps(self) -> int:
+        """Nominal steps t_end / dt (the number of steps with step_control="fixed")."""
         return int(round(self.t_end / self.dt))
+
+    @property
+    def step_bounds(self) -> tuple[float, float]:
+        """(dt_min, dt_max) of the adaptive step, with the defaults filled in."""
+        lo = self.dt / 2**self.max_halvings if self.dt_min is None else float(self.dt_min)
+        hi = ADAPTIVE_DT_MAX * self.dt if self.dt_max is None else float(self.dt_max)
+        return lo, hi
 
     # ----- identity and serialization ------------------------------------------------------
     def to_dict(self, *, drop_defaults: bool = False) -> dict:
@@ -315,6 +351,7 @@ class Case:
 # ----- helpers ------------------------------------------------------------------------------
 
 _PERTURBATION_AMPLITUDE = Case.__dataclass_fields__["perturbation_amplitude"].default
+_DT_DEFAULT = Case.__dataclass_fields__["dt"].default
 
 
 def _default(f: dataclasses.Field):
@@ -403,6 +440,17 @@ def _validate(c: Case) -> None:
     _integer(c, "perturbation_seed", 0)
     _number(c, "perturbation_amplitude", lo=0.0)
     _number(c, "dt", lo=0.0, lo_open=True)
+    _choice(c, "step_control", STEP_CONTROLS)
+    _number(c, "rtol", lo=0.0, lo_open=True)
+    _number(c, "atol", lo=0.0, lo_open=True)
+    _number(c, "dt_min", lo=0.0, lo_open=True, allow_none=True)
+    _number(c, "dt_max", lo=0.0, lo_open=True, allow_none=True)
+    if c.step_control == "adaptive":
+        lo, hi = c.step_bounds
+        if lo > c.dt or hi < c.dt:
+            _fail(
+                "dt_min/dt_max", (c.dt_min, c.dt_max), f"bounds around dt = {c.dt:g} (dt_min <= dt <= dt_max)"
+            )
     _number(c, "t_end", lo=0.0, lo_open=True)
     _number(c, "wake_length", lo=0.0, lo_open=True)
     _number(c, "wake_coarsening", lo=0.0)

@@ -66,7 +66,13 @@ class DeflectedMap:
             raise ValueError("the stability of a deflected state needs membrane='dynamic' and the flow")
         u = getattr(steady, "u", steady)
         c = dataclasses.replace(
-            case, ic="symmetric", tol=tol, max_iter=max(case.max_iter, 60), stop="t_end", predictor_order=2
+            case,
+            ic="symmetric",
+            tol=tol,
+            max_iter=max(case.max_iter, 60),
+            stop="t_end",
+            predictor_order=2,
+            step_control="fixed",  # the engines map over fixed steps of dt
         )
         self.case, self.eps, self.dt, self.central = c, float(eps), c.dt, bool(central)
         self.integ, self.mem = integrator_at_rest(c, u)

@@ -129,7 +129,8 @@ class _Run:
                 "min_tension",
             )
         }
-        self.steps = {k: [] for k in ("t_step", "iterations", "residual", "dt", "wall")}
+        self.steps = {k: [] for k in ("t_step", "iterations", "residual", "dt", "wall", "error")}
+        self.lift_prev = None  # (t, lift) of the step before the latest (adaptive output)
         self.status, self.reason, self.stop_reason = "ok", "", "t_end"
         self.wall_before = 0.0
         self.A_ref = None
@@ -166,6 +167,7 @@ class _Run:
             "resumed_from": self.resumed_from,
             "compression": self.compression,
             "settle": self.settle,
+            "lift_prev": self.lift_prev,
         }
         tmp = self.ckpt_path.with_name(self.ckpt_path.name + ".tmp")
         with open(tmp, "wb") as fh:
@@ -194,6 +196,8 @@ class _Run:
         self.resumed_from = list(blob.get("resumed_from", [])) + [float(self.integ.t)]
         self.compression = dict(blob.get("compression", self.compression))  # older checkpoints
         self.settle = dict(blob.get("settle", self.settle))
+        self.lift_prev = blob.get("lift_prev")
+        self.steps.setdefault("error", [])
         return True
 
     def remove_checkpoint(self) -> None:
@@ -201,12 +205,23 @@ class _Run:
             self.ckpt_path.unlink()
 
     # ----- output ----------------------------------------------------------------------------
-    def record(self) -> None:
+    def record(self, at: float | None = None) -> None:
+        """Append a snapshot of the latest committed state, or (``at``, the adaptive step) of
+        the state at that output time between the last two steps: displacements and velocity
+        from the cubic through the last four states, the lift interpolated linearly."""
         I = self.integ
-        r = I.r_of(I.u[0])
+        if at is None:
+            r, v, t = I.r_of(I.u[0]), I.velocity_committed(), I.t
+            lift = np.nan if I.last_ev is None else float(I.last_ev.lift)
+        else:
+            u, v = I.interpolate(at)
+            r, t = I.r_of(u), float(at)
+            lift = np.nan if I.last_ev is None else float(I.last_ev.lift)
+            if self.lift_prev is not None:  # (t_prev, lift_prev) of the previous step
+                tp, lp = self.lift_prev
+                lift = lp + (lift - lp) * (t - tp) / (I.t - tp)
         z = r[..., 2]
-        v = I.velocity_committed()
-        self.out["t"].append(I.t)
+        self.out["t"].append(t)
         self.out["r"].append(r.astype(np.float32))
         self.out["z_center"].append(diagnostics.z_center(z))
         self.out["z_asymm"].append(diagnostics.z_asymm(z, self.w1, self.w2))
@@ -214,8 +229,7 @@ class _Run:
         self.out["zmax"].append(float(np.max(np.abs(z))))
         self.out["energy_kinetic"].append(0.5 * float(np.sum(I.mass * v * v)))
         self.out["energy_elastic"].append(self.mem.energy(r) - self.W_flat)
-        ev = I.last_ev
-        self.out["lift"].append(np.nan if ev is None else float(ev.lift))
+        self.out["lift"].append(lift)
         self.out["min_tension"].append(min_principal_tension(self.mem, r))
 
     def check_stop(self) -> bool:
@@ -260,7 +274,7 @@ class _Run:
         if I.fluid is None or c.membrane != "dynamic":
             return False
         z0, z1 = I.u[0][I.z_dofs], I.u[1][I.z_dofs]
-        if np.max(np.abs(z0 - z1)) > c.settle_tol * I.dt_cur:
+        if np.max(np.abs(z0 - z1)) > c.settle_tol * (I.ts[0] - I.ts[1]):
             return False
         t0 = time.perf_counter()
         try:
@@ -322,6 +336,8 @@ class _Run:
         try:
             while self.nominal(I.t) < n_total:
                 ts = time.perf_counter()
+                t_prev, k_prev = I.t, self.nominal(I.t)
+                lift_prev = None if I.last_ev is None else (I.t, float(I.last_ev.lift))
                 try:
                     st = I.step()
                 except StepFailure as fail:
@@ -332,12 +348,28 @@ class _Run:
                 self.steps["residual"].append(st.residual)
                 self.steps["dt"].append(st.dt)
                 self.steps["wall"].append(time.perf_counter() - ts)
+                self.steps["error"].append(math.nan if st.error is None else st.error)
                 k = self.nominal(I.t)
                 on_grid = abs(I.t / c.dt - k) < 1e-6
                 stop = self.check_stop()
-                recorded = (on_grid and k % c.output_every == 0) or stop or k >= n_total
-                if recorded:
-                    self.record()
+                if I.adaptive:
+                    # the output times passed by this step, interpolated (the step's end itself
+                    # when it lands on one)
+                    self.lift_prev = lift_prev
+                    every = c.output_every
+                    for m in range(k_prev // every + 1, k // every + 1):
+                        if abs(I.t / c.dt - m * every) < 1e-6:
+                            self.record()
+                        elif m * every * c.dt > t_prev:
+                            self.record(at=m * every * c.dt)
+                    recorded = bool(self.out["t"]) and self.out["t"][-1] == I.t
+                    if (stop or k >= n_total) and not recorded:
+                        self.record()
+                        recorded = True
+                else:
+                    recorded = (on_grid and k % c.output_every == 0) or stop or k >= n_total
+                    if recorded:
+                        self.record()
                 # compression is checked at every step (~0.1 ms), not only at the stored ones:
                 # between two outputs a compressed membrane can wrinkle and blow up, and the
                 # run would then be reported as blew_up instead of compressed
@@ -355,13 +387,18 @@ class _Run:
                             f"pretension at t = {I.t:.4g}: {self.compression_note()}"
                         )
                         break
-                if bar is not None and on_grid:
+                if bar is not None and (on_grid or I.adaptive) and k > bar.n:
                     bar.update(k - bar.n)
                     if k % 50 == 0:
                         bar.set_postfix(t=f"{I.t:.2f}", it=st.iterations, zmax=f"{self.out['zmax'][-1]:.2e}")
                 if stop:
                     break
-                if self.store is not None and on_grid and k % c.checkpoint_every == 0 and k < n_total:
+                due = (
+                    k // c.checkpoint_every > k_prev // c.checkpoint_every
+                    if I.adaptive
+                    else on_grid and k % c.checkpoint_every == 0
+                )
+                if self.store is not None and due and k < n_total:
                     self.save_checkpoint(self.wall_before + time.perf_counter() - t0)
         except Exception as err:  # a bug or a linear-algebra breakdown: still data, not a crash
             self.status, self.reason = "error", f"{type(err).__name__}: {err}"
@@ -426,6 +463,12 @@ class _Run:
                 "residual": ("step", np.array(s["residual"], dtype=float)),
                 "dt_step": ("step", np.array(s["dt"], dtype=float)),
                 "wall_step": ("step", np.array(s["wall"], dtype=float)),
+                # the adaptive step's scaled local error estimate per step (NaN before the test)
+                **(
+                    {"error_step": ("step", np.array(s["error"], dtype=float))}
+                    if c.step_control == "adaptive"
+                    else {}
+                ),
                 "rejected_t": ("rejection", np.array([r[0] for r in rej], dtype=float)),
                 "rejected_dt": ("rejection", np.array([r[1] for r in rej], dtype=float)),
             },

@@ -194,7 +194,13 @@ class StepMap(_MapState):
         # state is the BDF's four levels: the order-2 predictor keeps no more (at TOL the
         # converged step does not depend on where the iteration started)
         c = dataclasses.replace(
-            case, ic="symmetric", tol=tol, max_iter=max(case.max_iter, 60), stop="t_end", predictor_order=2
+            case,
+            ic="symmetric",
+            tol=tol,
+            max_iter=max(case.max_iter, 60),
+            stop="t_end",
+            predictor_order=2,
+            step_control="fixed",  # the engines map over fixed steps of dt
         )
         self.case, self.eps = c, float(eps)
         self.dt = c.dt

@@ -16,6 +16,24 @@ doubled back when t lies on the coarser grid, so output stays on the requested c
 unequal steps the same formulas are used with Fornberg finite-difference weights over the actual
 times (second order for r_tt from four states, BDF2 for v). Rejections are recorded.
 
+Error-controlled step (``Case.step_control = "adaptive"``): the same implicit step with the
+Fornberg weights over the actual times, the step size chosen from an estimate of the local
+error, the standard of CVODE and IDA. The estimate is Milne's device: the converged u_n minus
+the cubic extrapolation P3 through the last four states is u^(4) prod_k (t_n - t_{n-k}) / 24 up
+to higher order, and the local error of the r_tt formula in u is its truncation on that quartic
+divided by its own weight w_0, so LE = C |u_n - P3(t_n)| with C = |sum_k w_k (t_k - t_n)^4| /
+(w_0 prod_k (t_n - t_{n-k})) (11/24 at equal steps; :meth:`Integrator.local_error`). The step is
+accepted when err = max|LE| / (atol + rtol max|z|) <= 1 (max over the free DOFs) and otherwise
+retried at h max(ETA_MIN, SAFETY err^(-1/4)); after an accepted step a PI controller
+(Gustafsson) proposes h SAFETY err_n^(-PI_ALPHA) err_{n-1}^(PI_BETA), bounded by ETA_MAX and by
+the step bounds, with a dead band (:data:`ETA_KEEP`, :data:`ETA_SHRINK`) because every change
+of h refactors the Jacobian. The error test starts after :data:`ERROR_TEST_AFTER` free steps
+(the extrapolation needs four free states; before that the prescribed start's kink would
+dominate it). The last step ends on t_end; snapshots are interpolated to the output grid
+(:meth:`Integrator.interpolate`). A step whose iteration fails is retried at h/2 as in the fixed
+mode, down to dt_min; the finite-difference Jacobian is then used after FD_JACOBIAN_AFTER
+consecutive failures.
+
 Nonlinear solve: quasi-Newton (Broyden's "bad" update in inverse form, rank-one terms on top of
 an LU factorization of the initial Jacobian J0 = 2M/dt^2 + K_el(u_pred) - J_fl), started from the
 cubic predictor u = 3u_{n-1} - 3u_{n-2} + u_{n-3}. J_fl is the fluid's exact z-z linearization at
@@ -110,6 +128,20 @@ GROW_AFTER = 8
 FD_JACOBIAN_AFTER = 2
 #: relative step of the finite-difference Jacobian (displacements in half-chords)
 FD_EPS = 1e-7
+#: the adaptive step (Case.step_control="adaptive"): order of the local error (LE ~ h^4)
+ERROR_ORDER = 4
+#: safety factor of the step-size proposals
+SAFETY = 0.9
+#: exponents of the PI controller h_new = h SAFETY err_n^-PI_ALPHA err_{n-1}^PI_BETA
+#: (Gustafsson 1991; Hairer & Wanner's 0.7/k and 0.4/k with k = ERROR_ORDER)
+PI_ALPHA, PI_BETA = 0.7 / ERROR_ORDER, 0.4 / ERROR_ORDER
+#: largest growth of the step at once, and the smallest factor after a failed error test
+ETA_MAX, ETA_MIN = 2.0, 0.2
+#: dead band: a proposed growth below ETA_KEEP keeps h, a proposed shrink shrinks by at least
+#: ETA_SHRINK (each change of h costs a refactorization of the Jacobian)
+ETA_KEEP, ETA_SHRINK = 1.25, 0.85
+#: free steps after the prescribed start before the error test (and the controller) start
+ERROR_TEST_AFTER = 4
 
 
 def fd_weights(x0: float, x, m: int) -> np.ndarray:
@@ -143,9 +175,10 @@ def fd_weights(x0: float, x, m: int) -> np.ndarray:
 class StepFailure(Exception):
     """A step could not be completed; ``status`` and ``reason`` describe why."""
 
-    def __init__(self, status: str, reason: str, retry: bool = False):
+    def __init__(self, status: str, reason: str, retry: bool = False, error: float | None = None):
         super().__init__(reason)
         self.status, self.reason, self.retry = status, reason, retry
+        self.error = error  # the scaled local error of a step that failed the error test
 
 
 @dataclass
@@ -154,6 +187,8 @@ class StepStats:
     residual: float
     refactored: bool
     dt: float
+    #: the scaled local error estimate (adaptive step; None before the error test starts)
+    error: float | None = None
 
 
 @dataclass
@@ -283,6 +318,15 @@ class Integrator:
         self.last_iters = 0
         self.last_ev = None
         self.n_fd_jacobians = 0  # finite-difference factorizations (FD_JACOBIAN_AFTER)
+        # the adaptive step: the last accepted step's scaled error (PI memory), no growth right
+        # after a rejection, consecutive failed iterations, the time the last step ends on
+        self.adaptive = case.step_control == "adaptive"
+        if self.adaptive:
+            self.dt_min, self.dt_max = case.step_bounds
+        self.err_prev: float | None = None
+        self.no_grow = False
+        self.fail_streak = 0
+        self.t_stop = case.t_end
 
     @property
     def t(self) -> float:
@@ -314,7 +358,10 @@ class Integrator:
 
     # ----- prescribed start ----------------------------------------------------------------
     def start(self, on_state=None) -> None:
-        """Set t = 0 and apply the prescribed shapes at t = dt, 2dt, 3dt (fluid committed).
+        """Set t = 0 and apply the prescribed shapes at t = dt, 2dt, 3dt (fluid committed); the
+        adaptive step starts the same way (the paper's start at its dt: the prescribed
+        duration 3 dt is part of the initial condition) and its controller takes over after
+        ERROR_TEST_AFTER free steps.
 
         ``on_state()`` is called at t = 0 and after each prescribed step (for output)."""
         c, m = self.case, self.mem
@@ -323,6 +370,7 @@ class Integrator:
         self.u = [u0.reshape(-1).copy() for _ in range(self.levels)]
         self.ts = [-k * self.dt for k in range(self.levels)]
         self.n = 0
+        self.dt_cur = self.dt
         if on_state is not None:
             on_state()
         for k in range(1, PRESCRIBED_STEPS + 1):
@@ -378,7 +426,11 @@ class Integrator:
 
     def _factorize(self, u: np.ndarray, U: float, t: float, wa: np.ndarray) -> Factor:
         h = t - self.ts[0]
-        if self.fluid is not None and h <= self.dt / 2**FD_JACOBIAN_AFTER * (1 + 1e-9):
+        if self.fluid is not None and (
+            self.fail_streak >= FD_JACOBIAN_AFTER
+            if self.adaptive
+            else h <= self.dt / 2**FD_JACOBIAN_AFTER * (1 + 1e-9)
+        ):
             return self._factorize_fd(u, U, t, wa)
         K = self.mem.stiffness(self.r_of(u))
         f = self.free
@@ -438,9 +490,12 @@ class Integrator:
         )
 
     def step(self) -> StepStats:
-        """Advance by one (possibly reduced) step, rejecting and halving dt on failure.
+        """Advance by one (possibly reduced) step, rejecting and halving dt on failure; with
+        the adaptive step, by one error-controlled step (:meth:`_step_adaptive`).
 
         Raises :class:`StepFailure` when even dt_min fails, or on a physical blow-up."""
+        if self.adaptive:
+            return self._step_adaptive()
         while True:
             h = self.dt_cur
             try:
@@ -466,7 +521,76 @@ class Integrator:
                     self.good_steps = 0
             return st
 
-    def _try_step(self, h: float) -> StepStats:
+    def _step_adaptive(self) -> StepStats:
+        while True:
+            h = min(self.dt_cur, self.dt_max)
+            rest = self.t_stop - self.t
+            clipped = rest <= 2 * h * (1 + 1e-9)
+            if rest <= h * (1 + 1e-9):  # the last step ends on t_stop
+                h = rest
+            elif clipped:  # two equal steps to t_stop rather than a sliver at the end
+                h = rest / 2
+            try:
+                st = self._try_step(h, error_test=True)
+            except StepFailure as fail:
+                if fail.status not in ("not_converged", "error_test") and not fail.retry:
+                    raise
+                self.rejections.append((self.t + h, h, fail.reason))
+                if fail.status == "error_test":
+                    eta = min(0.9, max(ETA_MIN, SAFETY * fail.error ** (-1.0 / ERROR_ORDER)))
+                else:  # the iteration failed: half the step, and a fresh Jacobian
+                    eta = 0.5
+                    self.fail_streak += 1
+                    self.force_refactor = True
+                if h <= self.dt_min * (1 + 1e-9):
+                    raise StepFailure(
+                        fail.status,
+                        f"{fail.reason}; still failing at the minimum step dt_min = {h:.3g}",
+                    ) from fail
+                self.dt_cur = max(self.dt_min, h * eta)
+                self.no_grow, self.err_prev = True, None
+                continue
+            self.fail_streak = 0
+            if st.error is not None:
+                err = max(st.error, 1e-10)
+                eta = SAFETY * err ** (-PI_ALPHA) * (self.err_prev or err) ** PI_BETA
+                eta = min(ETA_MAX, max(ETA_MIN, eta))
+                if self.no_grow:
+                    eta = min(eta, 1.0)
+                if 1.0 <= eta < ETA_KEEP:
+                    eta = 1.0
+                elif eta < 1.0:
+                    eta = min(eta, ETA_SHRINK)
+                self.err_prev = err
+                base = self.dt_cur if clipped else h  # a step clipped to t_stop says little
+                self.dt_cur = min(self.dt_max, max(self.dt_min, base * eta))
+            self.no_grow = False
+            return st
+
+    def local_error(self, u: np.ndarray, t: float, wa: np.ndarray) -> float:
+        """Scaled local error estimate of the step to t with the solution u (see the module
+        docstring): max over the free DOFs of C |u - P3(t)| / (atol + rtol max|z|)."""
+        c = self.case
+        ts = self.ts[:4]
+        w = fd_weights(t, ts, 0)
+        p3 = w[0] * self.u[0] + w[1] * self.u[1] + w[2] * self.u[2] + w[3] * self.u[3]
+        nodes = np.array([t] + self.ts[:3])
+        c4 = float(np.sum(wa * (nodes - t) ** 4))
+        prod = float(np.prod([t - s for s in ts]))
+        C = abs(c4) / (wa[0] * prod)
+        d = np.max(np.abs((u - p3)[self.free])) if self.free.size else 0.0
+        zmax = float(np.max(np.abs(u[self.z_dofs])))
+        return C * d / (c.atol + c.rtol * zmax)
+
+    def interpolate(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(u, du/dt) at a time t between the last two committed states: the cubic through the
+        last four (dense output of the adaptive step)."""
+        ts = self.ts[:4]
+        u = sum(w * x for w, x in zip(fd_weights(t, ts, 0), self.u[:4]))
+        v = sum(w * x for w, x in zip(fd_weights(t, ts, 1), self.u[:4]))
+        return u, v
+
+    def _try_step(self, h: float, error_test: bool = False) -> StepStats:
         c = self.case
         t = self.t + h
         U = self.U(t)
@@ -556,6 +680,16 @@ class Integrator:
         zmax = np.max(np.abs(u[self.z_dofs]))
         if zmax > Z_LIMIT:
             raise StepFailure("blew_up", f"deflection max|z| = {zmax:.3g} > {Z_LIMIT} at t = {t:.4g}")
+        err = None
+        if error_test and self.n - PRESCRIBED_STEPS >= ERROR_TEST_AFTER:
+            err = self.local_error(u, t, wa)
+            if not err <= 1.0:
+                raise StepFailure(
+                    "error_test",
+                    f"local error estimate {err:.3g} x tolerance at t = {t:.4g} (dt = {h:.3g})",
+                    retry=True,
+                    error=err if np.isfinite(err) else 1e6,
+                )
         if ev is not None:
             self.fluid.commit(ev, t, U)
         self.last_ev = ev
@@ -563,7 +697,7 @@ class Integrator:
         self.last_iters = it
         if refactored:
             F.fresh_iters = it
-        return StepStats(it, float(res), refactored, h)
+        return StepStats(it, float(res), refactored, h, err)
 
     def at_rest(self, u: np.ndarray, t: float, n: int | None = None) -> None:
         """Put the membrane at rest at the displacements u (flat DOF vector) at time t: every
@@ -587,6 +721,9 @@ class Integrator:
             "good_steps": self.good_steps,
             "rejections": list(self.rejections),
             "n_fd_jacobians": self.n_fd_jacobians,
+            "err_prev": self.err_prev,
+            "no_grow": self.no_grow,
+            "fail_streak": self.fail_streak,
         }
         if self.fluid is not None:
             st["fluid"] = self.fluid.get_state()
@@ -602,6 +739,8 @@ class Integrator:
         self.dt_cur, self.good_steps = float(st["dt_cur"]), int(st["good_steps"])
         self.rejections = list(st["rejections"])
         self.n_fd_jacobians = int(st.get("n_fd_jacobians", 0))
+        self.err_prev = st.get("err_prev")
+        self.no_grow, self.fail_streak = bool(st.get("no_grow", False)), int(st.get("fail_streak", 0))
         if self.fluid is not None:
             self.fluid.set_state(st["fluid"])
             self.last_ev = st.get("last_ev")
