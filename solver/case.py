@@ -230,7 +230,7 @@ class Case:
     dt: float = 0.05
     step_control: str = "fixed"
     rtol: float = 1e-3
-    atol: float = 1e-6
+    atol: float = 1e-9
     dt_min: float | None = None
     dt_max: float | None = None
     t_end: float = 100.0

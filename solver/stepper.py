@@ -24,12 +24,13 @@ to higher order, and the local error of the r_tt formula in u is its truncation 
 divided by its own weight w_0, so LE = C |u_n - P3(t_n)| with C = |sum_k w_k (t_k - t_n)^4| /
 (w_0 prod_k (t_n - t_{n-k})) (11/24 at equal steps; :meth:`Integrator.local_error`). The step is
 accepted when err = max|LE| / (atol + rtol max|z|) <= 1 (max over the free DOFs) and otherwise
-retried at h max(ETA_MIN, SAFETY err^(-1/4)); after an accepted step a PI controller
-(Gustafsson) proposes h SAFETY err_n^(-PI_ALPHA) err_{n-1}^(PI_BETA), bounded by ETA_MAX and by
-the step bounds, with a dead band (:data:`ETA_KEEP`, :data:`ETA_SHRINK`) because every change
-of h refactors the Jacobian. The error test starts after :data:`ERROR_TEST_AFTER` free steps
-(the extrapolation needs four free states; before that the prescribed start's kink would
-dominate it). The last step ends on t_end; snapshots are interpolated to the output grid
+retried at h max(ETA_MIN, SAFETY err^(-1/4)); after an accepted step the elementary controller
+proposes h SAFETY err^(-1/4), bounded by ETA_MAX and by the step bounds, with a dead band
+(:data:`ETA_KEEP`, :data:`ETA_SHRINK`) because every change of h refactors the Jacobian (a PI
+controller, whose memory term cancels most of its growth at a constant error, stalls inside
+such a band). The error test starts after :data:`ERROR_TEST_AFTER` free steps of START_FRACTION x
+dt: the extrapolation needs four states of the free motion, and the release of the prescribed
+shape, a jump of the acceleration, is where the fixed step makes most of its start-up error. The last step ends on t_end; snapshots are interpolated to the output grid
 (:meth:`Integrator.interpolate`). A step whose iteration fails is retried at h/2 as in the fixed
 mode, down to dt_min; the finite-difference Jacobian is then used after FD_JACOBIAN_AFTER
 consecutive failures.
@@ -132,16 +133,24 @@ FD_EPS = 1e-7
 ERROR_ORDER = 4
 #: safety factor of the step-size proposals
 SAFETY = 0.9
-#: exponents of the PI controller h_new = h SAFETY err_n^-PI_ALPHA err_{n-1}^PI_BETA
-#: (Gustafsson 1991; Hairer & Wanner's 0.7/k and 0.4/k with k = ERROR_ORDER)
-PI_ALPHA, PI_BETA = 0.7 / ERROR_ORDER, 0.4 / ERROR_ORDER
 #: largest growth of the step at once, and the smallest factor after a failed error test
 ETA_MAX, ETA_MIN = 2.0, 0.2
 #: dead band: a proposed growth below ETA_KEEP keeps h, a proposed shrink shrinks by at least
 #: ETA_SHRINK (each change of h costs a refactorization of the Jacobian)
 ETA_KEEP, ETA_SHRINK = 1.25, 0.85
-#: free steps after the prescribed start before the error test (and the controller) start
+#: the adaptive step refactors when h differs from the factor's step by more than this ratio
+#: (the fixed step at any change); smaller changes are left to the quasi-Newton iteration and
+#: to the iteration-count rules, since a refactorization costs ~2.5 steps at 20 x 40
+DT_REFACTOR_RATIO = 1.3
+#: free steps after the prescribed start before the error test (and the controller) start: the
+#: extrapolation needs four states of the free motion; through the prescribed ones it sees the
+#: release of the prescribed shape (a jump of the acceleration), which no step size resolves
+#: (a light membrane's run then failed at the minimum step)
 ERROR_TEST_AFTER = 4
+#: ... and these first free steps are START_FRACTION x dt (the release's error ~ h^2 x the jump
+#: of the acceleration: most of a fixed-step run's start-up error, measured in vacuo in
+#: tests/test_adaptive.py)
+START_FRACTION = 0.25
 
 
 def fd_weights(x0: float, x, m: int) -> np.ndarray:
@@ -318,12 +327,11 @@ class Integrator:
         self.last_iters = 0
         self.last_ev = None
         self.n_fd_jacobians = 0  # finite-difference factorizations (FD_JACOBIAN_AFTER)
-        # the adaptive step: the last accepted step's scaled error (PI memory), no growth right
-        # after a rejection, consecutive failed iterations, the time the last step ends on
+        # the adaptive step: no growth right after a rejection, consecutive failed iterations,
+        # the time the last step ends on
         self.adaptive = case.step_control == "adaptive"
         if self.adaptive:
             self.dt_min, self.dt_max = case.step_bounds
-        self.err_prev: float | None = None
         self.no_grow = False
         self.fail_streak = 0
         self.t_stop = case.t_end
@@ -360,8 +368,8 @@ class Integrator:
     def start(self, on_state=None) -> None:
         """Set t = 0 and apply the prescribed shapes at t = dt, 2dt, 3dt (fluid committed); the
         adaptive step starts the same way (the paper's start at its dt: the prescribed
-        duration 3 dt is part of the initial condition) and its controller takes over after
-        ERROR_TEST_AFTER free steps.
+        duration 3 dt is part of the initial condition), then takes ERROR_TEST_AFTER free steps
+        of START_FRACTION x dt before its controller takes over.
 
         ``on_state()`` is called at t = 0 and after each prescribed step (for output)."""
         c, m = self.case, self.mem
@@ -385,6 +393,8 @@ class Integrator:
             self._push(u, t)
             if on_state is not None:
                 on_state()
+        if self.adaptive:
+            self.dt_cur = START_FRACTION * self.dt
 
     def _push(self, u: np.ndarray, t: float) -> None:
         self.u = [u] + self.u[: self.levels - 1]
@@ -548,20 +558,18 @@ class Integrator:
                         f"{fail.reason}; still failing at the minimum step dt_min = {h:.3g}",
                     ) from fail
                 self.dt_cur = max(self.dt_min, h * eta)
-                self.no_grow, self.err_prev = True, None
+                self.no_grow = True
                 continue
             self.fail_streak = 0
             if st.error is not None:
                 err = max(st.error, 1e-10)
-                eta = SAFETY * err ** (-PI_ALPHA) * (self.err_prev or err) ** PI_BETA
-                eta = min(ETA_MAX, max(ETA_MIN, eta))
+                eta = min(ETA_MAX, max(ETA_MIN, SAFETY * err ** (-1.0 / ERROR_ORDER)))
                 if self.no_grow:
                     eta = min(eta, 1.0)
                 if 1.0 <= eta < ETA_KEEP:
                     eta = 1.0
                 elif eta < 1.0:
                     eta = min(eta, ETA_SHRINK)
-                self.err_prev = err
                 base = self.dt_cur if clipped else h  # a step clipped to t_stop says little
                 self.dt_cur = min(self.dt_max, max(self.dt_min, base * eta))
             self.no_grow = False
@@ -608,7 +616,11 @@ class Integrator:
             or self.force_refactor
             or c.solver == "newton"
             or self.last_iters > max(REFACTOR_ITERS, F.fresh_iters + REFACTOR_EXCESS)
-            or abs(F.dt - h) > 1e-12 * h
+            or (
+                max(h / F.dt, F.dt / h) > DT_REFACTOR_RATIO
+                if self.adaptive
+                else abs(F.dt - h) > 1e-12 * h
+            )
             or abs(U - F.U) > U_REFACTOR * max(abs(U), 1e-3)
         ):
             self.factor = F = self._factorize(u, U, t, wa)
@@ -721,7 +733,6 @@ class Integrator:
             "good_steps": self.good_steps,
             "rejections": list(self.rejections),
             "n_fd_jacobians": self.n_fd_jacobians,
-            "err_prev": self.err_prev,
             "no_grow": self.no_grow,
             "fail_streak": self.fail_streak,
         }
@@ -739,7 +750,6 @@ class Integrator:
         self.dt_cur, self.good_steps = float(st["dt_cur"]), int(st["good_steps"])
         self.rejections = list(st["rejections"])
         self.n_fd_jacobians = int(st.get("n_fd_jacobians", 0))
-        self.err_prev = st.get("err_prev")
         self.no_grow, self.fail_streak = bool(st.get("no_grow", False)), int(st.get("fail_streak", 0))
         if self.fluid is not None:
             self.fluid.set_state(st["fluid"])

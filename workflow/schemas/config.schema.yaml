@@ -107,7 +107,12 @@ $defs:
       perturbation_amplitude: {$ref: "#/$defs/nonnegative"}
       n_chord: {type: integer, minimum: 2}
       n_span: {type: integer, minimum: 2}
-      dt: {$ref: "#/$defs/positive"}
+      dt: {anyOf: [{$ref: "#/$defs/positive"}, {const: adaptive}]}
+      step_control: {enum: [fixed, adaptive]}
+      rtol: {$ref: "#/$defs/positive"}
+      atol: {$ref: "#/$defs/positive"}
+      dt_min: {anyOf: [{type: "null"}, {$ref: "#/$defs/positive"}]}
+      dt_max: {anyOf: [{type: "null"}, {$ref: "#/$defs/positive"}]}
       t_end: {$ref: "#/$defs/positive"}
       wake_length: {$ref: "#/$defs/positive"}
       wake_coarsening: {$ref: "#/$defs/nonnegative"}
@@ -235,5 +240,5 @@ $defs:
   case_field:
     enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed,
            perturbation_seed, perturbation_amplitude, n_chord,
-           n_span, dt, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
+           n_span, dt, step_control, rtol, atol, dt_min, dt_max, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, settle_every, settle_tol, output_every, checkpoint_every]

@@ -1,0 +1,225 @@
+"""The adaptive step against the fixed one: whole runs of real cells, side by side.
+
+    NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 \
+        python benchmarks/adaptive_step.py --cells f5 --t-end 200 [--rtol 3e-4] [--reference 3]
+
+For each cell (default: ten cells of the fig. 5 mosaic, FFFF, chi = 1, nu = 0, skewed start, 20 x
+40 panels) the fixed step (dt = 0.05, the Case default) and ``dt: adaptive`` run at the same time
+in two processes (so that both see the same load), from t = 0 to ``--t-end``. Per run it records
+the wall time, the steps (accepted, rejected, and why), the iterations, the CPU seconds per unit
+of simulated time in three phases (start-up t <= 10, growth 10 < t <= 50, late t > 50), the
+classifier's outcome (solver.study.outcomes.classify) and, for the adaptive run, the difference
+of z_center(t) from the fixed run's at the output times.
+
+``--reference N`` also runs, for the first N cells, the dt -> 0 reference of the same start: the
+paper's prescribed start at dt = 0.05, then steps of 0.0125 (fixed), so that both runs' errors
+can be measured against it (z_center(t) at the output times, and the outcome columns). A fixed
+run at dt = 0.0125 from t = 0 starts from another state (the prescribed start lasts 3 dt).
+
+One JSON line per run is appended to ``--out`` (benchmarks/adaptive_step.jsonl); ``--table``
+prints the Markdown table of studies/adaptive-step/README.md from it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+#: the fig. 5 cells (FFFF, chi = 1, nu = 0, skewed start): (log10 R1, log10 T0)
+FIG5 = [(-2, -0.5), (-1.5, -0.3), (-1, -0.75), (-0.5, -0.5), (0, -0.3), (0.5, -0.5), (0.5, -0.3),
+        (1, -0.75), (1.5, -0.5), (2, -0.3)]  # fmt: skip
+PHASES = ((0.0, 10.0, "startup"), (10.0, 50.0, "growth"), (50.0, np.inf, "late"))
+#: outcome columns compared between runs
+OUTCOME = ("stability", "instability", "long_time", "symmetry", "sidedness", "waves")
+
+
+def cell_case(lr1, lt0, t_end, n_chord, n_span, **kw):
+    from solver import Case
+
+    return Case(
+        bc="FFFF", chi=1.0, nu=0.0, ic="skewed", R1=10.0**lr1, T0=10.0**lt0, n_chord=n_chord,
+        n_span=n_span, t_end=t_end, **kw,
+    )  # fmt: skip
+
+
+def fine_after_start(case, h):
+    """The dt -> 0 reference of case's start: the prescribed start at case.dt, then steps h;
+    snapshots at case's output times (a Dataset with t, z_center and r)."""
+    import xarray as xr
+
+    from solver import diagnostics
+    from solver.simulation import _Run
+
+    R = _Run(case, None)
+    I = R.integ
+    I.start()
+    every = case.output_every * case.dt
+    t0 = time.perf_counter()
+    ts, zc, rs = [0.0], [0.0], [I.r_of(I.u[3])]
+    while I.t < case.t_end - 1e-9:
+        I.dt_cur, I.good_steps = min(h, case.t_end - I.t), -(10**9)
+        I.step()
+        k = round(I.t / every)
+        if abs(I.t - k * every) < 1e-9:
+            r = I.r_of(I.u[0])
+            ts.append(I.t)
+            zc.append(diagnostics.z_center(r[..., 2]))
+            rs.append(r.astype(np.float32))
+    ds = xr.Dataset(
+        {"z_center": ("t", np.array(zc)), "r": (("t", "i", "j", "xyz"), np.array(rs))},
+        coords={"t": np.array(ts), "xyz": ["x", "y", "z"]},
+    )
+    return ds, time.perf_counter() - t0
+
+
+def one(job):
+    """Run one job; returns its record (and the z_center trace for comparisons)."""
+    import os
+
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    from solver import simulate
+    from solver.study.outcomes import classify
+
+    kind, lr1, lt0, a = job
+    base = dict(t_end=a["t_end"], n_chord=a["n_chord"], n_span=a["n_span"])
+    if kind == "reference":
+        ds, wall = fine_after_start(cell_case(lr1, lt0, **base), a["h_ref"])
+        rec = {"wall": wall}
+        out = {"t": ds.t.values.tolist(), "z_center": ds.z_center.values.tolist()}
+        return {"kind": kind, "log10_R1": lr1, "log10_T0": lt0, **rec, "trace": out}
+    kw = {} if kind == "fixed" else {"step_control": "adaptive", "rtol": a["rtol"]}
+    case = cell_case(lr1, lt0, **base, **kw)
+    t0 = time.perf_counter()
+    ds = simulate(case)
+    wall = time.perf_counter() - t0
+    ts, ws = ds.t_step.values, ds.wall_step.values
+    phases = {}
+    for lo, hi, name in PHASES:
+        m = (ts > lo) & (ts <= hi)
+        span = min(hi, float(ts[-1])) - lo if ts.size else 0.0
+        if span > 0 and m.any():
+            phases[name] = {
+                "cpu_per_time": float(ws[m].sum() / span),
+                "steps_per_time": float(m.sum() / span),
+                "iterations_per_step": float(ds.iterations.values[m].mean()),
+            }
+    row = classify(ds)
+    rec = {
+        "kind": kind,
+        "log10_R1": lr1,
+        "log10_T0": lt0,
+        "rtol": a["rtol"] if kind == "adaptive" else None,
+        "wall": wall,
+        "status": ds.attrs["status"],
+        "t_reached": ds.attrs["t_reached"],
+        "steps": int(ds.attrs["n_steps"]),
+        "rejected": int(ds.attrs["n_rejected"]),
+        "rejection_reasons": json.loads(ds.attrs["rejection_reasons"]),
+        "iterations": int(ds.attrs["n_iterations"]),
+        "dt_median": float(np.median(ds.dt_step.values)),
+        "dt_max": float(ds.dt_step.values.max()),
+        "cpu_per_time": float(ws.sum() / max(ds.attrs["t_reached"], 1e-9)),
+        "phases": phases,
+        "outcome": {k: row.get(k) for k in OUTCOME},
+        "z_center_mean_late": row.get("z_center_mean"),
+        "amplitude": row.get("amplitude"),
+        "frequency": row.get("frequency"),
+    }
+    rec["trace"] = {"t": ds.t.values.tolist(), "z_center": ds.z_center.values.tolist()}
+    return rec
+
+
+def compare(rec, other) -> float:
+    """max |z_center - z_center_other| over the common output times."""
+    a, b = rec["trace"], other["trace"]
+    tb = np.asarray(b["t"])
+    out = []
+    for t, z in zip(a["t"], a["z_center"]):
+        k = int(np.argmin(np.abs(tb - t)))
+        if abs(tb[k] - t) < 1e-9:
+            out.append(abs(z - b["z_center"][k]))
+    return float(max(out)) if out else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", default="f5", help="'f5' or a JSON list of [log10 R1, log10 T0]")
+    ap.add_argument("--t-end", type=float, default=200.0)
+    ap.add_argument("--n-chord", type=int, default=20)
+    ap.add_argument("--n-span", type=int, default=40)
+    ap.add_argument("--rtol", type=float, default=None, help="the adaptive run's rtol (Case default)")
+    ap.add_argument("--reference", type=int, default=0, help="references for the first N cells")
+    ap.add_argument("--h-ref", type=float, default=0.0125)
+    ap.add_argument("--label", default="current")
+    ap.add_argument("--out", default=str(Path(__file__).with_name("adaptive_step.jsonl")))
+    ap.add_argument("--table", nargs="*", default=None, help="print the table for these labels")
+    a = ap.parse_args()
+    if a.table is not None:
+        return table(a.out, a.table)
+    from solver import Case, __version__
+
+    rtol = a.rtol if a.rtol is not None else Case.__dataclass_fields__["rtol"].default
+    cells = FIG5 if a.cells == "f5" else [tuple(c) for c in json.loads(a.cells)]
+    args = {"t_end": a.t_end, "n_chord": a.n_chord, "n_span": a.n_span, "rtol": rtol, "h_ref": a.h_ref}
+    jobs = []
+    for k, (lr1, lt0) in enumerate(cells):
+        jobs += [("fixed", lr1, lt0, args), ("adaptive", lr1, lt0, args)]
+        if k < a.reference:
+            jobs.append(("reference", lr1, lt0, args))
+    # the fixed and adaptive runs of a cell side by side (two processes), the references after
+    jobs.sort(key=lambda j: j[0] == "reference")
+    with ProcessPoolExecutor(2) as pool:
+        recs = list(pool.map(one, jobs))
+    by = {(r["kind"], r["log10_R1"], r["log10_T0"]): r for r in recs}
+    for r in recs:
+        cell = (r["log10_R1"], r["log10_T0"])
+        if r["kind"] == "adaptive":
+            r["z_center_diff_fixed"] = compare(r, by[("fixed", *cell)])
+        ref = by.get(("reference", *cell))
+        if ref is not None and r["kind"] != "reference":
+            r["z_center_err_ref"] = compare(r, ref)
+    with open(a.out, "a") as fh:
+        for r in recs:
+            r.update(label=a.label, solver_version=__version__, n_chord=a.n_chord, n_span=a.n_span, t_end=a.t_end)
+            r.pop("trace")
+            fh.write(json.dumps(r) + "\n")
+            print(json.dumps({k: v for k, v in r.items() if k not in ("phases",)}), flush=True)
+
+
+def table(path, labels):
+    recs = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
+    recs = [r for r in recs if not labels or r["label"] in labels]
+    fixed = {(r["label"], r["log10_R1"], r["log10_T0"]): r for r in recs if r["kind"] == "fixed"}
+    print("| cell (log R1, log T0) | fixed CPU/time | adaptive CPU/time | ratio | steps F/A | rejected | "
+          "same outcome | Δz_center vs fixed | err vs ref F / A |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|---|")
+    ratios = []
+    for r in recs:
+        if r["kind"] != "adaptive":
+            continue
+        f = fixed.get((r["label"], r["log10_R1"], r["log10_T0"]))
+        if f is None:
+            continue
+        ratio = f["cpu_per_time"] / r["cpu_per_time"]
+        ratios.append(ratio)
+        same = all(f["outcome"][k] == r["outcome"][k] for k in OUTCOME)
+        diff = [k for k in OUTCOME if f["outcome"][k] != r["outcome"][k]]
+        err = (
+            f"{f['z_center_err_ref']:.2g} / {r['z_center_err_ref']:.2g}" if "z_center_err_ref" in r else "–"
+        )
+        print(
+            f"| ({r['log10_R1']:g}, {r['log10_T0']:g}) | {f['cpu_per_time']:.3g} s | {r['cpu_per_time']:.3g} s | "
+            f"{ratio:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "
+            f"{'yes' if same else 'no: ' + ', '.join(diff)} | {r.get('z_center_diff_fixed', float('nan')):.2g} | {err} |"
+        )
+    if ratios:
+        print(f"\nmean CPU-per-time ratio fixed / adaptive: {np.mean(ratios):.2f} over {len(ratios)} cells")
+
+
+if __name__ == "__main__":
+    main()
