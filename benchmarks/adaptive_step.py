@@ -185,7 +185,9 @@ def main():
             r["z_center_err_ref"] = compare(r, ref)
     with open(a.out, "a") as fh:
         for r in recs:
-            r.update(label=a.label, solver_version=__version__, n_chord=a.n_chord, n_span=a.n_span, t_end=a.t_end)
+            r.update(
+                label=a.label, solver_version=__version__, n_chord=a.n_chord, n_span=a.n_span, t_end=a.t_end
+            )
             r.pop("trace")
             fh.write(json.dumps(r) + "\n")
             print(json.dumps({k: v for k, v in r.items() if k not in ("phases",)}), flush=True)
@@ -209,9 +211,7 @@ def table(path, labels):
         ratios.append(ratio)
         same = all(f["outcome"][k] == r["outcome"][k] for k in OUTCOME)
         diff = [k for k in OUTCOME if f["outcome"][k] != r["outcome"][k]]
-        err = (
-            f"{f['z_center_err_ref']:.2g} / {r['z_center_err_ref']:.2g}" if "z_center_err_ref" in r else "–"
-        )
+        err = f"{f['z_center_err_ref']:.2g} / {r['z_center_err_ref']:.2g}" if "z_center_err_ref" in r else "–"
         print(
             f"| ({r['log10_R1']:g}, {r['log10_T0']:g}) | {f['cpu_per_time']:.3g} s | {r['cpu_per_time']:.3g} s | "
             f"{ratio:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "

@@ -616,11 +616,7 @@ class Integrator:
             or self.force_refactor
             or c.solver == "newton"
             or self.last_iters > max(REFACTOR_ITERS, F.fresh_iters + REFACTOR_EXCESS)
-            or (
-                max(h / F.dt, F.dt / h) > DT_REFACTOR_RATIO
-                if self.adaptive
-                else abs(F.dt - h) > 1e-12 * h
-            )
+            or (max(h / F.dt, F.dt / h) > DT_REFACTOR_RATIO if self.adaptive else abs(F.dt - h) > 1e-12 * h)
             or abs(U - F.U) > U_REFACTOR * max(abs(U), 1e-3)
         ):
             self.factor = F = self._factorize(u, U, t, wa)

@@ -11,11 +11,10 @@ import json
 
 import numpy as np
 import pytest
+from test_stepper import killed_and_resumed, mode_case
 
 from solver import Case, simulate
 from solver.store import WALL_ATTRS, store_differences
-
-from test_stepper import killed_and_resumed, mode_case
 
 
 def test_dt_adaptive_is_short_for_the_adaptive_step_and_fixed_steps_keep_their_ids():
