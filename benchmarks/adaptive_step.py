@@ -16,8 +16,9 @@ paper's prescribed start at dt = 0.05, then steps of 0.0125 (fixed), so that bot
 can be measured against it (z_center(t) at the output times, and the outcome columns). A fixed
 run at dt = 0.0125 from t = 0 starts from another state (the prescribed start lasts 3 dt).
 
-One JSON line per run is appended to ``--out`` (benchmarks/adaptive_step.jsonl); ``--table``
-prints the Markdown table of studies/adaptive-step/README.md from it.
+One JSON line per run (with its z_center trace at the output times) is appended to ``--out``
+(benchmarks/adaptive_step.jsonl) as soon as the run ends; ``--table`` compares the runs and
+prints the Markdown table of studies/adaptive-step/README.md.
 """
 
 from __future__ import annotations
@@ -171,31 +172,29 @@ def main():
         jobs += [("fixed", lr1, lt0, args), ("adaptive", lr1, lt0, args)]
         if k < a.reference:
             jobs.append(("reference", lr1, lt0, args))
-    # the fixed and adaptive runs of a cell side by side (two processes), the references after
+    # the fixed and adaptive runs of a cell side by side (two processes), the references after;
+    # each record is written as soon as its run ends (with its z_center trace: --table compares)
     jobs.sort(key=lambda j: j[0] == "reference")
-    with ProcessPoolExecutor(2) as pool:
-        recs = list(pool.map(one, jobs))
-    by = {(r["kind"], r["log10_R1"], r["log10_T0"]): r for r in recs}
-    for r in recs:
-        cell = (r["log10_R1"], r["log10_T0"])
-        if r["kind"] == "adaptive":
-            r["z_center_diff_fixed"] = compare(r, by[("fixed", *cell)])
-        ref = by.get(("reference", *cell))
-        if ref is not None and r["kind"] != "reference":
-            r["z_center_err_ref"] = compare(r, ref)
-    with open(a.out, "a") as fh:
-        for r in recs:
-            r.update(
-                label=a.label, solver_version=__version__, n_chord=a.n_chord, n_span=a.n_span, t_end=a.t_end
-            )
-            r.pop("trace")
+    meta = dict(label=a.label, solver_version=__version__, n_chord=a.n_chord, n_span=a.n_span, t_end=a.t_end)
+    with ProcessPoolExecutor(2) as pool, open(a.out, "a") as fh:
+        for r in pool.map(one, jobs):
+            r.update(meta)
             fh.write(json.dumps(r) + "\n")
-            print(json.dumps({k: v for k, v in r.items() if k not in ("phases",)}), flush=True)
+            fh.flush()
+            print(json.dumps({k: v for k, v in r.items() if k not in ("phases", "trace")}), flush=True)
 
 
 def table(path, labels):
     recs = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
     recs = [r for r in recs if not labels or r["label"] in labels]
+    by = {(r["label"], r["kind"], r["log10_R1"], r["log10_T0"]): r for r in recs}
+    for r in recs:
+        key = (r["label"], r["log10_R1"], r["log10_T0"])
+        if r["kind"] == "adaptive" and (key[0], "fixed", *key[1:]) in by:
+            r["z_center_diff_fixed"] = compare(r, by[(key[0], "fixed", *key[1:])])
+        ref = by.get((key[0], "reference", *key[1:]))
+        if ref is not None and r["kind"] != "reference":
+            r["z_center_err_ref"] = compare(r, ref)
     fixed = {(r["label"], r["log10_R1"], r["log10_T0"]): r for r in recs if r["kind"] == "fixed"}
     print("| cell (log R1, log T0) | fixed CPU/time | adaptive CPU/time | ratio | steps F/A | rejected | "
           "same outcome | Δz_center vs fixed | err vs ref F / A |")  # fmt: skip

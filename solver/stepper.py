@@ -26,7 +26,7 @@ divided by its own weight w_0, so LE = C |u_n - P3(t_n)| with C = |sum_k w_k (t_
 accepted when err = max|LE| / (atol + rtol max|z|) <= 1 (max over the free DOFs) and otherwise
 retried at h max(ETA_MIN, SAFETY err^(-1/4)); after an accepted step the elementary controller
 proposes h SAFETY err^(-1/4), bounded by ETA_MAX and by the step bounds, with a dead band
-(:data:`ETA_KEEP`, :data:`ETA_SHRINK`) because every change of h refactors the Jacobian (a PI
+(:data:`ETA_KEEP`) because a change of h costs a refactorization of the Jacobian (a PI
 controller, whose memory term cancels most of its growth at a constant error, stalls inside
 such a band). The error test starts after :data:`ERROR_TEST_AFTER` free steps of START_FRACTION x
 dt: the extrapolation needs four states of the free motion, and the release of the prescribed
@@ -135,9 +135,13 @@ ERROR_ORDER = 4
 SAFETY = 0.9
 #: largest growth of the step at once, and the smallest factor after a failed error test
 ETA_MAX, ETA_MIN = 2.0, 0.2
-#: dead band: a proposed growth below ETA_KEEP keeps h, a proposed shrink shrinks by at least
-#: ETA_SHRINK (each change of h costs a refactorization of the Jacobian)
-ETA_KEEP, ETA_SHRINK = 1.25, 0.85
+#: dead band: an accepted step keeps h unless the controller proposes growth by ETA_KEEP or
+#: more (err <= (SAFETY / ETA_KEEP)^4 = 0.27); h shrinks only after a failed error test. A
+#: growth by ETA_KEEP raises the error by at most ETA_KEEP^4 = 2.4 (to <= 0.66) and a shrink
+#: after a failure lowers it below SAFETY^4 err, so the error stays inside the band instead of
+#: cycling around 1 (an elementary controller that also shrank on accepted steps reversed
+#: the step's direction in 91 of 126 changes on a light FRFR membrane, R1 = 10^-2 at 8 x 8)
+ETA_KEEP = 1.25
 #: the adaptive step refactors when h differs from the factor's step by more than this ratio
 #: (the fixed step at any change); smaller changes are left to the quasi-Newton iteration and
 #: to the iteration-count rules, since a refactorization costs ~2.5 steps at 20 x 40
@@ -564,12 +568,8 @@ class Integrator:
             if st.error is not None:
                 err = max(st.error, 1e-10)
                 eta = min(ETA_MAX, max(ETA_MIN, SAFETY * err ** (-1.0 / ERROR_ORDER)))
-                if self.no_grow:
-                    eta = min(eta, 1.0)
-                if 1.0 <= eta < ETA_KEEP:
+                if self.no_grow or eta < ETA_KEEP:  # the dead band: h is kept
                     eta = 1.0
-                elif eta < 1.0:
-                    eta = min(eta, ETA_SHRINK)
                 base = self.dt_cur if clipped else h  # a step clipped to t_stop says little
                 self.dt_cur = min(self.dt_max, max(self.dt_min, base * eta))
             self.no_grow = False
@@ -694,7 +694,7 @@ class Integrator:
             if not err <= 1.0:
                 raise StepFailure(
                     "error_test",
-                    f"local error estimate {err:.3g} x tolerance at t = {t:.4g} (dt = {h:.3g})",
+                    f"local error estimate above the tolerance at t = {t:.4g}: {err:.3g} x (dt = {h:.3g})",
                     retry=True,
                     error=err if np.isfinite(err) else 1e6,
                 )
