@@ -123,3 +123,36 @@ def test_compression_limit_sets_what_counts_as_compressed():
     assert ds.attrs["status"] == "ok" and ds.attrs["t_reached"] == pytest.approx(10.0)
     assert ds.attrs["compressed_time"] == 0.0
     assert np.nanmin(ds.min_tension.values) < -1.1 * kw["T0"]
+
+
+@pytest.mark.parametrize("name", sorted(FAMILIES))
+def test_hard_case_computes_with_bounded_energy_with_the_adaptive_step(name):
+    """The same families with ``dt: adaptive`` (Case defaults rtol 1e-3, atol 1e-9). Measured at
+    8 x 8 to t = 10: all ok without compression, 34 (R1 = 100) to 231 (R1 = 10^-2) steps against
+    the fixed step's 197, 0-5 of them rejected."""
+    case = Case(**{**BASE, **FAMILIES[name]}, step_control="adaptive")
+    ds = simulate(case)
+    _bounded(ds, case)
+    assert ds.attrs["n_rejected"] <= 0.1 * ds.attrs["n_steps"]
+
+
+def test_a_light_frfr_membrane_has_no_step_size_oscillation():
+    """FRFR, R1 = 10^-2, T0 = 10^-0.5, skewed start, 8 x 8, t <= 40, ``dt: adaptive``: the
+    light membrane whose step is dominated by the fluid's added mass (where predictor orders 3
+    and 4 went unstable). Measured: 619 accepted steps (fixed: 797), 22 rejected by the error
+    test, 39 changes of the step of which 19 reverse the previous one's direction, max|z| 0.82
+    in the last snapshots (an elementary controller that also shrank on accepted steps: 126
+    changes, 91 reversals)."""
+    c = Case(
+        bc="FRFR", ic="skewed", R1=1e-2, T0=10**-0.5, n_chord=8, n_span=8, t_end=40.0, step_control="adaptive"
+    )
+    ds = simulate(c)
+    assert ds.attrs["status"] == "ok", ds.attrs["reason"]
+    d = ds.dt_step.values
+    change = np.sign(np.diff(d))
+    change = change[change != 0]
+    print("steps", d.size, "rejected", ds.attrs["n_rejected"], "changes", change.size,
+          "reversals", int(np.sum(change[1:] != change[:-1])))  # fmt: skip
+    assert ds.attrs["n_rejected"] <= 0.05 * d.size
+    assert change.size <= 0.1 * d.size
+    assert np.all(np.isfinite(ds.zmax.values)) and float(ds.zmax.max()) < 2.0
