@@ -164,6 +164,8 @@ scenes:
       - {tol: 1.0e-8}
       - {strain: linearized}
       - {fluid_update: iterate}
+      - {dt: adaptive}
+      - {dt: adaptive, rtol: 1.0e-4}
     plot: {reference: 0}
 
   accuracy_panels:

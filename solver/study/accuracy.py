@@ -16,7 +16,9 @@ point, each variant's run is compared with the reference run of the same point:
                 (:func:`solver.study.outcomes.growth_phase`).
 
 A measure is NaN where it does not apply or where either run did not end ``ok``. ``wall_time`` is
-the run's stepping time in seconds (store attribute). A run is on the Pareto front of a measure
+the run's stepping time in seconds (store attribute), ``cpu_per_time`` that per unit of simulated
+time (the cost measure of the step size: ``dt: adaptive`` takes as many steps as its tolerance
+needs). A run is on the Pareto front of a measure
 when no other run of its point is both faster and more accurate in it.
 """
 
@@ -125,6 +127,7 @@ def error_table(spec: dict, table: pd.DataFrame, store_of) -> pd.DataFrame:
             ok = row.get("status") == "ok" and ref_ok
             n_steps = _num(row.get("n_steps"))
             wall = _num(row.get("wall_time"))
+            t_reached = _num(row.get("t_reached"))
             rec = {
                 "point": point,
                 "variant": variant,
@@ -134,6 +137,8 @@ def error_table(spec: dict, table: pd.DataFrame, store_of) -> pd.DataFrame:
                 "wall_time": wall,
                 "n_steps": n_steps,
                 "ms_per_step": 1e3 * wall / n_steps if n_steps and n_steps > 0 else math.nan,
+                # CPU seconds per unit of simulated time: the measure that compares step sizes
+                "cpu_per_time": wall / t_reached if t_reached > 0 else math.nan,
                 "iterations_per_step": _num(row.get("iterations_per_step")),
                 "long_time": row.get("long_time"),
             }

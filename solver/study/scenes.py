@@ -189,6 +189,8 @@ def _scalar(where: str, name: str, value):
         if _nullable(name):
             return None
         raise ConfigError(f"{where}: {name!r} may not be null; allowed: a value of type {kind}")
+    if name == "dt" and isinstance(value, str) and value.strip().lower() == "adaptive":
+        return "adaptive"  # the error-controlled step (Case: step_control="adaptive")
     if kind == "float":
         if not _is_number(value) or not math.isfinite(value):
             hint = ""
