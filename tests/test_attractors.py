@@ -1,7 +1,9 @@
 """Attractors of a cell (solver.study.attractors): the grouping rule on synthetic outcome rows, the
 ensemble's starts and the scene's config, the engine job with stand-ins for the engine, the
-table, the figures, the cost statement of config/attractors.yaml, and the scene end to end
-through Snakemake with the synthetic simulator (tests/fixtures/synthetic_attractors.py)."""
+table, the figures, the branch along a line (its plan and cost, with the stand-in continuation,
+and the real one on a 6 x 6 line), the cost statement of config/attractors.yaml, and the scene
+end to end through Snakemake with the synthetic simulator and engine
+(tests/fixtures/synthetic_attractors.py)."""
 
 import copy
 import json
@@ -332,6 +334,31 @@ def test_scene_expands_into_cells_of_ordinary_runs():
             {"ensemble": {"perturbations": 1}, "variants": [{"ic": "flat", "perturbation_seed": 1}]},
             "appears twice",
         ),
+        # the branch along a line: only on a line in one parameter of the steady problem or R1
+        (
+            {"axes": {"T0": [0.2]}, "plot": {"continuation": True}},
+            "plot.continuation: true needs cells that form a line in one parameter",
+        ),
+        (
+            {
+                "fixed": {"bc": "FFFF"},
+                "axes": {"T0": [0.2, 0.3], "R1": [0.1, 0.2]},
+                "plot": {"continuation": True},
+            },
+            "plot.continuation: true needs cells that form a line in one parameter (T0, T0c, T0s, nu, R3, "
+            "R1); this scene has 4 cells, across which",
+        ),
+        (
+            {
+                "fixed": {"bc": "FFFF", "R1": 0.1, "T0": 0.2},
+                "axes": {"chi": [1.0, 2.0]},
+                "plot": {"continuation": True},
+            },
+            "plot.continuation: true follows one of T0, T0c, T0s, nu, R3, R1; this scene's line is in 'chi'",
+        ),
+        ({"plot": {"continuation": True, "newton": False}}, "it needs plot.newton: true"),
+        ({"plot": {"continuation": "yes"}}, "plot.continuation = 'yes' is invalid"),
+        ({"plot": {"continuation_points": 1}}, "plot.continuation_points = 1 is invalid"),
     ],
 )
 def test_bad_attractor_scenes_are_rejected(change, fragment):
@@ -527,6 +554,236 @@ def test_compute_cell_with_the_real_newton_at_4x4(tmp_path, monkeypatch):
     assert all(isinstance(a, SteadyState) for a in seen) and len(seen) == len(out["states"])
 
 
+# ----- the branch along a line -----------------------------------------------------------------
+
+
+def test_branch_plan_follows_the_line_from_its_first_cell():
+    from solver.continuation import AXES
+
+    assert att.BRANCH_AXES == (*AXES, "R1")
+    sc = Sweep(scene_config(plot={"continuation": True, "continuation_points": 5})).scenes["att"]
+    plan = att.branch_plan(sc)
+    first = sc.cells()[0]
+    assert plan == att.branch_plan(sc.spec())  # from the scene or its spec (the rule's)
+    assert (plan["axis"], plan["log"], plan["cell"], plan["case"]) == ("T0", True, first["id"], first["case"])
+    assert plan["start"] == 0.2 and plan["until"] == [0.2, 0.3] and plan["directions"] == [1]
+    assert att.branch_points(plan) == 5 and plan["k"] == 4 and plan["engine"] is None
+    json.dumps(plan)
+    # a first cell inside the range: both ways; along R1: values spread in log10, no directions
+    mid = Sweep(scene_config(axes={"T0": [0.3, 0.2, 0.4]}, plot={"continuation": True})).scenes["att"]
+    assert att.branch_plan(mid)["directions"] == [-1, 1] and att.branch_points(att.branch_plan(mid)) == 40
+    r1 = Sweep(
+        scene_config(fixed={"bc": "FFFF", "T0": 0.2}, axes={"R1": [0.01, 1.0]}, plot={"continuation": True})
+    )
+    plan = att.branch_plan(r1.scenes["att"])
+    assert plan["axis"] == "R1" and plan["directions"] == [] and len(plan["values"]) == 20
+    assert plan["values"][0] == pytest.approx(0.01) and plan["values"][10] == pytest.approx(
+        10**-0.947, rel=1e-3
+    )
+    # off (the default): no plan, and the cells (their ids: the engine jobs) do not depend on it
+    off = Sweep(scene_config()).scenes["att"]
+    assert att.branch_plan(off) is None and off.plot["continuation"] is False
+    assert [c["id"] for c in off.cells()] == [c["id"] for c in sc.cells()]
+
+
+def test_scene_cost_counts_the_branch_job():
+    """points per direction x (a corrector + the modes about the point), at the first cell."""
+    from solver import Case
+    from solver.study.cost import (
+        CONTINUATION_COST,
+        deflected_modes_minutes,
+        estimate_continuation_minutes,
+    )
+
+    off = att.scene_cost(Sweep(scene_config()).scenes["att"])
+    assert off["branch_minutes"] == 0 and off["branch_points"] == 0
+    assert off["total_minutes"] == pytest.approx(off["run_minutes"] + off["steady_minutes"])
+    sc = Sweep(scene_config(plot={"continuation": True, "continuation_points": 5})).scenes["att"]
+    on = att.scene_cost(sc)
+    case0 = Case.from_dict(sc.cells()[0]["case"])
+    assert on["branch_points"] == 5
+    assert on["branch_minutes"] == pytest.approx(estimate_continuation_minutes(case0, 5))
+    assert on["total_minutes"] == pytest.approx(off["total_minutes"] + on["branch_minutes"])
+    assert {k: on[k] for k in ("runs", "run_minutes", "steady_minutes")} == {
+        k: off[k] for k in ("runs", "run_minutes", "steady_minutes")
+    }
+    # the estimate: the modes about each point dominate (~8 min a point at 20 x 40)
+    fig2 = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5)
+    est = estimate_continuation_minutes(fig2, 20)
+    per_point = CONTINUATION_COST["continuation_seconds_per_point"] / 60 + deflected_modes_minutes(fig2)
+    assert est == pytest.approx(0.1 + 20 * per_point) and 4 < est / 20 < 15
+    assert estimate_continuation_minutes(fig2, 20, stability=False) < 0.05 * est
+    assert att.branch_runtime_minutes(att.branch_plan(sc)) >= 5
+
+
+def cell_result(cell, zc=0.3, label="hump_up", stability="stable"):
+    """A compute_cell record of one state, the stand-in hump of z_center zc on the cell's lattice."""
+    from solver import Case
+
+    c = Case.from_dict(cell["case"])
+    a1 = np.linspace(-1, 1, c.n_chord + 1)[:, None]
+    a2 = np.linspace(-c.chi, c.chi, c.n_span + 1)[None, :]
+    z = zc * np.cos(0.5 * np.pi * a1) * np.cos(0.5 * np.pi * a2 / c.chi)
+    st = {**state(label, zc, stability), "z": z.tolist()}
+    return {"cell_id": cell["id"], "status": "ok", "states": [st]}
+
+
+def test_branch_with_the_stand_in_engine_and_its_figure(tmp_path, monkeypatch):
+    from test_workflow import assert_not_blank
+
+    from solver.study.attractor_figures import draw_attractor_scene, load_inputs
+
+    cfg = scene_config(
+        plot={"continuation": True, "continuation_points": 4, "engine": "synthetic_attractors"}
+    )
+    sc = Sweep(cfg).scenes["att"]
+    spec, cells = sc.spec(), sc.cells()
+    plan = att.branch_plan(sc)
+    results = {c["id"]: cell_result(c) for c in cells}
+    # the start: the stable state of the largest max |z| (then the up one), not an unstable one
+    states = [state("d", -0.3), state("u", 0.3), state("x", 0.5, "unstable"), state("noz", 0.4)]
+    two = {"status": "ok", "states": [{**s, "z": [[0.0]]} for s in states[:3]] + states[3:]}
+    assert att.branch_start(two)["label"] == "u" and att.branch_start({"status": "failed"}) is None
+    df = att.compute_branch(plan, results[plan["cell"]], progress=lambda m: None)
+    assert list(df.columns) == att.BRANCH_COLUMNS and df.attrs["status"] == "ok" and len(df) == 4
+    assert (
+        df.attrs["start"] == "hump_up" and set(df["start"]) == {"hump_up"} and set(df["parameter"]) == {"T0"}
+    )
+    assert df["value"].iloc[0] == pytest.approx(0.2) and df["value"].iloc[-1] == pytest.approx(0.3)
+    assert list(df["direction"]) == [0, 1, 1, 1] and df["z_center"].iloc[0] == pytest.approx(0.3)
+    # the stand-in's mode grows above T0 = 0.25: one stability change, between the 2nd and 3rd
+    assert list(df["stable"]) == [True, True, False, False] and list(df["stability_change"]) == [0, 0, 1, 0]
+    assert (df["stable"] == (df["growth_rate"] < 0)).all() and set(df["stability_status"]) == {"ok"}
+    # the job's CSV is what the figure reads; the figure with it, a fold and an untested point
+    df.loc[1, "fold"] = True
+    df["stable"] = df["stable"].astype(object)
+    df.loc[3, ["stable", "growth_rate", "stability_status"]] = [None, np.nan, "failed: ArpackNoConvergence"]
+    df.to_csv(tmp_path / "att_branch.csv", index=False)
+    table = pd.DataFrame([row(rid, zc=0.3) for c in cells for rid, _ in c["runs"]])
+    att.attractor_table([spec], {"att": table}, results).to_csv(tmp_path / "attractors.csv", index=False)
+    for c in cells:
+        (tmp_path / f"{c['id']}.json").write_text(json.dumps(results[c["id"]]))
+    paths = [
+        tmp_path / "attractors.csv",
+        *(tmp_path / f"{c['id']}.json" for c in cells),
+        tmp_path / "att_branch.csv",
+    ]
+    A = load_inputs(paths)
+    assert len(A["branch"]) == 4 and len(A["results"]) == 2
+    fig = draw_attractor_scene(spec, None, A)
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert {"branch: stable", "branch: unstable", "branch: untested", "fold"} <= set(labels)
+    assert any(lab.startswith("stability change") for lab in labels)
+    draw_attractor_scene(spec, None, A, out=tmp_path / "line.png")
+    assert_not_blank(tmp_path / "line.png")
+    # a point whose stability fails is data; a direction whose continuation fails is left out
+    import synthetic_attractors as sa
+
+    real = sa.stability_along
+
+    def flaky(case, start, axis, values, k=2):
+        if values[0] > 0.28:
+            raise RuntimeError("ARPACK did not converge")
+        return real(case, start, axis, values, k)
+
+    monkeypatch.setattr(sa, "stability_along", flaky)
+    part = att.compute_branch(plan, results[plan["cell"]], progress=lambda m: None)
+    assert part["stability_status"].iloc[-1] == "failed: RuntimeError: ARPACK did not converge"
+    assert pd.isna(part["stable"].iloc[-1]) and not part["stability_change"].iloc[-1]
+    assert (part["stability_status"].iloc[:-1] == "ok").all() and part.attrs["status"] == "ok"
+
+    def broken(case, start, **kw):
+        raise RuntimeError("Newton did not converge at the start")
+
+    monkeypatch.setattr(sa, "continue_branch", broken)
+    none = att.compute_branch(plan, results[plan["cell"]], progress=lambda m: None)
+    assert len(none) == 0 and none.attrs["status"] == "failed" and "direction +1" in none.attrs["reason"]
+    # no start state: no rows, the reason in attrs; the figure notes it
+    empty = att.compute_branch(plan, {"status": "failed", "states": []}, progress=lambda m: None)
+    assert len(empty) == 0 and empty.attrs["status"] == "failed" and list(empty.columns) == att.BRANCH_COLUMNS
+    fig = draw_attractor_scene(spec, None, {**A, "branch": empty})
+    assert any("no branch" in t.get_text() for t in fig.axes[0].texts)
+
+
+def test_branch_both_ways_and_along_r1_with_the_stand_in(monkeypatch):
+    """A first cell inside the line: down (reversed) then up, one start row, the folds of the
+    reversed part moved to the row after the limit point; along R1 the state stays."""
+    import synthetic_attractors as sa
+
+    opts = {"continuation": True, "continuation_points": 3, "engine": "synthetic_attractors"}
+    sc = Sweep(scene_config(axes={"T0": [0.3, 0.2, 0.4]}, plot=opts)).scenes["att"]
+    plan = att.branch_plan(sc)
+    res = cell_result(sc.cells()[0])
+    df = att.compute_branch(plan, res, progress=lambda m: None)
+    assert list(df["direction"]) == [-1, -1, 0, 1, 1] and np.all(np.diff(df["value"]) > 0)
+    assert df["value"].iloc[2] == pytest.approx(0.3) and df["z_center"].iloc[2] == pytest.approx(0.3)
+    assert df["value"].iloc[0] == pytest.approx(0.2) and df["value"].iloc[-1] == pytest.approx(0.4)
+
+    real = sa.continue_branch
+
+    def with_fold(*a, **kw):  # a limit point between the first and second step towards -1
+        out = real(*a, **kw)
+        if kw["direction"] < 0:
+            out.loc[2, "fold"] = True
+        return out
+
+    monkeypatch.setattr(sa, "continue_branch", with_fold)
+    folded = att.compute_branch(plan, res, progress=lambda m: None)
+    monkeypatch.undo()
+    assert list(folded["fold"]) == [False, True, False, False, False]  # between rows 0 and 1
+    r1 = Sweep(scene_config(fixed={"bc": "FFFF", "T0": 0.2}, axes={"R1": [0.1, 0.4]}, plot=opts))
+    sc = r1.scenes["att"]
+    along = att.compute_branch(att.branch_plan(sc), cell_result(sc.cells()[0]), progress=lambda m: None)
+    assert list(along["value"]) == pytest.approx([0.1, 0.2, 0.4]) and set(along["direction"]) == {0}
+    assert np.allclose(along["z_center"], 0.3) and list(along["stable"]) == [True, True, False]
+    assert along["stability_change"].sum() == 1 and not along["fold"].any()
+
+
+def test_branch_of_a_real_6x6_line():
+    """The real continuation and stability at 6 x 6 (dt 0.2: the modes about a point take ~6 s on
+    this machine, 25-50 s at dt 0.05) from fig. 2's cell's Newton hump, three points up in T0."""
+    from solver import Case
+    from solver.steady import hump_guesses, steady_state
+
+    cfg = {
+        "defaults": {"n_chord": 6, "n_span": 6, "dt": 0.2, "t_end": 10.0},
+        "scenes": {
+            "att": {
+                "kind": "attractors",
+                "fixed": {"bc": "FFFF", "R1": {"log10": -0.5}, "nu": 0.0, "chi": 1.0},
+                "axes": {"T0": {"log10": [-0.5, -0.35]}},
+                "ensemble": {"ics": ["symmetric"]},
+                "plot": {"continuation": True, "continuation_points": 3, "modes": 1},
+            }
+        },
+    }
+    sc = Sweep(cfg).scenes["att"]
+    plan = att.branch_plan(sc)
+    case = Case.from_dict(plan["case"])
+    st = steady_state(case, hump_guesses(case)["hump_up"])
+    assert st.converged
+    result = {
+        "status": "ok",
+        "states": [
+            {"label": "hump_up", "converged": True, "z": st.r[..., 2].tolist(), "z_center": st.z_center,
+             "amplitude": float(np.abs(st.u[..., 2]).max()), "stability": "unstable"}
+        ],
+    }  # fmt: skip
+    df = att.compute_branch(plan, result, progress=lambda m: None)
+    assert list(df.columns) == att.BRANCH_COLUMNS and df.attrs["status"] == "ok" and len(df) == 3
+    assert df["value"].iloc[0] == pytest.approx(10**-0.5) and np.all(np.diff(df["value"]) > 0)
+    assert df["value"].iloc[-1] >= 10**-0.4  # first step half the span (0.075 decades), then 1.5x
+    # continuous: the hump shrinks smoothly as T0 rises (~0.4 -> ~0.3), no fold, converged
+    z = df["z_center"].to_numpy()
+    assert z[0] == pytest.approx(st.z_center, abs=1e-9) and np.all(np.diff(z) < 0)
+    assert np.abs(np.diff(z)).max() < 0.1 and not df["fold"].any() and (df["residual"] < 1e-10).all()
+    assert (df["max_abs_z"] >= np.abs(df["z_center"])).all()
+    # stable is the sign of the leading growth rate, at every point
+    assert set(df["stability_status"]) == {"ok"} and df["growth_rate"].notna().all()
+    assert (df["stable"] == (df["growth_rate"] < 0)).all()
+    assert np.allclose(df["frequency_cycles"], df["frequency"] / (2 * np.pi))
+
+
 # ----- cost -------------------------------------------------------------------------------------
 
 
@@ -598,7 +855,7 @@ E2E = {
             "fixed": {"bc": "FFFF", "R1": 0.1},
             "axes": {"T0": [0.2, 0.3]},
             "ensemble": {"perturbations": 1},
-            "plot": {"engine": "synthetic_attractors"},
+            "plot": {"engine": "synthetic_attractors", "continuation": True, "continuation_points": 4},
         },
         "one": {
             "kind": "attractors",
@@ -611,17 +868,28 @@ E2E = {
 }
 
 
+def sw_first_run(cfg) -> str:
+    """The run id of the line's first start (the stand-in engine labels the up hump by it)."""
+    return Sweep(copy.deepcopy(cfg)).scenes["line"].cells()[0]["runs"][0][0]
+
+
 def test_attractors_scene_end_to_end(tmp_path):
     """Through Snakemake with the synthetic simulator and the stand-in engine: 6 runs (2 cells x
     3 starts: skewed -> the up hump, symmetric -> the up-down oscillation, a random flat start
     -> the down hump; at T0 = 0.3 all reach the up hump), 2 engine jobs (the cell that both
-    scenes have, once), the table, the scene and cell figures, and a second invocation that has
-    nothing to do."""
+    scenes have, once), the line's branch job (the stand-in continuation), the table, the scene
+    and cell figures, and a second invocation that has nothing to do."""
     from test_workflow import PROFILE, assert_not_blank, job_counts, snakemake
 
     res = snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=E2E)
     counts = job_counts(res.stdout + res.stderr)
     assert counts["simulate"] == 6 and counts["steady_cell"] == 2 and counts["attractor_figure"] == 3
+    assert counts["attractor_branch"] == 1  # the line's; the one-cell scene has none
+    branch = pd.read_csv(tmp_path / "results/attractors/line_branch.csv")
+    assert list(branch.columns) == att.BRANCH_COLUMNS and len(branch) == 4
+    assert set(branch["start"]) == {sw_first_run(E2E)} and branch["value"].iloc[0] == pytest.approx(0.2)
+    assert list(branch["stable"]) == [True, True, False, False] and branch["stability_change"].sum() == 1
+    assert not (tmp_path / "results/attractors/one_branch.csv").exists()
     sw = Sweep(copy.deepcopy(E2E))
     df = pd.read_csv(tmp_path / "results/tables/attractors.csv", dtype={"cell_id": str})
     assert set(df["scene"]) == {"line", "one"}

@@ -10,7 +10,12 @@
   z_center_mean against the line's parameter, coloured by its type (late class, sidedness,
   symmetry), the marker's area the basin fraction, bars of +-z_center_amp for oscillations;
   the steady states from Newton drawn over them (black: stable filled, unstable open, untested
-  grey); below, the basin fractions per cell as stacked bars.
+  grey); with the scene's branch (plot.continuation: results/attractors/<scene>_branch.csv), its
+  z_center beneath them, solid where stable, dashed where unstable, dotted where untested (a
+  segment between points of different stability changes style half way), its up-down mirror
+  image faint, folds (squares), stability changes (diamonds: H where the mode that changes is
+  oscillatory, a Hopf point; R where it is real) and the pitchfork where it reached the flat
+  state (triangle) marked; below, the basin fractions per cell as stacked bars.
 * :func:`draw_cells` (the scene figure of a list of cells not on a line): the basin fractions per
   cell as stacked bars.
 """
@@ -26,10 +31,18 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .attractors import load_results  # noqa: E402
+from .attractors import line_parameter, load_results  # noqa: E402
 from .outcomes import open_run  # noqa: E402
 
-__all__ = ["draw_cell", "draw_line", "draw_cells", "draw_attractor_scene", "load_inputs", "type_label"]
+__all__ = [
+    "draw_cell",
+    "draw_line",
+    "draw_branch",
+    "draw_cells",
+    "draw_attractor_scene",
+    "load_inputs",
+    "type_label",
+]
 
 DPI = 110
 _SIDE = {"up_down": "up-down", "one_sided_up": "up", "one_sided_down": "down"}
@@ -85,14 +98,17 @@ def _rows(df) -> list[dict]:
 
 
 def load_inputs(paths) -> dict:
-    """The rule's attractors inputs: results/tables/attractors.csv and the cells' JSON files."""
+    """The rule's attractors inputs: results/tables/attractors.csv, the cells' JSON files and the
+    scene's branch (results/attractors/<scene>_branch.csv; None without)."""
     import pandas as pd
 
     paths = [str(p) for p in paths]
-    table = next(p for p in paths if p.endswith(".csv"))
+    branches = [p for p in paths if p.endswith("_branch.csv")]
+    table = next(p for p in paths if p.endswith(".csv") and p not in branches)
     return {
         "table": pd.read_csv(table, dtype={"cell_id": str}),
         "results": load_results([p for p in paths if p.endswith(".json")]),
+        "branch": pd.read_csv(branches[0]) if branches else None,
     }
 
 
@@ -265,19 +281,88 @@ def draw_cell(cell, rows, result=None, store_of=None, max_attractors: int = 6, t
     return fig
 
 
-def _line_axis(spec, df) -> str | None:
-    """The line's parameter: plot.along, else the one cell coordinate that varies."""
-    along = spec["plot"].get("along")
-    if along:
-        return along
-    coords = [c for c in df.columns if c in {k for cell in spec["cells"] for k in cell["coords"]}]
-    varying = [c for c in coords if df[c].nunique(dropna=True) > 1]
-    return varying[0] if len(varying) == 1 else None
+def _line_axis(spec, df=None) -> str | None:
+    """The line's parameter: plot.along, else the one cell coordinate that varies
+    (:func:`solver.study.attractors.line_parameter`, the rule the branch job follows too)."""
+    return line_parameter(spec["cells"], spec["plot"].get("along"))
 
 
-def draw_line(spec, df, results, along: str):
+#: the branch's line styles by stability: stable, unstable, untested (the stability failed)
+BRANCH_STYLES = {
+    True: dict(color="k", ls="-", lw=1.4),
+    False: dict(color="k", ls="--", lw=1.1),
+    None: dict(color="0.5", ls=":", lw=1.0),
+}
+
+
+def _flag(v) -> bool:
+    """A boolean column's value as read from the CSV (True, 'True', 1; NaN / empty: False)."""
+    if isinstance(v, str):
+        return v.strip().lower() == "true"
+    return bool(v) if v is not None and not (isinstance(v, float) and math.isnan(v)) else False
+
+
+def _stable(v):
+    """A point's ``stable`` as True, False or None (untested)."""
+    if v is None or (isinstance(v, float) and math.isnan(v)) or v == "":
+        return None
+    return _flag(v)
+
+
+def draw_branch(ax, branch, X, mirror: bool = True) -> int:
+    """The steady branch (a results/attractors/<scene>_branch.csv frame) on ``ax``: z_center
+    against X(value), styled by stability (:data:`BRANCH_STYLES`), with its up-down mirror image
+    faint, folds, stability changes and the pitchfork marked; returns the points drawn."""
+    rows = _rows(branch)
+    if not rows:
+        return 0
+    x = [X(r["value"]) for r in rows]
+    z = [float(r["z_center"]) for r in rows]
+    st = [_stable(r.get("stable")) for r in rows]
+    for sign, faint in ((1.0, False), (-1.0, True)) if mirror else ((1.0, False),):
+
+        def style(k, faint=faint):
+            return {**BRANCH_STYLES[st[k]], **({"color": "0.75"} if faint else {})}
+
+        for i in range(1, len(rows)):
+            xm, zm = 0.5 * (x[i - 1] + x[i]), 0.5 * (z[i - 1] + z[i])
+            ax.plot([x[i - 1], xm], [sign * z[i - 1], sign * zm], zorder=1, **style(i - 1))
+            ax.plot([xm, x[i]], [sign * zm, sign * z[i]], zorder=1, **style(i))
+        if len(rows) == 1:
+            ax.plot(x, [sign * z[0]], "o", ms=2, color=style(0)["color"])
+    for i, r in enumerate(rows):
+        if _flag(r.get("fold")):
+            ax.plot(x[i], z[i], "s", ms=6, mfc="none", mec="C3", mew=1.2, zorder=5)
+        if i and _flag(r.get("stability_change")):
+            lead = rows[i] if st[i] is False else rows[i - 1]  # the point where the mode grows
+            f = _num(lead.get("frequency")) or 0.0
+            xm, zm = 0.5 * (x[i - 1] + x[i]), 0.5 * (z[i - 1] + z[i])
+            ax.plot(xm, zm, "D", ms=6, mfc="C1", mec="k", mew=0.6, zorder=5)
+            ax.annotate(
+                "H" if f > 0 else "R", (xm, zm), textcoords="offset points", xytext=(4, 4), fontsize=7
+            )
+    pf = _num(rows[0].get("pitchfork"))
+    if pf is not None:
+        ax.plot(X(pf), 0.0, "v", ms=7, mfc="C2", mec="k", mew=0.6, zorder=5)
+    for lab, style in (("branch: stable", BRANCH_STYLES[True]), ("branch: unstable", BRANCH_STYLES[False])):
+        ax.plot([], [], label=lab, **style)
+    if None in st:
+        ax.plot([], [], label="branch: untested", **BRANCH_STYLES[None])
+    if mirror:
+        ax.plot([], [], label="branch's mirror image (z -> -z)", **{**BRANCH_STYLES[True], "color": "0.75"})
+    if any(_flag(r.get("fold")) for r in rows):
+        ax.plot([], [], "s", ms=6, mfc="none", mec="C3", label="fold")
+    if any(_flag(r.get("stability_change")) for r in rows[1:]):
+        ax.plot([], [], "D", ms=6, mfc="C1", mec="k", label="stability change (H Hopf, R real)")
+    if pf is not None:
+        ax.plot([], [], "v", ms=7, mfc="C2", mec="k", label="pitchfork (the flat state)")
+    return len(rows)
+
+
+def draw_line(spec, df, results, along: str, branch=None):
     """The scene figure along a line in ``along`` (module doc); x is log10 of the parameter when
-    its values are positive and span more than a factor 3."""
+    its values are positive and span more than a factor 3. ``branch``: the scene's branch
+    (results/attractors/<scene>_branch.csv as a DataFrame; None: not drawn; no rows: noted)."""
     rows = _rows(df)
     colors = _colors(type_label(r) for r in rows)
     fig, (ax, axb) = plt.subplots(2, 1, figsize=(7.5, 7.5), height_ratios=[1.6, 1.0], sharex=True)
@@ -286,6 +371,18 @@ def draw_line(spec, df, results, along: str):
 
     def X(x):
         return math.log10(float(x)) if logx else float(x)
+
+    if branch is not None:
+        drawn = draw_branch(ax, branch, X)
+        if not drawn:
+            ax.text(
+                0.02,
+                0.02,
+                "continuation: no branch (see the job's log)",
+                fontsize=7,
+                color="0.4",
+                transform=ax.transAxes,
+            )
 
     seen = set()
     for r in rows:
@@ -344,7 +441,11 @@ def draw_line(spec, df, results, along: str):
     axb.set_xlabel(f"log10 {along}" if logx else along, fontsize=8)
     axb.set_xticks([X(x) for x in xs])
     axb.set_xticklabels([f"{X(x):.3g}" for x in xs], fontsize=7)
-    fig.suptitle(f"{spec['plot'].get('title') or spec['name']}: attractors along {along}", fontsize=9)
+    title = f"{spec['plot'].get('title') or spec['name']}: attractors along {along}"
+    if branch is not None and len(branch):
+        start = _text(_rows(branch)[0].get("start"))
+        title += f"\nsteady branch by continuation from the first cell's state{' ' + start if start else ''}"
+    fig.suptitle(title, fontsize=9)
     return fig
 
 
@@ -401,7 +502,8 @@ def draw_attractor_scene(spec, store_of, attractors, out=None):
         )
     else:
         along = _line_axis(spec, df)
-        fig = draw_line(spec, df, results, along) if along else draw_cells(spec, df)
+        branch = attractors.get("branch")
+        fig = draw_line(spec, df, results, along, branch=branch) if along else draw_cells(spec, df)
     if out is not None:
         Path(out).parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(out, dpi=DPI)

@@ -28,6 +28,7 @@ Config (a scene of kind ``attractors``)::
           perturbation_amplitude: 1.0e-3   # their max |z| (default: Case's, 1e-3)
         variants: [{ic: symmetric, sigma: 1.0e-2}]   # optional: more starts, appended
         plot: {z_tol: 0.02, rel_tol: 0.1, freq_rtol: 0.05, newton: true, newton_from: all}
+        # plot: {continuation: true, continuation_points: 20}   # a line: its steady branch too
 
 The starts are the scene's ``variants`` (so each is an ordinary run with its own run id,
 simulated and classified by the ordinary rules, fanned out by the SLURM profile; a start's
@@ -40,17 +41,22 @@ ensemble only), ``newton_from`` (which runs' late states Newton also starts from
 ``steady`` (the runs classified steady) or ``none``: the hump guesses only), ``modes`` (modes
 computed about each steady state), ``engine`` (null: :mod:`solver.steady` and
 :mod:`solver.stability`; or the name of a module with ``steady_states`` and ``modes`` of the
-same signatures: a stand-in for tests), ``along`` (the line's parameter in the scene figure;
-default the one coordinate that varies across the cells), ``max_attractors`` (columns of a
-cell figure), ``title``, ``select``.
+same signatures: a stand-in for tests; with ``continuation``, also ``continue_branch`` and
+``stability_along`` of :mod:`solver.continuation`'s signatures), ``along`` (the line's parameter
+in the scene figure; default the one coordinate that varies across the cells),
+``continuation`` (false; true: the steady branch along the line, below) and
+``continuation_points`` (20: the most points of the branch in each direction),
+``max_attractors`` (columns of a cell figure), ``title``, ``select``.
 
 Files. Per cell one engine job (rule ``steady_cell``): ``results/attractors/<cell_id>.json``
 (:func:`compute_cell`: the converged steady states with their features, z field and leading
 modes; the cell id hashes the cell's case, its runs and the engine options), so the engine's
-cost is a separate, cached job. Rule ``attractor_table``: ``results/tables/attractors.csv``
-(:func:`attractor_table`, every attractors scene of the config). Rule ``figure``:
-``results/figures/<scene>.png`` (one cell: its figure; a line: the attractors' features against
-the line's parameter with the steady states drawn over them; other lists of cells: the basin
+cost is a separate, cached job; with ``continuation``, per scene one branch job (rule
+``attractor_branch``): ``results/attractors/<scene>_branch.csv`` (below). Rule
+``attractor_table``: ``results/tables/attractors.csv`` (:func:`attractor_table`, every
+attractors scene of the config). Rule ``figure``: ``results/figures/<scene>.png`` (one cell:
+its figure; a line: the attractors' features against the line's parameter with the steady
+states, and the branch with ``continuation``, drawn over them; other lists of cells: the basin
 fractions per cell), rule ``attractor_figure``: ``results/figures/<scene>/<cell_id>.png`` (one
 per cell: per attractor a snapshot and a z_center(t) trace, and the basin fractions as bars;
 :mod:`solver.study.attractor_figures`).
@@ -116,16 +122,39 @@ failed), ``leading_growth_rate`` (1/time), ``leading_frequency`` (cycles per uni
 ensemble's members (medians) where it has any, else the Newton state's.
 
 Along a line, the scene figure draws the steady states found at each cell (stable filled,
-unstable open). The pseudo-arclength continuation of the branch between the cells
-(:func:`solver.continuation.continue_branch`) is not part of the scene: run it directly from a
-cell's Newton state (e.g. studies/fig2-two-attractors/bifurcation.py).
+unstable open). With ``plot: {continuation: true}`` (default false) on a scene whose cells form
+a line in one parameter (exactly one coordinate varies across the cells: T0, T0c, T0s, nu, R3 or
+R1; :func:`line_parameter`) one more job per scene (rule ``attractor_branch``,
+:func:`compute_branch`, planned by :func:`branch_plan`) continues the steady branch between the
+cells and writes ``results/attractors/<scene>_branch.csv`` (:data:`BRANCH_COLUMNS`): from the
+Newton state of the line's first cell (its JSON; the stable converged state of the largest max
+|z|, then the largest z_center: the up hump of fig. 2's cell; the branch's column ``start``),
+pseudo-arclength continuation (:func:`solver.continuation.continue_branch`, in log10 of the
+parameter, in nu itself) from the first cell's value towards each end of the line's range (both
+ways when the first cell is inside it), at most ``continuation_points`` points each way (first
+step the direction's span / (points - 1), at most 0.1, growing to twice that), stopping where
+the parameter leaves the range (the last point just past it), the branch reaches the flat state
+(its pitchfork: column ``pitchfork``) or the points run out; then the stability of every point
+(:func:`solver.continuation.stability_along` at the point's value: Newton again from the point,
+one iteration, and the leading ``modes`` modes about it, :mod:`solver.deflected`; the flat
+state's by :mod:`solver.stability`). Along R1, which the steady problem does not depend on, the
+state stays and only its stability changes: ``continuation_points`` values spread in log10
+over the line's range, each by stability_along. A point's stability that fails is data
+(``stability_status``), as a missing start state is (no rows; the job's log says why). The scene
+figure then draws the branch's z_center under the attractors: solid where stable, dashed where
+unstable, its up-down mirror image (z -> -z, a state of the same stability by the model's
+symmetry) faint, folds and stability changes marked.
 
 Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
 :func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
 :func:`solver.study.cost.estimate_steady_minutes` (Newton from the hump guesses and from every
-run it may start from, and the modes about the expected steady states, which dominate: ~27 CPU
-minutes a state at 20 x 40 by :func:`solver.study.cost.deflected_modes_minutes`). A config
-states it in its header (tests/test_attractors.py checks config/attractors.yaml's).
+run it may start from, and the modes about the expected steady states, which dominate: ~8 CPU
+minutes a state at 20 x 40 by :func:`solver.study.cost.deflected_modes_minutes`), plus with
+``continuation`` the branch job (:func:`branch_minutes`: its points, ``continuation_points`` per
+direction, each a corrector and a stability test, by
+:func:`solver.study.cost.estimate_continuation_minutes`; ~8 CPU minutes a point at 20 x 40, the
+stability test nearly all of it). A config states it in its header (tests/test_attractors.py
+checks config/attractors.yaml's).
 """
 
 from __future__ import annotations
@@ -158,6 +187,13 @@ __all__ = [
     "scene_cost",
     "CELL_KEY_EXCLUDED",
     "cell_key",
+    "BRANCH_AXES",
+    "BRANCH_COLUMNS",
+    "line_parameter",
+    "branch_plan",
+    "branch_start",
+    "compute_branch",
+    "branch_minutes",
 ]
 
 #: the grouping rule's tolerances (module doc): absolute (half-chords) and relative on
@@ -173,6 +209,8 @@ PLOT_OPTIONS = {
     "modes": 4,
     "engine": None,
     "along": None,
+    "continuation": False,
+    "continuation_points": 20,
     "max_attractors": 6,
 }
 NEWTON_FROM = ("all", "steady", "none")
@@ -358,6 +396,51 @@ def check_scene(scene) -> None:
     clash = sorted(starts & set(coords))
     if clash:
         _fail(scene, f"{clash[0]!r} is a start field: give it in ensemble or variants, not in points or axes")
+    _check_continuation(scene)
+
+
+def _check_continuation(scene) -> None:
+    """plot.continuation and plot.continuation_points: a line in one parameter of BRANCH_AXES,
+    from a Newton state."""
+    p, where = scene.plot, "plot"
+    if not isinstance(p["continuation"], bool):
+        _fail(scene, f"{where}.continuation = {p['continuation']!r} is invalid: allowed true or false")
+    n = p["continuation_points"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
+        _fail(scene, f"{where}.continuation_points = {n!r} is invalid: allowed an integer >= 2")
+    if not p["continuation"]:
+        return
+    allowed = ", ".join(BRANCH_AXES)
+    cells = scene_cells(scene)
+    varying = _varying(cells)
+    if len(cells) < 2 or len(varying) != 1:
+        what = (
+            "one cell" if len(cells) < 2 else f"{len(cells)} cells, across which {' and '.join(varying)} vary"
+        )
+        _fail(
+            scene,
+            f"{where}.continuation: true needs cells that form a line in one parameter ({allowed}); "
+            f"this scene has {what} (or set plot.continuation: false)",
+        )
+    axis = varying[0]
+    if p["along"] is not None and p["along"] != axis:
+        _fail(
+            scene,
+            f"{where}.continuation: true follows the line's parameter {axis!r}, not plot.along = {p['along']!r}",
+        )
+    if axis not in BRANCH_AXES:
+        _fail(
+            scene,
+            f"{where}.continuation: true follows one of {allowed}; this scene's line is in {axis!r}",
+        )
+    if not p["newton"]:
+        _fail(
+            scene,
+            f"{where}.continuation: true starts from the Newton state of the line's first cell: "
+            "it needs plot.newton: true",
+        )
+    if axis != "nu" and any(not (_is_number(c["coords"][axis]) and c["coords"][axis] > 0) for c in cells):
+        _fail(scene, f"{where}.continuation: true follows log10 {axis}: its values must be numbers > 0")
 
 
 def scene_cells(scene) -> list[dict]:
@@ -904,25 +987,364 @@ def load_results(paths) -> dict:
     return out
 
 
+# ----- the branch along a line (rule attractor_branch) ------------------------------------------
+
+#: parameters a scene's branch may follow: those of the steady problem
+#: (:data:`solver.continuation.AXES`), continued, and R1, which it does not depend on (only the
+#: stability changes: :func:`solver.continuation.stability_along`)
+BRANCH_AXES = ("T0", "T0c", "T0s", "nu", "R3", "R1")
+#: parameters continued in their value, not in its log10 (nu may be 0)
+LINEAR_AXES = ("nu",)
+#: the first arclength step's cap (decades, or units of nu): continue_branch's corrector from the
+#: first cell's state converges in a few iterations within it
+BRANCH_DS_MAX = 0.1
+#: columns of results/attractors/<scene>_branch.csv, one row per point along the branch (the
+#: lowest value first where the branch goes both ways from the first cell): ``parameter`` (the
+#: line's), ``value``, ``lambda`` (log10 value, or the value for nu), ``direction`` (-1 / +1 from
+#: the start; 0 the start itself and every point along R1), ``z_center``, ``max_abs_z``, the
+#: leading mode about the point: ``growth_rate`` (1/time), ``frequency`` (angular) and
+#: ``frequency_cycles``, ``symmetric`` (its spanwise parity), ``stable`` (growth_rate < 0; empty
+#: when the stability failed), ``stability_change`` (``stable`` differs from the previous
+#: point's), ``fold`` (a limit point between this point and the previous one),
+#: ``pitchfork`` (where the branch reached the flat state, the parameter's value; empty if it did
+#: not), ``iterations``, ``residual`` (rms), ``n_fluid_solves`` of the point's corrector,
+#: ``stability_status`` (ok, or failed: the error), ``start`` (the cell state the branch started
+#: from)
+BRANCH_COLUMNS = [
+    "parameter",
+    "value",
+    "lambda",
+    "direction",
+    "z_center",
+    "max_abs_z",
+    "growth_rate",
+    "frequency",
+    "frequency_cycles",
+    "symmetric",
+    "stable",
+    "stability_change",
+    "fold",
+    "pitchfork",
+    "iterations",
+    "residual",
+    "n_fluid_solves",
+    "stability_status",
+    "start",
+]
+
+
+def _varying(cells) -> list[str]:
+    """The coordinates whose values differ across the cells, in order of appearance."""
+    names = list(dict.fromkeys(k for c in cells for k in c["coords"]))
+    return [
+        k
+        for k in names
+        if len({json.dumps(c["coords"].get(k), sort_keys=True, default=str) for c in cells}) > 1
+    ]
+
+
+def line_parameter(cells, along=None) -> str | None:
+    """The line's parameter of a scene's cells: ``along`` (plot.along) when given, else the one
+    coordinate that varies across them; None for one cell or where several vary (the rule of the
+    scene figure, :func:`solver.study.attractor_figures.draw_attractor_scene`)."""
+    if along:
+        return along
+    varying = _varying(cells)
+    return varying[0] if len(cells) > 1 and len(varying) == 1 else None
+
+
+def _scene_parts(scene):
+    """(name, plot, cells) of a Scene or of its spec."""
+    if isinstance(scene, dict):
+        return scene["name"], scene["plot"], scene["cells"]
+    return scene.name, scene.plot, scene_cells(scene)
+
+
+def branch_plan(scene) -> dict | None:
+    """The branch job of an attractors scene (a :class:`~solver.study.scenes.Scene` or its spec)
+    with plot.continuation on (None when off): {scene, axis, log, cell (the line's first cell's
+    id: its JSON is the job's input), case (that cell's case), start (its value of the axis),
+    until ([lo, hi]: the line's range), directions (-1 towards lo, +1 towards hi: those the
+    range extends to from the start; empty along R1), points (plot.continuation_points: per
+    direction, or the values along R1), values (along R1: the values), k (plot.modes), engine}.
+    The job's rule parameters: a change of it (not of the title, say) reruns the job."""
+    import numpy as np
+
+    name, p, cells = _scene_parts(scene)
+    if not p.get("continuation"):
+        return None
+    axis = line_parameter(cells)
+    if axis is None or axis not in BRANCH_AXES:
+        raise ValueError(f"scene {name!r}: plot.continuation needs a line in one of {BRANCH_AXES}")
+    first = cells[0]
+    vals = [float(c["coords"][axis]) for c in cells]
+    v0, lo, hi = vals[0], min(vals), max(vals)
+    n = int(p["continuation_points"])
+    plan = {
+        "scene": name,
+        "axis": axis,
+        "log": axis not in LINEAR_AXES,
+        "cell": first["id"],
+        "case": first["case"],
+        "start": v0,
+        "until": [lo, hi],
+        "directions": [],
+        "points": n,
+        "values": [],
+        "k": int(p["modes"]),
+        "engine": p["engine"],
+    }
+    if axis == "R1":
+        plan["values"] = [float(v) for v in np.geomspace(lo, hi, n)]
+    else:
+        plan["directions"] = [d for d, end in ((-1, lo), (+1, hi)) if end != v0]
+    return plan
+
+
+def branch_points(plan: dict | None) -> int:
+    """The most points of a plan's branch (its cost's count): points per direction, or the
+    values along R1; 0 without a plan."""
+    if plan is None:
+        return 0
+    return len(plan["values"]) if plan["axis"] == "R1" else plan["points"] * len(plan["directions"])
+
+
+def branch_start(result: dict | None):
+    """The state of a cell's :func:`compute_cell` record that the branch starts from: among the
+    converged states with a z field, the stable one of the largest max |z| (then the largest
+    z_center: the up hump, not its mirror image); any converged one when none is stable; None
+    when the record has none (Newton off, failed or found nothing)."""
+    if not result or result.get("status") not in ("ok", None):
+        return None
+    states = [s for s in result.get("states", []) if s.get("converged", True) and s.get("z") is not None]
+    if not states:
+        return None
+    return max(
+        states,
+        key=lambda s: (
+            s.get("stability") == "stable",
+            _num(s.get("amplitude")) or 0.0,
+            _num(s.get("z_center")) or 0.0,
+        ),
+    )
+
+
+def _branch_engine(name):
+    """(continue_branch, stability_along) of the engine: solver.continuation, or a module with
+    both (a stand-in for tests)."""
+    import importlib
+
+    if name is None:
+        from ..continuation import continue_branch, stability_along
+
+        return continue_branch, stability_along
+    mod = importlib.import_module(name)
+    return mod.continue_branch, mod.stability_along
+
+
+def _point_stability(stability_along, case, u, axis, value, k) -> dict:
+    """The leading mode about one branch point (stability_along at its value, from the point);
+    a failure is data."""
+    try:
+        df = stability_along(case, u, axis, [value], k=k)
+        lead = df.iloc[0]
+        g, w = float(lead["growth_rate"]), float(lead["frequency"])
+        return {
+            "z_center_again": float(lead["z_center"]),
+            "growth_rate": g,
+            "frequency": w,
+            "frequency_cycles": w / (2 * math.pi),
+            "symmetric": bool(lead["symmetric"]),
+            "stable": bool(g < 0),
+            "stability_status": "ok",
+        }
+    except Exception as err:
+        return {"stability_status": f"failed: {type(err).__name__}: {err}"}
+
+
+def compute_branch(plan: dict, result: dict | None, progress=print):
+    """The branch of an attractors scene (:func:`branch_plan`) from the line's first cell's
+    :func:`compute_cell` record ``result`` (its state :func:`branch_start`): a pandas DataFrame
+    of :data:`BRANCH_COLUMNS` (the module doc), ``attrs`` status (ok, or failed: no start state,
+    or the continuation failed in every direction), reason, start (the state's label), wall_s.
+    A direction whose continuation fails is left out and named in reason."""
+    import time
+
+    import numpy as np
+    import pandas as pd
+
+    t0 = time.perf_counter()
+    axis, k = plan["axis"], plan["k"]
+    info = {"status": "ok", "reason": "", "start": "", "wall_s": 0.0}
+
+    def done(rows):
+        for i, r in enumerate(rows):
+            a, b = r.get("stable"), rows[i - 1].get("stable") if i else None
+            r["stability_change"] = a is not None and b is not None and a != b
+        df = pd.DataFrame(rows, columns=BRANCH_COLUMNS)
+        info["wall_s"] = time.perf_counter() - t0
+        df.attrs.update(info)
+        return df
+
+    state = branch_start(result)
+    if state is None:
+        info.update(status="failed", reason="the line's first cell has no converged Newton state")
+        return done([])
+    info["start"] = str(state.get("label", ""))
+    case = Case.from_dict(plan["case"])
+    z = np.asarray(state["z"], dtype=float)
+    if z.shape != (case.n_chord + 1, case.n_span + 1):
+        info.update(status="failed", reason=f"the start state's z field has shape {z.shape}")
+        return done([])
+    u0 = np.zeros(z.shape + (3,))
+    u0[..., 2] = z  # the in-plane displacements: the first Newton finds them
+    try:
+        continue_branch, stability_along = _branch_engine(plan["engine"])
+    except Exception as err:
+        info.update(status="failed", reason=f"{type(err).__name__}: {err}")
+        return done([])
+    base = {"parameter": axis, "start": info["start"]}
+    rows = []
+    if axis == "R1":  # the state stays (R1 does not enter the steady problem)
+        for v in plan["values"]:
+            s = _point_stability(stability_along, case, u0, axis, v, k)
+            zc = s.pop("z_center_again", _num(state.get("z_center")))
+            rows.append(
+                {
+                    **base,
+                    "value": v,
+                    "lambda": math.log10(v),
+                    "direction": 0,
+                    "z_center": zc,
+                    "max_abs_z": float(np.abs(z).max()),
+                    "fold": False,
+                    **s,
+                }
+            )
+            progress(f"{axis} = {v:.4g}: z_center {zc:+.4f}, {_stab_text(s)}")
+        return done(rows)
+    lo, hi = plan["until"]
+    lam = (lambda v: math.log10(v)) if plan["log"] else float
+    lam0, n = lam(plan["start"]), plan["points"]
+    segments, failed = {}, []
+    for d in plan["directions"]:
+        span = abs(lam(lo if d < 0 else hi) - lam0)
+        ds = min(BRANCH_DS_MAX, span / (n - 1))
+        try:
+            seg = continue_branch(
+                case,
+                u0,
+                axis=axis,
+                until=(lo, hi),
+                ds=ds,
+                ds_min=ds / 64,
+                ds_max=2 * ds,
+                direction=d,
+                max_points=n,
+                log=plan["log"],
+                stability=False,
+            )
+        except Exception as err:
+            failed.append(f"direction {d:+d}: {type(err).__name__}: {err}")
+            progress(f"continuation towards {d:+d} failed: {err}")
+            continue
+        progress(
+            f"continuation towards {d:+d}: {len(seg)} points, {axis} {seg[axis].iloc[0]:.4g} .. {seg[axis].iloc[-1]:.4g}"
+        )
+        segments[d] = seg
+    if not segments:
+        info.update(status="failed", reason="; ".join(failed))
+        return done([])
+    info["reason"] = "; ".join(failed)
+    pitchfork = next(
+        (v for v in (_num(seg.attrs.get("pitchfork")) for seg in segments.values()) if v is not None),
+        math.nan,
+    )
+    order = []  # (segment, index in it, direction, fold between it and the previous row)
+    if -1 in segments:
+        seg = segments[-1]
+        folds = np.append(seg["fold"].to_numpy()[1:], False)  # a fold between j and j + 1 ...
+        order += [(seg, j, -1 if j else 0, bool(folds[j])) for j in range(len(seg) - 1, -1, -1)]
+    if +1 in segments:
+        seg = segments[+1]
+        order += [
+            (seg, j, +1 if j else 0, bool(seg["fold"].iloc[j]))
+            for j in range(0 if -1 not in segments else 1, len(seg))
+        ]
+    for seg, j, d, fold in order:
+        r = seg.iloc[j]
+        v = float(r[axis])
+        u = seg.attrs["states"][j]
+        s = _point_stability(stability_along, case, u, axis, v, k)
+        s.pop("z_center_again", None)
+        rows.append(
+            {
+                **base,
+                "value": v,
+                "lambda": float(r["lambda"]),
+                "direction": d,
+                "z_center": float(r["z_center"]),
+                "max_abs_z": float(r["max_abs_z"]),
+                "fold": fold,
+                "pitchfork": pitchfork,
+                "iterations": int(r["iterations"]),
+                "residual": float(r["residual"]),
+                "n_fluid_solves": int(r["n_fluid_solves"]),
+                **s,
+            }
+        )
+        progress(f"{axis} = {v:.4g}: z_center {float(r['z_center']):+.4f}, {_stab_text(s)}")
+    return done(rows)
+
+
+def _stab_text(s: dict) -> str:
+    if s.get("stability_status") != "ok":
+        return f"stability {s.get('stability_status')}"
+    return f"{'stable' if s['stable'] else 'unstable'} (leading growth rate {s['growth_rate']:+.4g})"
+
+
 # ----- cost -------------------------------------------------------------------------------------
 
 
 def scene_cost(scene, cost: dict | None = None) -> dict:
     """The cost-model estimate of an attractors scene (a :class:`Scene`): CPU minutes of its
-    runs (distinct run ids), of its cells' engine jobs (:func:`estimate_steady_minutes`), and in
-    all."""
+    runs (distinct run ids), of its cells' engine jobs (:func:`estimate_steady_minutes`), of its
+    branch job with plot.continuation (:func:`branch_minutes`; 0 without), and in all."""
     c = {**COST, **(cost or {})}
     runs = {r.run_id: r.case for r in scene.runs}
     run_min = sum(estimate_runtime_minutes(case, c) for case in runs.values())
     cells = scene_cells(scene)
     steady_min = sum(cell_minutes(cell, c) for cell in cells)
+    plan = branch_plan(scene)
+    branch_min = branch_minutes(plan, c)
     return {
         "runs": len(runs),
         "cells": len(cells),
         "run_minutes": run_min,
         "steady_minutes": steady_min,
-        "total_minutes": run_min + steady_min,
+        "branch_points": branch_points(plan),
+        "branch_minutes": branch_min,
+        "total_minutes": run_min + steady_min + branch_min,
     }
+
+
+def branch_minutes(plan: dict | None, cost: dict | None = None) -> float:
+    """Estimated wall minutes of a scene's branch job (a :func:`branch_plan`; 0 without one):
+    :func:`solver.study.cost.estimate_continuation_minutes` of its most points
+    (:func:`branch_points`), each a corrector and a stability test, at the first cell's case.
+    Along R1 a point's corrector is Newton again from the state (fewer solves: an upper bound)."""
+    if plan is None:
+        return 0.0
+    from .cost import estimate_continuation_minutes
+
+    return estimate_continuation_minutes(Case.from_dict(plan["case"]), branch_points(plan), cost)
+
+
+def branch_runtime_minutes(plan: dict | None, cost: dict | None = None, attempt: int = 1) -> int:
+    """Scheduler time limit of a scene's branch job (as :func:`cell_runtime_minutes`)."""
+    c = {**COST, **(cost or {})}
+    m = max(c["min_runtime_minutes"], math.ceil(attempt * c["safety_factor"] * branch_minutes(plan, c)))
+    return int(min(m, c["max_runtime_minutes"]))
 
 
 def cell_minutes(cell: dict, cost: dict | None = None) -> float:

@@ -250,3 +250,34 @@ def estimate_steady_minutes(case: Case, n_from: int, cost: dict | None = None) -
     newton = starts * c["newton_seconds_per_start"] * scale**2 / 60.0
     states = min(starts, c["steady_states_per_cell"])
     return c["overhead_minutes"] + newton + states * deflected_modes_minutes(case, c)
+
+
+# ----- continuation of a steady branch (an attractors scene's branch job) -----------------------
+
+__all__ += ["CONTINUATION_COST", "estimate_continuation_minutes"]
+
+#: constants of :func:`estimate_continuation_minutes` (kept apart from COST, which a config's
+#: ``cost:`` key overrides, so they are not overridable there). ``continuation_seconds_per_point``:
+#: one point's corrector (Newton on the bordered system, solver.continuation.continue_branch) at
+#: 20 x 40 panels, scaled by (panels / 800)^2 as newton_seconds_per_start: fig. 2's branch at
+#: 20 x 40 (studies/fig2-two-attractors/bifurcation_20x40.csv) spent 48.5 steady solves a
+#: corrected point, and Newton spends 65 solves in 11 s there (newton_seconds_per_start's
+#: measurement), i.e. 8 s a point; continue_branch's docstring states 20-40 s for 10 points on one
+#: core (2-4 s a point), 8 s allows for a loaded machine. Measured at 6 x 6 and 8 x 8 (this
+#: project's 2-core machine, loaded): 0.03 and 0.12 s a point (the model: 0.016 and 0.05). Either
+#: way the stability test dominates (deflected_modes_minutes: ~460 s a point at 20 x 40).
+CONTINUATION_COST = {"continuation_seconds_per_point": 8.0}
+
+
+def estimate_continuation_minutes(
+    case: Case, n_points: int, cost: dict | None = None, stability: bool = True
+) -> float:
+    """Estimated wall minutes of a continuation of ``n_points`` points of ``case``'s steady branch
+    (one thread): per point its corrector, ``continuation_seconds_per_point`` x (panels / 800)^2,
+    and with ``stability`` the leading modes about it (:func:`deflected_modes_minutes`; a point on
+    the flat state, costed alike, is cheaper), plus the job's overhead."""
+    c = {**COST, **CONTINUATION_COST, **(cost or {})}
+    scale = case.n_chord * case.n_span / 800.0
+    corrector = n_points * c["continuation_seconds_per_point"] * scale**2 / 60.0
+    modes = n_points * deflected_modes_minutes(case, c) if stability else 0.0
+    return c["overhead_minutes"] + corrector + modes

@@ -1,8 +1,10 @@
 # Attractors scenes (solver.study.attractors): their starts are ordinary runs (rules simulate,
 # classify, tabulate_scene); per cell one engine job (Newton's steady states from the hump
 # guesses and the runs' late states, and the modes about each: rule steady_cell), one table of
-# every attractor (rule attractor_table), one figure per cell (rule attractor_figure); the
-# scene's own figure is drawn by rule figure. Helpers: attractors_common.smk.
+# every attractor (rule attractor_table), one figure per cell (rule attractor_figure); per scene
+# with plot.continuation one branch job (the steady branch along the line from its first cell's
+# Newton state, with the stability of every point: rule attractor_branch); the scene's own figure
+# is drawn by rule figure. Helpers: attractors_common.smk.
 
 
 rule steady_cell:
@@ -24,6 +26,28 @@ rule steady_cell:
         "../../environment.yml"
     script:
         "../scripts/steady_cell.py"
+
+
+rule attractor_branch:
+    input:
+        cell=branch_cell,
+    output:
+        "results/attractors/{scene}_branch.csv",
+    params:
+        plan=branch_params,
+    wildcard_constraints:
+        scene=BRANCH_SCENE_PATTERN,
+    log:
+        "results/logs/attractors/{scene}_branch.log",
+    benchmark:
+        "results/benchmarks/attractors/{scene}_branch.tsv"
+    resources:
+        runtime=lambda wc, attempt: branch_runtime_minutes(BRANCH_PLANS[wc.scene], SWEEP.cost, attempt),
+        mem_mb=2000,
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/attractor_branch.py"
 
 
 rule attractor_table:

@@ -2,11 +2,15 @@
 # (attractor_inputs_of): the cells of every attractors scene (solver.study.attractors).
 import json
 
-from solver.study.attractors import cell_runtime_minutes
+from solver.study.attractors import branch_plan, branch_runtime_minutes, cell_runtime_minutes
 
 ATTRACTOR_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "attractors"]
 CELL_IDS = {s: [c["id"] for c in SWEEP.scenes[s].cells()] for s in ATTRACTOR_SCENES}
 CELLS = {c["id"]: c for s in ATTRACTOR_SCENES for c in SWEEP.scenes[s].cells()}
+# the scenes with plot.continuation: their branch job's plan (rule attractor_branch)
+BRANCH_PLANS = {s: p for s in ATTRACTOR_SCENES if (p := branch_plan(SWEEP.scenes[s])) is not None}
+# rule attractor_branch's {scene}: those scenes only (a pattern that matches nothing without any)
+BRANCH_SCENE_PATTERN = "|".join(BRANCH_PLANS) or "(?!)"
 
 
 wildcard_constraints:
@@ -38,11 +42,23 @@ def attractor_figure_files():
     return [f"results/figures/{s}/{cid}.png" for s in ATTRACTOR_SCENES for cid in CELL_IDS[s]]
 
 
+def branch_params(wildcards):
+    return json.dumps(BRANCH_PLANS[wildcards.scene], sort_keys=True)
+
+
+def branch_cell(wildcards):
+    """The branch starts from the line's first cell's engine result."""
+    return f"results/attractors/{BRANCH_PLANS[wildcards.scene]['cell']}.json"
+
+
 def attractor_inputs_of(wildcards):
     """The figure of an attractors scene draws results/tables/attractors.csv and its cells'
-    engine results; other kinds need nothing more."""
+    engine results, and with plot.continuation its branch; other kinds need nothing more."""
     if SWEEP.scenes[wildcards.scene].kind != "attractors":
         return []
-    return ["results/tables/attractors.csv"] + expand(
-        "results/attractors/{cell_id}.json", cell_id=CELL_IDS[wildcards.scene]
+    branch = [f"results/attractors/{wildcards.scene}_branch.csv"] if wildcards.scene in BRANCH_PLANS else []
+    return (
+        ["results/tables/attractors.csv"]
+        + expand("results/attractors/{cell_id}.json", cell_id=CELL_IDS[wildcards.scene])
+        + branch
     )
