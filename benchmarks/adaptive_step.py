@@ -50,32 +50,28 @@ def cell_case(lr1, lt0, t_end, n_chord, n_span, **kw):
 
 def fine_after_start(case, h):
     """The dt -> 0 reference of case's start: the prescribed start at case.dt, then steps h;
-    snapshots at case's output times (a Dataset with t, z_center and r)."""
-    import xarray as xr
-
-    from solver import diagnostics
+    snapshots at case's output times, recorded as solver.simulation records them (a Dataset
+    the classifier reads), and the wall time."""
     from solver.simulation import _Run
 
     R = _Run(case, None)
     I = R.integ
-    I.start()
+    I.start(on_state=lambda: R.record() if I.n == 0 else None)
     every = case.output_every * case.dt
     t0 = time.perf_counter()
-    ts, zc, rs = [0.0], [0.0], [I.r_of(I.u[3])]
     while I.t < case.t_end - 1e-9:
+        ts = time.perf_counter()
         I.dt_cur, I.good_steps = min(h, case.t_end - I.t), -(10**9)
-        I.step()
+        st = I.step()
+        for key, v in zip(("t_step", "iterations", "residual", "dt", "wall"),
+                          (I.t, st.iterations, st.residual, st.dt, time.perf_counter() - ts)):  # fmt: skip
+            R.steps[key].append(v)
+        R.steps["error"].append(float("nan"))
         k = round(I.t / every)
         if abs(I.t - k * every) < 1e-9:
-            r = I.r_of(I.u[0])
-            ts.append(I.t)
-            zc.append(diagnostics.z_center(r[..., 2]))
-            rs.append(r.astype(np.float32))
-    ds = xr.Dataset(
-        {"z_center": ("t", np.array(zc)), "r": (("t", "i", "j", "xyz"), np.array(rs))},
-        coords={"t": np.array(ts), "xyz": ["x", "y", "z"]},
-    )
-    return ds, time.perf_counter() - t0
+            R.record()
+    wall = time.perf_counter() - t0
+    return R.dataset(wall), wall
 
 
 def one(job):
@@ -90,9 +86,13 @@ def one(job):
     base = dict(t_end=a["t_end"], n_chord=a["n_chord"], n_span=a["n_span"])
     if kind == "reference":
         ds, wall = fine_after_start(cell_case(lr1, lt0, **base), a["h_ref"])
-        rec = {"wall": wall}
-        out = {"t": ds.t.values.tolist(), "z_center": ds.z_center.values.tolist()}
-        return {"kind": kind, "log10_R1": lr1, "log10_T0": lt0, **rec, "trace": out}
+        row = classify(ds)
+        return {
+            "kind": kind, "log10_R1": lr1, "log10_T0": lt0, "h": a["h_ref"], "wall": wall, "status": "ok",
+            "outcome": {k: row.get(k) for k in OUTCOME}, "z_center_mean_late": row.get("z_center_mean"),
+            "amplitude": row.get("amplitude"), "frequency": row.get("frequency"),
+            "trace": {"t": ds.t.values.tolist(), "z_center": ds.z_center.values.tolist()},
+        }  # fmt: skip
     kw = {} if kind == "fixed" else {"step_control": "adaptive", "rtol": a["rtol"]}
     case = cell_case(lr1, lt0, **base, **kw)
     t0 = time.perf_counter()
@@ -156,12 +156,18 @@ def main():
     ap.add_argument("--rtol", type=float, default=None, help="the adaptive run's rtol (Case default)")
     ap.add_argument("--reference", type=int, default=0, help="references for the first N cells")
     ap.add_argument("--h-ref", type=float, default=0.0125)
+    ap.add_argument("--only-reference", action="store_true", help="the references alone")
     ap.add_argument("--label", default="current")
     ap.add_argument("--out", default=str(Path(__file__).with_name("adaptive_step.jsonl")))
     ap.add_argument("--table", nargs="*", default=None, help="print the table for these labels")
+    ap.add_argument(
+        "--fit", nargs="*", default=None, help="the cost model's adaptive constants from these labels"
+    )
     a = ap.parse_args()
     if a.table is not None:
         return table(a.out, a.table)
+    if a.fit is not None:
+        return fit(a.out, a.fit)
     from solver import Case, __version__
 
     rtol = a.rtol if a.rtol is not None else Case.__dataclass_fields__["rtol"].default
@@ -169,7 +175,8 @@ def main():
     args = {"t_end": a.t_end, "n_chord": a.n_chord, "n_span": a.n_span, "rtol": rtol, "h_ref": a.h_ref}
     jobs = []
     for k, (lr1, lt0) in enumerate(cells):
-        jobs += [("fixed", lr1, lt0, args), ("adaptive", lr1, lt0, args)]
+        if not a.only_reference:
+            jobs += [("fixed", lr1, lt0, args), ("adaptive", lr1, lt0, args)]
         if k < a.reference:
             jobs.append(("reference", lr1, lt0, args))
     # the fixed and adaptive runs of a cell side by side (two processes), the references after;
@@ -196,10 +203,10 @@ def table(path, labels):
         if ref is not None and r["kind"] != "reference":
             r["z_center_err_ref"] = compare(r, ref)
     fixed = {(r["label"], r["log10_R1"], r["log10_T0"]): r for r in recs if r["kind"] == "fixed"}
-    print("| cell (log R1, log T0) | fixed CPU/time | adaptive CPU/time | ratio | steps F/A | rejected | "
-          "same outcome | Δz_center vs fixed | err vs ref F / A |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|---|---|")
-    ratios = []
+    print("| cell (log R1, log T0) | fixed CPU/time | adaptive CPU/time | ratio | late ratio | t = 1000 ratio | "
+          "steps F/A | rejected | same outcome | Δz_center vs fixed | err vs ref F / A |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    ratios, late_ratios, long_ratios = [], [], []
     for r in recs:
         if r["kind"] != "adaptive":
             continue
@@ -208,16 +215,70 @@ def table(path, labels):
             continue
         ratio = f["cpu_per_time"] / r["cpu_per_time"]
         ratios.append(ratio)
+        late = long = float("nan")
+        if "late" in f["phases"] and "late" in r["phases"] and f["status"] == r["status"] == "ok":
+            late = f["phases"]["late"]["cpu_per_time"] / r["phases"]["late"]["cpu_per_time"]
+            late_ratios.append(late)
+            long = extrapolated(f, 1000.0) / extrapolated(r, 1000.0)
+            long_ratios.append(long)
         same = all(f["outcome"][k] == r["outcome"][k] for k in OUTCOME)
         diff = [k for k in OUTCOME if f["outcome"][k] != r["outcome"][k]]
         err = f"{f['z_center_err_ref']:.2g} / {r['z_center_err_ref']:.2g}" if "z_center_err_ref" in r else "–"
+        ref = by.get((r["label"], "reference", r["log10_R1"], r["log10_T0"]))
+        if ref is not None and "outcome" in ref:
+            off = [[k for k in OUTCOME if x["outcome"][k] != ref["outcome"][k]] for x in (f, r)]
+            err += " (outcome off the reference's: " + " / ".join(", ".join(o) or "none" for o in off) + ")"
         print(
             f"| ({r['log10_R1']:g}, {r['log10_T0']:g}) | {f['cpu_per_time']:.3g} s | {r['cpu_per_time']:.3g} s | "
-            f"{ratio:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "
+            f"{ratio:.2f} | {late:.2f} | {long:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "
             f"{'yes' if same else 'no: ' + ', '.join(diff)} | {r.get('z_center_diff_fixed', float('nan')):.2g} | {err} |"
         )
     if ratios:
         print(f"\nmean CPU-per-time ratio fixed / adaptive: {np.mean(ratios):.2f} over {len(ratios)} cells")
+    if late_ratios:
+        print(
+            f"late phase (t > 50): mean {np.mean(late_ratios):.2f}; extrapolated to t = 1000 (the late phase's "
+            f"cost per unit time held): mean {np.mean(long_ratios):.2f} over {len(long_ratios)} cells that ended ok"
+        )
+
+
+def fit(path, labels):
+    """solver.study.cost.COST's adaptive_steps_per_time (mean accepted steps per unit time of the
+    adaptive runs by phase) and adaptive_step_cost (mean CPU per adaptive step over CPU per fixed
+    step, phase by phase, cell by cell)."""
+    recs = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
+    recs = [r for r in recs if not labels or r["label"] in labels]
+    fixed = {(r["label"], r["log10_R1"], r["log10_T0"]): r for r in recs if r["kind"] == "fixed"}
+    rates = {name: [] for *_, name in PHASES}
+    per_step = []
+    for r in recs:
+        if r["kind"] != "adaptive":
+            continue
+        f = fixed.get((r["label"], r["log10_R1"], r["log10_T0"]))
+        for name, p in r["phases"].items():
+            rates[name].append(p["steps_per_time"])
+            q = f["phases"].get(name) if f else None
+            if q:
+                per_step.append(
+                    (p["cpu_per_time"] / p["steps_per_time"]) / (q["cpu_per_time"] / q["steps_per_time"])
+                )
+    for name, v in rates.items():
+        print(
+            f"{name}: {np.mean(v):.1f} steps per unit time (range {min(v):.1f}-{max(v):.1f}, {len(v)} runs)"
+        )
+    print(f"adaptive_step_cost: {np.mean(per_step):.2f} (range {min(per_step):.2f}-{max(per_step):.2f})")
+
+
+def extrapolated(rec, t_end) -> float:
+    """CPU seconds of a run to t_end from its phases: start-up and growth as measured, the late
+    phase's CPU per unit time held to t_end (an extrapolation: a late state that changes after
+    the measured span changes it)."""
+    p = rec["phases"]
+    return (
+        10.0 * p["startup"]["cpu_per_time"]
+        + 40.0 * p["growth"]["cpu_per_time"]
+        + (t_end - 50.0) * p["late"]["cpu_per_time"]
+    )
 
 
 if __name__ == "__main__":

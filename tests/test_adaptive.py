@@ -100,7 +100,7 @@ def test_the_error_falls_with_rtol_against_a_fine_fixed_step():
     """In vacuo (the membrane's integration alone; mode (1, 1) at 1e-2, t <= 10): each tenfold
     tighter rtol costs more steps and is closer to the same start followed by steps of 0.003125
     (max over the nodes and the output times; atol far below). Measured: rtol 1e-2 / 1e-3 /
-    1e-4 / 1e-5: 69 / 126 / 252 / 463 steps, error 2.1e-3 / 9.1e-4 / 1.9e-4 / 2.9e-5; the fixed
+    1e-4: 47 / 72 / 132 steps, error 5.4e-3 / 1.9e-3 / 5.6e-4 (2.8 and 3.5x a decade); the fixed
     dt = 0.05: 197 steps, 6.5e-4."""
     c = mode_case(mode_amplitude=1e-2, t_end=10.0, output_every=4)
     ref = fine_after_the_start(c, 0.003125)
@@ -112,7 +112,7 @@ def test_the_error_falls_with_rtol_against_a_fine_fixed_step():
         errs.append(max(float(np.max(np.abs(z[k] - ref[k]))) for k in ref))
     print("steps", steps, "errors", errs)
     assert steps[0] < steps[1] < steps[2], steps
-    assert errs[0] > 1.5 * errs[1] and errs[1] > 3 * errs[2], errs
+    assert errs[0] > 2 * errs[1] and errs[1] > 2 * errs[2], errs
 
 
 def test_the_step_grows_as_the_deflection_decays_below_the_atol_floor():

@@ -462,6 +462,27 @@ def test_cost_model_iterations_follow_the_tolerance():
     assert estimate_runtime_minutes(c.replace(predictor_order=4)) < estimate_runtime_minutes(c)
 
 
+def test_cost_model_counts_the_adaptive_steps_by_phase():
+    """The adaptive step's steps: the measured steps per unit time of each phase (start-up to
+    t = 10, growth to 50, late) over the run's span in it, times (rtol / 1e-3)^(-1/4); the fixed
+    step's t_end / dt; mem and the output count keep the nominal grid."""
+    from solver.study.cost import estimate_mem_mb, steps_estimate
+
+    s, g, late = COST["adaptive_steps_per_time"]
+    c = Case(R1=1.0, T0=0.3, t_end=200.0, step_control="adaptive")
+    assert steps_estimate(c.replace(step_control="fixed")) == 4000
+    assert steps_estimate(c) == pytest.approx(10 * s + 40 * g + 150 * late)
+    assert steps_estimate(c.replace(t_end=30.0)) == pytest.approx(10 * s + 20 * g)
+    assert steps_estimate(c.replace(rtol=1e-7)) == pytest.approx(10 * steps_estimate(c))
+    assert steps_estimate(c, {"adaptive_steps_per_time": (0.0, 0.0, 5.0)}) == pytest.approx(750.0)
+    fixed = c.replace(step_control="fixed")
+    ratio = estimate_runtime_minutes(c, {"overhead_minutes": 0}) / estimate_runtime_minutes(
+        fixed, {"overhead_minutes": 0}
+    )
+    assert 0.2 < ratio < 5.0
+    assert estimate_mem_mb(c) == estimate_mem_mb(fixed)
+
+
 def test_cost_model_formula_and_monotonicity():
     c = Case(R1=1.0, T0=0.3, n_chord=8, n_span=8, dt=0.05, t_end=40.0, wake_length=10.0)
     w = work_estimate(c)

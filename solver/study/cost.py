@@ -27,6 +27,10 @@ __all__ = [
     "deflected_modes_minutes",
 ]
 
+#: the adaptive step's accepted steps per unit time by phase and its cost per step relative to
+#: a fixed step (COST, "adaptive_steps_per_time" and "adaptive_step_cost")
+ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE, ADAPTIVE_STEP_COST = 47.0, 21.0, 17.3, 1.18
+
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
     # per time step: seconds per (body point x vortex segment) interaction -- the body influence
@@ -105,6 +109,16 @@ COST = {
     # computed about each state found, so a cell with more costs more)
     "deflected_applications": 85,
     "steady_states_per_cell": 4,
+    # the adaptive step (Case.step_control="adaptive", at the default rtol 1e-3): accepted steps
+    # per unit of simulated time in the start-up (t <= 10), growth (10 < t <= 50) and late
+    # (t > 50) phases of a run, and the cost of an adaptive step relative to a fixed one (its
+    # share of the rejected steps and of the refactorizations after a change of step).
+    # Measured on whole fig. 5 runs at 20 x 40 to t = 100, side by side with the fixed step
+    # (benchmarks/adaptive_step.py, studies/adaptive-step/README.md); another rtol scales the
+    # steps by (rtol / 1e-3)^(-1/4), the local error being ~ h^4 (in vacuo, rtol 1e-2 ... 1e-5:
+    # 1.55, 1.75, 1.8x the steps a decade, against 10^0.25 = 1.78; tests/test_adaptive.py)
+    "adaptive_steps_per_time": (ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE),
+    "adaptive_step_cost": ADAPTIVE_STEP_COST,
 }
 
 #: Newton's own starts per cell: solver.steady.hump_guesses (up and down, spanwise symmetric
@@ -126,9 +140,30 @@ def wake_rows(length: float, case: Case) -> float:
     return rows + 1.0
 
 
-def work_estimate(case: Case) -> dict:
+#: the phases of a run for the adaptive step's cost (start-up, growth, late): their end times
+PHASE_ENDS = (10.0, 50.0, math.inf)
+#: the rtol at which COST's adaptive_steps_per_time were measured
+ADAPTIVE_RTOL = 1e-3
+
+
+def steps_estimate(case: Case, cost: dict | None = None) -> float:
+    """Accepted steps of a run: t_end / dt with the fixed step; with the adaptive step the
+    measured steps per unit time of each phase (COST ``adaptive_steps_per_time``) over the
+    run's span in it, scaled by (rtol / 1e-3)^(-1/4)."""
+    if case.step_control != "adaptive":
+        return case.n_steps
+    c = {**COST, **(cost or {})}
+    scale = (case.rtol / ADAPTIVE_RTOL) ** -0.25
+    steps, lo = 0.0, 0.0
+    for end, rate in zip(PHASE_ENDS, c["adaptive_steps_per_time"]):
+        steps += max(0.0, min(case.t_end, end) - lo) * rate * scale
+        lo = end
+    return steps
+
+
+def work_estimate(case: Case, cost: dict | None = None) -> dict:
     """Counts behind the cost model: steps, body points, body and (time-averaged) wake segments."""
-    steps = case.n_steps
+    steps = steps_estimate(case, cost)
     points = (case.n_chord + 1) * (case.n_span + 1)
     if case.fluid == "none":
         return {"steps": steps, "points": points, "body_segments": 0, "wake_segments": 0}
@@ -182,7 +217,7 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     terms from whole real runs (benchmarks/real_runs.py; override with the config key ``cost:``).
     """
     c = {**COST, **(cost or {})}
-    w = work_estimate(case)
+    w = work_estimate(case, c)
     its = iterations_per_step(case, c)
     if case.fluid == "none":
         segments = 30.0  # elastic work only
@@ -195,6 +230,8 @@ def estimate_runtime_minutes(case: Case, cost: dict | None = None) -> float:
     per_step = w["points"] * segments * c["seconds_per_interaction"] + its * (
         w["points"] ** 2 * c["seconds_per_point2"] + c["seconds_per_iteration"]
     )
+    if case.step_control == "adaptive":  # its rejected steps and refactorizations
+        per_step *= c["adaptive_step_cost"]
     refactor = (
         0.0
         if case.fluid == "none"
@@ -211,7 +248,7 @@ def estimate_mem_mb(case: Case, cost: dict | None = None) -> int:
     """Memory request: base + stored trajectory + body influence matrices + wake, times 2."""
     c = {**COST, **(cost or {})}
     w = work_estimate(case)
-    n_out = w["steps"] // case.output_every + 2
+    n_out = int(round(case.t_end / case.dt)) // case.output_every + 2
     traj = n_out * w["points"] * 3 * 8
     panels = case.n_chord * case.n_span
     matrices = 4 * panels * panels * 8 if case.fluid != "none" else 0

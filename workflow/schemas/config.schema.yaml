@@ -37,6 +37,8 @@ properties:
       newton_seconds_per_start: {type: number, minimum: 0}
       deflected_applications: {type: number, minimum: 0}
       steady_states_per_cell: {type: number, minimum: 0}
+      adaptive_steps_per_time: {type: array, minItems: 3, maxItems: 3, items: {type: number, minimum: 0}}
+      adaptive_step_cost: {type: number, minimum: 0}
       overhead_minutes: {type: number, minimum: 0}
       safety_factor: {type: number, minimum: 0}
       min_runtime_minutes: {type: number, minimum: 0}
