@@ -8,14 +8,14 @@
 # Expected cost (solver.study.cost.estimate_runtime_minutes with the constants of solver.study.cost.COST,
 # refitted on whole 20 x 40 runs measured two at a time, benchmarks/real_runs.py --fit;
 # results/tables/runs.csv, column est_runtime_min, has every run's estimate):
-#   377 distinct runs, ~181 CPU hours (solver 0.8, predictor order 2; ~171 with solver 0.6-0.7's
+#   381 distinct runs, ~182 CPU hours (solver 0.8, predictor order 2; ~171 with solver 0.6-0.7's
 #   order 4, its refactorization half as costly as solver 0.5's; ~183 with solver 0.5; ~193 with
 #   solver 0.4, ~236 at its former tol 1e-6);
 #   343 dynamics runs to t = 1000 at 20 x 40 panels: ~31 CPU minutes each, ~175 CPU hours (the
 #   fit also charges refactorizations per step over the whole run and the mean iteration count
 #   of unsteady runs, so settled cells cost less; six fig. 5 cells measured to t = 1000 with
 #   cubic_te: studies/large-amplitude-cells/README.md);
-#   the two accuracy scenes (34 runs to t = 200): ~6 CPU hours;
+#   the two accuracy scenes (40 runs to t = 200, with the dt: adaptive variants): ~7 CPU hours;
 #   the stability map (fig. 19) and its boundary come from the linear stability engine, no runs
 #   (method: time_domain would add the paper's 1,404 stability runs).
 #   On SLURM each run asks for 2x its estimate, capped at cost.max_runtime_minutes (48 h); a run

@@ -32,6 +32,8 @@ def parse_value(name: str, text: str):
     try:
         if isinstance(default, str):
             return t
+        if name == "dt" and t.lower() == "adaptive":  # the error-controlled step
+            return "adaptive"
         if t.lower() == "none":
             return None
         if isinstance(default, bool):

@@ -95,6 +95,8 @@ def test_cli_parses_types_and_powers():
     )
     assert c.bc == "FRFR" and c.R1 == pytest.approx(10**-0.5) and c.n_span == 12
     assert c.inplane is False and c.fluid == "none" and c.mode == (1, 2)
+    a = case_from_args(["R1=1", "T0=0.3", "dt=adaptive", "rtol=1e-4", "dt_max=0.2"])
+    assert (a.step_control, a.dt, a.rtol, a.dt_max) == ("adaptive", 0.05, 1e-4, 0.2)
 
 
 @pytest.mark.parametrize(
