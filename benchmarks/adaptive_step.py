@@ -214,7 +214,8 @@ def table(path, labels):
         if f is None:
             continue
         ratio = f["cpu_per_time"] / r["cpu_per_time"]
-        ratios.append(ratio)
+        if f["status"] == r["status"] == "ok":  # a failed run's cost per time says how it failed
+            ratios.append(ratio)
         late = long = float("nan")
         if "late" in f["phases"] and "late" in r["phases"] and f["status"] == r["status"] == "ok":
             late = f["phases"]["late"]["cpu_per_time"] / r["phases"]["late"]["cpu_per_time"]
@@ -222,6 +223,10 @@ def table(path, labels):
             long = extrapolated(f, 1000.0) / extrapolated(r, 1000.0)
             long_ratios.append(long)
         same = all(f["outcome"][k] == r["outcome"][k] for k in OUTCOME)
+        if f["status"] != "ok" or r["status"] != "ok":
+            ratio_note = f" ({f['status']} t = {f['t_reached']:.3g} / {r['status']} t = {r['t_reached']:.3g})"
+        else:
+            ratio_note = ""
         diff = [k for k in OUTCOME if f["outcome"][k] != r["outcome"][k]]
         err = f"{f['z_center_err_ref']:.2g} / {r['z_center_err_ref']:.2g}" if "z_center_err_ref" in r else "–"
         ref = by.get((r["label"], "reference", r["log10_R1"], r["log10_T0"]))
@@ -230,11 +235,14 @@ def table(path, labels):
             err += " (outcome off the reference's: " + " / ".join(", ".join(o) or "none" for o in off) + ")"
         print(
             f"| ({r['log10_R1']:g}, {r['log10_T0']:g}) | {f['cpu_per_time']:.3g} s | {r['cpu_per_time']:.3g} s | "
-            f"{ratio:.2f} | {late:.2f} | {long:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "
+            f"{ratio:.2f}{ratio_note} | {late:.2f} | {long:.2f} | {f['steps']} / {r['steps']} | {r['rejected']} | "
             f"{'yes' if same else 'no: ' + ', '.join(diff)} | {r.get('z_center_diff_fixed', float('nan')):.2g} | {err} |"
         )
     if ratios:
-        print(f"\nmean CPU-per-time ratio fixed / adaptive: {np.mean(ratios):.2f} over {len(ratios)} cells")
+        print(
+            f"\nmean CPU-per-time ratio fixed / adaptive: {np.mean(ratios):.2f} over the {len(ratios)} cells "
+            "where both runs ended ok"
+        )
     if late_ratios:
         print(
             f"late phase (t > 50): mean {np.mean(late_ratios):.2f}; extrapolated to t = 1000 (the late phase's "
@@ -245,7 +253,7 @@ def table(path, labels):
 def fit(path, labels):
     """solver.study.cost.COST's adaptive_steps_per_time (mean accepted steps per unit time of the
     adaptive runs by phase) and adaptive_step_cost (mean CPU per adaptive step over CPU per fixed
-    step, phase by phase, cell by cell)."""
+    step, phase by phase, cell by cell), over the cells where both runs ended ok."""
     recs = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
     recs = [r for r in recs if not labels or r["label"] in labels]
     fixed = {(r["label"], r["log10_R1"], r["log10_T0"]): r for r in recs if r["kind"] == "fixed"}
@@ -255,6 +263,8 @@ def fit(path, labels):
         if r["kind"] != "adaptive":
             continue
         f = fixed.get((r["label"], r["log10_R1"], r["log10_T0"]))
+        if f is None or f["status"] != "ok" or r["status"] != "ok":
+            continue  # a failed run's last steps (retries, finite-difference Jacobians) are no rate
         for name, p in r["phases"].items():
             rates[name].append(p["steps_per_time"])
             q = f["phases"].get(name) if f else None

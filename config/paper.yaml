@@ -18,6 +18,10 @@
 #   the two accuracy scenes (40 runs to t = 200, with the dt: adaptive variants): ~7 CPU hours;
 #   the stability map (fig. 19) and its boundary come from the linear stability engine, no runs
 #   (method: time_domain would add the paper's 1,404 stability runs).
+#   With dt: adaptive on every dynamic run (an option, not the default; cost model refitted on
+#   fig. 5 runs side by side with the fixed step): ~131 CPU hours, fig. 5 13.8 -> 9.9 h on 2
+#   cores; stop: settled on a run that reaches a stable steady state at t ~ 150 costs ~12 instead
+#   of ~31 CPU minutes (python studies/adaptive-step/recost.py; studies/adaptive-step/README.md).
 #   On SLURM each run asks for 2x its estimate, capped at cost.max_runtime_minutes (48 h); a run
 #   killed at the limit resumes from its checkpoint on the retry.
 #

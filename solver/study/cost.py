@@ -29,7 +29,7 @@ __all__ = [
 
 #: the adaptive step's accepted steps per unit time by phase and its cost per step relative to
 #: a fixed step (COST, "adaptive_steps_per_time" and "adaptive_step_cost")
-ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE, ADAPTIVE_STEP_COST = 47.0, 21.0, 17.3, 1.18
+ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE, ADAPTIVE_STEP_COST = 39.8, 17.8, 11.8, 1.18
 
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
@@ -114,7 +114,9 @@ COST = {
     # (t > 50) phases of a run, and the cost of an adaptive step relative to a fixed one (its
     # share of the rejected steps and of the refactorizations after a change of step).
     # Measured on whole fig. 5 runs at 20 x 40 to t = 100, side by side with the fixed step
-    # (benchmarks/adaptive_step.py, studies/adaptive-step/README.md); another rtol scales the
+    # (benchmarks/adaptive_step.py --fit rtol1e-3: the seven of ten cells where both runs ended
+    # ok; steps per unit time 16.5-54.2, 13.0-24.1 and 8.9-26.5 by phase, the fixed step's 20;
+    # the cost of a step 0.57-2.02x; studies/adaptive-step/README.md); another rtol scales the
     # steps by (rtol / 1e-3)^(-1/4), the local error being ~ h^4 (in vacuo, rtol 1e-2 ... 1e-5:
     # 1.55, 1.75, 1.8x the steps a decade, against 10^0.25 = 1.78; tests/test_adaptive.py)
     "adaptive_steps_per_time": (ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE),

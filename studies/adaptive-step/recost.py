@@ -35,20 +35,17 @@ def main(settle_time: float = 150.0):
         adaptive += a
         if case.t_end >= 1000:
             long_runs += 1
-        if (
-            case.bc == "FFFF"
-            and case.chi == 1.0
-            and case.nu == 0.0
-            and case.t_end >= 1000
-            and case.T0 is not None
-        ):
-            fig5["fixed"] += f
-            fig5["adaptive"] += a
-            fig5["runs"] += 1
+    fig5_ids = {r.run_id for name in ("fig05_mosaic", "fig05_zasymm") for r in sw.scenes[name].runs}
+    for rid in fig5_ids:
+        case = sw.runs[rid]
+        fig5["fixed"] += estimate_runtime_minutes(case, sw.cost)
+        fig5["adaptive"] += estimate_runtime_minutes(case.replace(step_control="adaptive"), sw.cost)
+        fig5["runs"] += 1
     print(f"config/paper.yaml: {len(sw.runs)} runs; fixed step {fixed / 60:.0f} CPU h, "
           f"dt: adaptive {adaptive / 60:.0f} CPU h (ratio {fixed / adaptive:.2f})")  # fmt: skip
-    print(f"  FFFF chi = 1 nu = 0 runs to t = 1000 (figs. 5-6 and the like): {fig5['runs']} runs, "
-          f"{fig5['fixed'] / 60:.1f} -> {fig5['adaptive'] / 60:.1f} CPU h")  # fmt: skip
+    print(f"  fig. 5 (fig05_mosaic and fig05_zasymm): {fig5['runs']} runs, {fig5['fixed'] / 60:.1f} -> "
+          f"{fig5['adaptive'] / 60:.1f} CPU h, {fig5['fixed'] / 120:.1f} -> {fig5['adaptive'] / 120:.1f} h on "
+          "2 cores")  # fmt: skip
     # one run to t = 1000 at 20 x 40 that settles at settle_time
     one = next(c for c in sw.runs.values() if c.t_end >= 1000 and c.n_chord == 20)
     full = estimate_runtime_minutes(one, sw.cost)
