@@ -398,7 +398,7 @@ class Integrator:
             if on_state is not None:
                 on_state()
         if self.adaptive:
-            self.dt_cur = START_FRACTION * self.dt
+            self.dt_cur = max(START_FRACTION * self.dt, self.dt_min)
 
     def _push(self, u: np.ndarray, t: float) -> None:
         self.u = [u] + self.u[: self.levels - 1]

@@ -7,9 +7,9 @@ from solver.study.attractors import branch_plan, branch_runtime_minutes, cell_ru
 ATTRACTOR_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "attractors"]
 CELL_IDS = {s: [c["id"] for c in SWEEP.scenes[s].cells()] for s in ATTRACTOR_SCENES}
 CELLS = {c["id"]: c for s in ATTRACTOR_SCENES for c in SWEEP.scenes[s].cells()}
-# the scenes with plot.continuation: their branch job's plan (rule attractor_branch)
+# the scenes with plot.continuation: the plan of each one's branch job (attractors.smk)
 BRANCH_PLANS = {s: p for s in ATTRACTOR_SCENES if (p := branch_plan(SWEEP.scenes[s])) is not None}
-# rule attractor_branch's {scene}: those scenes only (a pattern that matches nothing without any)
+# the branch job's {scene} wildcard: those scenes only (a pattern that matches nothing without any)
 BRANCH_SCENE_PATTERN = "|".join(BRANCH_PLANS) or "(?!)"
 
 
