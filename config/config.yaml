@@ -35,7 +35,8 @@
 # The dominant frequency of these nonperiodic signals (a periodogram peak) moves by 1-7 %
 # between variants without order in dt. The panel counts dominate (accuracy_panels, against
 # 16 x 16: at 10 x 10 amplitude 0.24-1.5 %, growth rate 0.44-1.4 %, frequency 5-53 %; uniform
-# nodes: 0.1-3.1 %, 0.8-5.2 %, 14-38 %).
+# nodes: 0.1-3.1 %, 0.8-5.2 %, 14-38 %). dt: adaptive (rtol 1e-3 / 1e-4) is 3.1-7.6x / 1.2-2.4x
+# cheaper per unit time but 4.8-6.1 % / 2.0-2.4 % off in growth rate (studies/adaptive-step).
 defaults:
   n_chord: 10
   n_span: 10
