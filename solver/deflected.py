@@ -38,11 +38,10 @@ Cost: m steps per application (one-sided differences); 77-89 applications for k 
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from .case import Case
+from .modal import map_case
 
 #: amplitude (max |x|) of the perturbation of the central difference
 EPS = 1e-6
@@ -65,15 +64,7 @@ class DeflectedMap:
         if case.membrane != "dynamic" or case.fluid == "none":
             raise ValueError("the stability of a deflected state needs membrane='dynamic' and the flow")
         u = getattr(steady, "u", steady)
-        c = dataclasses.replace(
-            case,
-            ic="symmetric",
-            tol=tol,
-            max_iter=max(case.max_iter, 60),
-            stop="t_end",
-            predictor_order=2,
-            step_control="fixed",  # the engines map over fixed steps of dt
-        )
+        c = map_case(case, tol)
         self.case, self.eps, self.dt, self.central = c, float(eps), c.dt, bool(central)
         self.integ, self.mem = integrator_at_rest(c, u)
         I = self.integ

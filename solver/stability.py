@@ -70,7 +70,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .case import Case
-from .modal import FREQ_ZERO
+from .modal import FREQ_ZERO, map_case
 from .modal import symmetric as _symmetric
 
 #: amplitude (max |x|) at which StepMap applies the nonlinear step
@@ -193,15 +193,7 @@ class StepMap(_MapState):
         # the numerics matter (the IC never enters: the state is written directly). The map's
         # state is the BDF's four levels: the order-2 predictor keeps no more (at TOL the
         # converged step does not depend on where the iteration started)
-        c = dataclasses.replace(
-            case,
-            ic="symmetric",
-            tol=tol,
-            max_iter=max(case.max_iter, 60),
-            stop="t_end",
-            predictor_order=2,
-            step_control="fixed",  # the engines map over fixed steps of dt
-        )
+        c = map_case(case, tol)
         self.case, self.eps = c, float(eps)
         self.dt = c.dt
         self.mem = Membrane.from_case(c)

@@ -331,14 +331,13 @@ class Integrator:
         self.last_iters = 0
         self.last_ev = None
         self.n_fd_jacobians = 0  # finite-difference factorizations (FD_JACOBIAN_AFTER)
-        # the adaptive step: no growth right after a rejection, consecutive failed iterations,
-        # the time the last step ends on
+        # the adaptive step: its bounds, no growth right after a rejection, consecutive failed
+        # iterations
         self.adaptive = case.step_control == "adaptive"
         if self.adaptive:
             self.dt_min, self.dt_max = case.step_bounds
         self.no_grow = False
         self.fail_streak = 0
-        self.t_stop = case.t_end
 
     @property
     def t(self) -> float:
@@ -538,11 +537,11 @@ class Integrator:
     def _step_adaptive(self) -> StepStats:
         while True:
             h = min(self.dt_cur, self.dt_max)
-            rest = self.t_stop - self.t
+            rest = self.case.t_end - self.t
             clipped = rest <= 2 * h * (1 + 1e-9)
-            if rest <= h * (1 + 1e-9):  # the last step ends on t_stop
+            if rest <= h * (1 + 1e-9):  # the last step ends on t_end
                 h = rest
-            elif clipped:  # two equal steps to t_stop rather than a sliver at the end
+            elif clipped:  # two equal steps to t_end rather than a sliver at the end
                 h = rest / 2
             try:
                 st = self._try_step(h, error_test=True)
@@ -570,7 +569,7 @@ class Integrator:
                 eta = min(ETA_MAX, max(ETA_MIN, SAFETY * err ** (-1.0 / ERROR_ORDER)))
                 if self.no_grow or eta < ETA_KEEP:  # the dead band: h is kept
                     eta = 1.0
-                base = self.dt_cur if clipped else h  # a step clipped to t_stop says little
+                base = self.dt_cur if clipped else h  # a step clipped to t_end says little
                 self.dt_cur = min(self.dt_max, max(self.dt_min, base * eta))
             self.no_grow = False
             return st

@@ -793,18 +793,17 @@ def cell_attractors(
 # ----- the engine job (rule steady_cell) --------------------------------------------------------
 
 
-def _engine(name):
-    """(steady_states, modes) of the engine: solver.steady / solver.stability, or a module with
-    both (a stand-in for tests)."""
+def _functions(name, defaults: dict):
+    """The functions named by ``defaults`` (function name -> its module), from the module
+    ``name`` instead when given (a stand-in for tests)."""
     import importlib
 
-    if name is None:
-        from ..stability import modes
-        from ..steady import steady_states
+    return tuple(getattr(importlib.import_module(name or mod), f) for f, mod in defaults.items())
 
-        return steady_states, modes
-    mod = importlib.import_module(name)
-    return mod.steady_states, mod.modes
+
+def _engine(name):
+    """(steady_states, modes) of the engine: solver.steady / solver.stability, or a stand-in."""
+    return _functions(name, {"steady_states": "solver.steady", "modes": "solver.stability"})
 
 
 def _leading(df) -> dict:
@@ -1130,16 +1129,10 @@ def branch_start(result: dict | None):
 
 
 def _branch_engine(name):
-    """(continue_branch, stability_along) of the engine: solver.continuation, or a module with
-    both (a stand-in for tests)."""
-    import importlib
-
-    if name is None:
-        from ..continuation import continue_branch, stability_along
-
-        return continue_branch, stability_along
-    mod = importlib.import_module(name)
-    return mod.continue_branch, mod.stability_along
+    """(continue_branch, stability_along) of the engine: solver.continuation, or a stand-in."""
+    return _functions(
+        name, {"continue_branch": "solver.continuation", "stability_along": "solver.continuation"}
+    )
 
 
 def _point_stability(stability_along, case, u, axis, value, k) -> dict:
