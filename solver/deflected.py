@@ -32,8 +32,14 @@ Eigenvalues: Arnoldi (ARPACK) on Phi^m, m = round(``horizon`` / dt), for the k o
 modulus, i.e. the fastest growing modes (|mu| = exp(Re s m dt)): the horizon separates the
 growth rates that crowd near |mu| = 1 in one step. The frequency is the angle of the one-step
 Rayleigh quotient of each eigenvector (the angle of mu over m steps aliases above pi / (m dt)).
+Every step iterates with one factored Jacobian, the finite-difference Jacobian of the step at
+the base state (``exact_jacobian``, :data:`EXACT_JACOBIAN`): all the map's states lie within
+``eps`` of the base, so it is exact for all of them to O(eps), and the quasi-Newton iteration
+converges in ~3 iterations at TOL instead of ~5 with the stepper's approximate Jacobian.
+
 Cost: m steps per application (one-sided differences); 77-89 applications for k = 1-4 at
-6 x 6 and 8 x 8 (HORIZON 2), i.e. ~3,500 steps at the tolerance TOL.
+6 x 6 and 8 x 8 (HORIZON 2), i.e. ~3,500 steps at the tolerance TOL, plus the one
+finite-difference Jacobian (one residual evaluation per free DOF).
 """
 
 from __future__ import annotations
@@ -49,6 +55,11 @@ EPS = 1e-6
 TOL = 1e-12
 #: time spanned by one application of the map (the eigenproblem is on Phi^m, m dt = HORIZON)
 HORIZON = 2.0
+#: iterate every step of the linearization with the finite-difference Jacobian of the step at the
+#: base state, factored once (Integrator.factor_exact), instead of the stepper's approximate one:
+#: at 20 x 40 about fig. 2's hump 3.0 iterations a step instead of 5.3 at TOL, an application
+#: 1.6x faster, for one factorization of ~8 s (benchmarks/deflected_cost.py)
+EXACT_JACOBIAN = True
 
 
 class DeflectedMap:
@@ -58,7 +69,15 @@ class DeflectedMap:
     ``apply(x, steps)`` returns DPhi^steps x; ``n`` is the state dimension; ``split(x)`` names
     its parts (``u`` (levels, free DOFs), ``gamma``, ``wake``)."""
 
-    def __init__(self, case: Case, steady, eps: float = EPS, tol: float = TOL, central: bool = False):
+    def __init__(
+        self,
+        case: Case,
+        steady,
+        eps: float = EPS,
+        tol: float = TOL,
+        central: bool = False,
+        exact_jacobian: bool = EXACT_JACOBIAN,
+    ):
         from .steady import integrator_at_rest
 
         if case.membrane != "dynamic" or case.fluid == "none":
@@ -68,6 +87,9 @@ class DeflectedMap:
         self.case, self.eps, self.dt, self.central = c, float(eps), c.dt, bool(central)
         self.integ, self.mem = integrator_at_rest(c, u)
         I = self.integ
+        self.exact_jacobian = bool(exact_jacobian)
+        if self.exact_jacobian:
+            I.factor_exact()  # every step of every application iterates with this one factor
         self.template = I.get_state()
         st = self.template
         self.free = I.free
@@ -87,7 +109,8 @@ class DeflectedMap:
         self.shape_nodes = (nc + 1, ns + 1)
         self.n_applied = 0
         self.n_steps = 0
-        self._factor = None
+        self.n_iterations = 0
+        self._factor = I.factor
         self._base: dict[int, np.ndarray] = {}  # Phi^steps(x_s) by steps
 
     def deviation(self, state: dict):
@@ -155,10 +178,11 @@ class DeflectedMap:
         self._write(x)
         I = self.integ
         for _ in range(steps):
-            I.step()
+            self.n_iterations += I.step().iterations
             if I.dt_cur != self.dt or I.rejections:
                 raise RuntimeError(f"a step of the linearization was rejected: {I.rejections}")
-        self._factor = I.factor
+        if not self.exact_jacobian:
+            self._factor = I.factor  # the stepper's own (re)factorizations carry over
         self.n_steps += steps
         return self._read()
 
@@ -196,13 +220,16 @@ def deflected_modes(
     seed: int = 0,
     tol: float = 1e-6,
     start=None,
+    exact_jacobian: bool = EXACT_JACOBIAN,
 ):
     """The k fastest-growing modes of ``case`` linearized about the steady state ``steady``, as a
     pandas DataFrame sorted by growth rate (descending), the columns of
     :func:`solver.stability.modes`: growth_rate (1/time), frequency (angular, >= 0),
     frequency_cycles, symmetric (spanwise parity of the mode's z), real, mu (eigenvalue of the
     one-step map), abs_mu, z_fraction (share of the eigenvector on the newest z). ``attrs``:
-    about ("steady"), z_center of the base, horizon, steps, n_state, n_applied, n_steps.
+    about ("steady"), z_center of the base, horizon, steps, n_state, n_applied, n_steps,
+    n_iterations (the steps' quasi-Newton iterations), dt. ``exact_jacobian``: see
+    :class:`DeflectedMap`.
 
     ``start``: the Arnoldi start vector, as an integrator state (``Integrator.get_state()`` of
     the same case, e.g. a run's state near the steady one: its deviation from the base, rich in
@@ -214,7 +241,7 @@ def deflected_modes(
     from .modal import FREQ_ZERO
     from .modal import symmetric as _symmetric
 
-    M = DeflectedMap(case, steady, eps=eps)
+    M = DeflectedMap(case, steady, eps=eps, exact_jacobian=exact_jacobian)
     steps = max(1, int(round(horizon / M.dt)))
     op = spla.LinearOperator((M.n, M.n), matvec=lambda x: M.apply(x, steps), dtype=float)
     v0 = None if start is None else M.deviation(start)
@@ -262,6 +289,7 @@ def deflected_modes(
         n_state=M.n,
         n_applied=M.n_applied,
         n_steps=M.n_steps,
+        n_iterations=M.n_iterations,
         dt=M.dt,
     )
     df.attrs["_shapes"] = [r["_z"] for r in rows]  # the modes' z on the nodes, and their

@@ -706,6 +706,18 @@ class Integrator:
             F.fresh_iters = it
         return StepStats(it, float(res), refactored, h, err)
 
+    def factor_exact(self) -> None:
+        """Factor the finite-difference Jacobian of the next nominal step's residual at the
+        newest committed state (:meth:`fd_jacobian`) and use it from now on. For steps that all
+        stay near one state (the deflected stability engine's perturbations of a steady state,
+        :mod:`solver.deflected`) the quasi-Newton iteration then converges in ~3 iterations at
+        tol 1e-12 instead of ~5 with the approximate Jacobian (20 x 40, fig. 2's hump;
+        tests/test_deflected.py)."""
+        t = self.t + self.dt
+        wa = fd_weights(t, [t] + self.ts[:3], 2)
+        self.factor = self._factorize_fd(self.u[0].copy(), self.U(t), t, wa)
+        self.force_refactor = False
+
     def at_rest(self, u: np.ndarray, t: float, n: int | None = None) -> None:
         """Put the membrane at rest at the displacements u (flat DOF vector) at time t: every
         history level u, at equal nominal steps behind t (so the next step is a full BDF2 step).

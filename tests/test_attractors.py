@@ -551,7 +551,11 @@ def test_compute_cell_with_the_real_newton_at_4x4(tmp_path, monkeypatch):
         assert s["converged"] and s["residual"] < 1e-10 and s["stability"] == "stable"
     up = next(s for s in out["states"] if s["label"] == "hump_up")
     assert up["z_asymm"] < 1e-8 and up["amplitude"] >= abs(up["z_center"])
-    assert all(isinstance(a, SteadyState) for a in seen) and len(seen) == len(out["states"])
+    # the down hump is the up hump's mirror image: its modes are not computed again
+    assert all(isinstance(a, SteadyState) for a in seen) and [a.label for a in seen] == ["hump_up"]
+    down = next(s for s in out["states"] if s["label"] == "hump_down")
+    assert down["stability_of"] == "hump_up" and down["growth_rate"] == up["growth_rate"]
+    assert "stability_of" not in up
 
 
 # ----- the branch along a line -----------------------------------------------------------------

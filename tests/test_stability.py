@@ -398,6 +398,39 @@ def test_the_map_about_a_steady_state_at_the_flat_state_is_the_flat_engine():
     assert d.attrs["about"] == "steady" and d.attrs["z_center"] == 0.0
 
 
+def test_the_mirror_image_of_a_hump_has_its_map_and_the_exact_jacobian_the_same_map():
+    # the coupled map is symmetric under z -> -z, Gamma -> -Gamma: the map about the down hump is
+    # the mirrored map about the up hump, so the two have one spectrum (the attractors' engine job
+    # tests only one of the two: solver.study.attractors.compute_cell). And iterating every step
+    # with the finite-difference Jacobian at the base (DeflectedMap's default) gives the map of
+    # the stepper's approximate Jacobian, to the tolerance of the steps, in fewer iterations.
+    # Measured at 6 x 6 (fig. 2's cell), 20 steps: mirror 5.6e-10 relative (1.3 unmirrored); the two Jacobians 4.9e-7
+    # relative, 2.3 against 14.6 iterations a step; the leading modes of the two humps by
+    # deflected_modes, +0.019273 (omega 2.3827) both
+    from solver.deflected import DeflectedMap
+    from solver.steady import steady_states
+
+    c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, n_chord=6, n_span=6)
+    states = steady_states(c)  # sorted by z_center: the up hump first, the down hump last
+    up, down = states[0], states[-1]
+    assert up.z_center > 0.1 and down.z_center == pytest.approx(-up.z_center, rel=1e-9)
+    M_up, M_down, M_approx = (
+        DeflectedMap(c, up),
+        DeflectedMap(c, down),
+        DeflectedMap(c, up, exact_jacobian=False),
+    )
+    flip = np.concatenate(
+        [np.tile(np.where(M_up.free % 3 == 2, -1.0, 1.0), M_up.n_u), -np.ones(M_up.n - M_up.sizes[0])]
+    )
+    x = np.random.default_rng(1).standard_normal(M_up.n)
+    y_up, y_approx = M_up.apply(x, 20), M_approx.apply(x, 20)
+    y_down = flip * M_down.apply(flip * x, 20)
+    scale = np.max(np.abs(y_up))
+    assert np.max(np.abs(y_down - y_up)) < 1e-7 * scale
+    assert np.max(np.abs(y_approx - y_up)) < 5e-6 * scale
+    assert M_up.n_iterations / M_up.n_steps < 3.5 < M_approx.n_iterations / M_approx.n_steps
+
+
 @pytest.mark.slow
 def test_a_humps_leading_rate_is_the_decay_of_a_time_domain_perturbation():
     # fig. 2's hump (cubic_te at 6 x 6, where it is the settled state): the deflected engine's

@@ -832,15 +832,34 @@ def _leading(df) -> dict:
     }
 
 
+#: two steady states are up-down mirror images when u_b = (x, y, -z) of u_a within this (max |du|,
+#: half-chords; solver.steady.steady_states's own "same state" tolerance)
+MIRROR_SAME = 1e-6
+#: the fields of a state's record that its mirror image takes over from it
+MIRROR_FIELDS = (
+    "stability",
+    "growth_rate",
+    "frequency",
+    "frequency_cycles",
+    "mode_symmetric",
+    "modes",
+    "modes_status",
+)
+
+
 def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
     """The steady states of one cell (a dict of :func:`scene_cells`) and their stability: Newton
     (:func:`solver.steady.steady_states`) from the hump guesses and from the late states (the
     last stored r minus the flat pre-strained reference) of the cell's runs (all, those
     classified steady, or none: ``newton.from``), then :func:`solver.stability.modes` about each
-    converged state. Returns {cell_id, status (ok, skipped, failed), reason, alpha1, alpha2,
-    from_runs, states: [{label, converged, residual, z_center, z_asymm, amplitude, z (the z
-    field), stability, growth_rate, frequency (angular), frequency_cycles, mode_symmetric,
-    modes, modes_status, wall_s}], wall_s}. An engine failure is data (status failed with the
+    converged state; a state that is the up-down mirror image (z -> -z, :data:`MIRROR_SAME`) of
+    one already tested takes its modes (``stability_of`` names it: the coupled map is symmetric
+    under z -> -z, Gamma -> -Gamma, so the two have the same spectrum; this halves the engine's
+    cost, since Newton finds the humps up and down). Returns {cell_id, status (ok, skipped,
+    failed), reason, alpha1, alpha2, from_runs, states: [{label, converged, residual, z_center,
+    z_asymm, amplitude, z (the z field), stability, growth_rate, frequency (angular),
+    frequency_cycles, mode_symmetric, modes, modes_status, stability_of (optional), wall_s}],
+    wall_s}. An engine failure is data (status failed with the
     error in reason), as a run's numerical failure is.
 
     store_of: run_id -> path of its store; outcome_of: run_id -> outcome row (for ``steady``)."""
@@ -893,6 +912,7 @@ def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
         out.update(status="failed", reason=f"{type(err).__name__}: {err}", wall_s=time.perf_counter() - t0)
         return out
     w1, w2 = node_weights(a1), node_weights(a2)
+    tested = []  # (mirror image of u, record) of the states whose modes were computed
     for st in states:
         if not getattr(st, "converged", True):
             continue
@@ -909,10 +929,18 @@ def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
             "stability": "untested",
             "modes_status": "ok",
         }
-        try:
-            rec.update(_leading(modes(case, k=opts["modes"], about=st)))
-        except Exception as err:
-            rec["modes_status"] = f"failed: {type(err).__name__}: {err}"
+        u = np.asarray(st.r, float) - ref.reshape(np.shape(st.r))
+        partner = next((r for v, r in tested if np.max(np.abs(u - v)) <= MIRROR_SAME), None)
+        if partner is not None and partner["modes_status"] == "ok":
+            # the up-down mirror image (z -> -z) of a tested state: the model's map is symmetric
+            # under it, so its modes are the partner's (their z shapes mirrored)
+            rec.update({k: partner[k] for k in MIRROR_FIELDS if k in partner}, stability_of=partner["label"])
+        else:
+            try:
+                rec.update(_leading(modes(case, k=opts["modes"], about=st)))
+            except Exception as err:
+                rec["modes_status"] = f"failed: {type(err).__name__}: {err}"
+            tested.append((u * np.array([1.0, 1.0, -1.0]), rec))
         rec["wall_s"] = time.perf_counter() - t1
         progress(
             f"state {rec['label']}: z_center {rec['z_center']:+.4f}, {rec['stability']}"
