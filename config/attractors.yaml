@@ -9,16 +9,19 @@
 #      and basin fractions), results/attractors/<cell>.json (the steady states)
 #
 # Estimated cost (solver.study.attractors.scene_cost; checked by tests/test_attractors.py):
-#   fig02_attractors: 6 runs 56 CPU min + engine 33 CPU min = 89 CPU min
-# i.e. 1.5 CPU hours, about 1 hour on 2 cores (the six runs two at a time, 28 min, then the
+#   fig02_attractors: 6 runs 56 CPU min + engine 15 CPU min = 71 CPU min
+# i.e. 1.2 CPU hours, about 45 minutes on 2 cores (the six runs two at a time, 28 min, then the
 # engine job, one process). The runs by solver.study.cost.estimate_runtime_minutes (9.3 CPU min
-# each at 20 x 40 to t = 300; runs that settle need fewer iterations late and cost less). The
-# engine job by solver.study.cost.estimate_steady_minutes: 10 Newton starts (4 hump guesses + 6
-# late states) at newton_seconds_per_start = 15 s (measured 11 s for fig. 2's hump at 20 x 40),
-# and the modes about the 4 expected steady states, ~8 min each (solver.study.cost.
-# deflected_modes_minutes: 85 applications of the stepper's map over 2 time units, 40 steps
-# each at tol 1e-12, costed as a run's steps; measured 0.7-2.3 min at 8 x 8 on a loaded machine
-# against the model's 0.5). Without the stop rule "settled" every run goes to t = 300.
+# each at 20 x 40 to t = 300). They stop early by the rule "settled" only on a steady state that
+# the engine finds stable: at 20 x 40 this cell's hump is unstable (+0.0038, the antisymmetric
+# oscillation at omega 2.17), so every run is costed to t = 300. The engine job by
+# solver.study.cost.estimate_steady_minutes: 10 Newton starts (4 hump guesses + 6 late states)
+# at newton_seconds_per_start = 15 s (measured 11-17 s for fig. 2's hump at 20 x 40), and the
+# modes about 2 of the 4 expected steady states (the up-down mirror images take their
+# partner's), 6.4 min each (solver.study.cost.deflected_modes_minutes: 133 applications of the
+# stepper's map over 2 time units, 40 steps each at tol 1e-12 and 3 iterations a step with the
+# finite-difference Jacobian at the base; measured 6.6 min for fig. 2's hump on a loaded
+# machine, 21 min with the stepper's approximate Jacobian: benchmarks/deflected_cost.jsonl).
 #
 # The starts (ensemble): the paper's two ICs (skewed, symmetric), the symmetric start seeded with
 # asymmetry_seed = +-1e-3 (breaks its spanwise mirror symmetry, either side in z), and two small
@@ -34,7 +37,7 @@ scenes:
   fig02_attractors:
     kind: attractors
     description: "fig. 2's cell, FFFF, R1 = T0 = 10^-0.5, nu = 0, chi = 1: attractors and basin fractions"
-    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, R1: {log10: -0.5}, T0: {log10: -0.5}}
+    fixed: {bc: FFFF, nu: 0.0, chi: 1.0, R1: {log10: -0.5}, T0: {log10: -0.5}, stop: settled}
     ensemble:
       ics: [skewed, symmetric]
       asymmetry_seeds: [1.0e-3]

@@ -802,17 +802,17 @@ def test_scene_cost_and_the_config_header():
     case0 = sw.scenes["att"].runs[0].case
     assert e["steady_minutes"] == pytest.approx(2 * estimate_steady_minutes(case0, 5))
     # the steady job's estimate at the paper's lattice: 4 guesses + 6 runs, 15 s a Newton start,
-    # modes about the 4 expected states (~8 minutes each by the run cost model: 85 applications
-    # of 40 steps at tol 1e-12)
+    # modes about 2 of the 4 expected states (their mirror images take theirs), ~6.4 minutes each
+    # by the run cost model (133 applications of 40 steps at 3 iterations a step; measured 6.6)
     from solver import Case
     from solver.study.cost import deflected_modes_minutes
 
     fig2 = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5)
     modes = deflected_modes_minutes(fig2)
-    assert 4 < modes < 15
+    assert 5 < modes < 8
     est = estimate_steady_minutes(fig2, 6)
     assert est == pytest.approx(
-        COST["overhead_minutes"] + 10 * COST["newton_seconds_per_start"] / 60 + 4 * modes
+        COST["overhead_minutes"] + 10 * COST["newton_seconds_per_start"] / 60 + 2 * modes
     )
     cfg = load_config(ROOT / "config" / "attractors.yaml")
     sw = Sweep(cfg)

@@ -148,11 +148,12 @@ symmetry) faint, folds and stability changes marked.
 Cost (:func:`scene_cost`, the cost model's estimate of a scene): its runs by
 :func:`solver.study.cost.estimate_runtime_minutes`, plus per cell
 :func:`solver.study.cost.estimate_steady_minutes` (Newton from the hump guesses and from every
-run it may start from, and the modes about the expected steady states, which dominate: ~8 CPU
-minutes a state at 20 x 40 by :func:`solver.study.cost.deflected_modes_minutes`), plus with
+run it may start from, and the modes about half the expected steady states, the mirror images
+taking their partner's: ~6.4 CPU minutes a state at 20 x 40 by
+:func:`solver.study.cost.deflected_modes_minutes`), plus with
 ``continuation`` the branch job (:func:`branch_minutes`: its points, ``continuation_points`` per
 direction, each a corrector and a stability test, by
-:func:`solver.study.cost.estimate_continuation_minutes`; ~8 CPU minutes a point at 20 x 40, the
+:func:`solver.study.cost.estimate_continuation_minutes`; ~6.5 CPU minutes a point at 20 x 40, the
 stability test nearly all of it). A config states it in its header (tests/test_attractors.py
 checks config/attractors.yaml's).
 """

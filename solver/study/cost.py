@@ -31,6 +31,10 @@ __all__ = [
 #: a fixed step (COST, "adaptive_steps_per_time" and "adaptive_step_cost")
 ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE, ADAPTIVE_STEP_COST = 39.8, 17.8, 11.8, 1.18
 
+#: quasi-Newton iterations a step of the deflected engine's map at 20 x 40 (COST,
+#: "deflected_iterations_per_step")
+DEFLECTED_ITERATIONS = 3.0
+
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
     # per time step: seconds per (body point x vortex segment) interaction -- the body influence
@@ -102,12 +106,20 @@ COST = {
     # loaded machine (solver.steady.steady_state); 15 s allows for starts farther off
     "newton_seconds_per_start": 15.0,
     # modes about a deflected steady state (solver.deflected, matrix free): applications of the
-    # stepper's map by the Arnoldi iteration (measured 77-89 for k = 1-4 at 6 x 6 and 8 x 8),
-    # each HORIZON / dt steps (one-sided differences) at the linearization's tolerance, costed as
-    # a run's steps (with a saturated wake); and the distinct steady states a cell is expected to
-    # have (the hump guesses' up and down, spanwise symmetric and antisymmetric: modes are
-    # computed about each state found, so a cell with more costs more)
-    "deflected_applications": 85,
+    # stepper's map by the Arnoldi iteration (k = 4: 117 at 8 x 8, 133 at 20 x 40 about fig. 2's
+    # hump; 77-89 for k = 1-4 at 6 x 6), each HORIZON / dt steps (one-sided differences),
+    # costed as a run's steps (with a saturated wake) at deflected_iterations_per_step
+    # quasi-Newton iterations a step (every step iterates with the finite-difference Jacobian
+    # at the base, Integrator.factor_exact: 2.75 at 8 x 8, DEFLECTED_ITERATIONS at 20 x 40; the
+    # stepper's own approximate Jacobian took 14.9 and 15.5), plus that Jacobian's
+    # factorization, deflected_jacobian_seconds at 20 x 40 scaled by (panels / 800)^2 (0.08 s at
+    # 8 x 8); benchmarks/deflected_cost.py, benchmarks/deflected_cost.jsonl. And the distinct
+    # steady states a cell is expected to have (the hump guesses' up and down, spanwise
+    # symmetric and antisymmetric), of which the up-down mirror images take their partner's
+    # modes (solver.study.attractors.compute_cell): modes are computed about half of them
+    "deflected_applications": 133,
+    "deflected_iterations_per_step": DEFLECTED_ITERATIONS,
+    "deflected_jacobian_seconds": 8.0,
     "steady_states_per_cell": 4,
     # the adaptive step (Case.step_control="adaptive", at the default rtol 1e-3): accepted steps
     # per unit of simulated time in the start-up (t <= 10), growth (10 < t <= 50) and late
@@ -268,27 +280,33 @@ def estimate_eigen_minutes(case: Case, n_points: int, cost: dict | None = None) 
 def deflected_modes_minutes(case: Case, cost: dict | None = None) -> float:
     """Estimated wall minutes of the leading modes about one deflected steady state of ``case``
     (:func:`solver.stability.modes` ``about=``): ``deflected_applications`` x HORIZON / dt
-    steps of the time stepper at solver.deflected.TOL, by :func:`estimate_runtime_minutes`."""
+    steps of the time stepper by :func:`estimate_runtime_minutes` at
+    ``deflected_iterations_per_step`` iterations a step, plus the factorization of the
+    finite-difference Jacobian, ``deflected_jacobian_seconds`` x (panels / 800)^2."""
     from ..deflected import HORIZON, TOL
 
     c = {**COST, **(cost or {})}
     steps = c["deflected_applications"] * round(HORIZON / case.dt)
     proxy = case.replace(t_end=steps * case.dt, tol=TOL, stop="t_end")
-    return estimate_runtime_minutes(proxy, c) - c["overhead_minutes"]
+    its = {"iterations_per_step": c["deflected_iterations_per_step"], "iterations_per_decade": 0.0}
+    stepping = estimate_runtime_minutes(proxy, {**c, **its}) - c["overhead_minutes"]
+    jacobian = c["deflected_jacobian_seconds"] * (case.n_chord * case.n_span / 800.0) ** 2 / 60.0
+    return stepping + jacobian
 
 
 def estimate_steady_minutes(case: Case, n_from: int, cost: dict | None = None) -> float:
     """Estimated wall minutes of one cell's engine job of an attractors scene (one thread):
     Newton from the :data:`STEADY_GUESSES` hump guesses and ``n_from`` run states, each
-    ``newton_seconds_per_start`` x (panels / 800)^2, and the leading modes about
-    ``steady_states_per_cell`` states (:func:`deflected_modes_minutes` each; a cell with more
-    distinct states costs more)."""
+    ``newton_seconds_per_start`` x (panels / 800)^2, and the leading modes about half of the
+    ``steady_states_per_cell`` states, rounded up (:func:`deflected_modes_minutes` each; the
+    up-down mirror images take their partner's modes; a cell with more distinct states costs
+    more)."""
     c = {**COST, **(cost or {})}
     scale = case.n_chord * case.n_span / 800.0
     starts = STEADY_GUESSES + n_from
     newton = starts * c["newton_seconds_per_start"] * scale**2 / 60.0
-    states = min(starts, c["steady_states_per_cell"])
-    return c["overhead_minutes"] + newton + states * deflected_modes_minutes(case, c)
+    tested = math.ceil(min(starts, c["steady_states_per_cell"]) / 2)
+    return c["overhead_minutes"] + newton + tested * deflected_modes_minutes(case, c)
 
 
 # ----- continuation of a steady branch (an attractors scene's branch job) -----------------------
@@ -304,7 +322,7 @@ __all__ += ["CONTINUATION_COST", "estimate_continuation_minutes"]
 #: measurement), i.e. 8 s a point; continue_branch's docstring states 20-40 s for 10 points on one
 #: core (2-4 s a point), 8 s allows for a loaded machine. Measured at 6 x 6 and 8 x 8 (this
 #: project's 2-core machine, loaded): 0.03 and 0.12 s a point (the model: 0.016 and 0.05). Either
-#: way the stability test dominates (deflected_modes_minutes: ~460 s a point at 20 x 40).
+#: way the stability test dominates (deflected_modes_minutes at 20 x 40).
 CONTINUATION_COST = {"continuation_seconds_per_point": 8.0}
 
 
