@@ -8,7 +8,9 @@ for the attributes as JSON); from the study layer, imported only for them: ``sce
 summary of a scene's runs as one dataset, :func:`solver.study.sweep.open_scene`),
 ``movie RUN.zarr --out FILE.mp4`` (:func:`solver.study.movies.render_movie`) and
 ``explore RESULTS [--scene NAME]`` (a browsable page of a sweep's grids and runs, opened in the
-browser: :func:`solver.study.explore.build_explorer`).
+browser: :func:`solver.study.explore.build_explorer`) and ``census PAPER_CHECK.csv --config
+CONFIG [--out FILE]`` (an attractors config for the cells whose claims disagree:
+:func:`solver.study.census.census_config`).
 """
 
 from __future__ import annotations
@@ -65,6 +67,32 @@ def case_from_args(pairs: list[str]) -> Case:
     return Case(**kw)
 
 
+def write_census(args) -> int:
+    """``census``: :func:`solver.study.census.census_config` of a paper-check table, written
+    as YAML with its header (the cells, their claims, the cost estimate)."""
+    import yaml
+
+    from .study.census import census_config, census_header, disagreeing_cells
+    from .study.config_errors import ConfigError
+    from .study.scenes import Sweep, load_config
+
+    try:
+        cfg = load_config(args.config)
+        cfg = census_config(args.table, cfg, t_min=args.t_min, stop=args.stop)
+        cells = disagreeing_cells(args.table, Sweep(load_config(args.config)))
+    except (ConfigError, FileNotFoundError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    text = census_header(args.table, args.config, cfg, cells) + "\n" + yaml.safe_dump(cfg, sort_keys=False)
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write(text)
+        print(f"wrote {args.out}: {len(cells)} cell{'s' if len(cells) != 1 else ''}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m solver", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -98,7 +126,17 @@ def main(argv=None) -> int:
         help="serve the pages on http://127.0.0.1 (until Ctrl-C) and open that",
     )
     explore.add_argument("--port", type=int, default=0, help="port of --serve (default: a free one)")
+    census = sub.add_parser(
+        "census", help="an attractors config for the paper check's disagreeing cells (study layer)"
+    )
+    census.add_argument("table", help="the paper-check table, e.g. results/tables/paper_check.csv")
+    census.add_argument("--config", default="config/paper_check.yaml", help="the config it was made from")
+    census.add_argument("--out", default=None, help="config file to write (default: standard output)")
+    census.add_argument("--t-min", type=float, default=300.0, help="shortest run of a start (default 300)")
+    census.add_argument("--stop", choices=("settled", "t_end"), default="settled", help="the starts' stop rule")
     args = ap.parse_args(argv)
+    if args.cmd == "census":
+        return write_census(args)
     if args.cmd == "explore":
         return explore_results(args)
     if args.cmd == "show":

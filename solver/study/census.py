@@ -1,0 +1,167 @@
+"""The attractor census of the paper check's disagreeing cells, as a config to run.
+
+A paper-check row that disagrees on a feature of an attractor (``long_time``, ``symmetry``,
+``sidedness``, ...: :data:`solver.study.paper_check.ATTRACTOR_FEATURES`) is one trajectory's
+verdict; the cell's attractors decide whether the model has the paper's state at all (issue 37;
+docs/user-guide/paper-checks.md, "Verdicts"). :func:`census_config` turns a paper-check table
+into an attractors config with one cell per disagreeing claim's case, so that
+
+    python -m solver census results/tables/paper_check.csv --config config/paper_check.yaml \\
+        --out config/census.yaml
+    snakemake --configfile config/paper_check.yaml config/census.yaml --cores 2
+
+runs the census and judges the claims again on it (``agree: coexisting attractor``,
+``disagree: no such attractor``). The census cell of a claim is the claim's case without its
+start and run length (:data:`solver.study.attractors.CELL_KEY_EXCLUDED`), so it has the claim's
+:func:`~solver.study.attractors.cell_key` and the paper check finds it; every cell runs the
+ensemble :data:`ENSEMBLE` (the paper's two starts, the symmetric start seeded either way, two
+random perturbations of the flat state: six starts) to t_end = max(``t_min``, the claim's t_end)
+with the stop rule ``settled``, and Newton's steady states with their stability.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import pandas as pd
+
+from ..case import Case
+from .attractors import CELL_KEY_EXCLUDED, cell_key, scene_cost
+from .config_errors import ConfigError
+from .paper_check import ATTRACTOR_FEATURES
+
+__all__ = ["ENSEMBLE", "disagreeing_cells", "census_config", "census_header"]
+
+#: the starts of every census cell (six: the issue's "at least 6 starts")
+ENSEMBLE = {
+    "ics": ["skewed", "symmetric"],
+    "asymmetry_seeds": [1.0e-3],
+    "seed_ics": ["symmetric"],
+    "perturbations": 2,
+}
+#: shortest run of a census start (time units; the issue's "t >= 300 or the claim's time")
+T_MIN = 300.0
+#: the verdict that asks for a census (a row with a census already says which attractors it has)
+DISAGREE = "disagree"
+
+
+def _pc_table(table) -> pd.DataFrame:
+    df = pd.read_csv(table) if not isinstance(table, pd.DataFrame) else table
+    missing = {"claim_id", "quantity", "verdict", "status", "run_id"} - set(df.columns)
+    if missing:
+        raise ConfigError(f"not a paper-check table (results/tables/paper_check.csv): no column {sorted(missing)[0]!r}")
+    return df
+
+
+def disagreeing_cells(table, sweep) -> list[dict]:
+    """The cells to take a census of, from a paper-check table (a path or DataFrame of
+    results/tables/paper_check.csv) and the :class:`~solver.study.scenes.Sweep` of its config:
+    rows with verdict ``disagree`` on an attractor feature whose run finished (status ok) and
+    whose cell has no census yet (column ``census`` false or absent). One entry per distinct
+    cell, in table order: {cell_key, case (the claim's Case), t_end, claims (their ids), checks
+    (``quantity``: expected / measured)}. A run id that the config does not have raises
+    ConfigError (the table is from another config)."""
+    df = _pc_table(table)
+    rows = df[(df["verdict"] == DISAGREE) & (df["status"] == "ok") & df["quantity"].isin(list(ATTRACTOR_FEATURES))]
+    if "census" in df.columns:
+        rows = rows[~rows["census"].fillna(False).astype(bool)]
+    cells: dict[str, dict] = {}
+    for r in rows.itertuples(index=False):
+        if r.run_id not in sweep.runs:
+            raise ConfigError(
+                f"run {r.run_id} of claim {r.claim_id!r} is not a run of this config: "
+                "give the config the table was made from (--config)"
+            )
+        case = sweep.runs[r.run_id]
+        key = cell_key(case)
+        cell = cells.setdefault(key, {"cell_key": key, "case": case, "t_end": case.t_end, "claims": [], "checks": []})
+        cell["t_end"] = max(cell["t_end"], case.t_end)
+        if r.claim_id not in cell["claims"]:
+            cell["claims"].append(r.claim_id)
+        cell["checks"].append(f"{r.claim_id}: {r.quantity} expected {r.expected}, measured {r.measured}")
+    return list(cells.values())
+
+
+def _point(case: Case) -> dict:
+    """A census point: the case's fields that differ from Case's defaults, without its start and
+    run length (CELL_KEY_EXCLUDED); floats as plain numbers."""
+    d = case.to_dict(drop_defaults=True)
+    return {k: v for k, v in d.items() if k not in CELL_KEY_EXCLUDED}
+
+
+def census_config(table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census") -> dict:
+    """An attractors config (a dict: ``defaults`` of ``config``, one scene ``name`` of kind
+    attractors) with one cell per :func:`disagreeing_cells` entry of the paper-check ``table``
+    of ``config`` (a config dict, e.g. :func:`solver.study.scenes.load_config` of
+    config/paper_check.yaml): the cell's fields as points (every point with the same keys, a
+    missing one at Case's default), t_end = max(``t_min``, the claim's t_end), ``stop`` for every
+    start (``settled``, or ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump
+    guesses and every run. Raises ConfigError when no check disagrees (nothing to take a census
+    of)."""
+    from .scenes import Sweep
+
+    cells = disagreeing_cells(table, Sweep(config))
+    if not cells:
+        raise ConfigError("no check of the table disagrees on an attractor feature: no census to take")
+    points = [{**_point(c["case"]), "t_end": float(max(t_min, c["t_end"]))} for c in cells]
+    keys = sorted({k for p in points for k in p})
+    defaults = {f: Case.__dataclass_fields__[f].default for f in keys}
+    points = [{k: p.get(k, defaults[k]) for k in keys} for p in points]
+    scene = {
+        "kind": "attractors",
+        "description": (
+            f"attractor census of the {len(cells)} cell{'s' if len(cells) != 1 else ''} whose paper-check "
+            "claims disagree on an attractor feature (solver.study.census)"
+        ),
+        "fixed": {"stop": stop},
+        "points": points,
+        "ensemble": copy.deepcopy(ENSEMBLE),
+        "plot": {"newton": True, "newton_from": "all"},
+    }
+    out = {"defaults": copy.deepcopy(config.get("defaults", {})), "scenes": {name: scene}}
+    if "cost" in config:
+        out["cost"] = copy.deepcopy(config["cost"])
+    # the census finds each claim's cell: the point's case has the claim's cell_key
+    sw = Sweep(out)
+    found = {cell_key(r.case) for r in sw.scenes[name].runs}
+    lost = [c["claims"] for c in cells if c["cell_key"] not in found]
+    if lost:  # a field that the point cannot carry: a defect of this module, not of the input
+        raise RuntimeError(f"census cells do not match the claims' cells: {lost}")
+    return out
+
+
+def census_header(table_path: str, config_path: str, config: dict, cells: list[dict]) -> str:
+    """The comment block of a written census config: how it was made, the cells and their
+    claims, and the cost model's estimate (:func:`solver.study.attractors.scene_cost`)."""
+    from .scenes import Sweep
+
+    sw = Sweep(config)
+    lines = [
+        "# Attractor census of the paper check's disagreeing cells (issue 37), written by",
+        f"#   python -m solver census {table_path} --config {config_path}",
+        "# Run it with the paper check, which then judges the claims on it as well:",
+        f"#   snakemake --configfile {config_path} <this file> --cores 2",
+        "#",
+        "# Estimated cost (solver.study.attractors.scene_cost):",
+    ]
+    for name, sc in sw.scenes.items():
+        e = scene_cost(sc, sw.cost)
+        lines.append(
+            f"#   {name}: {e['cells']} cell{'s' if e['cells'] != 1 else ''}, {e['runs']} runs "
+            f"{e['run_minutes']:.0f} CPU min + engine {e['steady_minutes']:.0f} CPU min = "
+            f"{e['total_minutes']:.0f} CPU min ({e['total_minutes'] / 60:.1f} CPU h, about "
+            f"{math.ceil(e['total_minutes'] / 2)} min on 2 cores)"
+        )
+    lines.append("# (runs that settle on a stable steady state stop early and cost less)")
+    lines.append("#")
+    lines.append("# The cells, each with the claims that disagree there:")
+    for c in cells:
+        case = c["case"]
+        lines.append(
+            f"#   {case.bc} R1 = {case.R1:.4g}, T0 = ({case.tensions[0]:.4g}, {case.tensions[1]:.4g}), "
+            f"nu = {case.nu:g}, chi = {case.chi:g}, {case.n_chord} x {case.n_span} (cell {c['cell_key']})"
+        )
+        for ch in c["checks"]:
+            lines.append(f"#     {ch}")
+    return "\n".join(lines) + "\n"

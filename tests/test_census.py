@@ -1,0 +1,114 @@
+"""The census config of the paper check's disagreeing cells (solver.study.census, python -m solver
+census): the right cells, each with its claim's cell key (so the paper check finds the census),
+the issue's ensemble and run length, and clear errors."""
+
+import pandas as pd
+import pytest
+import yaml
+
+from solver.cli import main
+from solver.study.attractors import cell_key
+from solver.study.census import ENSEMBLE, T_MIN, census_config, disagreeing_cells
+from solver.study.config_errors import ConfigError
+from solver.study.scenes import Sweep
+
+CLAIM = {"id": "c-sym", "figure": "5", "quote": "up-down", "expect": {"symmetry": "symmetric"}}
+CLAIM_GROWTH = {"id": "c-grow", "figure": "19", "quote": "unstable", "expect": {"stability": "unstable"}}
+CLAIM_LONG = {"id": "c-long", "figure": "9", "quote": "one-sided", "expect": {"sidedness": "one_sided_up"}}
+
+
+def pc_config():
+    return {
+        "defaults": {"n_chord": 6, "n_span": 8, "t_end": 100.0},
+        "scenes": {
+            "pc": {
+                "kind": "paper_check",
+                "points": [
+                    {"bc": "FFFF", "R1": 0.1, "T0": 0.2, "ic": "symmetric", "claim": CLAIM},
+                    {"bc": "FFFF", "R1": 1.0, "T0": 0.5, "sigma": 1.0e-5, "claim": CLAIM_GROWTH},
+                    {"bc": "FRFR", "nu": 0.5, "R1": 0.01, "T0": 0.3, "t_end": 500.0, "claim": CLAIM_LONG},
+                ],
+            }
+        },
+    }
+
+
+def run_ids(cfg):
+    return {c["id"]: e["run_id"] for e in Sweep(cfg).scenes["pc"].claims for c in e["claims"]}
+
+
+def table(cfg, rows):
+    ids = run_ids(cfg)
+    base = {"expected": "x", "measured": "y", "status": "ok"}
+    return pd.DataFrame([{**base, **r, "run_id": ids[r["claim_id"]]} for r in rows])
+
+
+ROWS = [
+    {"claim_id": "c-sym", "quantity": "symmetry", "verdict": "disagree"},
+    {"claim_id": "c-grow", "quantity": "stability", "verdict": "disagree"},  # the growth phase: the run's
+    {"claim_id": "c-long", "quantity": "sidedness", "verdict": "disagree"},
+]
+
+
+def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
+    cfg = pc_config()
+    sw = Sweep(cfg)
+    cells = disagreeing_cells(table(cfg, ROWS), sw)
+    assert [c["claims"] for c in cells] == [["c-sym"], ["c-long"]]
+    out = census_config(table(cfg, ROWS), cfg)
+    (scene,) = out["scenes"].values()
+    assert scene["kind"] == "attractors" and scene["ensemble"] == ENSEMBLE and scene["fixed"] == {"stop": "settled"}
+    census = Sweep(out).scenes["census"]
+    # six starts per cell, each to t >= 300 or the claim's time, with the stop rule settled
+    assert len(census.runs) == 2 * 6
+    by_cell = {}
+    for r in census.runs:
+        by_cell.setdefault(cell_key(r.case), []).append(r.case)
+    claims = {c["claims"][0]: sw.runs[run_ids(cfg)[c["claims"][0]]] for c in cells}
+    for cid, case in claims.items():
+        starts = by_cell[cell_key(case)]  # the paper check finds the census by the claim's cell key
+        assert len(starts) == 6 and {s.stop for s in starts} == {"settled"}
+        assert {s.t_end for s in starts} == {max(T_MIN, case.t_end)}
+        assert {s.ic for s in starts} == {"skewed", "symmetric", "flat"}
+    assert {s.t_end for s in by_cell[cell_key(claims["c-long"])]} == {500.0}
+    # the points carry no start field, and all have the same keys
+    for p in scene["points"]:
+        assert not {"ic", "sigma", "asymmetry_seed", "perturbation_seed"} & set(p)
+    assert len({tuple(sorted(p)) for p in scene["points"]}) == 1
+
+
+def test_rows_that_agree_failed_or_have_a_census_ask_for_none():
+    cfg = pc_config()
+    rows = [
+        {"claim_id": "c-sym", "quantity": "symmetry", "verdict": "agree"},
+        {"claim_id": "c-long", "quantity": "sidedness", "verdict": "not computed", "status": "compressed"},
+        {"claim_id": "c-grow", "quantity": "stability", "verdict": "disagree"},
+    ]
+    with pytest.raises(ConfigError, match="no census to take"):
+        census_config(table(cfg, rows), cfg)
+    with_census = table(cfg, ROWS).assign(census=[True, False, False])
+    assert [c["claims"] for c in disagreeing_cells(with_census, Sweep(cfg))] == [["c-long"]]
+
+
+def test_a_table_of_another_config_or_not_a_table_is_refused():
+    cfg = pc_config()
+    t = table(cfg, ROWS)
+    t.loc[0, "run_id"] = "0123456789abcdef"
+    with pytest.raises(ConfigError, match="run 0123456789abcdef of claim 'c-sym' is not a run of this config"):
+        census_config(t, cfg)
+    with pytest.raises(ConfigError, match="not a paper-check table"):
+        census_config(pd.DataFrame({"claim_id": ["a"]}), cfg)
+
+
+def test_cli_writes_the_census_with_its_header(tmp_path, capsys):
+    cfg = pc_config()
+    (tmp_path / "pc.yaml").write_text(yaml.safe_dump(cfg))
+    table(cfg, ROWS).to_csv(tmp_path / "pc.csv", index=False)
+    out = tmp_path / "census.yaml"
+    assert main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "pc.yaml"), "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "python -m solver census" in text and "c-sym: symmetry expected x, measured y" in text
+    assert "census: 2 cells, 12 runs" in text
+    assert Sweep(yaml.safe_load(text)).scenes["census"].kind == "attractors"
+    assert main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "missing.yaml")]) == 2
+    assert "error:" in capsys.readouterr().err
