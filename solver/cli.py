@@ -133,7 +133,9 @@ def main(argv=None) -> int:
     census.add_argument("--config", default="config/paper_check.yaml", help="the config it was made from")
     census.add_argument("--out", default=None, help="config file to write (default: standard output)")
     census.add_argument("--t-min", type=float, default=300.0, help="shortest run of a start (default 300)")
-    census.add_argument("--stop", choices=("settled", "t_end"), default="settled", help="the starts' stop rule")
+    census.add_argument(
+        "--stop", choices=("settled", "t_end"), default="settled", help="the starts' stop rule"
+    )
     args = ap.parse_args(argv)
     if args.cmd == "census":
         return write_census(args)

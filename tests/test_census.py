@@ -57,7 +57,11 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
     assert [c["claims"] for c in cells] == [["c-sym"], ["c-long"]]
     out = census_config(table(cfg, ROWS), cfg)
     (scene,) = out["scenes"].values()
-    assert scene["kind"] == "attractors" and scene["ensemble"] == ENSEMBLE and scene["fixed"] == {"stop": "settled"}
+    assert (
+        scene["kind"] == "attractors"
+        and scene["ensemble"] == ENSEMBLE
+        and scene["fixed"] == {"stop": "settled"}
+    )
     census = Sweep(out).scenes["census"]
     # six starts per cell, each to t >= 300 or the claim's time, with the stop rule settled
     assert len(census.runs) == 2 * 6
@@ -65,7 +69,7 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
     for r in census.runs:
         by_cell.setdefault(cell_key(r.case), []).append(r.case)
     claims = {c["claims"][0]: sw.runs[run_ids(cfg)[c["claims"][0]]] for c in cells}
-    for cid, case in claims.items():
+    for case in claims.values():
         starts = by_cell[cell_key(case)]  # the paper check finds the census by the claim's cell key
         assert len(starts) == 6 and {s.stop for s in starts} == {"settled"}
         assert {s.t_end for s in starts} == {max(T_MIN, case.t_end)}
@@ -94,7 +98,9 @@ def test_a_table_of_another_config_or_not_a_table_is_refused():
     cfg = pc_config()
     t = table(cfg, ROWS)
     t.loc[0, "run_id"] = "0123456789abcdef"
-    with pytest.raises(ConfigError, match="run 0123456789abcdef of claim 'c-sym' is not a run of this config"):
+    with pytest.raises(
+        ConfigError, match="run 0123456789abcdef of claim 'c-sym' is not a run of this config"
+    ):
         census_config(t, cfg)
     with pytest.raises(ConfigError, match="not a paper-check table"):
         census_config(pd.DataFrame({"claim_id": ["a"]}), cfg)
@@ -105,7 +111,10 @@ def test_cli_writes_the_census_with_its_header(tmp_path, capsys):
     (tmp_path / "pc.yaml").write_text(yaml.safe_dump(cfg))
     table(cfg, ROWS).to_csv(tmp_path / "pc.csv", index=False)
     out = tmp_path / "census.yaml"
-    assert main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "pc.yaml"), "--out", str(out)]) == 0
+    assert (
+        main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "pc.yaml"), "--out", str(out)])
+        == 0
+    )
     text = out.read_text()
     assert "python -m solver census" in text and "c-sym: symmetry expected x, measured y" in text
     assert "census: 2 cells, 12 runs" in text

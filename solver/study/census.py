@@ -4,10 +4,9 @@ A paper-check row that disagrees on a feature of an attractor (``long_time``, ``
 ``sidedness``, ...: :data:`solver.study.paper_check.ATTRACTOR_FEATURES`) is one trajectory's
 verdict; the cell's attractors decide whether the model has the paper's state at all (issue 37;
 docs/user-guide/paper-checks.md, "Verdicts"). :func:`census_config` turns a paper-check table
-into an attractors config with one cell per disagreeing claim's case, so that
+into an attractors config with one cell per disagreeing claim's case; then::
 
-    python -m solver census results/tables/paper_check.csv --config config/paper_check.yaml \\
-        --out config/census.yaml
+    python -m solver census results/tables/paper_check.csv --config config/paper_check.yaml --out config/census.yaml
     snakemake --configfile config/paper_check.yaml config/census.yaml --cores 2
 
 runs the census and judges the claims again on it (``agree: coexisting attractor``,
@@ -50,7 +49,9 @@ def _pc_table(table) -> pd.DataFrame:
     df = pd.read_csv(table) if not isinstance(table, pd.DataFrame) else table
     missing = {"claim_id", "quantity", "verdict", "status", "run_id"} - set(df.columns)
     if missing:
-        raise ConfigError(f"not a paper-check table (results/tables/paper_check.csv): no column {sorted(missing)[0]!r}")
+        raise ConfigError(
+            f"not a paper-check table (results/tables/paper_check.csv): no column {sorted(missing)[0]!r}"
+        )
     return df
 
 
@@ -63,7 +64,9 @@ def disagreeing_cells(table, sweep) -> list[dict]:
     (``quantity``: expected / measured)}. A run id that the config does not have raises
     ConfigError (the table is from another config)."""
     df = _pc_table(table)
-    rows = df[(df["verdict"] == DISAGREE) & (df["status"] == "ok") & df["quantity"].isin(list(ATTRACTOR_FEATURES))]
+    rows = df[
+        (df["verdict"] == DISAGREE) & (df["status"] == "ok") & df["quantity"].isin(list(ATTRACTOR_FEATURES))
+    ]
     if "census" in df.columns:
         rows = rows[~rows["census"].fillna(False).astype(bool)]
     cells: dict[str, dict] = {}
@@ -75,7 +78,9 @@ def disagreeing_cells(table, sweep) -> list[dict]:
             )
         case = sweep.runs[r.run_id]
         key = cell_key(case)
-        cell = cells.setdefault(key, {"cell_key": key, "case": case, "t_end": case.t_end, "claims": [], "checks": []})
+        cell = cells.setdefault(
+            key, {"cell_key": key, "case": case, "t_end": case.t_end, "claims": [], "checks": []}
+        )
         cell["t_end"] = max(cell["t_end"], case.t_end)
         if r.claim_id not in cell["claims"]:
             cell["claims"].append(r.claim_id)
@@ -90,7 +95,9 @@ def _point(case: Case) -> dict:
     return {k: v for k, v in d.items() if k not in CELL_KEY_EXCLUDED}
 
 
-def census_config(table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census") -> dict:
+def census_config(
+    table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census"
+) -> dict:
     """An attractors config (a dict: ``defaults`` of ``config``, one scene ``name`` of kind
     attractors) with one cell per :func:`disagreeing_cells` entry of the paper-check ``table``
     of ``config`` (a config dict, e.g. :func:`solver.study.scenes.load_config` of
