@@ -4,6 +4,7 @@ continuation, the flat state's stability by the flat engine, the hump's by the d
     python studies/fig2-two-attractors/bifurcation.py branch [--n 20 40]       # ~2 min at 20 x 40
     python studies/fig2-two-attractors/bifurcation.py stability [--n 8 8]      # the hump's modes
     python studies/fig2-two-attractors/bifurcation.py stability --n 20 40 --T0 0.316   # one point
+    python studies/fig2-two-attractors/bifurcation.py stability --n 20 40 --T0 0.173 0.211 ...  # some
     python studies/fig2-two-attractors/bifurcation.py figure                   # bifurcation.png
 
 FFFF, R1 = 10^-0.5 (R1 does not enter the steady problem, only the stability), nu = 0, chi = 1,
@@ -52,10 +53,11 @@ def branch(nc: int, ns: int) -> pd.DataFrame:
     return df
 
 
-def stability(nc: int, ns: int, k: int = 2, only=None) -> pd.DataFrame:
-    """The leading mode of every branch point (``only``: the points nearest these T0 values,
-    and no flat-state rows) and of the flat state at the same T0; rows appended to
-    stability_<nc>x<ns>.csv as they come."""
+def stability(nc: int, ns: int, k: int = 2, only=None, flat: bool = True) -> pd.DataFrame:
+    """The leading mode of every branch point (``only``: the points nearest these T0 values)
+    and, with ``flat``, of the flat state at every branch point's T0 and at 0.98 / 1.02 of its
+    divergence threshold; rows merged into stability_<nc>x<ns>.csv as they come (a row of the
+    same state and T0 replaced, the others kept)."""
     from solver import Case
     from solver.deflected import deflected_modes
     from solver.linear import divergence_threshold
@@ -64,17 +66,23 @@ def stability(nc: int, ns: int, k: int = 2, only=None) -> pd.DataFrame:
     br = pd.read_csv(HERE / f"bifurcation_{nc}x{ns}.csv")
     states = np.load(HERE / f"bifurcation_{nc}x{ns}_states.npy")
     c = Case(**CELL, n_chord=nc, n_span=ns)
+    out = HERE / f"stability_{nc}x{ns}.csv"
+    old = pd.read_csv(out) if out.exists() else pd.DataFrame(columns=["state", "T0"])
     rows = []
+
+    def save():
+        new = pd.DataFrame(rows)
+        key = set(zip(new["state"], np.round(new["T0"], 9)))
+        kept = old[[(s_, t) not in key for s_, t in zip(old["state"], np.round(old["T0"].astype(float), 9))]]
+        pd.concat([kept, new], ignore_index=True).sort_values(["state", "T0"]).to_csv(out, index=False)
+
+    flat_T0 = np.unique(
+        np.round(np.r_[br["T0"].to_numpy(), divergence_threshold(c)[0] * np.array([0.98, 1.02])], 6)
+    )
     if only:
         keep = {int(np.argmin(np.abs(br["T0"] - v))) for v in only}
         br, states = br.iloc[sorted(keep)], states[sorted(keep)]
-    for T0 in (
-        []
-        if only
-        else np.unique(
-            np.round(np.r_[br["T0"].to_numpy(), divergence_threshold(c)[0] * np.array([0.98, 1.02])], 6)
-        )
-    ):
+    for T0 in flat_T0 if flat else []:
         m = modes(c.replace(T0=float(T0)), k=k).iloc[0]
         rows.append({"state": "flat", "T0": T0, "z_center": 0.0, "growth_rate": m.growth_rate,
                      "frequency": m.frequency, "symmetric": m.symmetric})  # fmt: skip
@@ -82,14 +90,20 @@ def stability(nc: int, ns: int, k: int = 2, only=None) -> pd.DataFrame:
         if row.max_abs_z < 1e-4:
             continue
         t0 = time.perf_counter()
-        m = deflected_modes(c.replace(T0=float(row.T0)), u, k=k, horizon=2.0, tol=1e-4).iloc[0]
-        rows.append({"state": "hump", "T0": row.T0, "z_center": row.z_center, "growth_rate": m.growth_rate,
-                     "frequency": m.frequency, "symmetric": m.symmetric, "wall": time.perf_counter() - t0})  # fmt: skip
+        df = deflected_modes(c.replace(T0=float(row.T0)), u, k=k, horizon=2.0, tol=1e-4)
+        m, at = df.iloc[0], df.attrs
+        rec = {"state": "hump", "T0": row.T0, "z_center": row.z_center, "growth_rate": m.growth_rate,
+               "frequency": m.frequency, "symmetric": m.symmetric, "wall": time.perf_counter() - t0,
+               "n_applied": at["n_applied"], "n_steps": at["n_steps"]}  # fmt: skip
+        if len(df) > 1:
+            rec.update(second_rate=df.growth_rate.iloc[1], second_frequency=df.frequency.iloc[1],
+                       second_symmetric=df.symmetric.iloc[1])  # fmt: skip
+        rows.append(rec)
         print(rows[-1], flush=True)
-        pd.DataFrame(rows).to_csv(HERE / f"stability_{nc}x{ns}.csv", index=False)
-    df = pd.DataFrame(rows)
-    df.to_csv(HERE / f"stability_{nc}x{ns}.csv", index=False)
-    return df
+        save()
+    if rows:
+        save()
+    return pd.read_csv(out)
 
 
 def hopf_points(stab: pd.DataFrame) -> list[dict]:
@@ -168,11 +182,12 @@ def main():
     ap.add_argument("what", choices=["branch", "stability", "figure"])
     ap.add_argument("--n", type=int, nargs=2, default=None, help="panels (chordwise, spanwise)")
     ap.add_argument("--T0", type=float, nargs="*", help="stability: only the branch points nearest these T0")
+    ap.add_argument("--no-flat", action="store_true", help="stability: not the flat state's rows")
     a = ap.parse_args()
     if a.what == "branch":
         branch(*(a.n or (20, 40)))
     elif a.what == "stability":
-        stability(*(a.n or (8, 8)), only=a.T0)
+        stability(*(a.n or (8, 8)), only=a.T0, flat=not a.no_flat)
     else:
         figure()
 
