@@ -147,6 +147,8 @@ def figure(branch_n=(20, 40), stability_n=(8, 8)) -> None:
         h = stab[stab.state == "hump"]
         for stable in (True, False):
             sel = h[(h.growth_rate < 0) == stable]
+            if sel.empty:  # no legend entry for a kind of point that the scan did not find
+                continue
             for sign in (1, -1):
                 ax.plot(sel.T0, sign * sel.z_center, "o", ms=5, mec=colour, mfc=colour if stable else "white",
                         ls="none", label=(f"{nc} x {ns}: " + ("stable" if stable else "unstable")) if sign == 1 else None)  # fmt: skip
