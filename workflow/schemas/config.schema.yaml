@@ -36,6 +36,8 @@ properties:
       eigen_seconds_per_point: {type: number, minimum: 0}
       newton_seconds_per_start: {type: number, minimum: 0}
       deflected_applications: {type: number, minimum: 0}
+      deflected_iterations_per_step: {type: number, minimum: 0}
+      deflected_jacobian_seconds: {type: number, minimum: 0}
       steady_states_per_cell: {type: number, minimum: 0}
       adaptive_steps_per_time: {type: array, minItems: 3, maxItems: 3, items: {type: number, minimum: 0}}
       adaptive_step_cost: {type: number, minimum: 0}
