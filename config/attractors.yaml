@@ -22,6 +22,9 @@
 # stepper's map over 2 time units, 40 steps each at tol 1e-12 and 3 iterations a step with the
 # finite-difference Jacobian at the base; measured 6.6 min for fig. 2's hump on a loaded
 # machine, 21 min with the stepper's approximate Jacobian: benchmarks/deflected_cost.jsonl).
+# Measured whole (CPU time, the machine loaded ~5x): the runs 67.6 CPU min, the engine job 8.7,
+# 76 in all. The result, two up-down swings and no stable steady state:
+# studies/fig2-two-attractors/README.md, "The census at 20 x 40".
 #
 # The starts (ensemble): the paper's two ICs (skewed, symmetric), the symmetric start seeded with
 # asymmetry_seed = +-1e-3 (breaks its spanwise mirror symmetry, either side in z), and two small
