@@ -121,3 +121,26 @@ def test_cli_writes_the_census_with_its_header(tmp_path, capsys):
     assert Sweep(yaml.safe_load(text)).scenes["census"].kind == "attractors"
     assert main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "missing.yaml")]) == 2
     assert "error:" in capsys.readouterr().err
+
+
+def test_config_attractors_is_the_census_of_fig2s_claims_in_the_paper_check():
+    # docs/user-guide/paper-checks.md: run beside config/paper_check.yaml, config/attractors.yaml
+    # judges fig. 2's claims (matched by cell key, the paper's 20 x 40)
+    from pathlib import Path
+
+    from solver.study.scenes import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    pc = Sweep(load_config(root / "config" / "paper_check.yaml"))
+    census = Sweep(load_config(root / "config" / "attractors.yaml"))
+    keys = {cell_key(r.case) for sc in census.scenes.values() for r in sc.runs}
+    found = sorted(
+        c["id"] for sc in pc.scenes.values() for e in sc.claims if e["cell_key"] in keys for c in e["claims"]
+    )
+    assert found == [
+        "fig02a-hump",
+        "fig02a-hump-chord",
+        "fig02a-switch",
+        "fig02b-hump",
+        "fig02b-three-extrema",
+    ]
