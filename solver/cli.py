@@ -77,9 +77,9 @@ def write_census(args) -> int:
     from .study.scenes import Sweep, load_config
 
     try:
-        cfg = load_config(args.config)
-        cfg = census_config(args.table, cfg, t_min=args.t_min, stop=args.stop)
-        cells = disagreeing_cells(args.table, Sweep(load_config(args.config)))
+        pc = load_config(args.config)
+        cells = disagreeing_cells(args.table, Sweep(pc))
+        cfg = census_config(args.table, pc, t_min=args.t_min, stop=args.stop, cells=cells)
     except (ConfigError, FileNotFoundError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -35,7 +35,7 @@ Rayleigh quotient of each eigenvector (the angle of mu over m steps aliases abov
 Every step iterates with one factored Jacobian, the finite-difference Jacobian of the step at
 the base state (``exact_jacobian``, :data:`EXACT_JACOBIAN`): all the map's states lie within
 ``eps`` of the base, so it is exact for all of them to O(eps), and the quasi-Newton iteration
-converges in ~3 iterations at TOL instead of ~5 with the stepper's approximate Jacobian.
+converges in ~3 iterations a step at TOL instead of ~15 with the stepper's approximate Jacobian.
 
 Cost: m steps per application (one-sided differences); 77-89 applications for k = 1-4 at
 6 x 6 and 8 x 8 (HORIZON 2), i.e. ~3,500 steps at the tolerance TOL, plus the one
@@ -57,8 +57,8 @@ TOL = 1e-12
 HORIZON = 2.0
 #: iterate every step of the linearization with the finite-difference Jacobian of the step at the
 #: base state, factored once (Integrator.factor_exact), instead of the stepper's approximate one:
-#: at 20 x 40 about fig. 2's hump 3.0 iterations a step instead of 5.3 at TOL, an application
-#: 1.6x faster, for one factorization of ~8 s (benchmarks/deflected_cost.py)
+#: the modes about fig. 2's hump at 20 x 40 (k = 4) at 3.0 iterations a step instead of 15.5,
+#: 396 s instead of 1258 s, for one factorization of ~8 s (benchmarks/deflected_cost.py)
 EXACT_JACOBIAN = True
 
 

@@ -710,9 +710,9 @@ class Integrator:
         """Factor the finite-difference Jacobian of the next nominal step's residual at the
         newest committed state (:meth:`fd_jacobian`) and use it from now on. For steps that all
         stay near one state (the deflected stability engine's perturbations of a steady state,
-        :mod:`solver.deflected`) the quasi-Newton iteration then converges in ~3 iterations at
-        tol 1e-12 instead of ~5 with the approximate Jacobian (20 x 40, fig. 2's hump;
-        tests/test_deflected.py)."""
+        :mod:`solver.deflected`) the quasi-Newton iteration then converges in 3 iterations a step
+        at tol 1e-12 instead of 15 with the approximate Jacobian (fig. 2's hump at 20 x 40:
+        benchmarks/deflected_cost.jsonl; tests/test_stability.py)."""
         t = self.t + self.dt
         wa = fd_weights(t, [t] + self.ts[:3], 2)
         self.factor = self._factorize_fd(self.u[0].copy(), self.U(t), t, wa)

@@ -96,7 +96,7 @@ def _point(case: Case) -> dict:
 
 
 def census_config(
-    table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census"
+    table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census", cells=None
 ) -> dict:
     """An attractors config (a dict: ``defaults`` of ``config``, one scene ``name`` of kind
     attractors) with one cell per :func:`disagreeing_cells` entry of the paper-check ``table``
@@ -104,11 +104,12 @@ def census_config(
     config/paper_check.yaml): the cell's fields as points (every point with the same keys, a
     missing one at Case's default), t_end = max(``t_min``, the claim's t_end), ``stop`` for every
     start (``settled``, or ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump
-    guesses and every run. Raises ConfigError when no check disagrees (nothing to take a census
-    of)."""
+    guesses and every run. ``cells``: :func:`disagreeing_cells` of the table when the caller has
+    it already. Raises ConfigError when no check disagrees (nothing to take a census of)."""
     from .scenes import Sweep
 
-    cells = disagreeing_cells(table, Sweep(config))
+    if cells is None:
+        cells = disagreeing_cells(table, Sweep(config))
     if not cells:
         raise ConfigError("no check of the table disagrees on an attractor feature: no census to take")
     points = [{**_point(c["case"]), "t_end": float(max(t_min, c["t_end"]))} for c in cells]

@@ -31,10 +31,6 @@ __all__ = [
 #: a fixed step (COST, "adaptive_steps_per_time" and "adaptive_step_cost")
 ADAPTIVE_STARTUP, ADAPTIVE_GROWTH, ADAPTIVE_LATE, ADAPTIVE_STEP_COST = 39.8, 17.8, 11.8, 1.18
 
-#: quasi-Newton iterations a step of the deflected engine's map at 20 x 40 (COST,
-#: "deflected_iterations_per_step")
-DEFLECTED_ITERATIONS = 3.0
-
 #: constants of the cost model (see :func:`estimate_runtime_minutes`); override under ``cost:``
 COST = {
     # per time step: seconds per (body point x vortex segment) interaction -- the body influence
@@ -110,7 +106,7 @@ COST = {
     # hump; 77-89 for k = 1-4 at 6 x 6), each HORIZON / dt steps (one-sided differences),
     # costed as a run's steps (with a saturated wake) at deflected_iterations_per_step
     # quasi-Newton iterations a step (every step iterates with the finite-difference Jacobian
-    # at the base, Integrator.factor_exact: 2.75 at 8 x 8, DEFLECTED_ITERATIONS at 20 x 40; the
+    # at the base, Integrator.factor_exact: 2.75 at 8 x 8, 3.0 at 20 x 40; the
     # stepper's own approximate Jacobian took 14.9 and 15.5), plus that Jacobian's
     # factorization, deflected_jacobian_seconds at 20 x 40 scaled by (panels / 800)^2 (0.08 s at
     # 8 x 8); benchmarks/deflected_cost.py, benchmarks/deflected_cost.jsonl. And the distinct
@@ -118,7 +114,7 @@ COST = {
     # symmetric and antisymmetric), of which the up-down mirror images take their partner's
     # modes (solver.study.attractors.compute_cell): modes are computed about half of them
     "deflected_applications": 133,
-    "deflected_iterations_per_step": DEFLECTED_ITERATIONS,
+    "deflected_iterations_per_step": 3.0,
     "deflected_jacobian_seconds": 8.0,
     "steady_states_per_cell": 4,
     # the adaptive step (Case.step_control="adaptive", at the default rtol 1e-3): accepted steps
