@@ -222,8 +222,10 @@ def deflected_modes(
     start=None,
     exact_jacobian: bool = EXACT_JACOBIAN,
 ):
-    """The k fastest-growing modes of ``case`` linearized about the steady state ``steady``, as a
-    pandas DataFrame sorted by growth rate (descending), the columns of
+    """The fastest-growing modes of ``case`` linearized about the steady state ``steady``, as a
+    pandas DataFrame sorted by growth rate (descending): ``k`` eigenvalues of the map of largest
+    modulus by ARPACK, one row per real eigenvalue or per complex-conjugate pair (so k = 4 gives
+    2 to 4 rows; ask for 2 m to be sure of m rows; the attractors' engine job uses k = 4). The columns of
     :func:`solver.stability.modes`: growth_rate (1/time), frequency (angular, >= 0),
     frequency_cycles, symmetric (spanwise parity of the mode's z), real, mu (eigenvalue of the
     one-step map), abs_mu, z_fraction (share of the eigenvector on the newest z). ``attrs``:

@@ -861,7 +861,8 @@ def modes(
     ``about``: a deflected steady state (:class:`solver.steady.SteadyState`, or its
     displacements (nc+1, ns+1, 3)) instead of the flat state: the modes of the stepper's map
     linearized about it (:func:`solver.deflected.deflected_modes`, matrix free: minutes, not
-    seconds; ``shift``, ``max_frequency`` and ``flow`` do not apply), the same columns.
+    seconds; ``shift``, ``max_frequency`` and ``flow`` do not apply), the same columns; there
+    ``k`` counts eigenvalues, a complex pair twice, so a complex leading pair at k = 2 is one row.
 
     Columns: growth_rate (1/time), frequency (angular, >= 0), frequency_cycles (cycles per unit
     time, as in the outcome tables), symmetric (spanwise symmetry of the mode shape), real,
