@@ -78,12 +78,14 @@ def write_census(args) -> int:
 
     try:
         pc = load_config(args.config)
-        cells = disagreeing_cells(args.table, Sweep(pc))
+        pc_sweep = Sweep(pc)
+        cells = disagreeing_cells(args.table, pc_sweep)
         cfg = census_config(args.table, pc, t_min=args.t_min, stop=args.stop, cells=cells)
     except (ConfigError, FileNotFoundError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    text = census_header(args.table, args.config, cfg, cells) + "\n" + yaml.safe_dump(cfg, sort_keys=False)
+    header = census_header(args.table, args.config, cfg, cells, pc=pc_sweep)
+    text = header + "\n" + yaml.safe_dump(cfg, sort_keys=False)
     if args.out:
         with open(args.out, "w") as f:
             f.write(text)

@@ -56,29 +56,44 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
     cells = disagreeing_cells(table(cfg, ROWS), sw)
     assert [c["claims"] for c in cells] == [["c-sym"], ["c-long"]]
     out = census_config(table(cfg, ROWS), cfg)
-    (scene,) = out["scenes"].values()
-    assert (
-        scene["kind"] == "attractors"
-        and scene["ensemble"] == ENSEMBLE
-        and scene["fixed"] == {"stop": "settled"}
-    )
-    census = Sweep(out).scenes["census"]
-    # six starts per cell, each to t >= 300 or the claim's time, with the stop rule settled
-    assert len(census.runs) == 2 * 6
+    # c-long's skewed run goes to t = 500 >= T_MIN: the census's skewed start there is that run
+    assert list(out["scenes"]) == ["census", "census_skewed"]
+    for scene in out["scenes"].values():
+        assert scene["kind"] == "attractors" and scene["fixed"] == {"stop": "settled"}
+    plain, reusing = out["scenes"]["census"], out["scenes"]["census_skewed"]
+    assert plain["ensemble"] == ENSEMBLE and "variants" not in plain
+    assert reusing["ensemble"] == {**ENSEMBLE, "ics": ["symmetric"]}
+    assert reusing["variants"] == [{"ic": "skewed", "stop": "t_end"}]
+    census = Sweep(out)
+    runs = [r for sc in census.scenes.values() for r in sc.runs]
+    # six starts per cell, each to t >= 300 or the claim's time, with the stop rule settled but
+    # for the paper check's own run
+    assert len(runs) == 2 * 6
     by_cell = {}
-    for r in census.runs:
-        by_cell.setdefault(cell_key(r.case), []).append(r.case)
+    for r in runs:
+        by_cell.setdefault(cell_key(r.case), []).append(r)
     claims = {c["claims"][0]: sw.runs[run_ids(cfg)[c["claims"][0]]] for c in cells}
     for case in claims.values():
         starts = by_cell[cell_key(case)]  # the paper check finds the census by the claim's cell key
-        assert len(starts) == 6 and {s.stop for s in starts} == {"settled"}
-        assert {s.t_end for s in starts} == {max(T_MIN, case.t_end)}
-        assert {s.ic for s in starts} == {"skewed", "symmetric", "flat"}
-    assert {s.t_end for s in by_cell[cell_key(claims["c-long"])]} == {500.0}
+        assert len(starts) == 6
+        assert {s.case.t_end for s in starts} == {max(T_MIN, case.t_end)}
+        assert {s.case.ic for s in starts} == {"skewed", "symmetric", "flat"}
+    assert {s.case.t_end for s in by_cell[cell_key(claims["c-long"])]} == {500.0}
+    assert {s.case.stop for s in by_cell[cell_key(claims["c-sym"])]} == {"settled"}
+    long_starts = by_cell[cell_key(claims["c-long"])]
+    shared = [s for s in long_starts if s.run_id in sw.runs]
+    assert [s.run_id for s in shared] == [run_ids(cfg)["c-long"]]  # the claim's run itself
+    assert {s.case.stop for s in long_starts if s not in shared} == {"settled"}
     # the points carry no start field, and all have the same keys
-    for p in scene["points"]:
+    points = [p for sc in out["scenes"].values() for p in sc["points"]]
+    for p in points:
         assert not {"ic", "sigma", "asymmetry_seed", "perturbation_seed"} & set(p)
-    assert len({tuple(sorted(p)) for p in scene["points"]}) == 1
+    assert len({tuple(sorted(p)) for p in points}) == 1
+    # asked to run every start to t_end, the census takes the claim's run without a variant
+    to_end = census_config(table(cfg, ROWS), cfg, stop="t_end")
+    assert list(to_end["scenes"]) == ["census"]
+    ids = {r.run_id for sc in Sweep(to_end).scenes.values() for r in sc.runs}
+    assert run_ids(cfg)["c-long"] in ids
 
 
 def test_rows_that_agree_failed_or_have_a_census_ask_for_none():
@@ -117,8 +132,9 @@ def test_cli_writes_the_census_with_its_header(tmp_path, capsys):
     )
     text = out.read_text()
     assert "python -m solver census" in text and "c-sym: symmetry expected x, measured y" in text
-    assert "census: 2 cells, 12 runs" in text
-    assert Sweep(yaml.safe_load(text)).scenes["census"].kind == "attractors"
+    assert "census: 1 cell, 6 runs" in text and "census_skewed: 1 cell, 6 runs" in text
+    assert "1 of the runs are the paper check's own" in text
+    assert {sc.kind for sc in Sweep(yaml.safe_load(text)).scenes.values()} == {"attractors"}
     assert main(["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "missing.yaml")]) == 2
     assert "error:" in capsys.readouterr().err
 

@@ -16,6 +16,13 @@ start and run length (:data:`solver.study.attractors.CELL_KEY_EXCLUDED`), so it 
 ensemble :data:`ENSEMBLE` (the paper's two starts, the symmetric start seeded either way, two
 random perturbations of the flat state: six starts) to t_end = max(``t_min``, the claim's t_end)
 with the stop rule ``settled``, and Newton's steady states with their stability.
+
+A start that the paper check has run already is taken as it is: where the paper check's run of
+the cell from one of the paper's starts goes to the census's t_end (stop rule ``t_end``: a
+claim's run to t = 300-600), the census's start from that IC is that run (the same case, its
+stop rule instead of ``settled``), so beside the paper check it costs nothing. Such cells go to
+their own scene (``census_<ic>`` with the reused IC), since a scene's starts are the same for
+all its cells; the header says which runs are reused and what that saves.
 """
 
 from __future__ import annotations
@@ -43,6 +50,9 @@ ENSEMBLE = {
 T_MIN = 300.0
 #: the verdict that asks for a census (a row with a census already says which attractors it has)
 DISAGREE = "disagree"
+#: stop rules of a paper-check run that the census may take as one of its starts (a run to its
+#: t_end, or one that stopped on a stable steady state; not one stopped once growth is measured)
+REUSABLE_STOPS = ("t_end", "settled")
 
 
 def _pc_table(table) -> pd.DataFrame:
@@ -98,50 +108,104 @@ def _point(case: Case) -> dict:
 def census_config(
     table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census", cells=None
 ) -> dict:
-    """An attractors config (a dict: ``defaults`` of ``config``, one scene ``name`` of kind
-    attractors) with one cell per :func:`disagreeing_cells` entry of the paper-check ``table``
-    of ``config`` (a config dict, e.g. :func:`solver.study.scenes.load_config` of
-    config/paper_check.yaml): the cell's fields as points (every point with the same keys, a
-    missing one at Case's default), t_end = max(``t_min``, the claim's t_end), ``stop`` for every
-    start (``settled``, or ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump
-    guesses and every run. ``cells``: :func:`disagreeing_cells` of the table when the caller has
+    """An attractors config (a dict: ``defaults`` of ``config``, scenes of kind attractors) with
+    one cell per :func:`disagreeing_cells` entry of the paper-check ``table`` of ``config`` (a
+    config dict, e.g. :func:`solver.study.scenes.load_config` of config/paper_check.yaml): the
+    cell's fields as points (every point with the same keys, a missing one at Case's default),
+    t_end = max(``t_min``, the claim's t_end), ``stop`` for every start (``settled``, or
+    ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump guesses and every run. A
+    start that is a paper-check run but for its stop rule takes that run (module doc): scene
+    ``name`` holds the cells without such a start, ``<name>_<ic>`` those whose start from ``ic``
+    is the paper check's. ``cells``: :func:`disagreeing_cells` of the table when the caller has
     it already. Raises ConfigError when no check disagrees (nothing to take a census of)."""
     from .scenes import Sweep
 
+    pc = Sweep(config)
     if cells is None:
-        cells = disagreeing_cells(table, Sweep(config))
+        cells = disagreeing_cells(table, pc)
     if not cells:
         raise ConfigError("no check of the table disagrees on an attractor feature: no census to take")
     points = [{**_point(c["case"]), "t_end": float(max(t_min, c["t_end"]))} for c in cells]
     keys = sorted({k for p in points for k in p})
     defaults = {f: Case.__dataclass_fields__[f].default for f in keys}
     points = [{k: p.get(k, defaults[k]) for k in keys} for p in points]
-    scene = {
-        "kind": "attractors",
-        "description": (
-            f"attractor census of the {len(cells)} cell{'s' if len(cells) != 1 else ''} whose paper-check "
-            "claims disagree on an attractor feature (solver.study.census)"
-        ),
-        "fixed": {"stop": stop},
-        "points": points,
-        "ensemble": copy.deepcopy(ENSEMBLE),
-        "plot": {"newton": True, "newton_from": "all"},
-    }
-    out = {"defaults": copy.deepcopy(config.get("defaults", {})), "scenes": {name: scene}}
+    base = {"defaults": copy.deepcopy(config.get("defaults", {}))}
     if "cost" in config:
-        out["cost"] = copy.deepcopy(config["cost"])
+        base["cost"] = copy.deepcopy(config["cost"])
+    # which of the paper's starts each cell can take from the paper check as they are
+    reused = {i: _reused_starts(base, p, stop, pc) for i, p in enumerate(points)}
+    groups: dict[tuple, list[int]] = {}
+    for i in range(len(points)):
+        groups.setdefault(reused[i], []).append(i)
+    scenes = {}
+    for pattern, idx in groups.items():
+        scene_name = name + "".join(f"_{ic}" for ic, _ in pattern)
+        scenes[scene_name] = _scene([points[i] for i in idx], stop, len(idx), pattern)
+    out = {**base, "scenes": scenes}
     # the census finds each claim's cell: the point's case has the claim's cell_key
     sw = Sweep(out)
-    found = {cell_key(r.case) for r in sw.scenes[name].runs}
+    found = {cell_key(r.case) for sc in sw.scenes.values() for r in sc.runs}
     lost = [c["claims"] for c in cells if c["cell_key"] not in found]
     if lost:  # a field that the point cannot carry: a defect of this module, not of the input
         raise RuntimeError(f"census cells do not match the claims' cells: {lost}")
+    missing = [
+        (sc.name, r.run_id)
+        for sc in sw.scenes.values()
+        for r in sc.runs
+        if r.case.stop != stop and r.run_id not in pc.runs
+    ]
+    if missing:  # likewise: a reused start must be the paper check's run itself
+        raise RuntimeError(f"reused starts that are not the paper check's runs: {missing}")
     return out
 
 
-def census_header(table_path: str, config_path: str, config: dict, cells: list[dict]) -> str:
+def _scene(points: list[dict], stop: str, n: int, reused: tuple = ()) -> dict:
+    """An attractors scene of census ``points``: the ensemble :data:`ENSEMBLE`, with the paper's
+    starts in ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule."""
+    ensemble = copy.deepcopy(ENSEMBLE)
+    ensemble["ics"] = [ic for ic in ensemble["ics"] if ic not in {r[0] for r in reused}]
+    what = f"attractor census of the {n} cell{'s' if n != 1 else ''} whose paper-check claims disagree on an attractor feature (solver.study.census)"
+    scene = {"kind": "attractors", "description": what, "fixed": {"stop": stop}, "points": points}
+    scene["ensemble"] = ensemble
+    if reused:
+        scene["description"] += (
+            "; the start"
+            + "s" * (len(reused) > 1)
+            + " from "
+            + " and ".join(ic for ic, _ in reused)
+            + " is the paper check's own run, to the same t_end"
+        )
+        scene["variants"] = [{"ic": ic, "stop": st} for ic, st in reused]
+    scene["plot"] = {"newton": True, "newton_from": "all"}
+    return scene
+
+
+def _reused_starts(base: dict, point: dict, stop: str, pc) -> tuple:
+    """The paper's starts (ENSEMBLE ics, unseeded) of the census ``point`` that the paper check
+    (Sweep ``pc``) has run with the census's case but for the stop rule (one of
+    :data:`REUSABLE_STOPS`): ((ic, stop), ...) in ENSEMBLE order. ``base``: the census config
+    without scenes (defaults, cost)."""
+    from .scenes import Sweep
+
+    trial = Sweep({**base, "scenes": {"trial": _scene([point], stop, 1)}}).scenes["trial"]
+    found = []
+    for r in trial.runs:
+        if r.case.ic not in ENSEMBLE["ics"] or r.case.asymmetry_seed != 0.0:
+            continue
+        for st in REUSABLE_STOPS:
+            # (the census's own stop rule needs no variant: the same case is the same run)
+            if st != stop and r.case.replace(stop=st).run_id in pc.runs:
+                found.append((r.case.ic, st))
+                break
+    return tuple(found)
+
+
+def census_header(table_path: str, config_path: str, config: dict, cells: list[dict], pc=None) -> str:
     """The comment block of a written census config: how it was made, the cells and their
-    claims, and the cost model's estimate (:func:`solver.study.attractors.scene_cost`)."""
+    claims, and the cost model's estimate (:func:`solver.study.attractors.scene_cost`); with
+    ``pc`` (the :class:`~solver.study.scenes.Sweep` of the paper-check config), the runs that are
+    the paper check's own and what the census costs beside it."""
+    from .cost import estimate_runtime_minutes
     from .scenes import Sweep
 
     sw = Sweep(config)
@@ -160,6 +224,18 @@ def census_header(table_path: str, config_path: str, config: dict, cells: list[d
             f"{e['run_minutes']:.0f} CPU min + engine {e['steady_minutes']:.0f} CPU min = "
             f"{e['total_minutes']:.0f} CPU min ({e['total_minutes'] / 60:.1f} CPU h, about "
             f"{math.ceil(e['total_minutes'] / 2)} min on 2 cores)"
+        )
+    shared = (
+        {}
+        if pc is None
+        else {r.run_id: r.case for sc in sw.scenes.values() for r in sc.runs if r.run_id in pc.runs}
+    )
+    if shared:
+        spent = sum(estimate_runtime_minutes(case, sw.cost) for case in shared.values())
+        total = sum(scene_cost(sc, sw.cost)["total_minutes"] for sc in sw.scenes.values())
+        lines.append(
+            f"#   {len(shared)} of the runs are the paper check's own ({spent:.0f} CPU min, spent by the paper "
+            f"check): beside it the census costs {total - spent:.0f} CPU min ({(total - spent) / 60:.1f} CPU h)"
         )
     lines.append("# (runs that settle on a stable steady state stop early and cost less)")
     lines.append("#")
