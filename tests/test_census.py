@@ -160,3 +160,43 @@ def test_config_attractors_is_the_census_of_fig2s_claims_in_the_paper_check():
         "fig02b-hump",
         "fig02b-three-extrema",
     ]
+
+
+def test_the_census_of_config_paper_check_takes_the_claims_own_long_runs():
+    # every large-amplitude claim of config/paper_check.yaml whose run is the skewed start to
+    # t >= T_MIN: its census cell takes that run as its skewed start (the header's "spent by the
+    # paper check"), so the census adds five runs there, not six
+    from pathlib import Path
+
+    from solver.study.paper_check import ATTRACTOR_FEATURES
+    from solver.study.scenes import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    cfg = load_config(root / "config" / "paper_check.yaml")
+    sw = Sweep(cfg)
+    feature = sorted(ATTRACTOR_FEATURES)[0]
+    rows = [
+        {
+            "claim_id": c["id"],
+            "quantity": feature,
+            "verdict": "disagree",
+            "status": "ok",
+            "run_id": e["run_id"],
+        }
+        for sc in sw.scenes.values()
+        for e in sc.claims
+        for c in e["claims"]
+    ]
+    t = pd.DataFrame(rows).assign(expected="x", measured="y")
+    out = census_config(t, cfg)
+    census = Sweep(out)
+    long_skewed = {
+        rid for rid, c in sw.runs.items() if c.ic == "skewed" and c.t_end >= T_MIN and c.stop == "t_end"
+    }
+    reused = {r.run_id for sc in census.scenes.values() for r in sc.runs if r.run_id in sw.runs}
+    assert long_skewed and reused == long_skewed
+    assert {r.case.ic for r in census.scenes["census_skewed"].runs if r.run_id in sw.runs} == {"skewed"}
+    for sc in census.scenes.values():  # six starts a cell, one of them at most the paper check's
+        for cell in {cell_key(r.case) for r in sc.runs}:
+            runs = [r for r in sc.runs if cell_key(r.case) == cell]
+            assert len(runs) == 6 and sum(r.run_id in sw.runs for r in runs) <= 1
