@@ -200,3 +200,24 @@ def test_the_census_of_config_paper_check_takes_the_claims_own_long_runs():
         for cell in {cell_key(r.case) for r in sc.runs}:
             runs = [r for r in sc.runs if cell_key(r.case) == cell]
             assert len(runs) == 6 and sum(r.run_id in sw.runs for r in runs) <= 1
+
+
+def test_config_census_is_valid_and_its_cells_are_paper_check_claims():
+    # config/census.yaml, written by python -m solver census from the whole paper check on solver
+    # 0.8: a valid config whose every cell is the cell of a claim of config/paper_check.yaml
+    import copy
+    from pathlib import Path
+
+    from snakemake.utils import validate as schema_validate
+
+    from solver.study.scenes import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    census_cfg = load_config(root / "config" / "census.yaml")
+    schema_validate(copy.deepcopy(census_cfg), str(root / "workflow" / "schemas" / "config.schema.yaml"))
+    pc = Sweep(load_config(root / "config" / "paper_check.yaml"))
+    claim_cells = {e["cell_key"] for sc in pc.scenes.values() for e in sc.claims}
+    census = Sweep(census_cfg)
+    keys = {cell_key(r.case) for sc in census.scenes.values() for r in sc.runs}
+    assert keys and keys <= claim_cells
+    assert all(sc.kind == "attractors" for sc in census.scenes.values())
