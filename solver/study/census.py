@@ -132,15 +132,14 @@ def census_config(
     base = {"defaults": copy.deepcopy(config.get("defaults", {}))}
     if "cost" in config:
         base["cost"] = copy.deepcopy(config["cost"])
-    # which of the paper's starts each cell can take from the paper check as they are
-    reused = {i: _reused_starts(base, p, stop, pc) for i, p in enumerate(points)}
-    groups: dict[tuple, list[int]] = {}
-    for i in range(len(points)):
-        groups.setdefault(reused[i], []).append(i)
-    scenes = {}
-    for pattern, idx in groups.items():
-        scene_name = name + "".join(f"_{ic}" for ic, _ in pattern)
-        scenes[scene_name] = _scene([points[i] for i in idx], stop, len(idx), pattern)
+    # the cells grouped by which of the paper's starts they take from the paper check as they are
+    groups: dict[tuple, list[dict]] = {}
+    for p in points:
+        groups.setdefault(_reused_starts(base, p, stop, pc), []).append(p)
+    scenes = {
+        name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, stop, reused)
+        for reused, ps in groups.items()
+    }
     out = {**base, "scenes": scenes}
     # the census finds each claim's cell: the point's case has the claim's cell_key
     sw = Sweep(out)
@@ -159,11 +158,12 @@ def census_config(
     return out
 
 
-def _scene(points: list[dict], stop: str, n: int, reused: tuple = ()) -> dict:
+def _scene(points: list[dict], stop: str, reused: tuple = ()) -> dict:
     """An attractors scene of census ``points``: the ensemble :data:`ENSEMBLE`, with the paper's
     starts in ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule."""
     ensemble = copy.deepcopy(ENSEMBLE)
     ensemble["ics"] = [ic for ic in ensemble["ics"] if ic not in {r[0] for r in reused}]
+    n = len(points)
     what = f"attractor census of the {n} cell{'s' if n != 1 else ''} whose paper-check claims disagree on an attractor feature (solver.study.census)"
     scene = {"kind": "attractors", "description": what, "fixed": {"stop": stop}, "points": points}
     scene["ensemble"] = ensemble
@@ -187,7 +187,7 @@ def _reused_starts(base: dict, point: dict, stop: str, pc) -> tuple:
     without scenes (defaults, cost)."""
     from .scenes import Sweep
 
-    trial = Sweep({**base, "scenes": {"trial": _scene([point], stop, 1)}}).scenes["trial"]
+    trial = Sweep({**base, "scenes": {"trial": _scene([point], stop)}}).scenes["trial"]
     found = []
     for r in trial.runs:
         if r.case.ic not in ENSEMBLE["ics"] or r.case.asymmetry_seed != 0.0:
@@ -209,6 +209,7 @@ def census_header(table_path: str, config_path: str, config: dict, cells: list[d
     from .scenes import Sweep
 
     sw = Sweep(config)
+    total = 0.0
     lines = [
         "# Attractor census of the paper check's disagreeing cells (issue 37), written by",
         f"#   python -m solver census {table_path} --config {config_path}",
@@ -219,6 +220,7 @@ def census_header(table_path: str, config_path: str, config: dict, cells: list[d
     ]
     for name, sc in sw.scenes.items():
         e = scene_cost(sc, sw.cost)
+        total += e["total_minutes"]
         lines.append(
             f"#   {name}: {e['cells']} cell{'s' if e['cells'] != 1 else ''}, {e['runs']} runs "
             f"{e['run_minutes']:.0f} CPU min + engine {e['steady_minutes']:.0f} CPU min = "
@@ -232,7 +234,6 @@ def census_header(table_path: str, config_path: str, config: dict, cells: list[d
     )
     if shared:
         spent = sum(estimate_runtime_minutes(case, sw.cost) for case in shared.values())
-        total = sum(scene_cost(sc, sw.cost)["total_minutes"] for sc in sw.scenes.values())
         lines.append(
             f"#   {len(shared)} of the runs are the paper check's own ({spent:.0f} CPU min, spent by the paper "
             f"check): beside it the census costs {total - spent:.0f} CPU min ({(total - spent) / 60:.1f} CPU h)"
