@@ -46,6 +46,7 @@ localrules:
     figure,
     movie,
     attractor_table,
+    attractor_sets,
     attractor_figure,
 
 

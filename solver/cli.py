@@ -72,19 +72,35 @@ def write_census(args) -> int:
     as YAML with its header (the cells, their claims, the cost estimate)."""
     import yaml
 
-    from .study.census import census_config, census_header, disagreeing_cells
+    from .study.census import census_config, census_header, disagreeing_cells, on_lattice, select_cells
     from .study.config_errors import ConfigError
     from .study.scenes import Sweep, load_config
 
+    lattice = {}
+    if args.panel_scheme:
+        lattice["panel_scheme"] = args.panel_scheme
+    if args.n:
+        lattice.update(n_chord=args.n[0], n_span=args.n[1])
+    options = "".join(f" --cell {k}" for k in args.cell or ())
+    if args.panel_scheme:
+        options += f" --panel-scheme {args.panel_scheme}"
+    if args.n:
+        options += f" --n {args.n[0]} {args.n[1]}"
+    if args.name != "census":
+        options += f" --name {args.name}"
     try:
         pc = load_config(args.config)
         pc_sweep = Sweep(pc)
         cells = disagreeing_cells(args.table, pc_sweep)
-        cfg = census_config(args.table, pc, t_min=args.t_min, stop=args.stop, cells=cells)
+        if args.cell:
+            cells = select_cells(cells, args.cell)
+        if lattice:
+            cells = on_lattice(cells, lattice)
+        cfg = census_config(args.table, pc, t_min=args.t_min, stop=args.stop, name=args.name, cells=cells)
     except (ConfigError, FileNotFoundError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    header = census_header(args.table, args.config, cfg, cells, pc=pc_sweep)
+    header = census_header(args.table, args.config, cfg, cells, pc=pc_sweep, command_options=options)
     text = header + "\n" + yaml.safe_dump(cfg, sort_keys=False)
     if args.out:
         with open(args.out, "w") as f:
@@ -138,6 +154,16 @@ def main(argv=None) -> int:
     census.add_argument(
         "--stop", choices=("settled", "t_end"), default="settled", help="the starts' stop rule"
     )
+    census.add_argument(
+        "--cell", action="append", metavar="CELL_KEY", help="only this cell (its cell key; repeatable)"
+    )
+    census.add_argument(
+        "--panel-scheme", default=None, help="the cells on this panel scheme (a repeat on another lattice)"
+    )
+    census.add_argument(
+        "--n", nargs=2, type=int, metavar=("CHORD", "SPAN"), help="the cells at these panel counts (a repeat)"
+    )
+    census.add_argument("--name", default="census", help="the scene's name (default census)")
     args = ap.parse_args(argv)
     if args.cmd == "census":
         return write_census(args)

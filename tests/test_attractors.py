@@ -912,6 +912,11 @@ def test_attractors_scene_end_to_end(tmp_path):
             assert_not_blank(tmp_path / f"results/figures/{scene}/{cell['id']}.png")
             rec = json.loads((tmp_path / f"results/attractors/{cell['id']}.json").read_text())
             assert rec["status"] == "ok" and len(rec["from_runs"]) == 3
+    # the sets by lattice: one lattice here, so three cell rows (the shared cell in each scene)
+    # with nothing to compare
+    sets = pd.read_csv(tmp_path / "results/tables/attractor_sets.csv")
+    assert len(sets) == 3 and set(sets["n_lattices"]) == {1} and sets["same_set"].isna().all()
+    assert set(sets["lattice_key"]) == set(df["lattice_key"]) and sets["lattice_key"].nunique() == 2
     # the scene's own table is the ordinary outcome table of its runs
     assert len(pd.read_csv(tmp_path / "results/tables/line.csv")) == 6
     again = snakemake(tmp_path, "-n", "--profile", str(PROFILE), config=E2E)

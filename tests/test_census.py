@@ -221,3 +221,74 @@ def test_config_census_is_valid_and_its_cells_are_paper_check_claims():
     keys = {cell_key(r.case) for sc in census.scenes.values() for r in sc.runs}
     assert keys and keys <= claim_cells
     assert all(sc.kind == "attractors" for sc in census.scenes.values())
+
+
+def test_a_census_on_another_lattice_and_a_choice_of_cells():
+    # issue 37's repeats: the same cells with panel_scheme cubic_te or at other panel counts; each
+    # cell keeps its lattice_key (attractor_sets compares them) and has its own cell_key, so the
+    # paper check does not judge its claims on it; none of its starts is the paper check's
+    from solver.study.attractors import lattice_key
+    from solver.study.census import on_lattice, select_cells
+
+    cfg = pc_config()
+    sw = Sweep(cfg)
+    cells = disagreeing_cells(table(cfg, ROWS), sw)
+    one = select_cells(cells, [cells[1]["cell_key"]])
+    assert [c["claims"] for c in one] == [["c-long"]]
+    with pytest.raises(ConfigError, match="no disagreeing cell '0123'"):
+        select_cells(cells, ["0123"])
+    for lattice in ({"panel_scheme": "cubic_te"}, {"n_chord": 20, "n_span": 8}):
+        moved = on_lattice(cells, lattice)
+        out = census_config(table(cfg, ROWS), cfg, name="repeat", cells=moved)
+        assert list(out["scenes"]) == ["repeat"]  # no start reused: no census_skewed
+        assert "another lattice" in out["scenes"]["repeat"]["description"]
+        runs = [r for sc in Sweep(out).scenes.values() for r in sc.runs]
+        assert len(runs) == 12 and not {r.run_id for r in runs} & set(sw.runs)
+        for r in runs:
+            assert all(getattr(r.case, k) == v for k, v in lattice.items())
+        keys = {cell_key(r.case) for r in runs}
+        assert keys == {c["cell_key"] for c in moved}
+        assert not keys & {c["cell_key"] for c in cells}
+        assert {lattice_key(r.case) for r in runs} == {lattice_key(c["case"]) for c in cells}
+    # n_chord 20 is Case's default, while the config's defaults say 6: the point states it
+    moved = on_lattice(cells, {"n_chord": 20})
+    out = census_config(table(cfg, ROWS), cfg, cells=moved)
+    assert {r.case.n_chord for sc in Sweep(out).scenes.values() for r in sc.runs} == {20}
+    with pytest.raises(ConfigError, match="'dt' is not a lattice field"):
+        on_lattice(cells, {"dt": 0.02})
+    with pytest.raises(ConfigError, match="lattice"):
+        on_lattice(cells, {"panel_scheme": "no_such_scheme"})
+
+
+def test_cli_census_on_another_lattice(tmp_path, capsys):
+    cfg = pc_config()
+    (tmp_path / "pc.yaml").write_text(yaml.safe_dump(cfg))
+    table(cfg, ROWS).to_csv(tmp_path / "pc.csv", index=False)
+    key = disagreeing_cells(table(cfg, ROWS), Sweep(cfg))[0]["cell_key"]
+    out = tmp_path / "repeat.yaml"
+    argv = ["census", str(tmp_path / "pc.csv"), "--config", str(tmp_path / "pc.yaml"), "--cell", key]
+    argv += ["--panel-scheme", "cubic_te", "--n", "8", "10", "--name", "repeat", "--out", str(out)]
+    assert main(argv) == 0
+    text = out.read_text()
+    assert f"--cell {key} --panel-scheme cubic_te --n 8 10 --name repeat" in text
+    assert "the paper check does not judge its claims on them" in text
+    assert f"the claims' cell {key}" in text and "repeat: 1 cell, 6 runs" in text
+    cases = [r.case for sc in Sweep(yaml.safe_load(text)).scenes.values() for r in sc.runs]
+    assert {(c.panel_scheme, c.n_chord, c.n_span) for c in cases} == {("cubic_te", 8, 10)}
+    assert main(argv[:-2] + ["--cell", "ffff"]) == 2
+    assert "no disagreeing cell 'ffff'" in capsys.readouterr().err
+
+
+def test_config_census_cubic_te_repeats_three_census_cells():
+    # config/census_cubic_te.yaml: config/census.yaml's scene census (three cells) with cubic_te
+    from pathlib import Path
+
+    from solver.study.attractors import lattice_key
+    from solver.study.scenes import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    census = Sweep(load_config(root / "config" / "census.yaml")).scenes["census"]
+    repeat = Sweep(load_config(root / "config" / "census_cubic_te.yaml")).scenes["census_cubic_te"]
+    assert {lattice_key(r.case) for r in repeat.runs} == {lattice_key(r.case) for r in census.runs}
+    assert {r.case.panel_scheme for r in repeat.runs} == {"cubic_te"}
+    assert len(repeat.runs) == len(census.runs) == 18

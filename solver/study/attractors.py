@@ -104,7 +104,9 @@ side-blind comparisons (the paper often leaves the sign open) merge them.
 The table ``results/tables/attractors.csv`` (:data:`TABLE_COLUMNS`), one row per attractor:
 ``scene``, ``cell_id``, ``cell`` (the cell's coordinates as text), the cell's coordinates, the
 parameters (:data:`CELL_PARAMS`), ``cell_key`` (:func:`cell_key`: the cell's physics and
-numerics without its starts, by which the paper check finds a claim's cell), then ``attractor``
+numerics without its starts, by which the paper check finds a claim's cell), ``lattice_key``
+(:func:`lattice_key`: the same without the lattice, by which :mod:`solver.study.attractor_sets`
+compares one cell's attractors across panel schemes and resolutions), then ``attractor``
 (A1, A2, ...: the attractors, by basin fraction, then stable before untested, then
 z_center_mean descending; U1, U2, ...: unstable steady states that no run reached;
 ``unresolved``: the starts that reached none, with their statuses or late classes in
@@ -174,6 +176,7 @@ __all__ = [
     "ENSEMBLE_KEYS",
     "ATTRACTOR_COLUMNS",
     "TABLE_COLUMNS",
+    "KEY_COLUMNS",
     "ensemble_starts",
     "check_scene",
     "scene_cells",
@@ -188,6 +191,8 @@ __all__ = [
     "scene_cost",
     "CELL_KEY_EXCLUDED",
     "cell_key",
+    "LATTICE_FIELDS",
+    "lattice_key",
     "BRANCH_AXES",
     "BRANCH_COLUMNS",
     "line_parameter",
@@ -263,6 +268,8 @@ CELL_KEY_EXCLUDED = (
     "compression_limit",
     "on_compression",
 )
+#: the Case fields that make a cell's lattice (:func:`lattice_key`: one cell on several lattices)
+LATTICE_FIELDS = ("panel_scheme", "n_chord", "n_span", "chord_clustering")
 #: the columns of one attractor (module doc)
 ATTRACTOR_COLUMNS = [
     "attractor",
@@ -290,8 +297,11 @@ ATTRACTOR_COLUMNS = [
     "leading_symmetric",
     "note",
 ]
-#: leading columns of results/tables/attractors.csv; the cells' coordinates and CELL_PARAMS follow
+#: leading columns of results/tables/attractors.csv; the cells' coordinates, CELL_PARAMS,
+#: KEY_COLUMNS and ATTRACTOR_COLUMNS follow
 TABLE_COLUMNS = ["scene", "cell_id", "cell"]
+#: the cell's identities in results/tables/attractors.csv (:func:`cell_key`, :func:`lattice_key`)
+KEY_COLUMNS = ["cell_key", "lattice_key"]
 _FEATURES = ("z_center_mean", "z_center_amp", "amplitude", "frequency", "z_asymm")
 
 
@@ -477,6 +487,16 @@ def scene_cells(scene) -> list[dict]:
     return out
 
 
+def _key(case, excluded: tuple, prefix: str) -> str:
+    from ..case import DEFAULTS_REVISION, _sig
+
+    t0c, t0s = case.tensions
+    d = case.replace(T0=None, T0c=t0c, T0s=t0s).to_dict(drop_defaults=True)
+    canon = {k: (_sig(v) if isinstance(v, float) else v) for k, v in d.items() if k not in excluded}
+    blob = f"{prefix}-{DEFAULTS_REVISION}:" + json.dumps(canon, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+
 def cell_key(case) -> str:
     """The identity of a case's cell, the same for every start and run length: a hash of the
     Case's fields other than :data:`CELL_KEY_EXCLUDED` (the physics: bc, R1, R3, the pretensions,
@@ -486,13 +506,16 @@ def cell_key(case) -> str:
     revision. Column ``cell_key`` of results/tables/attractors.csv; the paper check matches a
     claim's case to its cell's attractors by it (:mod:`solver.study.paper_check`). ``cell_id``
     is not that: it also hashes the starts and the engine options."""
-    from ..case import DEFAULTS_REVISION, _sig
+    return _key(case, CELL_KEY_EXCLUDED, "cell")
 
-    t0c, t0s = case.tensions
-    d = case.replace(T0=None, T0c=t0c, T0s=t0s).to_dict(drop_defaults=True)
-    canon = {k: (_sig(v) if isinstance(v, float) else v) for k, v in d.items() if k not in CELL_KEY_EXCLUDED}
-    blob = f"cell-{DEFAULTS_REVISION}:" + json.dumps(canon, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+def lattice_key(case) -> str:
+    """The identity of a cell across lattices: :func:`cell_key` without the lattice's fields
+    (:data:`LATTICE_FIELDS`: panel scheme, panel counts, chordwise clustering), so one cell's
+    censuses on two lattices share it (the time step, tolerances and fluid options still count).
+    Column ``lattice_key`` of results/tables/attractors.csv; :mod:`solver.study.attractor_sets`
+    compares the sets of attractors by it."""
+    return _key(case, CELL_KEY_EXCLUDED + LATTICE_FIELDS, "lattice")
 
 
 def _format_value(name: str, v) -> str:
@@ -976,6 +999,7 @@ def cell_rows(spec: dict, cell: dict, table, result: dict | None, params: dict |
     head = {"scene": spec["name"], "cell_id": cell["id"], "cell": cell["label"], **cell["coords"]}
     head.update({k: getattr(case, k) for k in CELL_PARAMS})
     head["cell_key"] = cell_key(case)
+    head["lattice_key"] = lattice_key(case)
     out = []
     for a in cell_attractors(rows, states, tol=tol, starts=starts, params=params):
         if result is not None and result.get("status") not in ("ok", None):
@@ -1001,7 +1025,7 @@ def attractor_table(specs, tables: dict, results: dict, params: dict | None = No
                     res = json.load(fh)
             coord_cols += [c for c in cell["coords"] if c not in coord_cols and c not in CELL_PARAMS]
             rows += cell_rows(spec, cell, recs, res, params)
-    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + ["cell_key"] + ATTRACTOR_COLUMNS
+    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + KEY_COLUMNS + ATTRACTOR_COLUMNS
     return pd.DataFrame(rows, columns=cols)
 
 

@@ -33,11 +33,11 @@ import math
 import pandas as pd
 
 from ..case import Case
-from .attractors import CELL_KEY_EXCLUDED, cell_key, scene_cost
+from .attractors import CELL_KEY_EXCLUDED, LATTICE_FIELDS, cell_key, scene_cost
 from .config_errors import ConfigError
 from .paper_check import ATTRACTOR_FEATURES
 
-__all__ = ["ENSEMBLE", "disagreeing_cells", "census_config", "census_header"]
+__all__ = ["ENSEMBLE", "disagreeing_cells", "select_cells", "on_lattice", "census_config", "census_header"]
 
 #: the starts of every census cell (six: the issue's "at least 6 starts")
 ENSEMBLE = {
@@ -105,6 +105,48 @@ def _point(case: Case) -> dict:
     return {k: v for k, v in d.items() if k not in CELL_KEY_EXCLUDED}
 
 
+def select_cells(cells: list[dict], keys) -> list[dict]:
+    """The :func:`disagreeing_cells` entries whose ``cell_key`` is in ``keys``, in table order;
+    a key that is none of them raises ConfigError (naming the cells there are)."""
+    keys = list(keys)
+    known = {c["cell_key"] for c in cells}
+    unknown = [k for k in keys if k not in known]
+    if unknown:
+        raise ConfigError(
+            f"no disagreeing cell {unknown[0]!r} in the table; its cells: {', '.join(sorted(known)) or 'none'}"
+        )
+    return [c for c in cells if c["cell_key"] in set(keys)]
+
+
+def on_lattice(cells: list[dict], lattice: dict) -> list[dict]:
+    """The census ``cells`` moved to another lattice: each case with ``lattice``'s fields
+    (:data:`~solver.study.attractors.LATTICE_FIELDS`: e.g. {"panel_scheme": "cubic_te"} or
+    {"n_chord": 28, "n_span": 56}), its ``cell_key`` that of the new case; ``claim_cell_key``
+    keeps the claim's. Such a census is not a census of the claims' cells (the paper check does
+    not judge claims on it); results/tables/attractor_sets.csv compares the two lattices' sets
+    (:mod:`solver.study.attractor_sets`). Raises ConfigError on a field that is not a lattice's
+    or a value the Case refuses."""
+    bad = sorted(set(lattice) - set(LATTICE_FIELDS))
+    if bad:
+        raise ConfigError(f"{bad[0]!r} is not a lattice field (one of {', '.join(LATTICE_FIELDS)})")
+    out = []
+    for c in cells:
+        try:
+            case = c["case"].replace(**lattice)
+        except (TypeError, ValueError) as err:
+            raise ConfigError(f"lattice {lattice}: {err}") from err
+        out.append(
+            {
+                **c,
+                "case": case,
+                "cell_key": cell_key(case),
+                "claim_cell_key": c["cell_key"],
+                "lattice": dict(lattice),
+            }
+        )
+    return out
+
+
 def census_config(
     table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census", cells=None
 ) -> dict:
@@ -117,7 +159,9 @@ def census_config(
     start that is a paper-check run but for its stop rule takes that run (module doc): scene
     ``name`` holds the cells without such a start, ``<name>_<ic>`` those whose start from ``ic``
     is the paper check's. ``cells``: :func:`disagreeing_cells` of the table when the caller has
-    it already. Raises ConfigError when no check disagrees (nothing to take a census of)."""
+    it already, or a choice of them (:func:`select_cells`), or those moved to another lattice
+    (:func:`on_lattice`: then no start is the paper check's and every cell is in ``name``).
+    Raises ConfigError when no check disagrees (nothing to take a census of)."""
     from .scenes import Sweep
 
     pc = Sweep(config)
@@ -125,7 +169,10 @@ def census_config(
         cells = disagreeing_cells(table, pc)
     if not cells:
         raise ConfigError("no check of the table disagrees on an attractor feature: no census to take")
-    points = [{**_point(c["case"]), "t_end": float(max(t_min, c["t_end"]))} for c in cells]
+    # (a lattice's fields stated in every point: a Case default left out would take the config's)
+    points = [
+        {**_point(c["case"]), **c.get("lattice", {}), "t_end": float(max(t_min, c["t_end"]))} for c in cells
+    ]
     keys = sorted({k for p in points for k in p})
     defaults = {f: Case.__dataclass_fields__[f].default for f in keys}
     points = [{k: p.get(k, defaults[k]) for k in keys} for p in points]
@@ -140,6 +187,9 @@ def census_config(
         name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, stop, reused)
         for reused, ps in groups.items()
     }
+    lattice = next((c["lattice"] for c in cells if c.get("lattice")), None)
+    for sc in scenes.values() if lattice else ():
+        sc["description"] += ", on another lattice: " + ", ".join(f"{k} = {v}" for k, v in lattice.items())
     out = {**base, "scenes": scenes}
     # the census finds each claim's cell: the point's case has the claim's cell_key
     sw = Sweep(out)
@@ -200,24 +250,39 @@ def _reused_starts(base: dict, point: dict, stop: str, pc) -> tuple:
     return tuple(found)
 
 
-def census_header(table_path: str, config_path: str, config: dict, cells: list[dict], pc=None) -> str:
-    """The comment block of a written census config: how it was made, the cells and their
+def census_header(
+    table_path: str, config_path: str, config: dict, cells: list[dict], pc=None, command_options: str = ""
+) -> str:
+    """The comment block of a written census config: how it was made (``command_options``: the
+    command's further options, as typed, e.g. `` --panel-scheme cubic_te``), the cells and their
     claims, and the cost model's estimate (:func:`solver.study.attractors.scene_cost`); with
     ``pc`` (the :class:`~solver.study.scenes.Sweep` of the paper-check config), the runs that are
-    the paper check's own and what the census costs beside it."""
+    the paper check's own and what the census costs beside it. Cells on another lattice
+    (:func:`on_lattice`) say so, and name the claim's cell beside their own."""
     from .cost import estimate_runtime_minutes
     from .scenes import Sweep
 
     sw = Sweep(config)
     total = 0.0
+    lattice = next((c["lattice"] for c in cells if c.get("lattice")), None)
     lines = [
         "# Attractor census of the paper check's disagreeing cells (issue 37), written by",
-        f"#   python -m solver census {table_path} --config {config_path}",
-        "# Run it with the paper check, which then judges the claims on it as well:",
-        f"#   snakemake --configfile {config_path} <this file> --cores 2",
-        "#",
-        "# Estimated cost (solver.study.attractors.scene_cost):",
+        f"#   python -m solver census {table_path} --config {config_path}{command_options}",
     ]
+    if lattice:
+        what = ", ".join(f"{k} = {v}" for k, v in lattice.items())
+        lines += [
+            f"# The cells on another lattice ({what}): the paper check does not judge its claims on them;",
+            "# results/tables/attractor_sets.csv compares each cell's set of attractors with the census on",
+            "# the claims' lattice. Run it beside that census:",
+            f"#   snakemake --configfile {config_path} <the census> <this file> --cores 2",
+        ]
+    else:
+        lines += [
+            "# Run it with the paper check, which then judges the claims on it as well:",
+            f"#   snakemake --configfile {config_path} <this file> --cores 2",
+        ]
+    lines += ["#", "# Estimated cost (solver.study.attractors.scene_cost):"]
     for name, sc in sw.scenes.items():
         e = scene_cost(sc, sw.cost)
         total += e["total_minutes"]
@@ -245,7 +310,10 @@ def census_header(table_path: str, config_path: str, config: dict, cells: list[d
         case = c["case"]
         lines.append(
             f"#   {case.bc} R1 = {case.R1:.4g}, T0 = ({case.tensions[0]:.4g}, {case.tensions[1]:.4g}), "
-            f"nu = {case.nu:g}, chi = {case.chi:g}, {case.n_chord} x {case.n_span} (cell {c['cell_key']})"
+            f"nu = {case.nu:g}, chi = {case.chi:g}, {case.n_chord} x {case.n_span}"
+            + (f", {case.panel_scheme}" if c.get("lattice") else "")
+            + f" (cell {c['cell_key']}"
+            + (f"; the claims' cell {c['claim_cell_key']})" if c.get("lattice") else ")")
         )
         for ch in c["checks"]:
             lines.append(f"#     {ch}")

@@ -1,7 +1,8 @@
 # Attractors scenes (solver.study.attractors): their starts are ordinary runs (rules simulate,
 # classify, tabulate_scene); per cell one engine job (Newton's steady states from the hump
 # guesses and the runs' late states, and the modes about each: rule steady_cell), one table of
-# every attractor (rule attractor_table), one figure per cell (rule attractor_figure); per scene
+# every attractor (rule attractor_table) and of each cell's set of attractors by lattice (rule
+# attractor_sets, solver.study.attractor_sets), one figure per cell (rule attractor_figure); per scene
 # with plot.continuation one branch job (the steady branch along the line from its first cell's
 # Newton state, with the stability of every point: rule attractor_branch); the scene's own figure
 # is drawn by rule figure. Helpers: attractors_common.smk.
@@ -59,12 +60,27 @@ rule attractor_table:
     params:
         specs=json.dumps([SWEEP.scenes[s].spec() for s in ATTRACTOR_SCENES], sort_keys=True),
         classify=classify_params(),
+        # the table's columns: a table written before a column was added is written again
+        columns=",".join(TABLE_COLUMNS + list(CELL_PARAMS) + KEY_COLUMNS + ATTRACTOR_COLUMNS),
     log:
         "results/logs/attractor_table.log",
     conda:
         "../../environment.yml"
     script:
         "../scripts/attractor_table.py"
+
+
+rule attractor_sets:
+    input:
+        "results/tables/attractors.csv",
+    output:
+        "results/tables/attractor_sets.csv",
+    log:
+        "results/logs/attractor_sets.log",
+    conda:
+        "../../environment.yml"
+    script:
+        "../scripts/attractor_sets.py"
 
 
 rule attractor_figure:

@@ -2,7 +2,15 @@
 # (attractor_inputs_of): the cells of every attractors scene (solver.study.attractors).
 import json
 
-from solver.study.attractors import branch_plan, branch_runtime_minutes, cell_runtime_minutes
+from solver.study.attractors import (
+    ATTRACTOR_COLUMNS,
+    CELL_PARAMS,
+    KEY_COLUMNS,
+    TABLE_COLUMNS,
+    branch_plan,
+    branch_runtime_minutes,
+    cell_runtime_minutes,
+)
 
 ATTRACTOR_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "attractors"]
 CELL_IDS = {s: [c["id"] for c in SWEEP.scenes[s].cells()] for s in ATTRACTOR_SCENES}
@@ -34,7 +42,8 @@ def cell_spec(wildcards):
 
 
 def attractor_table_files():
-    return ["results/tables/attractors.csv"] if ATTRACTOR_SCENES else []
+    """results/tables/attractors.csv and attractor_sets.csv, where the config has attractors scenes."""
+    return ["results/tables/attractors.csv", "results/tables/attractor_sets.csv"] if ATTRACTOR_SCENES else []
 
 
 def attractor_figure_files():
