@@ -292,3 +292,40 @@ def test_config_census_cubic_te_repeats_three_census_cells():
     assert {lattice_key(r.case) for r in repeat.runs} == {lattice_key(r.case) for r in census.runs}
     assert {r.case.panel_scheme for r in repeat.runs} == {"cubic_te"}
     assert len(repeat.runs) == len(census.runs) == 18
+
+
+def _merged(*paths):
+    from pathlib import Path
+
+    from snakemake.utils import update_config
+
+    from solver.study.scenes import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    cfg = {}
+    for p in paths:  # as snakemake merges several --configfile
+        update_config(cfg, load_config(root / p))
+    return cfg
+
+
+CENSUS_CONFIGS = [
+    "config/attractors.yaml",
+    "config/census.yaml",
+    "config/census_cubic_te.yaml",
+    "studies/fig2-two-attractors/census_20x40_cubic_te/config.yaml",
+    "studies/census-by-lattice/census_split_ring.yaml",
+]
+
+
+@pytest.mark.parametrize("path", CENSUS_CONFIGS)
+def test_census_configs_merge_without_changing_other_runs(path):
+    # run beside config/paper_check.yaml and the other censuses (snakemake merges the configs'
+    # defaults too), a census config changes no run of theirs, and they none of its
+    alone = {n: {r.run_id for r in sc.runs} for n, sc in Sweep(_merged(path)).scenes.items()}
+    for other in ["config/paper_check.yaml"] + [p for p in CENSUS_CONFIGS if p != path]:
+        base = {n: {r.run_id for r in sc.runs} for n, sc in Sweep(_merged(other)).scenes.items()}
+        both = {n: {r.run_id for r in sc.runs} for n, sc in Sweep(_merged(other, path)).scenes.items()}
+        assert {n: both[n] for n in base if n not in alone} == {
+            n: v for n, v in base.items() if n not in alone
+        }
+        assert {n: both[n] for n in alone} == alone
