@@ -279,8 +279,13 @@ def test_cli_census_on_another_lattice(tmp_path, capsys):
     assert "no disagreeing cell 'ffff'" in capsys.readouterr().err
 
 
-def test_config_census_cubic_te_repeats_three_census_cells():
-    # config/census_cubic_te.yaml: config/census.yaml's scene census (three cells) with cubic_te
+@pytest.mark.parametrize(
+    "name, lattice",
+    [("census_cubic_te", ("cubic_te", 20, 40)), ("census_28x56", ("split_ring", 28, 56))],
+)
+def test_config_census_repeats_three_census_cells(name, lattice):
+    # config/census_cubic_te.yaml and census_28x56.yaml: config/census.yaml's scene census (three
+    # cells) with cubic_te, and at 28 x 56
     from pathlib import Path
 
     from solver.study.attractors import lattice_key
@@ -288,9 +293,9 @@ def test_config_census_cubic_te_repeats_three_census_cells():
 
     root = Path(__file__).resolve().parents[1]
     census = Sweep(load_config(root / "config" / "census.yaml")).scenes["census"]
-    repeat = Sweep(load_config(root / "config" / "census_cubic_te.yaml")).scenes["census_cubic_te"]
+    repeat = Sweep(load_config(root / "config" / f"{name}.yaml")).scenes[name]
     assert {lattice_key(r.case) for r in repeat.runs} == {lattice_key(r.case) for r in census.runs}
-    assert {r.case.panel_scheme for r in repeat.runs} == {"cubic_te"}
+    assert {(r.case.panel_scheme, r.case.n_chord, r.case.n_span) for r in repeat.runs} == {lattice}
     assert len(repeat.runs) == len(census.runs) == 18
 
 
@@ -312,7 +317,9 @@ CENSUS_CONFIGS = [
     "config/attractors.yaml",
     "config/census.yaml",
     "config/census_cubic_te.yaml",
+    "config/census_28x56.yaml",
     "studies/fig2-two-attractors/census_20x40_cubic_te/config.yaml",
+    "studies/fig2-two-attractors/census_28x56/config.yaml",
     "studies/census-by-lattice/census_split_ring.yaml",
 ]
 
@@ -329,3 +336,18 @@ def test_census_configs_merge_without_changing_other_runs(path):
             n: v for n, v in base.items() if n not in alone
         }
         assert {n: both[n] for n in alone} == alone
+
+
+def test_fig2s_censuses_are_one_cell_on_three_lattices():
+    from solver.study.attractors import lattice_key
+
+    paths = CENSUS_CONFIGS[:1] + [p for p in CENSUS_CONFIGS if p.startswith("studies/fig2")]
+    cells = [c for p in paths for sc in Sweep(_merged(p)).scenes.values() for c in sc.cells()]
+    assert len(cells) == 3
+    cases = [next(r.case for sc in Sweep(_merged(p)).scenes.values() for r in sc.runs) for p in paths]
+    assert len({lattice_key(c) for c in cases}) == 1 and len({cell_key(c) for c in cases}) == 3
+    assert {(c.panel_scheme, c.n_chord, c.n_span) for c in cases} == {
+        ("split_ring", 20, 40),
+        ("cubic_te", 20, 40),
+        ("split_ring", 28, 56),
+    }
