@@ -701,6 +701,44 @@ def test_docs_generator_counts_the_verdicts_of_the_csv():
     ]
 
 
+def test_docs_generator_snapshots_and_shows_the_attractor_sets(tmp_path):
+    """The refresh copies results/tables/attractor_sets.csv beside the paper check (and removes a
+    stale copy when the run has none); the page shows the cells with more than one lattice."""
+    import importlib.util
+
+    import pandas as pd
+
+    from solver.study.attractor_sets import attractor_sets
+    from test_attractor_sets import HUMP_UP, SWING, rows
+
+    spec = importlib.util.spec_from_file_location("pct", ROOT / "docs" / "_ext" / "paper_check_table.py")
+    pct = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pct)
+    tables = tmp_path / "results" / "tables"
+    tables.mkdir(parents=True)
+    pd.DataFrame([{"run_id": "r1", "scene": "pc", "verdict": "agree"}]).to_csv(
+        tables / "paper_check.csv", index=False
+    )
+    pd.DataFrame([{"run_id": "r1", "solver_version": "9.9"}]).to_csv(tables / "outcomes.csv", index=False)
+    sets = attractor_sets(
+        pd.DataFrame(
+            rows("s1", "c1", ("split_ring", 20, 40), [SWING])
+            + rows("s2", "c2", ("cubic_te", 20, 40), [HUMP_UP])
+            + rows("s1", "c3", ("split_ring", 20, 40), [HUMP_UP], key="k2")
+        )
+    )
+    sets.to_csv(tables / "attractor_sets.csv", index=False)
+    data = tmp_path / "data"
+    meta = pct.refresh(tmp_path / "results", "config/pc.yaml", "snakemake", data=data)
+    assert meta["attractor_sets"] and (data / "attractor_sets.csv").exists()
+    n, same, body = pct.lattice_rows(pct.read_rows(data / "attractor_sets.csv"))
+    assert (n, same) == (1, 0) and [b[1] for b in body] == ["cubic_te 20 x 40", "split_ring 20 x 40"]
+    assert {b[4] for b in body} == {"no"} and body[0][3].startswith("steady one_sided symmetric (1.00")
+    (tables / "attractor_sets.csv").unlink()
+    assert not pct.refresh(tmp_path / "results", "config/pc.yaml", "snakemake", data=data)["attractor_sets"]
+    assert not (data / "attractor_sets.csv").exists()
+
+
 # ----- config validation -------------------------------------------------------------------------
 
 GOOD_CLAIM = {

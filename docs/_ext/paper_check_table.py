@@ -10,7 +10,11 @@ and the command. Directives (MyST: ```` ```{paper-check-summary} ```` ...):
 * ``paper-check-summary``: the verdict counts, overall and by figure (the attractor verdicts
   where the snapshot has a census);
 * ``paper-check-claims``: one row per claim (the paper's words and the case);
-* ``paper-check-table``: one row per checked expectation.
+* ``paper-check-table``: one row per checked expectation;
+* ``attractor-sets``: where the run had censuses of one cell on several lattices,
+  ``docs/data/attractor_sets.csv`` (a copy of ``results/tables/attractor_sets.csv``,
+  :mod:`solver.study.attractor_sets`): each cell's set of attractors on each lattice, and whether
+  the lattices agree.
 
 Refresh the snapshot after a pipeline run (here: the default ``snakemake --cores 2``)::
 
@@ -33,6 +37,7 @@ ROOT = DOCS.parent
 DATA = DOCS / "data"
 CSV = DATA / "paper_check.csv"
 META = DATA / "paper_check.json"
+SETS = DATA / "attractor_sets.csv"
 #: solver.study.paper_check.VERDICTS (tests/test_paper_check.py checks they are the same); the
 #: two attractor verdicts are only possible in a table built with an attractor census
 VERDICTS = ("agree", "agree: coexisting attractor", "disagree", "disagree: no such attractor", "not computed")
@@ -93,6 +98,23 @@ def _num(text: str) -> str:
         if abs(k * 8 - round(k * 8)) < 1e-9 and abs(k) > 1e-12:  # 10^-0.5, 10^-0.375, ...
             return f"10^{round(k, 3):g}"
     return f"{x:.4g}"
+
+
+def lattice_rows(rows: list[dict]) -> tuple[int, int, list[list[str]]]:
+    """The rows of results/tables/attractor_sets.csv (dicts of text) whose cell has more than one
+    lattice, as the page shows them: (cells, cells whose lattices all give the same set, table
+    rows [cell, lattice, starts, attractors, same set])."""
+    rows = [r for r in rows if int(r.get("n_lattices") or 0) > 1]
+    body = []
+    for r in rows:
+        T0 = _num(r["T0"]) if r["T0"] else f"({_num(r['T0c'])}, {_num(r['T0s'])})"
+        cell = f"{r['bc']}, chi = {_num(r['chi'])}, nu = {_num(r['nu'])}, R1 = {_num(r['R1'])}, T0 = {T0}"
+        same = {"True": "yes", "False": "no"}.get(r["same_set"], "")
+        starts = r["n_starts"] + ("" if r["complete"] == "True" else f" ({_num(r['unresolved'])} unresolved)")
+        body.append([cell, r["lattice"], starts, r["attractors"], same])
+    keys = {r["lattice_key"] for r in rows}
+    same = keys - {r["lattice_key"] for r in rows if r["same_set"] != "True"}
+    return len(keys), len(same), body
 
 
 # ----- Sphinx directives -------------------------------------------------------------------------
@@ -228,7 +250,27 @@ def _directives():
                 )
             ]
 
+    class Sets(_Base):
+        def run(self):
+            self.env.note_dependency(str(SETS))
+            n, same, body = lattice_rows(read_rows(SETS) if SETS.exists() else [])
+            if not body:
+                return [nodes.paragraph(text="This snapshot has no census of a cell on several lattices.")]
+            head = nodes.paragraph(
+                text=(
+                    f"{n} cell{'s' * (n != 1)} censused on more than one lattice; the set of attractor kinds "
+                    f"is the same on all of a cell's lattices for {same} of them."
+                )
+            )
+            table = _table(
+                ["cell", "lattice", "starts", "attractors (basin fraction; stability; z_center)", "same set"],
+                body,
+                [24, 14, 8, 46, 8],
+            )
+            return [head, table]
+
     return {
+        "attractor-sets": Sets,
         "paper-check-provenance": Provenance,
         "paper-check-summary": Summary,
         "paper-check-claims": Claims,
@@ -245,8 +287,9 @@ def setup(app):
 # ----- refreshing the snapshot -------------------------------------------------------------------
 
 
-def refresh(results: Path, config: str, command: str, commit: str = "") -> dict:
-    """Copy ``results/tables/paper_check.csv`` to docs/data/ and write its provenance."""
+def refresh(results: Path, config: str, command: str, commit: str = "", data: Path = DATA) -> dict:
+    """Copy ``results/tables/paper_check.csv`` (and ``attractor_sets.csv``, where the run has
+    one) to ``data`` (docs/data/) and write its provenance."""
     table = results / "tables" / "paper_check.csv"
     rows = read_rows(table)
     ids = {r["run_id"] for r in rows if r["run_id"]}
@@ -258,8 +301,14 @@ def refresh(results: Path, config: str, command: str, commit: str = "") -> dict:
         }
     if len(versions) != 1:
         sys.exit(f"the runs of {table} carry solver versions {sorted(versions)}: expected exactly one")
-    DATA.mkdir(exist_ok=True)
-    shutil.copyfile(table, CSV)
+    data = Path(data)
+    data.mkdir(exist_ok=True)
+    shutil.copyfile(table, data / CSV.name)
+    sets = results / "tables" / "attractor_sets.csv"
+    if sets.exists():
+        shutil.copyfile(sets, data / SETS.name)
+    elif (data / SETS.name).exists():  # not of this run
+        (data / SETS.name).unlink()
     meta = {
         "config": config,
         "scenes": sorted({r["scene"] for r in rows}),
@@ -269,8 +318,9 @@ def refresh(results: Path, config: str, command: str, commit: str = "") -> dict:
         "command": command,
         "commit": commit,
         "counts": counts(rows),
+        "attractor_sets": sets.exists(),
     }
-    META.write_text(json.dumps(meta, indent=2) + "\n")
+    (data / META.name).write_text(json.dumps(meta, indent=2) + "\n")
     return meta
 
 
