@@ -707,9 +707,9 @@ def test_docs_generator_snapshots_and_shows_the_attractor_sets(tmp_path):
     import importlib.util
 
     import pandas as pd
+    from test_attractor_sets import HUMP_UP, SWING, rows
 
     from solver.study.attractor_sets import attractor_sets
-    from test_attractor_sets import HUMP_UP, SWING, rows
 
     spec = importlib.util.spec_from_file_location("pct", ROOT / "docs" / "_ext" / "paper_check_table.py")
     pct = importlib.util.module_from_spec(spec)
