@@ -460,6 +460,45 @@ def test_compute_cell_runs_newton_from_the_late_states_and_modes_about_each(synt
     assert engine.CALLS[-1]["from_states"] == []
 
 
+def test_mirror_images_take_the_tested_states_modes(synthetic_cell, engine, monkeypatch):
+    # an asymmetric state, its spanwise mirror image and the up-down image of that: the modes are
+    # computed about the first only (the coupled map is equivariant under both reflections:
+    # tests/test_stability.py), the others name it in stability_of
+    import synthetic_attractors as sa
+
+    import solver.steady
+
+    sc, cell, stores, outcomes = synthetic_cell
+
+    def lop(a1, a2):
+        return 0.3 * np.cos(0.5 * np.pi * a1) * np.cos(0.5 * np.pi * a2 / 2) * (1 + 0.4 * a2)
+
+    def states(case, guesses=None, from_states=(), tol=1e-10):
+        return [
+            sa._state(case, "lop", lop),
+            sa._state(case, "lop_span", lambda a1, a2: lop(a1, -a2)),
+            sa._state(case, "lop_span_down", lambda a1, a2: -lop(a1, -a2)),
+            sa._state(case, "lop_other", lambda a1, a2: 1.1 * lop(a1, a2)),  # no image: tested
+        ]
+
+    monkeypatch.setattr(solver.steady, "steady_states", states)
+    seen = []
+
+    def modes(case, k=4, about=None):
+        seen.append(about.label)
+        return sa.modes(case, k, about)
+
+    monkeypatch.setattr(solver.stability, "modes", modes)
+    out = compute_cell(cell, stores.get, outcomes.get, progress=lambda m: None)
+    assert seen == ["lop", "lop_other"]
+    rec = {s["label"]: s for s in out["states"]}
+    assert rec["lop_span"]["stability_of"] == rec["lop_span_down"]["stability_of"] == "lop"
+    assert (
+        rec["lop_span"]["growth_rate"] == rec["lop"]["growth_rate"] and "stability_of" not in rec["lop_other"]
+    )
+    assert rec["lop_span"]["z_asymm"] == pytest.approx(rec["lop"]["z_asymm"]) and rec["lop"]["z_asymm"] > 0.1
+
+
 def test_engine_failures_are_data(synthetic_cell, engine, monkeypatch):
     import solver.stability
     import solver.steady

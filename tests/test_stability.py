@@ -431,6 +431,44 @@ def test_the_mirror_image_of_a_hump_has_its_map_and_the_exact_jacobian_the_same_
     assert M_up.n_iterations / M_up.n_steps < 3.5 < M_approx.n_iterations / M_approx.n_steps
 
 
+def test_the_map_about_a_spanwise_mirror_image_is_the_mirrored_map():
+    # the coupled map is equivariant under the spanwise reflection alpha2 -> -alpha2 (nodes
+    # (i, j) -> (i, ns - j) with y -> -y; the rings' and the wake's circulations (i, j) ->
+    # (i, ns - 1 - j), the same sign: spanwise vorticity keeps its sign under the reflection), so
+    # the linearized map about an asymmetric state and about its mirror image have one spectrum
+    # (solver.study.attractors.compute_cell tests only one of the two). Measured at 6 x 6 (fig.
+    # 2's cell, the up hump plus an asymmetric bump), 20 steps: 1.2e-9 relative (0.19 unmirrored);
+    # the two base trajectories 1.6e-13
+    from solver.deflected import DeflectedMap
+    from solver.steady import steady_states
+
+    c = Case(bc="FFFF", R1=10**-0.5, T0=10**-0.5, n_chord=6, n_span=6)
+    nc, ns = c.n_chord, c.n_span
+    u = np.array(steady_states(c)[0].u, float)
+    a1, a2 = np.linspace(-1, 1, nc + 1)[:, None], np.linspace(-1, 1, ns + 1)[None, :]
+    u[..., 2] += 0.05 * (1 - a1**2) * (1 - a2**2) * a2 * (1 + a1)
+    M, M_mirror = DeflectedMap(c, u), DeflectedMap(c, u[:, ::-1, :] * np.array([1.0, -1.0, 1.0]))
+    full = np.arange(M.integ.mask.size).reshape(nc + 1, ns + 1, 3)
+    sign = np.tile([1.0, -1.0, 1.0], (nc + 1) * (ns + 1))[M.free]
+    pos = np.full(M.integ.mask.size, -1)
+    pos[M.free] = np.arange(M.free.size)
+    src = pos[full[:, ::-1, :].ravel()[M.free]]
+    assert (src >= 0).all()  # the free nodes are closed under the reflection (FFFF)
+
+    def mirror(x):
+        p = M.split(x)
+        return np.concatenate(
+            [(p["u"][:, src] * sign).ravel(), p["gamma"][:, :, ::-1].ravel(), p["wake"][:, ::-1].ravel()]
+        )
+
+    x = np.random.default_rng(1).standard_normal(M.n)
+    y = M.apply(x, 20)
+    scale = np.max(np.abs(y))
+    assert np.max(np.abs(mirror(M_mirror.apply(mirror(x), 20)) - y)) < 1e-7 * scale
+    assert np.max(np.abs(M_mirror.apply(x, 20) - y)) > 1e-2 * scale  # the test can tell them apart
+    assert np.max(np.abs(mirror(M_mirror.base(20)) - M.base(20))) < 1e-10 * np.max(np.abs(M.base(20)))
+
+
 @pytest.mark.slow
 def test_a_humps_leading_rate_is_the_decay_of_a_time_domain_perturbation():
     # fig. 2's hump (cubic_te at 6 x 6, where it is the settled state): the deflected engine's

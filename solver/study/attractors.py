@@ -856,8 +856,8 @@ def _leading(df) -> dict:
     }
 
 
-#: two steady states are up-down mirror images when u_b = (x, y, -z) of u_a within this (max |du|,
-#: half-chords; solver.steady.steady_states's own "same state" tolerance)
+#: two steady states are mirror images when u_b is a mirror image of u_a (:func:`mirror_images_of`)
+#: within this (max |du|, half-chords; solver.steady.steady_states's own "same state" tolerance)
 MIRROR_SAME = 1e-6
 #: the fields of a state's record that its mirror image takes over from it
 MIRROR_FIELDS = (
@@ -871,15 +871,33 @@ MIRROR_FIELDS = (
 )
 
 
+def mirror_images_of(u):
+    """The three mirror images of a displacement field u (nc+1, ns+1, 3) (x, y, z components on
+    the nodes, alpha2 the second index, spanwise nodes symmetric about alpha2 = 0): up-down
+    (z -> -z), spanwise (alpha2 -> -alpha2, y -> -y) and both. The coupled map is equivariant
+    under each (tests/test_stability.py: the linearized map about a state and about its mirror
+    image agree to 1e-9 relative under the mirror's permutation), so a state's mirror images
+    have its spectrum."""
+    import numpy as np
+
+    u = np.asarray(u, float)
+    if u.ndim != 3:  # not a node field: no mirror images to take over
+        return []
+    updown = u * np.array([1.0, 1.0, -1.0])
+    span = u[:, ::-1, :] * np.array([1.0, -1.0, 1.0])
+    return [updown, span, span * np.array([1.0, 1.0, -1.0])]
+
+
 def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
     """The steady states of one cell (a dict of :func:`scene_cells`) and their stability: Newton
     (:func:`solver.steady.steady_states`) from the hump guesses and from the late states (the
     last stored r minus the flat pre-strained reference) of the cell's runs (all, those
     classified steady, or none: ``newton.from``), then :func:`solver.stability.modes` about each
-    converged state; a state that is the up-down mirror image (z -> -z, :data:`MIRROR_SAME`) of
-    one already tested takes its modes (``stability_of`` names it: the coupled map is symmetric
-    under z -> -z, Gamma -> -Gamma, so the two have the same spectrum; this halves the engine's
-    cost, since Newton finds the humps up and down). Returns {cell_id, status (ok, skipped,
+    converged state; a state that is a mirror image (:func:`mirror_images_of`: up-down z -> -z,
+    spanwise alpha2 -> -alpha2, or both; within :data:`MIRROR_SAME`) of one already tested takes
+    its modes (``stability_of`` names it: the coupled map is symmetric under each, so the two have
+    the same spectrum; this halves the engine's cost, since Newton finds the humps up and down,
+    and an asymmetric state's spanwise mirror image from a run seeded the other way). Returns {cell_id, status (ok, skipped,
     failed), reason, alpha1, alpha2, from_runs, states: [{label, converged, residual, z_center,
     z_asymm, amplitude, z (the z field), stability, growth_rate, frequency (angular),
     frequency_cycles, mode_symmetric, modes, modes_status, stability_of (optional), wall_s}],
@@ -954,17 +972,19 @@ def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
             "modes_status": "ok",
         }
         u = np.asarray(st.r, float) - ref.reshape(np.shape(st.r))
-        partner = next((r for v, r in tested if np.max(np.abs(u - v)) <= MIRROR_SAME), None)
+        partner = next(
+            (r for v, r in tested if v.shape == u.shape and np.max(np.abs(u - v)) <= MIRROR_SAME), None
+        )
         if partner is not None and partner["modes_status"] == "ok":
-            # the up-down mirror image (z -> -z) of a tested state: the model's map is symmetric
-            # under it, so its modes are the partner's (their z shapes mirrored)
+            # a mirror image of a tested state (z -> -z, alpha2 -> -alpha2, or both): the
+            # model's map is symmetric under each, so its spectrum is the partner's
             rec.update({k: partner[k] for k in MIRROR_FIELDS if k in partner}, stability_of=partner["label"])
         else:
             try:
                 rec.update(_leading(modes(case, k=opts["modes"], about=st)))
             except Exception as err:
                 rec["modes_status"] = f"failed: {type(err).__name__}: {err}"
-            tested.append((u * np.array([1.0, 1.0, -1.0]), rec))
+            tested += [(v, rec) for v in mirror_images_of(u)]
         rec["wall_s"] = time.perf_counter() - t1
         progress(
             f"state {rec['label']}: z_center {rec['z_center']:+.4f}, {rec['stability']}"
