@@ -23,6 +23,12 @@ claim's run to t = 300-600), the census's start from that IC is that run (the sa
 stop rule instead of ``settled``), so beside the paper check it costs nothing. Such cells go to
 their own scene (``census_<ic>`` with the reused IC), since a scene's starts are the same for
 all its cells; the header says which runs are reused and what that saves.
+
+The same cells on another lattice (:func:`select_cells`, :func:`on_lattice`; ``python -m solver
+census ... --cell KEY --panel-scheme cubic_te`` or ``--n 28 56``) ask whether a cell's set of
+attractors is the model's or the lattice's: each such cell has its own ``cell_key`` (the paper
+check keeps judging the claims at their own lattice) and the claims' ``lattice_key``, by which
+:mod:`solver.study.attractor_sets` sets the two censuses side by side.
 """
 
 from __future__ import annotations
@@ -147,6 +153,11 @@ def on_lattice(cells: list[dict], lattice: dict) -> list[dict]:
     return out
 
 
+def _lattice_of(cells: list[dict]) -> dict | None:
+    """The lattice the cells were moved to (:func:`on_lattice`), or None."""
+    return next((c["lattice"] for c in cells if c.get("lattice")), None)
+
+
 def census_config(
     table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census", cells=None
 ) -> dict:
@@ -187,7 +198,7 @@ def census_config(
         name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, stop, reused)
         for reused, ps in groups.items()
     }
-    lattice = next((c["lattice"] for c in cells if c.get("lattice")), None)
+    lattice = _lattice_of(cells)
     for sc in scenes.values() if lattice else ():
         sc["description"] += ", on another lattice: " + ", ".join(f"{k} = {v}" for k, v in lattice.items())
     out = {**base, "scenes": scenes}
@@ -264,7 +275,7 @@ def census_header(
 
     sw = Sweep(config)
     total = 0.0
-    lattice = next((c["lattice"] for c in cells if c.get("lattice")), None)
+    lattice = _lattice_of(cells)
     lines = [
         "# Attractor census of the paper check's disagreeing cells (issue 37), written by",
         f"#   python -m solver census {table_path} --config {config_path}{command_options}",
