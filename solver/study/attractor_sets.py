@@ -117,7 +117,7 @@ def attractor_sets(table) -> pd.DataFrame:
     df = (
         table
         if isinstance(table, pd.DataFrame)
-        else pd.read_csv(table, dtype={"cell_id": str, "cell_key": str})
+        else pd.read_csv(table, dtype={"cell_id": str, "cell_key": str, "lattice_key": str})
     )
     if len(df) and "lattice_key" not in df.columns:
         raise ValueError(
