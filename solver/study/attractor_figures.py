@@ -180,7 +180,7 @@ def _trace(ax, row, store_of, color):
     if zn is not None:
         ax.axhline(zn, color="k", ls="--", lw=0.8, label="Newton")
     if not drew:
-        ax.text(0.5, 0.5, "no run reached it", ha="center", va="center", fontsize=7, transform=ax.transAxes)
+        ax.text(0.5, 0.85, "no run reached it", ha="center", va="center", fontsize=7, transform=ax.transAxes)
     ax.set_xlabel("t (L/U)", fontsize=7)
     ax.set_ylabel(r"$z_{center}$ (L)", fontsize=7)
     ax.tick_params(labelsize=6)
