@@ -341,7 +341,9 @@ def test_census_configs_merge_without_changing_other_runs(path):
 def test_fig2s_censuses_are_one_cell_on_three_lattices():
     from solver.study.attractors import lattice_key
 
-    paths = CENSUS_CONFIGS[:1] + [p for p in CENSUS_CONFIGS if p.startswith("studies/fig2")]
+    paths = CENSUS_CONFIGS[:1] + [
+        p for p in CENSUS_CONFIGS if p.startswith("studies/") and "fig2-two-attractors" in p
+    ]
     cells = [c for p in paths for sc in Sweep(_merged(p)).scenes.values() for c in sc.cells()]
     assert len(cells) == 3
     cases = [next(r.case for sc in Sweep(_merged(p)).scenes.values() for r in sc.runs) for p in paths]
