@@ -76,15 +76,13 @@ def write_census(args) -> int:
     from .study.config_errors import ConfigError
     from .study.scenes import Sweep, load_config
 
-    lattice = {}
+    # the lattice of a repeat, and the options as the header states the command
+    lattice, options = {}, "".join(f" --cell {k}" for k in args.cell or ())
     if args.panel_scheme:
         lattice["panel_scheme"] = args.panel_scheme
-    if args.n:
-        lattice.update(n_chord=args.n[0], n_span=args.n[1])
-    options = "".join(f" --cell {k}" for k in args.cell or ())
-    if args.panel_scheme:
         options += f" --panel-scheme {args.panel_scheme}"
     if args.n:
+        lattice.update(n_chord=args.n[0], n_span=args.n[1])
         options += f" --n {args.n[0]} {args.n[1]}"
     if args.name != "census":
         options += f" --name {args.name}"

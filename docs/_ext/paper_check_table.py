@@ -100,6 +100,12 @@ def _num(text: str) -> str:
     return f"{x:.4g}"
 
 
+def cell_text(r: dict) -> str:
+    """A table row's cell as the page shows it: 'FFFF, chi = 1, nu = 0, R1 = 10^-0.5, T0 = ...'."""
+    T0 = _num(r["T0"]) if r["T0"] else f"({_num(r['T0c'])}, {_num(r['T0s'])})"
+    return f"{r['bc']}, chi = {_num(r['chi'])}, nu = {_num(r['nu'])}, R1 = {_num(r['R1'])}, T0 = {T0}"
+
+
 def lattice_rows(rows: list[dict]) -> tuple[int, int, list[list[str]]]:
     """The rows of results/tables/attractor_sets.csv (dicts of text) whose cell has more than one
     lattice, as the page shows them: (cells, cells whose lattices all give the same set, table
@@ -107,8 +113,7 @@ def lattice_rows(rows: list[dict]) -> tuple[int, int, list[list[str]]]:
     rows = [r for r in rows if int(r.get("n_lattices") or 0) > 1]
     body = []
     for r in rows:
-        T0 = _num(r["T0"]) if r["T0"] else f"({_num(r['T0c'])}, {_num(r['T0s'])})"
-        cell = f"{r['bc']}, chi = {_num(r['chi'])}, nu = {_num(r['nu'])}, R1 = {_num(r['R1'])}, T0 = {T0}"
+        cell = cell_text(r)
         same = {"True": "yes", "False": "no"}.get(r["same_set"], "")
         starts = r["n_starts"] + ("" if r["complete"] == "True" else f" ({_num(r['unresolved'])} unresolved)")
         body.append([cell, r["lattice"], starts, r["attractors"], same])
@@ -220,11 +225,7 @@ def _directives():
                 if r["claim_id"] in seen:
                     continue
                 seen.add(r["claim_id"])
-                T0 = _num(r["T0"]) if r["T0"] else f"({_num(r['T0c'])}, {_num(r['T0s'])})"
-                case = (
-                    f"{r['bc']}, chi = {_num(r['chi'])}, nu = {_num(r['nu'])}, "
-                    f"R1 = {_num(r['R1'])}, T0 = {T0}, {r['ic']}"
-                )
+                case = f"{cell_text(r)}, {r['ic']}"
                 body.append([r["claim_id"], f"{r['figure']} {r['panel']}".strip(), r["quote"], case])
             return [_table(["claim", "figure", "the paper says", "case"], body, [16, 12, 44, 28])]
 

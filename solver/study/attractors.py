@@ -177,6 +177,7 @@ __all__ = [
     "ATTRACTOR_COLUMNS",
     "TABLE_COLUMNS",
     "KEY_COLUMNS",
+    "table_columns",
     "ensemble_starts",
     "check_scene",
     "scene_cells",
@@ -881,8 +882,6 @@ def mirror_images_of(u):
     import numpy as np
 
     u = np.asarray(u, float)
-    if u.ndim != 3:  # not a node field: no mirror images to take over
-        return []
     updown = u * np.array([1.0, 1.0, -1.0])
     span = u[:, ::-1, :] * np.array([1.0, -1.0, 1.0])
     return [updown, span, span * np.array([1.0, 1.0, -1.0])]
@@ -897,8 +896,8 @@ def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
     spanwise alpha2 -> -alpha2, or both; within :data:`MIRROR_SAME`) of one already tested takes
     its modes (``stability_of`` names it: the coupled map is symmetric under each, so the two have
     the same spectrum; this halves the engine's cost, since Newton finds the humps up and down,
-    and an asymmetric state's spanwise mirror image from a run seeded the other way). Returns {cell_id, status (ok, skipped,
-    failed), reason, alpha1, alpha2, from_runs, states: [{label, converged, residual, z_center,
+    and an asymmetric state's spanwise mirror image from a run seeded the other way). Returns
+    {cell_id, status (ok, skipped, failed), reason, alpha1, alpha2, from_runs, states: [{label, converged, residual, z_center,
     z_asymm, amplitude, z (the z field), stability, growth_rate, frequency (angular),
     frequency_cycles, mode_symmetric, modes, modes_status, stability_of (optional), wall_s}],
     wall_s}. An engine failure is data (status failed with the
@@ -972,9 +971,7 @@ def compute_cell(cell: dict, store_of, outcome_of=None, progress=print) -> dict:
             "modes_status": "ok",
         }
         u = np.asarray(st.r, float) - ref.reshape(np.shape(st.r))
-        partner = next(
-            (r for v, r in tested if v.shape == u.shape and np.max(np.abs(u - v)) <= MIRROR_SAME), None
-        )
+        partner = next((r for v, r in tested if np.max(np.abs(u - v)) <= MIRROR_SAME), None)
         if partner is not None and partner["modes_status"] == "ok":
             # a mirror image of a tested state (z -> -z, alpha2 -> -alpha2, or both): the
             # model's map is symmetric under each, so its spectrum is the partner's
@@ -1045,8 +1042,13 @@ def attractor_table(specs, tables: dict, results: dict, params: dict | None = No
                     res = json.load(fh)
             coord_cols += [c for c in cell["coords"] if c not in coord_cols and c not in CELL_PARAMS]
             rows += cell_rows(spec, cell, recs, res, params)
-    cols = TABLE_COLUMNS + coord_cols + list(CELL_PARAMS) + KEY_COLUMNS + ATTRACTOR_COLUMNS
-    return pd.DataFrame(rows, columns=cols)
+    return pd.DataFrame(rows, columns=table_columns(coord_cols))
+
+
+def table_columns(coord_cols=()) -> list[str]:
+    """The columns of results/tables/attractors.csv, the cells' coordinates ``coord_cols`` after
+    :data:`TABLE_COLUMNS` (rule attractor_table reruns when this list changes)."""
+    return TABLE_COLUMNS + list(coord_cols) + list(CELL_PARAMS) + KEY_COLUMNS + ATTRACTOR_COLUMNS
 
 
 def load_results(paths) -> dict:

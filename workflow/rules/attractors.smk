@@ -61,7 +61,7 @@ rule attractor_table:
         specs=json.dumps([SWEEP.scenes[s].spec() for s in ATTRACTOR_SCENES], sort_keys=True),
         classify=classify_params(),
         # the table's columns: a table written before a column was added is written again
-        columns=",".join(TABLE_COLUMNS + list(CELL_PARAMS) + KEY_COLUMNS + ATTRACTOR_COLUMNS),
+        columns=",".join(table_columns()),
     log:
         "results/logs/attractor_table.log",
     conda:

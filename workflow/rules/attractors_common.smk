@@ -2,15 +2,7 @@
 # (attractor_inputs_of): the cells of every attractors scene (solver.study.attractors).
 import json
 
-from solver.study.attractors import (
-    ATTRACTOR_COLUMNS,
-    CELL_PARAMS,
-    KEY_COLUMNS,
-    TABLE_COLUMNS,
-    branch_plan,
-    branch_runtime_minutes,
-    cell_runtime_minutes,
-)
+from solver.study.attractors import branch_plan, branch_runtime_minutes, cell_runtime_minutes, table_columns
 
 ATTRACTOR_SCENES = [s for s in SCENES if SWEEP.scenes[s].kind == "attractors"]
 CELL_IDS = {s: [c["id"] for c in SWEEP.scenes[s].cells()] for s in ATTRACTOR_SCENES}
