@@ -98,6 +98,35 @@ def test_divergence_downward():
     assert row["z_center_mean"] == pytest.approx(-0.3, rel=0.01)
 
 
+def _approach(t, a1, a2):
+    """Growth to a hump at 0.3 and a decaying oscillation about it from t = 70 (0.03 at t = 77,
+    rate 0.14, period 20): a run that the solver's ``settled`` check stops at t = 110, 3e-4 from
+    its state."""
+    wobble = 0.03 * np.exp(-0.14 * (t - 77.0)) * np.cos(2 * np.pi * t / 20) * (t > 70)
+    return -(sat(t, lam=0.3) + wobble) * hump(a1, a2)
+
+
+def test_settled_run_is_steady_on_its_final_state():
+    t = np.arange(0.0, 110.0 + 1e-9, CASE.dt * CASE.output_every)
+    # the last 30 % of the record (t >= 77) still holds the approach: not steady by the window
+    plain = classify(_approach, t=t)
+    assert plain["long_time"] == "nonperiodic"
+    row = classify(_approach, t=t, stop_reason="settled")
+    assert row["long_time"] == "steady" and row["frequency"] is None and row["waves"] == "none"
+    # the window is the tail within steady_tol of the final field: |wobble| < 0.003 from t ~ 93
+    assert 90.0 < row["late_t0"] < 105.0 and row["late_t1"] == pytest.approx(110.0)
+    assert row["sidedness"] == "one_sided_down" and row["symmetry"] == "symmetric"
+    assert row["z_center_mean"] == pytest.approx(-0.3, rel=0.01)
+    assert row["z_center_amp"] < O.DEFAULTS["steady_tol"] * 0.3
+
+
+def test_settled_slice_keeps_the_final_sample():
+    zf = np.array([[0.0, 1.0], [0.5, 2.0], [0.0, 1.0]])
+    assert O.settled_slice(zf) == slice(2, 3)
+    assert O.settled_slice(np.ones((4, 3))) == slice(0, 4)
+    assert O.settled_slice(np.zeros((3, 2))) == slice(0, 3)
+
+
 @pytest.mark.parametrize("rel", [0.0, 0.05])
 def test_flutter_with_divergence(rel):
     row = classify(noisy(lambda t, a1, a2: sat(t) * np.cos(2 * np.pi * 0.05 * t) * hump(a1, a2), rel=rel))

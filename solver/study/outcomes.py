@@ -19,7 +19,11 @@ config):
   divided by the fitted exponential: at most one sign change -> divergence; three or more with
   regular spacing (coefficient of variation of half periods < irregular_cv) -> flutter_divergence
   with its frequency; otherwise oscillatory_irregular (paper fig. 19, empty triangles).
-* **late window**: the last ``late_fraction`` of the record. Long-time class (:func:`long_time`)
+* **late window**: the last ``late_fraction`` of the record; for a run stopped by ``settled``, the
+  trailing samples within ``steady_tol`` (relative to its max|z|) of the final field
+  (:func:`settled_slice`), so that the approach to the state is not read as fluctuation. A settled
+  run's long-time class is ``steady``: the solver verified it (Newton's state within settle_tol,
+  the engine's leading rate < 0). Otherwise the long-time class (:func:`long_time`)
   from the full z field: flat (stable, or max|z| < flat_abs), undetermined (fewer than
   min_late_points samples), growing (still growing: stopped on
   growth, or the late window's log-amplitude slope > growth_tol with a twofold rise or with
@@ -53,6 +57,7 @@ __all__ = [
     "classify",
     "growth_phase",
     "long_time",
+    "settled_slice",
     "symmetry",
     "sidedness",
     "spanwise_waves",
@@ -320,6 +325,18 @@ def late_slice(t, params=None) -> slice:
     return slice(k, len(t))
 
 
+def settled_slice(zf, params=None) -> slice:
+    """The late window of a run stopped by ``settled``: the trailing samples of zf (t, nodes) whose
+    field is within ``steady_tol`` x max|z| of the final one (at least the final sample)."""
+    p = _p(params)
+    zf = np.asarray(zf, float)
+    if len(zf) == 0:
+        return slice(0, 0)
+    off = np.abs(zf - zf[-1]).max(axis=1) > p["steady_tol"] * np.abs(zf[-1]).max()
+    k = len(zf) - int(np.argmax(off[::-1])) if off.any() else 0
+    return slice(min(k, len(zf) - 1), len(zf))
+
+
 def _autocorr(X) -> np.ndarray:
     """Normalized multichannel autocorrelation (unbiased), X: (n, channels), mean removed."""
     n = X.shape[0]
@@ -572,12 +589,17 @@ def classify(ds_or_path, params=None) -> dict:
     row.update(growth_phase(t, amp, probe, stop_reason=stop_reason, params=p))
     if status != "ok":
         return row  # late-time outcomes only for runs that finished
-    late = late_slice(t, p)
+    settled = stop_reason == "settled"
+    late = settled_slice(zf, p) if settled else late_slice(t, p)
     tl = t[late]
     row["late_t0"], row["late_t1"] = _f(tl[0]), _f(tl[-1])
     row["amplitude"] = _f(np.abs(zf[late]).max())
     row["dz_mean"] = _f(np.mean(zf[late].max(axis=1) - zf[late].min(axis=1)))
-    row.update(long_time(tl, z[late], stability=row["stability"], stop_reason=stop_reason, params=p))
+    if settled:  # verified by the solver (Newton's state, the engine's rate < 0): not re-derived
+        flat = row["stability"] == "stable" or row["amplitude"] < p["flat_abs"]
+        row.update(long_time="flat" if flat else "steady")
+    else:
+        row.update(long_time(tl, z[late], stability=row["stability"], stop_reason=stop_reason, params=p))
     if row["long_time"] in ("flat", "growing", "undetermined"):
         return row
     if row["long_time"] == "steady":
