@@ -100,9 +100,15 @@ def summary(path) -> None:
         r = json.loads(line)
         lo, hi = r["z_center_range_last_third"]
         t_in = arrival(r["z_center"])
-        end = f"within 1 % of z_center {r['z_center'][-1][1]:+.4f} from t = {t_in:g}" if t_in is not None else "swinging"
-        print(f"{r['cell']}, {r['panel_scheme']}: {r['sign_changes_last_third']} sign changes in the last third, "
-              f"z_center {lo:+.3f} .. {hi:+.3f}; {end} ({r['cpu_s']:.0f} CPU s)")
+        end = (
+            f"within 1 % of z_center {r['z_center'][-1][1]:+.4f} from t = {t_in:g}"
+            if t_in is not None
+            else "swinging"
+        )
+        print(
+            f"{r['cell']}, {r['panel_scheme']}: {r['sign_changes_last_third']} sign changes in the last third, "
+            f"z_center {lo:+.3f} .. {hi:+.3f}; {end} ({r['cpu_s']:.0f} CPU s)"
+        )
 
 
 def main(argv=None):
@@ -125,14 +131,24 @@ def main(argv=None):
             for scheme in SCHEMES:
                 case = Case.from_dict({**base, "panel_scheme": scheme})
                 res = run_from(case, u, a.t)
-                line = {"cell": cell, "from_run": rid, "t_turn": t_turn, "panel_scheme": scheme,
-                        "n": [case.n_chord, case.n_span], "t_run": a.t, **res}
+                line = {
+                    "cell": cell,
+                    "from_run": rid,
+                    "t_turn": t_turn,
+                    "panel_scheme": scheme,
+                    "n": [case.n_chord, case.n_span],
+                    "t_run": a.t,
+                    **res,
+                }
                 fh.write(json.dumps(line) + "\n")
                 fh.flush()
-                print(f"{cell} from {rid} t = {t_turn:.1f} on {scheme}: "
-                      f"{res['sign_changes_last_third']} sign changes of z_center in the last third, "
-                      f"range {res['z_center_range_last_third']}, |dz/dt| {res['max_dzdt_end']:.1e} "
-                      f"({res['cpu_s']} CPU s)", flush=True)
+                print(
+                    f"{cell} from {rid} t = {t_turn:.1f} on {scheme}: "
+                    f"{res['sign_changes_last_third']} sign changes of z_center in the last third, "
+                    f"range {res['z_center_range_last_third']}, |dz/dt| {res['max_dzdt_end']:.1e} "
+                    f"({res['cpu_s']} CPU s)",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":
