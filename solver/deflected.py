@@ -235,8 +235,10 @@ def deflected_modes(
 
     ``start``: the Arnoldi start vector, as an integrator state (``Integrator.get_state()`` of
     the same case, e.g. a run's state near the steady one: its deviation from the base, rich in
-    the slowest modes, converges in far fewer applications than a random vector); default a
-    seeded random vector."""
+    the slowest modes, converges in far fewer applications than a random vector). The seeded
+    random vector (the default start) is added to it at the same norm: a deviation that lacks a
+    symmetry class of modes (an exactly spanwise-symmetric run has no antisymmetric part, and
+    the map keeps it so to round-off) would otherwise hide that class from Arnoldi."""
     import pandas as pd
     import scipy.sparse.linalg as spla
 
@@ -246,9 +248,10 @@ def deflected_modes(
     M = DeflectedMap(case, steady, eps=eps, exact_jacobian=exact_jacobian)
     steps = max(1, int(round(horizon / M.dt)))
     op = spla.LinearOperator((M.n, M.n), matvec=lambda x: M.apply(x, steps), dtype=float)
-    v0 = None if start is None else M.deviation(start)
-    if v0 is None or not np.any(v0):
-        v0 = np.random.default_rng(seed).standard_normal(M.n)
+    v0 = np.random.default_rng(seed).standard_normal(M.n)
+    dev = None if start is None else M.deviation(start)
+    if dev is not None and np.any(dev):
+        v0 = dev / np.linalg.norm(dev) + v0 / np.linalg.norm(v0)
     ncv = min(M.n - 1, max(2 * k + 1, 20))
     mu_m, V = spla.eigs(op, k=min(k, M.n - 2), which="LM", v0=v0, ncv=ncv, tol=tol)
     rows, seen = [], []
