@@ -262,7 +262,8 @@ class _Run:
         wake puts it ~1e-4 off Newton's, whose wake is 1e5 long). Then the engine must find
         its leading growth rate negative: solver.deflected (the stepper's map linearized about
         the state; k = 1, over a horizon of 2 time units, Arnoldi started from the run's own
-        deviation; minutes at 20 x 40) for a deflected state, solver.stability.modes (seconds)
+        deviation plus a seeded random vector, so an exactly symmetric run still sees the
+        antisymmetric modes; minutes at 20 x 40) for a deflected state, solver.stability.modes (seconds)
         for the flat one. A steady state
         found unstable, or whose test fails, does not stop the run; each state is tested once
         (the rates are kept, attrs ``settle``)."""
@@ -296,7 +297,7 @@ class _Run:
             else:
                 if np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
                     rate = float(modes(c, k=1).growth_rate.iloc[0])
-                else:  # Arnoldi from the run's own deviation from the state: its slowest modes
+                else:  # Arnoldi from the run's own deviation plus a random vector: every parity
                     m = deflected_modes(c, st, k=1, horizon=2.0, tol=1e-4, start=I.get_state())
                     rate = float(m.growth_rate.iloc[0])
                 self.settle["z"].append(zs)
