@@ -34,7 +34,9 @@ T_GROWTH_REF = 1.0
 COMPRESSION_BLAME = 5.0
 
 
-def simulate(case: Case, store=None, progress: bool = False, kinematics=None) -> xr.Dataset:
+def simulate(
+    case: Case, store=None, progress: bool = False, kinematics=None, steady_cache=None
+) -> xr.Dataset:
     """Simulate ``case``; with ``store`` a path, write the result there as Zarr (atomically).
 
     Returns an :class:`xarray.Dataset` following the store contract of DESIGN.md: dims ``t``
@@ -52,16 +54,24 @@ def simulate(case: Case, store=None, progress: bool = False, kinematics=None) ->
 
     A checkpoint ``<store>.ckpt`` is written every ``case.checkpoint_every`` steps; if one for the
     same case exists, the run resumes from it and ends with the same result, bit for bit.
+
+    ``steady_cache`` (``stop="settled"`` only): a folder shared by the runs of one cell (the same
+    physics, lattice and numerics, any start). Each steady state that the settled check tests is
+    written there (its z field, its leading growth rate, the run that tested it), and a check
+    first takes the rate of a stored state within settle_tol of its Newton state instead of
+    running the engine again (attrs ``settle``: ``shared``, the runs whose verdicts it took). The
+    engine's rate of one state from two runs differs by its tolerance only, so the stop is the
+    same unless the state is within that tolerance of neutral. None: each run tests its own.
     """
     from threadpoolctl import threadpool_limits
 
     # one BLAS thread per run: sweeps run many jobs side by side, and multithreaded BLAS on the
     # small dense solves of one case is slower under contention (measured 12x at 10 x 10 panels)
     with threadpool_limits(limits=int(os.environ.get("MEMBRANE_FLUTTER_BLAS_THREADS", "1"))):
-        return _simulate(case, store, progress, kinematics)
+        return _simulate(case, store, progress, kinematics, steady_cache)
 
 
-def _simulate(case, store, progress, kinematics):
+def _simulate(case, store, progress, kinematics, steady_cache=None):
     if case.membrane == "prescribed":
         from .fluid.prescribed import run_prescribed
 
@@ -71,7 +81,7 @@ def _simulate(case, store, progress, kinematics):
         if store is not None:
             write_store(ds, store)
         return ds
-    run = _Run(case, store)
+    run = _Run(case, store, steady_cache)
     ds = run.execute(progress)
     if store is not None:
         write_store(ds, store)
@@ -94,11 +104,12 @@ def _base_attrs(case: Case) -> dict:
 class _Run:
     """Bookkeeping of one dynamic run: stepping, stop rule, output, checkpoints."""
 
-    def __init__(self, case: Case, store):
+    def __init__(self, case: Case, store, steady_cache=None):
         from .membrane import Membrane
 
         self.case = case
         self.store = None if store is None else Path(store)
+        self.steady_cache = None if steady_cache is None else Path(steady_cache)
         self.mem = Membrane.from_case(case)
         fluid = None
         if case.fluid == "vortex_lattice":
@@ -143,6 +154,7 @@ class _Run:
         # (and each tested state's z field and rate, the key of "tested once")
         self.settle = {
             "next": case.settle_every, "tested": [], "newton": 0, "wall": 0.0, "state": None, "z": [], "rates": [],
+            "shared": [],
         }  # fmt: skip
 
     def nominal(self, t: float) -> int:
@@ -292,8 +304,15 @@ class _Run:
                 for z, r in zip(self.settle["z"], self.settle["rates"])
                 if np.max(np.abs(zs - z)) < c.settle_tol
             ]
+            shared = None if known else self.shared_rate(zs)
             if known:
                 rate = known[0]
+            elif shared is not None:  # another run of the cell tested this state
+                rate, source = shared
+                self.settle["z"].append(zs)
+                self.settle["rates"].append(rate)
+                self.settle["tested"].append((st.z_center, rate))
+                self.settle.setdefault("shared", []).append(source)
             else:
                 if np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
                     rate = float(modes(c, k=1).growth_rate.iloc[0])
@@ -303,6 +322,7 @@ class _Run:
                 self.settle["z"].append(zs)
                 self.settle["rates"].append(rate)
                 self.settle["tested"].append((st.z_center, rate))
+                self.share_rate(zs, rate)
         except Exception as err:  # an untested state does not stop the run
             self.settle["tested"].append((math.nan, f"{type(err).__name__}: {err}"))
             return False
@@ -318,6 +338,32 @@ class _Run:
         }
         self.stop_reason = "settled"
         return True
+
+    def shared_rate(self, z):
+        """(rate, run id) of a state in the steady cache within settle_tol of z (max over the
+        nodes), or None; unreadable entries are skipped."""
+        d = self.steady_cache
+        if d is None or not d.is_dir():
+            return None
+        for f in sorted(d.glob("*.npz")):
+            try:
+                with np.load(f) as e:
+                    if e["z"].shape == z.shape and np.max(np.abs(e["z"] - z)) < self.case.settle_tol:
+                        return float(e["rate"]), str(e["run_id"])
+            except Exception:
+                continue
+        return None
+
+    def share_rate(self, z, rate: float) -> None:
+        """Write a tested state to the steady cache (atomically: a temporary file, then renamed)."""
+        d = self.steady_cache
+        if d is None:
+            return
+        d.mkdir(parents=True, exist_ok=True)
+        name = f"{self.case.run_id}-{len(self.settle['z'])}"
+        tmp = d / f".{name}.tmp.npz"
+        np.savez(tmp, z=z, rate=rate, run_id=self.case.run_id)
+        os.replace(tmp, d / f"{name}.npz")
 
     # ----- main loop -------------------------------------------------------------------------
     def execute(self, progress: bool) -> xr.Dataset:

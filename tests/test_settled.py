@@ -46,6 +46,36 @@ def test_a_run_does_not_stop_on_a_steady_state_the_engine_finds_unstable(monkeyp
     assert len(calls) == 1  # each steady state is tested once, however often the run is on it
 
 
+def test_the_runs_of_one_cell_share_their_steady_states_verdicts(tmp_path, monkeypatch):
+    # two starts of DECAYS's cell with one steady cache: the first tests the flat state with the
+    # engine and writes it there; the second finds it within settle_tol and takes its rate, and
+    # stops where it stops without the cache (measured: both at t = 20)
+    import solver.stability
+
+    calls, real = [], solver.stability.modes
+
+    def counted(case, k=6, **kw):
+        calls.append(case.run_id)
+        return real(case, k=k, **kw)
+
+    monkeypatch.setattr(solver.stability, "modes", counted)
+    a = Case(**DECAYS, stop="settled")
+    b = Case(**{**DECAYS, "asymmetry_seed": 1e-3}, stop="settled")
+    alone = simulate(b)
+    assert calls == [b.run_id]
+    ds_a = simulate(a, steady_cache=tmp_path)
+    ds_b = simulate(b, steady_cache=tmp_path)
+    assert calls == [b.run_id, a.run_id]  # the second run of the cache ran no engine
+    assert [f.name for f in tmp_path.glob("*.npz")] == [f"{a.run_id}-1.npz"]
+    rec_a, rec_b = json.loads(ds_a.attrs["settle"]), json.loads(ds_b.attrs["settle"])
+    assert rec_a["shared"] == [] and rec_b["shared"] == [a.run_id]
+    assert ds_b.attrs["stop_reason"] == alone.attrs["stop_reason"] == "settled"
+    assert ds_b.attrs["t_reached"] == alone.attrs["t_reached"]
+    assert rec_b["state"]["growth_rate"] == pytest.approx(
+        json.loads(alone.attrs["settle"])["state"]["growth_rate"], abs=1e-9
+    )
+
+
 def test_the_settled_record_is_only_in_settled_runs():
     ds = simulate(Case(**{**DECAYS, "t_end": 2.0}))
     assert "settle" not in ds.attrs and ds.attrs["stop_reason"] == "t_end"

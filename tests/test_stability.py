@@ -469,7 +469,6 @@ def test_the_map_about_a_spanwise_mirror_image_is_the_mirrored_map():
     assert np.max(np.abs(mirror(M_mirror.base(20)) - M.base(20))) < 1e-10 * np.max(np.abs(M.base(20)))
 
 
-
 def test_a_start_of_one_spanwise_parity_still_finds_the_leading_mode():
     # the map keeps spanwise parity to round-off, so Arnoldi from a purely antisymmetric
     # deviation (or an exactly symmetric run's: the settled check's start) sees only that
@@ -480,12 +479,15 @@ def test_a_start_of_one_spanwise_parity_still_finds_the_leading_mode():
     from solver.deflected import deflected_modes
     from solver.steady import hump_guesses, integrator_at_rest, steady_state
 
-    c = Case(bc="FFFF", ic="symmetric", R1=10**-0.5, T0=10**-0.5, n_chord=6, n_span=6, panel_scheme="cubic_te")
+    c = Case(
+        bc="FFFF", ic="symmetric", R1=10**-0.5, T0=10**-0.5, n_chord=6, n_span=6, panel_scheme="cubic_te"
+    )
     hump = steady_state(c, hump_guesses(c)["hump_up"])
     dz = np.random.default_rng(1).standard_normal((7, 7))
     I, _ = integrator_at_rest(c, hump.u, 1e-4 * 0.5 * (dz - dz[:, ::-1]))
     lead = deflected_modes(c, hump, k=1, horizon=2.0, tol=1e-4, start=I.get_state()).iloc[0]
     assert lead.symmetric and lead.growth_rate == pytest.approx(-0.07256, abs=2e-4)
+
 
 @pytest.mark.slow
 def test_a_humps_leading_rate_is_the_decay_of_a_time_domain_perturbation():

@@ -381,6 +381,29 @@ def test_real_solver_end_to_end(tmp_path):
         assert meta["n_steps"] > 0
 
 
+def test_settled_runs_of_one_cell_share_the_engines_verdict(tmp_path):
+    # two starts of one cell (cubic_te at 4 x 4: both decay to the flat state and settle by
+    # t = 20), run one after the other: the first tests the flat state with the engine and
+    # writes it to results/steady_cache/<cell_key>/, the second takes its verdict from there
+    from solver.case import Case
+    from solver.study.attractors import cell_key
+    from solver.study.outcomes import open_run
+
+    fixed = {"bc": "FFFF", "ic": "symmetric", "R1": 10**-0.5, "T0": 10**-0.5, "n_chord": 4, "n_span": 4}
+    fixed.update(t_end=60.0, output_every=20, panel_scheme="cubic_te", stop="settled")
+    cfg = {"scenes": {"two": {"kind": "detail", "fixed": fixed, "points": [{}, {"asymmetry_seed": 1e-3}]}}}
+    snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "1", config=cfg)
+    cache = tmp_path / "results" / "steady_cache" / cell_key(Case(**fixed))
+    assert len(list(cache.glob("*.npz"))) == 1
+    out = pd.read_csv(tmp_path / "results/tables/outcomes.csv")
+    assert (out["stop_reason"] == "settled").all() and (out["long_time"] == "flat").all()
+    shared = []
+    for rid in out["run_id"]:
+        rec = json.loads(open_run(tmp_path / f"results/runs/{rid}.zarr").attrs["settle"])
+        shared.append(rec["shared"])
+    assert sorted(map(len, shared)) == [0, 1]
+
+
 def test_eigen_scenes_end_to_end(tmp_path):
     """stability_map (method eigen) and stability_boundary by the real engine on a 6 x 6 lattice
     with a short wake: tables, crossings and figures, and no run store."""

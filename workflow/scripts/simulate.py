@@ -21,9 +21,17 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
     print(f"run {case.run_id} with {target}: {case.to_dict(drop_defaults=True)}", flush=True)
     mod, fn = target.split(":")
     simulate = getattr(importlib.import_module(mod), fn)
+    kw = {}
+    if case.stop == "settled" and target == "solver:simulate":
+        # the runs of one cell share their tested steady states (solver.simulation.simulate)
+        from solver.study.attractors import cell_key
+
+        kw["steady_cache"] = os.path.join(
+            os.path.dirname(os.path.dirname(out)), "steady_cache", cell_key(case)
+        )
     t0 = time.perf_counter()
     try:
-        ds = simulate(case, store=out, progress=False)
+        ds = simulate(case, store=out, progress=False, **kw)
     except Exception as err:
         traceback.print_exc()
         if on_error != "record":
