@@ -24,7 +24,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from jsonl import commit, emit, open_out  # noqa: E402
 
-CELL = dict(bc="FFFF", R1=10**-0.5, T0=10**-0.5, panel_scheme="cubic_te", t_end=300.0, stop="settled", output_every=10)
+CELL = dict(
+    bc="FFFF", R1=10**-0.5, T0=10**-0.5, panel_scheme="cubic_te", t_end=300.0, stop="settled", output_every=10
+)
 STARTS = {"A": dict(ic="symmetric"), "B": dict(ic="symmetric", asymmetry_seed=1e-3)}
 
 
