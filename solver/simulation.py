@@ -304,17 +304,14 @@ class _Run:
                 for z, r in zip(self.settle["z"], self.settle["rates"])
                 if np.max(np.abs(zs - z)) < c.settle_tol
             ]
-            shared = None if known else self.shared_rate(zs)
             if known:
                 rate = known[0]
-            elif shared is not None:  # another run of the cell tested this state
-                rate, source = shared
-                self.settle["z"].append(zs)
-                self.settle["rates"].append(rate)
-                self.settle["tested"].append((st.z_center, rate))
-                self.settle.setdefault("shared", []).append(source)
             else:
-                if np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
+                shared = self.shared_rate(zs)
+                if shared is not None:  # another run of the cell tested this state
+                    rate, source = shared
+                    self.settle.setdefault("shared", []).append(source)  # (older checkpoints)
+                elif np.max(np.abs(st.u)) < 1e-6:  # the flat state: the flat-state engine (seconds)
                     rate = float(modes(c, k=1).growth_rate.iloc[0])
                 else:  # Arnoldi from the run's own deviation plus a random vector: every parity
                     m = deflected_modes(c, st, k=1, horizon=2.0, tol=1e-4, start=I.get_state())
@@ -322,7 +319,8 @@ class _Run:
                 self.settle["z"].append(zs)
                 self.settle["rates"].append(rate)
                 self.settle["tested"].append((st.z_center, rate))
-                self.share_rate(zs, rate)
+                if shared is None:
+                    self.share_rate(zs, rate)
         except Exception as err:  # an untested state does not stop the run
             self.settle["tested"].append((math.nan, f"{type(err).__name__}: {err}"))
             return False

@@ -333,8 +333,9 @@ def settled_slice(zf, params=None) -> slice:
     if len(zf) == 0:
         return slice(0, 0)
     off = np.abs(zf - zf[-1]).max(axis=1) > p["steady_tol"] * np.abs(zf[-1]).max()
+    # the final sample is never off, so the window holds at least it
     k = len(zf) - int(np.argmax(off[::-1])) if off.any() else 0
-    return slice(min(k, len(zf) - 1), len(zf))
+    return slice(k, len(zf))
 
 
 def _autocorr(X) -> np.ndarray:

@@ -47,9 +47,9 @@ def turning_point(ds, t_from: float) -> tuple[float, np.ndarray]:
     late = np.nonzero(t >= t_from)[0]
     k = int(late[np.argmax(np.abs(zc[late]))])
     r = ds["r"].isel(t=k).values.astype(float)
-    ref = np.zeros_like(r)
-    ref[..., 0] = ds["alpha1"].values[:, None] if "alpha1" in ds.coords else r[..., 0]
-    ref[..., 1] = ds["alpha2"].values[None, :] if "alpha2" in ds.coords else r[..., 1]
+    ref = np.zeros_like(r)  # the flat reference (alpha1, alpha2, 0) of the store's nodes
+    ref[..., 0] = ds["alpha1"].values[:, None]
+    ref[..., 1] = ds["alpha2"].values[None, :]
     return float(t[k]), r - ref
 
 
