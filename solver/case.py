@@ -198,7 +198,8 @@ class Case:
         settle_every: time units between two checks of ``"settled"`` (default 10).
         settle_tol: half-chords: the largest |dz/dt| (per time unit) at which a check runs
             Newton from the current state, and the largest |z - z_steady| at which the run
-            counts as on that steady state (default 1e-3).
+            counts as on that steady state (default 1e-3). Both are reset to their defaults
+            with another stop rule, where they mean nothing.
     Output:
         output_every: steps between stored full-field snapshots; checkpoint_every: steps between
         checkpoints of a stored run.
@@ -279,6 +280,9 @@ class Case:
             object.__setattr__(self, "T0s", None)
         if self.mode is not None:
             object.__setattr__(self, "mode", tuple(int(m) for m in self.mode))
+        if self.stop != "settled":  # the settled stop's settings mean nothing: no new id
+            for name in ("settle_every", "settle_tol"):
+                object.__setattr__(self, name, Case.__dataclass_fields__[name].default)
         if self.perturbation_seed == 0:  # no perturbation: its amplitude means nothing
             object.__setattr__(self, "perturbation_amplitude", _PERTURBATION_AMPLITUDE)
 

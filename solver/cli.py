@@ -86,6 +86,9 @@ def write_census(args) -> int:
         options += f" --n {args.n[0]} {args.n[1]}"
     if args.name != "census":
         options += f" --name {args.name}"
+    settle = {} if args.settle_tol is None else {"settle_tol": args.settle_tol}
+    if settle:
+        options += f" --settle-tol {args.settle_tol:g}"
     try:
         pc = load_config(args.config)
         pc_sweep = Sweep(pc)
@@ -94,7 +97,9 @@ def write_census(args) -> int:
             cells = select_cells(cells, args.cell)
         if lattice:
             cells = on_lattice(cells, lattice)
-        cfg = census_config(args.table, pc, t_min=args.t_min, stop=args.stop, name=args.name, cells=cells)
+        cfg = census_config(
+            args.table, pc, t_min=args.t_min, stop=args.stop, name=args.name, cells=cells, **settle
+        )
     except (ConfigError, FileNotFoundError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -160,6 +165,12 @@ def main(argv=None) -> int:
     )
     census.add_argument(
         "--n", nargs=2, type=int, metavar=("CHORD", "SPAN"), help="the cells at these panel counts (a repeat)"
+    )
+    census.add_argument(
+        "--settle-tol",
+        type=float,
+        default=None,
+        help="settle_tol of the settled starts (default solver.study.census.SETTLE_TOL, 1e-2)",
     )
     census.add_argument("--name", default="census", help="the scene's name (default census)")
     args = ap.parse_args(argv)

@@ -81,6 +81,17 @@ def test_run_id_leaves_defaults_out_and_is_stable():
     assert len(a.run_id) == 16 and a.run_id == str(Case(**a.to_dict()).run_id)
 
 
+def test_the_settled_stops_settings_mean_nothing_with_another_stop():
+    # settle_tol and settle_every only shape stop="settled": with another stop rule they are
+    # reset, so that a census's settle_tol does not give the paper check's own run a new id
+    a = Case(R1=10**-0.5, T0=10**-0.5)
+    b = Case(R1=10**-0.5, T0=10**-0.5, settle_tol=1e-2, settle_every=5.0)
+    assert (b.settle_tol, b.settle_every) == (1e-3, 10.0) and b.run_id == a.run_id
+    s = a.replace(stop="settled", settle_tol=1e-2)
+    assert s.settle_tol == 1e-2 and s.run_id != a.replace(stop="settled").run_id
+    assert s.replace(stop="t_end").run_id == a.run_id
+
+
 def test_round_trip_and_unknown_fields():
     c = Case(bc="FRFR", R1=1.0, T0c=0.5, T0s=0.2, nu=0.5, mode=(1, 2), ic="flat")
     d = json.loads(json.dumps(c.to_dict()))

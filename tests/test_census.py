@@ -8,7 +8,7 @@ import yaml
 
 from solver.cli import main
 from solver.study.attractors import cell_key
-from solver.study.census import ENSEMBLE, T_MIN, census_config, disagreeing_cells
+from solver.study.census import ENSEMBLE, SETTLE_TOL, T_MIN, census_config, disagreeing_cells
 from solver.study.config_errors import ConfigError
 from solver.study.scenes import Sweep
 
@@ -59,7 +59,10 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
     # c-long's skewed run goes to t = 500 >= T_MIN: the census's skewed start there is that run
     assert list(out["scenes"]) == ["census", "census_skewed"]
     for scene in out["scenes"].values():
-        assert scene["kind"] == "attractors" and scene["fixed"] == {"stop": "settled"}
+        assert scene["kind"] == "attractors" and scene["fixed"] == {
+            "stop": "settled",
+            "settle_tol": SETTLE_TOL,
+        }
     plain, reusing = out["scenes"]["census"], out["scenes"]["census_skewed"]
     assert plain["ensemble"] == ENSEMBLE and "variants" not in plain
     assert reusing["ensemble"] == {**ENSEMBLE, "ics": ["symmetric"]}
@@ -79,7 +82,9 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
         assert {s.case.t_end for s in starts} == {max(T_MIN, case.t_end)}
         assert {s.case.ic for s in starts} == {"skewed", "symmetric", "flat"}
     assert {s.case.t_end for s in by_cell[cell_key(claims["c-long"])]} == {500.0}
-    assert {s.case.stop for s in by_cell[cell_key(claims["c-sym"])]} == {"settled"}
+    assert {(s.case.stop, s.case.settle_tol) for s in by_cell[cell_key(claims["c-sym"])]} == {
+        ("settled", SETTLE_TOL)
+    }
     long_starts = by_cell[cell_key(claims["c-long"])]
     shared = [s for s in long_starts if s.run_id in sw.runs]
     assert [s.run_id for s in shared] == [run_ids(cfg)["c-long"]]  # the claim's run itself
@@ -94,6 +99,13 @@ def test_the_census_holds_the_cells_that_disagree_on_an_attractor_feature():
     assert list(to_end["scenes"]) == ["census"]
     ids = {r.run_id for sc in Sweep(to_end).scenes.values() for r in sc.runs}
     assert run_ids(cfg)["c-long"] in ids
+    assert to_end["scenes"]["census"]["fixed"] == {"stop": "t_end"}
+    # another settle_tol gives the settled starts new ids and still reuses the claim's run
+    other = census_config(table(cfg, ROWS), cfg, settle_tol=1e-3)
+    assert other["scenes"]["census_skewed"]["fixed"]["settle_tol"] == 1e-3
+    runs_other = {r.run_id for sc in Sweep(other).scenes.values() for r in sc.runs}
+    assert run_ids(cfg)["c-long"] in runs_other
+    assert len(runs_other & {r.run_id for r in runs}) == 1
 
 
 def test_rows_that_agree_failed_or_have_a_census_ask_for_none():
@@ -271,6 +283,10 @@ def test_cli_census_on_another_lattice(tmp_path, capsys):
     assert main(argv) == 0
     text = out.read_text()
     assert f"--cell {key} --panel-scheme cubic_te --n 8 10 --name repeat" in text
+    assert {sc["fixed"]["settle_tol"] for sc in yaml.safe_load(text)["scenes"].values()} == {SETTLE_TOL}
+    assert main(argv + ["--settle-tol", "0.003"]) == 0
+    assert "--settle-tol 0.003" in out.read_text()
+    assert {sc["fixed"]["settle_tol"] for sc in yaml.safe_load(out.read_text())["scenes"].values()} == {0.003}
     assert "the paper check does not judge its claims on them" in text
     assert f"the claims' cell {key}" in text and "repeat: 1 cell, 6 runs" in text
     cases = [r.case for sc in Sweep(yaml.safe_load(text)).scenes.values() for r in sc.runs]

@@ -54,6 +54,11 @@ ENSEMBLE = {
 }
 #: shortest run of a census start (time units; the issue's "t >= 300 or the claim's time")
 T_MIN = 300.0
+#: settle_tol of a census start (half-chords; Case's default is 1e-3). Replayed on the 53 stored
+#: census runs of eight cells (studies/census-by-lattice/settle_tol.py), 1e-2 stops no run on a
+#: state it did not end on (none of the swings comes to rest near a stable hump), while the
+#: runs that settle stop after 0.55 of their time at 1e-3; it is half the grouping's z_tol
+SETTLE_TOL = 1e-2
 #: the verdict that asks for a census (a row with a census already says which attractors it has)
 DISAGREE = "disagree"
 #: stop rules of a paper-check run that the census may take as one of its starts (a run to its
@@ -159,14 +164,20 @@ def _lattice_of(cells: list[dict]) -> dict | None:
 
 
 def census_config(
-    table, config: dict, t_min: float = T_MIN, stop: str = "settled", name: str = "census", cells=None
+    table,
+    config: dict,
+    t_min: float = T_MIN,
+    stop: str = "settled",
+    name: str = "census",
+    cells=None,
+    settle_tol: float = SETTLE_TOL,
 ) -> dict:
     """An attractors config (a dict: ``defaults`` of ``config``, scenes of kind attractors) with
     one cell per :func:`disagreeing_cells` entry of the paper-check ``table`` of ``config`` (a
     config dict, e.g. :func:`solver.study.scenes.load_config` of config/paper_check.yaml): the
     cell's fields as points (every point with the same keys, a missing one at Case's default),
-    t_end = max(``t_min``, the claim's t_end), ``stop`` for every start (``settled``, or
-    ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump guesses and every run. A
+    t_end = max(``t_min``, the claim's t_end), ``stop`` for every start (``settled``, with
+    ``settle_tol``, or ``t_end``), the ensemble :data:`ENSEMBLE`, Newton from the hump guesses and every run. A
     start that is a paper-check run but for its stop rule takes that run (module doc): scene
     ``name`` holds the cells without such a start, ``<name>_<ic>`` those whose start from ``ic``
     is the paper check's. ``cells``: :func:`disagreeing_cells` of the table when the caller has
@@ -191,11 +202,12 @@ def census_config(
     if "cost" in config:
         base["cost"] = copy.deepcopy(config["cost"])
     # the cells grouped by which of the paper's starts they take from the paper check as they are
+    fixed = {"stop": stop, **({"settle_tol": float(settle_tol)} if stop == "settled" else {})}
     groups: dict[tuple, list[dict]] = {}
     for p in points:
-        groups.setdefault(_reused_starts(base, p, stop, pc), []).append(p)
+        groups.setdefault(_reused_starts(base, p, fixed, pc), []).append(p)
     scenes = {
-        name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, stop, reused)
+        name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, fixed, reused)
         for reused, ps in groups.items()
     }
     lattice = _lattice_of(cells)
@@ -219,14 +231,15 @@ def census_config(
     return out
 
 
-def _scene(points: list[dict], stop: str, reused: tuple = ()) -> dict:
-    """An attractors scene of census ``points``: the ensemble :data:`ENSEMBLE`, with the paper's
-    starts in ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule."""
+def _scene(points: list[dict], fixed: dict, reused: tuple = ()) -> dict:
+    """An attractors scene of census ``points`` with the starts' ``fixed`` fields (stop, and
+    settle_tol with settled): the ensemble :data:`ENSEMBLE`, with the paper's starts in
+    ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule."""
     ensemble = copy.deepcopy(ENSEMBLE)
     ensemble["ics"] = [ic for ic in ensemble["ics"] if ic not in {r[0] for r in reused}]
     n = len(points)
     what = f"attractor census of the {n} cell{'s' if n != 1 else ''} whose paper-check claims disagree on an attractor feature (solver.study.census)"
-    scene = {"kind": "attractors", "description": what, "fixed": {"stop": stop}, "points": points}
+    scene = {"kind": "attractors", "description": what, "fixed": dict(fixed), "points": points}
     scene["ensemble"] = ensemble
     if reused:
         scene["description"] += (
@@ -241,14 +254,15 @@ def _scene(points: list[dict], stop: str, reused: tuple = ()) -> dict:
     return scene
 
 
-def _reused_starts(base: dict, point: dict, stop: str, pc) -> tuple:
+def _reused_starts(base: dict, point: dict, fixed: dict, pc) -> tuple:
     """The paper's starts (ENSEMBLE ics, unseeded) of the census ``point`` that the paper check
     (Sweep ``pc``) has run with the census's case but for the stop rule (one of
     :data:`REUSABLE_STOPS`): ((ic, stop), ...) in ENSEMBLE order. ``base``: the census config
     without scenes (defaults, cost)."""
     from .scenes import Sweep
 
-    trial = Sweep({**base, "scenes": {"trial": _scene([point], stop)}}).scenes["trial"]
+    stop = fixed["stop"]
+    trial = Sweep({**base, "scenes": {"trial": _scene([point], fixed)}}).scenes["trial"]
     found = []
     for r in trial.runs:
         if r.case.ic not in ENSEMBLE["ics"] or r.case.asymmetry_seed != 0.0:
