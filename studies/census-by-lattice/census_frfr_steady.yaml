@@ -46,6 +46,7 @@ scenes:
       paper check's own run, to the same t_end
     fixed:
       stop: settled
+      settle_tol: 0.01
     points:
     - R1: 0.03162277660168379
       T0: 0.31622776601683794
