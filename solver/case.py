@@ -25,6 +25,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import re
 from dataclasses import dataclass, fields
 
 from .fluid.geometry import SCHEMES as PANEL_SCHEMES
@@ -32,7 +33,7 @@ from .fluid.geometry import SPLIT_SCHEMES
 from .membrane import WRINKLING as WRINKLINGS
 
 BCS = ("FFFF", "FRFR")
-ICS = ("skewed", "symmetric", "flat")
+ICS = ("skewed", "symmetric", "flat", "state")
 FLUIDS = ("vortex_lattice", "none")
 MEMBRANES = ("dynamic", "prescribed")
 STRAINS = ("green_lagrange", "linearized")
@@ -76,7 +77,13 @@ class Case:
         bc: ``"FFFF"`` all edges fixed, ``"FRFR"`` side edges (alpha2 = +-chi) free in z.
         ic: ``"skewed"`` (edge transient of amplitude ``skew`` over time ``eta`` with the ramped
             free stream U(1 - exp(-(t/eta)^3))), ``"symmetric"`` (z = sigma*alpha1 at t = 0 with
-            U = 1), or ``"flat"`` (no perturbation; used with ``mode`` for in-vacuo checks).
+            U = 1), ``"flat"`` (no perturbation; used with ``mode`` for in-vacuo checks), or
+            ``"state"`` (a stored run's state: the displacements (x, y, z) of the run
+            ``start_run`` at its stored time ``start_t`` (None: its last), resampled to this
+            lattice by bicubic splines and set to 0 on the fixed DOFs, at rest on the steady
+            wake of that shape (the flow past it held since t = -wake_length - 4 dt), U = 1;
+            :func:`solver.initial.stored_state`. A start on another lattice's attractor, or a
+            run continued with other parameters: the velocities are not carried over).
         R1: membrane mass density rho_s h / (rho_f L), > 0.
         R3: stretching rigidity E h / (rho_f U^2 L), > 0.
         bending: bending rigidity D / (rho_f U^2 L^3) >= 0 (default 0: the paper's bending-free
@@ -106,6 +113,10 @@ class Case:
             none (the amplitude is then ignored and reset to its default, so that it does not
             change the run id). The starts of an attractor census (``ic="flat"`` with seeds
             1, 2, ...: small random perturbations of the flat state; solver.study.attractors).
+        start_run, start_t: the stored run and its stored time (None: the last) of
+            ``ic="state"``; reset to "" and None with another ic. The run id names the start,
+            so that the same state is the same case; the store itself is found by the caller
+            (``simulate(start=...)``; the workflow: results/runs/<start_run>.zarr).
     Numerics:
         n_chord, n_span: panel counts (>= 2); the node lattice is (n_chord+1) x (n_span+1).
         dt: time step; t_end: final time (the cap when ``stop="growth_measured"``). ``dt:
@@ -225,6 +236,8 @@ class Case:
     asymmetry_seed: float = 0.0
     perturbation_seed: int = 0
     perturbation_amplitude: float = 1e-3
+    start_run: str = ""
+    start_t: float | None = None
     # numerics
     n_chord: int = 20
     n_span: int = 40
@@ -283,6 +296,9 @@ class Case:
         if self.stop != "settled":  # the settled stop's settings mean nothing: no new id
             for name in ("settle_every", "settle_tol"):
                 object.__setattr__(self, name, Case.__dataclass_fields__[name].default)
+        if self.ic != "state":  # no stored start: its run and time mean nothing
+            object.__setattr__(self, "start_run", "")
+            object.__setattr__(self, "start_t", None)
         if self.perturbation_seed == 0:  # no perturbation: its amplitude means nothing
             object.__setattr__(self, "perturbation_amplitude", _PERTURBATION_AMPLITUDE)
 
@@ -443,6 +459,10 @@ def _validate(c: Case) -> None:
     _number(c, "asymmetry_seed")
     _integer(c, "perturbation_seed", 0)
     _number(c, "perturbation_amplitude", lo=0.0)
+    if c.ic == "state":
+        if not isinstance(c.start_run, str) or re.fullmatch(r"[0-9a-f]{16}", c.start_run) is None:
+            _fail("start_run", c.start_run, "a run id (16 hex digits) with ic='state'")
+        _number(c, "start_t", lo=0.0, allow_none=True)
     _number(c, "dt", lo=0.0, lo_open=True)
     _choice(c, "step_control", STEP_CONTROLS)
     _number(c, "rtol", lo=0.0, lo_open=True)

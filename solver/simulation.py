@@ -34,8 +34,13 @@ T_GROWTH_REF = 1.0
 COMPRESSION_BLAME = 5.0
 
 
+#: commits past wake_length / dt of the flow about a stored start (ic="state"), as
+#: solver.steady.integrator_at_rest: the lumped far ring then holds the far wake
+STATE_WAKE_EXTRA = 4
+
+
 def simulate(
-    case: Case, store=None, progress: bool = False, kinematics=None, steady_cache=None
+    case: Case, store=None, progress: bool = False, kinematics=None, steady_cache=None, start=None
 ) -> xr.Dataset:
     """Simulate ``case``; with ``store`` a path, write the result there as Zarr (atomically).
 
@@ -62,16 +67,37 @@ def simulate(
     running the engine again (attrs ``settle``: ``shared``, the runs whose verdicts it took). The
     engine's rate of one state from two runs differs by its tolerance only, so the stop is the
     same unless the state is within that tolerance of neutral. None: each run tests its own.
+
+    ``start`` (``ic="state"`` only, and required there): the store of the run ``case.start_run``
+    (a path or an opened Dataset; :func:`solver.initial.stored_state` takes its field at
+    ``case.start_t`` to this lattice), or the start displacements themselves (nc+1, ns+1, 3).
     """
     from threadpoolctl import threadpool_limits
 
     # one BLAS thread per run: sweeps run many jobs side by side, and multithreaded BLAS on the
     # small dense solves of one case is slower under contention (measured 12x at 10 x 10 panels)
     with threadpool_limits(limits=int(os.environ.get("MEMBRANE_FLUTTER_BLAS_THREADS", "1"))):
-        return _simulate(case, store, progress, kinematics, steady_cache)
+        return _simulate(case, store, progress, kinematics, steady_cache, start)
 
 
-def _simulate(case, store, progress, kinematics, steady_cache=None):
+def _start_u(case: Case, start):
+    """The Integrator's start displacements of ``case`` (None unless ic="state")."""
+    if case.ic != "state":
+        if start is not None:
+            raise ValueError(f"a start state is ic='state''s, not ic={case.ic!r}'s")
+        return None
+    if start is None:
+        raise ValueError(
+            f"ic='state' needs the store of its start run {case.start_run} (simulate(start=...))"
+        )
+    if isinstance(start, np.ndarray):
+        return start
+    from .initial import stored_state
+
+    return stored_state(case, start)
+
+
+def _simulate(case, store, progress, kinematics, steady_cache=None, start=None):
     if case.membrane == "prescribed":
         from .fluid.prescribed import run_prescribed
 
@@ -81,7 +107,7 @@ def _simulate(case, store, progress, kinematics, steady_cache=None):
         if store is not None:
             write_store(ds, store)
         return ds
-    run = _Run(case, store, steady_cache)
+    run = _Run(case, store, steady_cache, _start_u(case, start))
     ds = run.execute(progress)
     if store is not None:
         write_store(ds, store)
@@ -104,7 +130,7 @@ def _base_attrs(case: Case) -> dict:
 class _Run:
     """Bookkeeping of one dynamic run: stepping, stop rule, output, checkpoints."""
 
-    def __init__(self, case: Case, store, steady_cache=None):
+    def __init__(self, case: Case, store, steady_cache=None, start_u=None):
         from .membrane import Membrane
 
         self.case = case
@@ -121,7 +147,16 @@ class _Run:
             fluid = VortexLattice.from_case(case, U0=0.0 if case.ic == "skewed" else None)
         from .stepper import Integrator
 
-        self.integ = Integrator(case, self.mem, fluid)
+        if start_u is not None and fluid is not None:
+            # ic="state": the stored shape has been held in the flow, so the run starts at rest
+            # on that shape's steady wake (not impulsively, whose start-up would kick it off)
+            n = int(np.ceil(case.wake_length / case.dt)) + STATE_WAKE_EXTRA
+            fluid.hold(
+                self.mem.reference() + np.asarray(start_u).reshape(self.mem.reference().shape),
+                n,
+                t0=-n * case.dt,
+            )
+        self.integ = Integrator(case, self.mem, fluid, start_u=start_u)
         # the trapezoidal weights of the membrane's own (possibly clustered) nodes
         self.w1, self.w2 = self.mem.w1, self.mem.w2
         self.W_flat = self.mem.energy(self.mem.reference())

@@ -302,10 +302,17 @@ class Factor:
 
 class Integrator:
     """Advances one case step by step. ``membrane`` is a :class:`solver.membrane.Membrane`;
-    ``fluid`` a :class:`solver.fluid.lattice.VortexLattice` or None (in vacuo, no cost)."""
+    ``fluid`` a :class:`solver.fluid.lattice.VortexLattice` or None (in vacuo, no cost);
+    ``start_u``: the displacements (nc+1, ns+1, 3) of ``ic="state"``
+    (:func:`solver.initial.stored_state`), under the prescribed start's shapes."""
 
-    def __init__(self, case: Case, membrane, fluid=None):
+    def __init__(self, case: Case, membrane, fluid=None, start_u=None):
         self.case, self.mem, self.fluid = case, membrane, fluid
+        if start_u is not None and case.ic != "state":
+            raise ValueError(f"start displacements (start_u) are ic='state''s, not ic={case.ic!r}'s")
+        self.start_u = (
+            None if start_u is None else np.asarray(start_u, float).reshape(membrane.reference().shape)
+        )
         self.dt = case.dt  # nominal step
         self.dt_min = case.dt / 2**case.max_halvings
         self.ref = membrane.reference()
@@ -376,8 +383,11 @@ class Integrator:
 
         ``on_state()`` is called at t = 0 and after each prescribed step (for output)."""
         c, m = self.case, self.mem
-        u0 = np.zeros(self.shape)
-        u0[..., 2] = initial.prescribed_z(c, 0.0, m.alpha1, m.alpha2)
+        if c.ic == "state" and self.start_u is None:
+            raise ValueError("ic='state' starts from stored displacements: Integrator(start_u=...)")
+        base = np.zeros(self.shape) if self.start_u is None else self.start_u
+        u0 = base.copy()
+        u0[..., 2] += initial.prescribed_z(c, 0.0, m.alpha1, m.alpha2)
         self.u = [u0.reshape(-1).copy() for _ in range(self.levels)]
         self.ts = [-k * self.dt for k in range(self.levels)]
         self.n = 0
@@ -386,8 +396,8 @@ class Integrator:
             on_state()
         for k in range(1, PRESCRIBED_STEPS + 1):
             t = k * self.dt
-            u = np.zeros(self.shape)
-            u[..., 2] = initial.prescribed_z(c, t, m.alpha1, m.alpha2)
+            u = base.copy()
+            u[..., 2] += initial.prescribed_z(c, t, m.alpha1, m.alpha2)
             u = u.reshape(-1)
             if self.fluid is not None:
                 ev = self.fluid.evaluate(self.r_of(u), self.velocity(u, t).reshape(self.shape), t, self.U(t))

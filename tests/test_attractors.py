@@ -141,6 +141,34 @@ def test_a_cell_of_six_starts():
     assert a["A2"]["stability"] is None  # an oscillation has no steady-state stability
 
 
+def test_starts_from_a_stored_state_show_an_attractor_but_not_a_basin():
+    # four ensemble starts on the hump, plus two starts placed on another lattice's states: one
+    # swings (an attractor that no ensemble start found), one falls onto the hump, one blows up
+    rows = [row(f"r{k}", zc=0.35 + 0.001 * k) for k in range(4)]
+    rows += [
+        row("t1", long_time="periodic", zc=0.0, amp=0.6, freq=0.08, zc_amp=0.6),
+        row("t2", zc=0.349),
+        row("t3", long_time=None, zc=None, status="blew_up", sym=None, side=None),
+    ]
+    out = cell_attractors(rows, states=[state("hump_up", 0.351)], transfers=["t1", "t2", "t3"])
+    a = by_id(out)
+    assert [x["attractor"] for x in out] == ["A1", "A2", "unresolved"]
+    assert a["A1"]["runs"] == "r0;r1;r2;r3" and a["A1"]["transfers"] == "t2"
+    assert a["A1"]["found_by"] == "ensemble+transfer+newton" and a["A1"]["basin_fraction"] == 1.0
+    assert a["A2"]["long_time"] == "periodic" and a["A2"]["found_by"] == "transfer"
+    assert a["A2"]["n_runs"] == 0 and a["A2"]["basin_fraction"] == 0.0 and a["A2"]["transfers"] == "t1"
+    assert a["unresolved"]["n_runs"] == 0 and a["unresolved"]["transfers"] == "t3"
+    assert a["unresolved"]["found_by"] == "transfer" and a["unresolved"]["basin_fraction"] == 0.0
+    assert {x["n_starts"] for x in out} == {4}
+    # an attractor that only a transfer reached is one of the model's (the paper check's rule)
+    from solver.study.paper_check import is_attractor
+
+    assert is_attractor(a["A2"]) and not is_attractor(a["unresolved"])
+    # without transfers the same rows are seven ensemble starts
+    plain = by_id(cell_attractors(rows, states=[state("hump_up", 0.351)]))
+    assert plain["A1"]["n_runs"] == 5 and plain["A1"]["transfers"] is None and plain["A1"]["n_starts"] == 7
+
+
 def test_grouping_does_not_depend_on_the_order_of_the_starts():
     rows = [row(f"s{k}", zc=z) for k, z in enumerate((0.30, 0.31, 0.32, -0.3, -0.31, 0.6, 0.61))]
     rows += [
@@ -314,6 +342,14 @@ def test_scene_expands_into_cells_of_ordinary_runs():
     assert sw2.scenes["one"].cells()[0]["id"] == cells[0]["id"] and len(sw2.runs) == 10
     cfg["scenes"]["one"]["plot"] = {"newton_from": "steady"}
     assert Sweep(cfg).scenes["one"].cells()[0]["id"] != cells[0]["id"]
+    assert "transfers" not in cells[0]
+    # a start from a stored state is a run of the cell, listed as a transfer
+    cfg = scene_config()
+    cfg["scenes"]["att"]["variants"] = [{"ic": "state", "start_run": "0123456789abcdef", "start_t": 5.0}]
+    cells2 = Sweep(cfg).scenes["att"].cells()
+    assert len(cells2[0]["runs"]) == 6 and len(cells2[0]["transfers"]) == 1
+    assert cells2[0]["transfers"][0] == cells2[0]["runs"][-1][0]
+    assert cells2[0]["runs"][-1][1] == "ic=state, start_run=0123456789abcdef, start_t=5"
 
 
 @pytest.mark.parametrize(

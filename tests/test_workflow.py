@@ -381,6 +381,30 @@ def test_real_solver_end_to_end(tmp_path):
         assert meta["n_steps"] > 0
 
 
+def test_a_state_start_runs_after_the_run_it_starts_from(tmp_path):
+    # ic: state names its source run; rule simulate takes that store as input, so snakemake runs
+    # the source first, and the start on another lattice begins on its resampled last field
+    from solver.study.outcomes import open_run
+
+    defaults = {"n_chord": 4, "n_span": 4, "t_end": 2.0, "wake_length": 2.0, "output_every": 2}
+    source = {"kind": "detail", "fixed": {"R1": 0.3, "T0": 0.3}, "points": [{"ic": "symmetric"}]}
+    (src_id,) = Sweep({"defaults": defaults, "scenes": {"source": source}}).runs
+    start = {"ic": "state", "start_run": src_id, "n_chord": 6, "n_span": 6}
+    cfg = {
+        "defaults": defaults,
+        "scenes": {"source": source, "start": {**source, "points": [start]}},
+    }
+    (st_id,) = set(Sweep(cfg).runs) - {src_id}
+    dry = snakemake(tmp_path, "-n", "--cores", "1", config=cfg)
+    assert job_counts(dry.stdout)["simulate"] == 2
+    snakemake(tmp_path, "--profile", str(PROFILE), "--cores", "2", config=cfg)
+    src, run = (open_run(tmp_path / f"results/runs/{i}.zarr") for i in (src_id, st_id))
+    assert src.attrs["status"] == run.attrs["status"] == "ok"
+    # the start's z_center at t = 0 is the source's last (the middle node lies on both lattices)
+    assert float(run.z_center[0]) == pytest.approx(float(src.z_center[-1]), rel=1e-5)
+    assert run.r.shape[1:] == (7, 7, 3)  # the start's own lattice
+
+
 def test_settled_runs_of_one_cell_share_the_engines_verdict(tmp_path):
     # two starts of one cell (cubic_te at 4 x 4: both decay to the flat state and settle by
     # t = 20), run one after the other: the first tests the flat state with the engine and

@@ -292,6 +292,20 @@ class VortexLattice:
         self._hist_g = [np.zeros((nc, ns))]
         self.sheet.reset()
 
+    def hold(self, r, n: int, t0: float = 0.0, U: float = 1.0) -> float:
+        """The flow past the surface r (nc+1, ns+1, 3) held at rest: from the fluid at rest at
+        t0 (:meth:`reset`), n commits at t0 + k dt (k = 1 .. n) at free stream U, so that the
+        wake is that surface's steady wake once n dt U passes wake_length (the lumped far ring
+        then holds the rest). Returns the time of the last commit, t0 + n dt."""
+        r = np.asarray(r, dtype=float)
+        v = np.zeros_like(r)
+        self.reset(t0, U)
+        t = float(t0)
+        for k in range(1, int(n) + 1):
+            t = t0 + k * self.dt
+            self.commit(self.evaluate(r, v, t, U), t, U)
+        return t
+
     @property
     def n_wake_rows(self) -> int:
         """Committed wake rings per strip (the lumped far ring included)."""

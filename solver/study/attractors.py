@@ -93,6 +93,11 @@ run reached is an attractor row with basin fraction 0 when it is stable (an attr
 ensemble missed) and a row of the steady branch when it is unstable (not an attractor: shown for
 the bifurcation picture, stability ``unstable``).
 
+Starts from a stored state (``ic: state``: e.g. on another lattice's attractor, the cell's
+``transfers``) are members like any start, but they are placed on purpose: an attractor that
+one reaches has ``transfer`` in ``found_by`` and its run in ``transfers``, and it is not counted
+in ``n_runs``, ``n_starts`` or the basin fractions, which stay those of the ensemble.
+
 Symmetry partners. The model is symmetric under z -> -z (flat wake, no incidence) and under the
 spanwise mirror alpha2 -> -alpha2. The features cannot tell spanwise mirror images apart (the
 same z_center, amplitude, z_asymm), so an asymmetric state and its spanwise mirror image are one
@@ -259,6 +264,8 @@ CELL_KEY_EXCLUDED = (
     "asymmetry_seed",
     "perturbation_seed",
     "perturbation_amplitude",
+    "start_run",
+    "start_t",
     "t_end",
     "stop",
     "stop_growth",
@@ -289,6 +296,7 @@ ATTRACTOR_COLUMNS = [
     "n_starts",
     "runs",
     "starts",
+    "transfers",
     "newton",
     "newton_z_center",
     "newton_residual",
@@ -404,7 +412,7 @@ def check_scene(scene) -> None:
                     "Newton's steady states need membrane 'dynamic' and fluid 'vortex_lattice' "
                     "(or plot.newton: false)",
                 )
-    starts = {"ic", "asymmetry_seed", "perturbation_seed", "perturbation_amplitude"}
+    starts = {"ic", "asymmetry_seed", "perturbation_seed", "perturbation_amplitude", "start_run", "start_t"}
     clash = sorted(starts & set(coords))
     if clash:
         _fail(scene, f"{clash[0]!r} is a start field: give it in ensemble or variants, not in points or axes")
@@ -459,7 +467,9 @@ def scene_cells(scene) -> list[dict]:
     """The cells of an attractors scene: its runs grouped by their coordinates other than
     ``variant``, in scene order; each {id, coords, label, case (the cell's case without its
     start: the fields that differ across its runs at Case's defaults), runs: [[run_id, start
-    label]], newton: the engine options}. ``id`` hashes the case, the runs and the options."""
+    label]], newton: the engine options, transfers (only when there are any): the run ids of
+    its starts from a stored state (``ic: state``)}. ``id`` hashes the case, the runs and the
+    options."""
     groups: dict = {}
     for r in scene.runs:
         coords = {k: v for k, v in r.coords.items() if k != "variant"}
@@ -485,6 +495,9 @@ def scene_cells(scene) -> list[dict]:
         }
         cid = hashlib.sha1(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()[:16]
         out.append({"id": cid, "coords": coords, "label": format_coords(coords) or "cell", **body})
+        transfers = [r.run_id for r in runs if r.case.ic == "state"]
+        if transfers:  # (outside the id: a cell without them keeps its id)
+            out[-1]["transfers"] = transfers
     return out
 
 
@@ -696,7 +709,12 @@ def _representative(members: list[dict], z_tol: float = TOLERANCES["z_tol"]) -> 
 
 
 def cell_attractors(
-    rows, states=(), tol: dict | None = None, starts: dict | None = None, params: dict | None = None
+    rows,
+    states=(),
+    tol: dict | None = None,
+    starts: dict | None = None,
+    params: dict | None = None,
+    transfers=(),
 ) -> list[dict]:
     """The attractors of one cell by the rule of the module doc: one dict per attractor with
     :data:`ATTRACTOR_COLUMNS`, ``A1, A2, ...`` in order of basin fraction (then stable before
@@ -704,11 +722,18 @@ def cell_attractors(
 
     rows: the outcome rows of the cell's runs (dicts with run_id and the outcome columns), one
     per start; states: its Newton steady states (records of :func:`compute_cell`); starts:
-    run_id -> start label; params: classifier thresholds (symmetric_tol of the Newton states)."""
+    run_id -> start label; params: classifier thresholds (symmetric_tol of the Newton states);
+    transfers: the run ids of starts from a stored state (``ic: state``, e.g. another lattice's
+    attractor). Such a start is placed on purpose, so it shows whether an attractor exists here
+    (``found_by`` transfer, column ``transfers``) but is not one of the ``n_starts`` whose
+    basin fractions the rows give."""
     t = {**TOLERANCES, **(tol or {})}
     starts = starts or {}
+    transfers = {str(x) for x in transfers}
     runs = [run_member(r, starts.get(str(r.get("run_id")))) for r in rows]
-    n_starts = len(runs)
+    for m in runs:
+        m["transfer"] = m["id"] in transfers
+    n_starts = sum(not m["transfer"] for m in runs)
     settled = [m for m in runs if m["settled"]]
     unresolved = [m for m in runs if not m["settled"]]
     newton = [steady_member(s, params) for s in states]
@@ -759,12 +784,17 @@ def cell_attractors(
         row = {c: None for c in ATTRACTOR_COLUMNS}
         row.update({k: rep[k] for k in ("long_time", "sidedness", "symmetry", *_FEATURES)})
         ens = sorted(ens, key=lambda m: runs.index(m))
-        row["found_by"] = "+".join(x for x, ms in (("ensemble", ens), ("newton", ng)) if ms)
+        moved = [m for m in ens if m["transfer"]]
+        ens = [m for m in ens if not m["transfer"]]
+        row["found_by"] = "+".join(
+            x for x, ms in (("ensemble", ens), ("transfer", moved), ("newton", ng)) if ms
+        )
         row["n_runs"] = len(ens)
         row["n_starts"] = n_starts
         row["basin_fraction"] = len(ens) / n_starts if n_starts else None
         row["runs"] = ";".join(m["id"] for m in ens)
         row["starts"] = ";".join(m["start"] for m in ens)
+        row["transfers"] = ";".join(m["id"] for m in moved) or None
         if ng:
             lead = min(ng, key=lambda m: m["residual"] if m["residual"] is not None else math.inf)
             row["newton"] = ";".join(m["id"] for m in ng)
@@ -783,10 +813,17 @@ def cell_attractors(
         row["note"] = note
         out.append(row)
     stab_order = {"stable": 0, "untested": 1, None: 1, "unstable": 2}
-    out.sort(key=lambda r: (-r["n_runs"], stab_order.get(r["stability"], 1), -(r["z_center_mean"] or 0.0)))
+    out.sort(
+        key=lambda r: (
+            -r["n_runs"],
+            not r["transfers"],
+            stab_order.get(r["stability"], 1),
+            -(r["z_center_mean"] or 0.0),
+        )
+    )
     n_att = n_uns = 0
     for r in out:  # A1, A2, ...: attractors; U1, ...: unstable steady states that no run reached
-        if r["n_runs"] == 0 and r["stability"] == "unstable":
+        if r["n_runs"] == 0 and not r["transfers"] and r["stability"] == "unstable":
             n_uns += 1
             r["attractor"] = f"U{n_uns}"
         else:
@@ -795,20 +832,23 @@ def cell_attractors(
     for a in out:
         partners = [b["attractor"] for b in out if b is not a and mirror_images(a, b, t)]
         a["mirror"] = ";".join(partners) or None
-    if unresolved:
+    moved = [m for m in unresolved if m["transfer"]]
+    unresolved = [m for m in unresolved if not m["transfer"]]
+    if unresolved or moved:
         row = {c: None for c in ATTRACTOR_COLUMNS}
         classes = sorted(
-            {m["long_time"] or "none" if m["status"] == "ok" else m["status"] for m in unresolved}
+            {m["long_time"] or "none" if m["status"] == "ok" else m["status"] for m in unresolved + moved}
         )
         row.update(
             attractor="unresolved",
             long_time=";".join(classes),
-            found_by="ensemble",
+            found_by="+".join(x for x, ms in (("ensemble", unresolved), ("transfer", moved)) if ms),
             n_runs=len(unresolved),
             n_starts=n_starts,
-            basin_fraction=len(unresolved) / n_starts,
+            basin_fraction=len(unresolved) / n_starts if n_starts else None,
             runs=";".join(m["id"] for m in unresolved),
             starts=";".join(m["start"] for m in unresolved),
+            transfers=";".join(m["id"] for m in moved) or None,
             note="runs that did not finish (status) or did not settle (long_time) by t_end",
         )
         out.append(row)
@@ -1018,7 +1058,8 @@ def cell_rows(spec: dict, cell: dict, table, result: dict | None, params: dict |
     head["cell_key"] = cell_key(case)
     head["lattice_key"] = lattice_key(case)
     out = []
-    for a in cell_attractors(rows, states, tol=tol, starts=starts, params=params):
+    transfers = cell.get("transfers", ())
+    for a in cell_attractors(rows, states, tol=tol, starts=starts, params=params, transfers=transfers):
         if result is not None and result.get("status") not in ("ok", None):
             extra = f"Newton {result['status']}: {result.get('reason', '')}"
             a["note"] = f"{a['note']}; {extra}" if a.get("note") else extra

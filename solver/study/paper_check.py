@@ -659,13 +659,15 @@ def on_attractors(check: dict) -> bool:
 
 def is_attractor(row: dict) -> bool:
     """Whether an attractors-table row is an attractor of the model: ``A1``, ``A2``, ... that a
-    start reached, or that none reached and Newton found linearly stable (not ``U1``, ... (an
-    unstable steady state), not ``unresolved``, not a Newton state of untested stability)."""
+    start reached (an ensemble start, or a start from a stored state: ``transfers``), or that
+    none reached and Newton found linearly stable (not ``U1``, ... (an unstable steady state),
+    not ``unresolved``, not a Newton state of untested stability)."""
     aid = _clean(row.get("attractor"))
     if not isinstance(aid, str) or not aid.startswith("A"):
         return False
     n = _clean(row.get("n_runs"))
-    return (n is not None and float(n) > 0) or _clean(row.get("stability")) == "stable"
+    reached = (n is not None and float(n) > 0) or bool(_clean(row.get("transfers")))
+    return reached or _clean(row.get("stability")) == "stable"
 
 
 def attractor_outcome(row: dict) -> dict:

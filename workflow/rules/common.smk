@@ -68,6 +68,12 @@ def case_params(wildcards):
     return SWEEP.runs[wildcards.run_id].to_dict(drop_defaults=True)
 
 
+def start_store(wildcards):
+    """The store of the run an ``ic: state`` run starts from (none for the other starts)."""
+    case = SWEEP.runs[wildcards.run_id]
+    return [f"results/runs/{case.start_run}.zarr"] if case.ic == "state" else []
+
+
 def scene_spec(wildcards):
     return json.dumps(SWEEP.scenes[wildcards.scene].spec(), sort_keys=True)
 

@@ -21,6 +21,7 @@ rule jit_warmup:
 rule simulate:
     input:
         ancient("results/.jit_warmup"),
+        start=start_store,
     output:
         directory("results/runs/{run_id}.zarr"),
     params:

@@ -89,7 +89,7 @@ $defs:
     additionalProperties: false
     properties: &case_properties
       bc: {enum: [FFFF, FRFR]}
-      ic: {enum: [skewed, symmetric, flat]}
+      ic: {enum: [skewed, symmetric, flat, state]}
       R1: {$ref: "#/$defs/positive_or_null"}
       R3: {$ref: "#/$defs/positive"}
       bending: {$ref: "#/$defs/nonnegative"}
@@ -109,6 +109,11 @@ $defs:
       asymmetry_seed: {$ref: "#/$defs/number"}
       perturbation_seed: {type: integer, minimum: 0}
       perturbation_amplitude: {$ref: "#/$defs/nonnegative"}
+      start_run: {type: string, pattern: "^[0-9a-f]{16}$"}
+      start_t:
+        anyOf:
+          - {$ref: "#/$defs/nonnegative"}
+          - {type: "null"}
       n_chord: {type: integer, minimum: 2}
       n_span: {type: integer, minimum: 2}
       dt: {anyOf: [{$ref: "#/$defs/positive"}, {const: adaptive}]}
@@ -243,6 +248,6 @@ $defs:
             - {type: object}
   case_field:
     enum: [bc, ic, R1, R3, bending, wrinkling, T0, T0c, T0s, nu, chi, sigma, eta, skew, mode, mode_amplitude, asymmetry_seed,
-           perturbation_seed, perturbation_amplitude, n_chord,
+           perturbation_seed, perturbation_amplitude, start_run, start_t, n_chord,
            n_span, dt, step_control, rtol, atol, dt_min, dt_max, t_end, wake_length, wake_coarsening, wake_near, fluid_update, panel_scheme, chord_clustering, pressure, tol, max_iter, predictor_order, max_halvings, compression_limit, on_compression, solver, fluid, membrane, strain, inplane,
            kinematics, alpha_deg, stop, stop_growth, settle_every, settle_tol, output_every, checkpoint_every]

@@ -29,6 +29,8 @@ with open(sm.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.re
         kw["steady_cache"] = os.path.join(
             os.path.dirname(os.path.dirname(out)), "steady_cache", cell_key(case)
         )
+    if case.ic == "state":  # the stored run it starts from (rule input start)
+        kw["start"] = sm.input.start[0]
     t0 = time.perf_counter()
     try:
         ds = simulate(case, store=out, progress=False, **kw)
