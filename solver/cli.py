@@ -72,7 +72,14 @@ def write_census(args) -> int:
     as YAML with its header (the cells, their claims, the cost estimate)."""
     import yaml
 
-    from .study.census import census_config, census_header, disagreeing_cells, on_lattice, select_cells
+    from .study.census import (
+        census_config,
+        census_header,
+        disagreeing_cells,
+        on_lattice,
+        select_cells,
+        transfer_starts,
+    )
     from .study.config_errors import ConfigError
     from .study.scenes import Sweep, load_config
 
@@ -89,14 +96,21 @@ def write_census(args) -> int:
     settle = {} if args.settle_tol is None else {"settle_tol": args.settle_tol}
     if settle:
         options += f" --settle-tol {args.settle_tol:g}"
+    if args.transfer_from:
+        options += f" --transfer-from {args.transfer_from}" + (
+            f" --results {args.results}" if args.results != "results" else ""
+        )
     try:
         pc = load_config(args.config)
         pc_sweep = Sweep(pc)
-        cells = disagreeing_cells(args.table, pc_sweep)
+        # a chosen cell may have a census already (a repeat on another lattice, or with transfers)
+        cells = disagreeing_cells(args.table, pc_sweep, censused=bool(args.cell))
         if args.cell:
             cells = select_cells(cells, args.cell)
         if lattice:
             cells = on_lattice(cells, lattice)
+        if args.transfer_from:
+            settle["transfers"] = transfer_starts(args.transfer_from, cells, args.results)
         cfg = census_config(
             args.table, pc, t_min=args.t_min, stop=args.stop, name=args.name, cells=cells, **settle
         )
@@ -171,6 +185,16 @@ def main(argv=None) -> int:
         type=float,
         default=None,
         help="settle_tol of the settled starts (default solver.study.census.SETTLE_TOL, 1e-2)",
+    )
+    census.add_argument(
+        "--transfer-from",
+        metavar="ATTRACTORS_CSV",
+        default=None,
+        help="also start each cell on the attractors of its other lattices in this attractors table "
+        "(ic: state; e.g. results/tables/attractors.csv)",
+    )
+    census.add_argument(
+        "--results", default="results", help="where --transfer-from's run stores are (default results)"
     )
     census.add_argument("--name", default="census", help="the scene's name (default census)")
     args = ap.parse_args(argv)

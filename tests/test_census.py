@@ -293,6 +293,22 @@ def test_cli_census_on_another_lattice(tmp_path, capsys):
     assert {(c.panel_scheme, c.n_chord, c.n_span) for c in cases} == {("cubic_te", 8, 10)}
     assert main(argv[:-2] + ["--cell", "ffff"]) == 2
     assert "no disagreeing cell 'ffff'" in capsys.readouterr().err
+    # a chosen cell whose census has judged its claim can be repeated (with transfers)
+    t = table(cfg, ROWS)
+    t["census"] = True
+    t.loc[t.quantity == "symmetry", "verdict"] = "agree: coexisting attractor"
+    t.to_csv(tmp_path / "pc2.csv", index=False)
+    sym = disagreeing_cells(table(cfg, ROWS), Sweep(cfg))[0]["cell_key"]
+    argv2 = ["census", str(tmp_path / "pc2.csv"), "--config", str(tmp_path / "pc.yaml"), "--cell", sym]
+    argv2 += ["--n", "8", "10", "--transfer-from", str(tmp_path / "att.csv"), "--results", str(tmp_path)]
+    assert main(argv2 + ["--out", str(out)]) == 2  # no such attractors table: a clear error
+    assert "att.csv" in capsys.readouterr().err
+    pd.DataFrame(columns=["attractor", "lattice_key", "runs", "panel_scheme", "n_chord", "n_span"]).to_csv(
+        tmp_path / "att.csv", index=False
+    )
+    assert main(argv2 + ["--out", str(out)]) == 0
+    assert f"--transfer-from {tmp_path / 'att.csv'} --results {tmp_path}" in out.read_text()
+    assert main(argv2[:4] + ["--out", str(out)]) == 2  # without --cell: no cell asks for a census
 
 
 @pytest.mark.parametrize(
@@ -369,3 +385,82 @@ def test_fig2s_censuses_are_one_cell_on_three_lattices():
         ("cubic_te", 20, 40),
         ("split_ring", 28, 56),
     }
+
+
+def _store(path, rid, t, zc):
+    import numpy as np
+    import xarray as xr
+
+    ds = xr.Dataset({"z_center": ("t", np.asarray(zc, float))}, coords={"t": np.asarray(t, float)})
+    ds.attrs["run_id"] = rid
+    ds.to_zarr(str(path), mode="w")
+
+
+def test_turning_time_is_a_turning_point_of_a_swing_and_the_end_of_a_steady_run(tmp_path):
+    import numpy as np
+
+    from solver.study.census import turning_time
+    from solver.study.outcomes import open_run
+
+    t = np.arange(0.0, 300.5, 0.5)
+    _store(tmp_path / "s.zarr", "s", t, 0.3 + 0.2 * np.exp(-t / 20))
+    _store(tmp_path / "w.zarr", "w", t, 0.6 * np.sin(2 * np.pi * 0.0578 * t) * (1 + t / 3000))
+    assert turning_time(open_run(tmp_path / "s.zarr")) == 300.0
+    tw = turning_time(open_run(tmp_path / "w.zarr"))
+    # the largest |z_center| of the last third: a crest of the growing swing, near its end
+    assert 200.0 <= tw <= 300.0 and abs(np.cos(2 * np.pi * 0.0578 * tw)) < 0.1
+
+
+def test_transfer_starts_put_a_repeat_on_the_other_lattices_attractors(tmp_path):
+    # a census cell moved to 8 x 8: it starts on every attractor that a run of its census on the
+    # claims' lattice reached (each attractor's first run, at a turning point), none of its own
+    # lattice's, no unresolved row; the starts are a scene of their own, outside the basins
+    import numpy as np
+
+    from solver.study.attractors import lattice_key
+    from solver.study.census import on_lattice, transfer_starts
+
+    cfg = pc_config()
+    cells = disagreeing_cells(table(cfg, ROWS), Sweep(cfg))
+    moved = on_lattice(cells, {"n_chord": 8, "n_span": 8})
+    lk = lattice_key(cells[0]["case"])
+    home = {"panel_scheme": "split_ring", "n_chord": 6, "n_span": 8}
+    att = pd.DataFrame(
+        [
+            {
+                **home,
+                "lattice_key": lk,
+                "attractor": "A1",
+                "runs": "a" * 16 + ";" + "c" * 16,
+                "transfers": None,
+            },
+            {**home, "lattice_key": lk, "attractor": "A2", "runs": "b" * 16, "transfers": None},
+            {**home, "lattice_key": lk, "attractor": "unresolved", "runs": "d" * 16, "transfers": None},
+            {**home, "lattice_key": lk, "attractor": "U1", "runs": None, "transfers": None},
+            {**home, "n_chord": 8, "lattice_key": lk, "attractor": "A1", "runs": "e" * 16, "transfers": None},
+            {**home, "lattice_key": "other", "attractor": "A1", "runs": "f" * 16, "transfers": None},
+        ]
+    )
+    t = np.arange(0.0, 100.5, 0.5)
+    (tmp_path / "runs").mkdir()
+    _store(tmp_path / "runs" / f"{'a' * 16}.zarr", "a" * 16, t, np.full_like(t, 0.35))
+    _store(tmp_path / "runs" / f"{'b' * 16}.zarr", "b" * 16, t, 0.6 * np.sin(0.4 * t))
+    for x in "def":
+        _store(tmp_path / "runs" / f"{x * 16}.zarr", x * 16, t, np.zeros_like(t))
+    tr = transfer_starts(att, moved, results=tmp_path)
+    starts = tr[moved[0]["cell_key"]]
+    assert [s["start_run"] for s in starts] == ["a" * 16, "b" * 16]
+    assert starts[0] == {"ic": "state", "start_run": "a" * 16, "start_t": 100.0}
+    assert 200.0 / 3 <= starts[1]["start_t"] <= 100.0 and abs(np.sin(0.4 * starts[1]["start_t"])) > 0.99
+    assert moved[1]["cell_key"] not in tr  # its lattice key has no rows
+    out = census_config(table(cfg, ROWS), cfg, name="repeat", cells=moved, transfers=tr)
+    assert list(out["scenes"]) == ["repeat_1", "repeat"]
+    sc = out["scenes"]["repeat_1"]
+    assert sc["variants"] == starts and "2 starts on another lattice's attractors" in sc["description"]
+    runs = Sweep(out).scenes["repeat_1"].runs
+    assert len(runs) == 8 and sum(r.case.ic == "state" for r in runs) == 2
+    assert {r.case.n_chord for r in runs} == {8}
+    cells_1 = Sweep(out).scenes["repeat_1"].cells()
+    assert len(cells_1[0]["transfers"]) == 2
+    with pytest.raises(ConfigError, match="not an attractors table"):
+        transfer_starts(pd.DataFrame({"attractor": ["A1"]}), moved, results=tmp_path)

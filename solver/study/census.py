@@ -34,7 +34,9 @@ check keeps judging the claims at their own lattice) and the claims' ``lattice_k
 from __future__ import annotations
 
 import copy
+import json
 import math
+from pathlib import Path
 
 import pandas as pd
 
@@ -43,7 +45,16 @@ from .attractors import CELL_KEY_EXCLUDED, LATTICE_FIELDS, cell_key, scene_cost
 from .config_errors import ConfigError
 from .paper_check import ATTRACTOR_FEATURES
 
-__all__ = ["ENSEMBLE", "disagreeing_cells", "select_cells", "on_lattice", "census_config", "census_header"]
+__all__ = [
+    "ENSEMBLE",
+    "disagreeing_cells",
+    "select_cells",
+    "on_lattice",
+    "transfer_starts",
+    "turning_time",
+    "census_config",
+    "census_header",
+]
 
 #: the starts of every census cell (six: the issue's "at least 6 starts")
 ENSEMBLE = {
@@ -59,8 +70,13 @@ T_MIN = 300.0
 #: state it did not end on (none of the swings comes to rest near a stable hump), while the
 #: runs that settle stop after 0.55 of their time at 1e-3; it is half the grouping's z_tol
 SETTLE_TOL = 1e-2
+#: the late part of a stored run in which :func:`turning_time` looks for a turning point
+TURNING_LATE = 1.0 / 3.0
 #: the verdict that asks for a census (a row with a census already says which attractors it has)
 DISAGREE = "disagree"
+#: the verdicts of a claim whose run disagreed, once its cell has a census
+#: (solver.study.paper_check.VERDICTS)
+CENSUS_VERDICTS = ("agree: coexisting attractor", "disagree: no such attractor")
 #: stop rules of a paper-check run that the census may take as one of its starts (a run to its
 #: t_end, or one that stopped on a stable steady state; not one stopped once growth is measured)
 REUSABLE_STOPS = ("t_end", "settled")
@@ -76,20 +92,26 @@ def _pc_table(table) -> pd.DataFrame:
     return df
 
 
-def disagreeing_cells(table, sweep) -> list[dict]:
+def disagreeing_cells(table, sweep, censused: bool = False) -> list[dict]:
     """The cells to take a census of, from a paper-check table (a path or DataFrame of
     results/tables/paper_check.csv) and the :class:`~solver.study.scenes.Sweep` of its config:
     rows with verdict ``disagree`` on an attractor feature whose run finished (status ok) and
-    whose cell has no census yet (column ``census`` false or absent). One entry per distinct
-    cell, in table order: {cell_key, case (the claim's Case), t_end, claims (their ids), checks
-    (``quantity``: expected / measured)}. A run id that the config does not have raises
-    ConfigError (the table is from another config)."""
+    whose cell has no census yet (column ``census`` false or absent). With ``censused`` also the
+    cells that have one, whose claims the census has judged (:data:`CENSUS_VERDICTS`: their
+    runs disagreed; for a repeat on another lattice). One entry per distinct cell, in table
+    order: {cell_key, case (the claim's Case), t_end, claims (their ids), checks (``quantity``:
+    expected / measured)}. A run id that the config does not have raises ConfigError (the table
+    is from another config)."""
     df = _pc_table(table)
-    rows = df[
-        (df["verdict"] == DISAGREE) & (df["status"] == "ok") & df["quantity"].isin(list(ATTRACTOR_FEATURES))
-    ]
-    if "census" in df.columns:
-        rows = rows[~rows["census"].fillna(False).astype(bool)]
+    has = (
+        df["census"].fillna(False).astype(bool)
+        if "census" in df.columns
+        else pd.Series(False, index=df.index)
+    )
+    asks = (df["verdict"] == DISAGREE) & ~has
+    if censused:
+        asks = asks | (df["verdict"].isin(CENSUS_VERDICTS) & has)
+    rows = df[asks & (df["status"] == "ok") & df["quantity"].isin(list(ATTRACTOR_FEATURES))]
     cells: dict[str, dict] = {}
     for r in rows.itertuples(index=False):
         if r.run_id not in sweep.runs:
@@ -158,6 +180,66 @@ def on_lattice(cells: list[dict], lattice: dict) -> list[dict]:
     return out
 
 
+def turning_time(ds, late: float = TURNING_LATE) -> float:
+    """A start time on a stored run's attractor: for a run that oscillates, the stored time of
+    the largest |z_center| in its last ``late`` fraction (a turning point, where the membrane
+    is nearly at rest, so a start at rest there is on the swing); the last stored time
+    otherwise (max |z_center| over that window within 1 % of its mean |z_center|: steady)."""
+    import numpy as np
+
+    t = np.asarray(ds["t"].values, float)
+    zc = np.asarray(ds["z_center"].values, float)
+    w = np.nonzero(t >= t[-1] - late * (t[-1] - t[0]))[0]
+    a = np.abs(zc[w])
+    k = len(t) - 1 if a.max() - a.min() <= 0.01 * max(a.mean(), 1e-12) else int(w[int(np.argmax(a))])
+    return float(f"{t[k]:.10g}")  # (the stored time, without its clock's rounding: Case matches it to 1e-6)
+
+
+def transfer_starts(table, cells: list[dict], results="results") -> dict:
+    """Starts on another lattice's attractors for census ``cells`` (moved by :func:`on_lattice`):
+    cell_key -> variants ``{ic: state, start_run, start_t}``, one per attractor (A1, A2, ...
+    that a run reached) of the rows of ``table`` (results/tables/attractors.csv, a path or
+    DataFrame) with the cell's ``lattice_key`` on any other lattice; the start is the
+    attractor's first run at :func:`turning_time`, read from ``results``/runs/<id>.zarr.
+    Rows whose store is missing are skipped; ConfigError when the table lacks the columns."""
+    from .attractors import LATTICE_FIELDS, lattice_key
+    from .outcomes import open_run
+
+    df = pd.read_csv(table) if not isinstance(table, pd.DataFrame) else table
+    need = {"attractor", "lattice_key", "runs", *LATTICE_FIELDS[:3]}  # (transfers: newer tables)
+    if need - set(df.columns):
+        raise ConfigError(
+            f"{table}: not an attractors table (no column {sorted(need - set(df.columns))[0]!r})"
+        )
+    out = {}
+    for c in cells:
+        case = c["case"]
+        mine = tuple(getattr(case, f) for f in LATTICE_FIELDS[:3])
+        rows = df[(df["lattice_key"] == lattice_key(case)) & df["attractor"].astype(str).str.startswith("A")]
+        starts = []
+        for _, r in rows.iterrows():
+            if tuple(r[f] for f in LATTICE_FIELDS[:3]) == mine:
+                continue  # the cell's own lattice
+            ids = [x for x in f"{r['runs']};{r.get('transfers', '')}".split(";") if x and x != "nan"]
+            path = next(
+                (
+                    Path(results) / "runs" / f"{i}.zarr"
+                    for i in ids
+                    if (Path(results) / "runs" / f"{i}.zarr").is_dir()
+                ),
+                None,
+            )
+            if path is None:
+                continue
+            ds = open_run(path)
+            v = {"ic": "state", "start_run": str(ds.attrs["run_id"]), "start_t": turning_time(ds)}
+            if v not in starts:
+                starts.append(v)
+        if starts:
+            out[c["cell_key"]] = starts
+    return out
+
+
 def _lattice_of(cells: list[dict]) -> dict | None:
     """The lattice the cells were moved to (:func:`on_lattice`), or None."""
     return next((c["lattice"] for c in cells if c.get("lattice")), None)
@@ -171,6 +253,7 @@ def census_config(
     name: str = "census",
     cells=None,
     settle_tol: float = SETTLE_TOL,
+    transfers: dict | None = None,
 ) -> dict:
     """An attractors config (a dict: ``defaults`` of ``config``, scenes of kind attractors) with
     one cell per :func:`disagreeing_cells` entry of the paper-check ``table`` of ``config`` (a
@@ -183,6 +266,9 @@ def census_config(
     is the paper check's. ``cells``: :func:`disagreeing_cells` of the table when the caller has
     it already, or a choice of them (:func:`select_cells`), or those moved to another lattice
     (:func:`on_lattice`: then no start is the paper check's and every cell is in ``name``).
+    ``transfers``: cell_key -> more starts of that cell (:func:`transfer_starts`: on another
+    lattice's attractors); cells with their own such starts get scenes of their own
+    (``<name>_1``, ``<name>_2``, ...), since a scene's starts are its cells'.
     Raises ConfigError when no check disagrees (nothing to take a census of)."""
     from .scenes import Sweep
 
@@ -204,12 +290,17 @@ def census_config(
     # the cells grouped by which of the paper's starts they take from the paper check as they are
     fixed = {"stop": stop, **({"settle_tol": float(settle_tol)} if stop == "settled" else {})}
     groups: dict[tuple, list[dict]] = {}
-    for p in points:
-        groups.setdefault(_reused_starts(base, p, fixed, pc), []).append(p)
-    scenes = {
-        name + "".join(f"_{ic}" for ic, _ in reused): _scene(ps, fixed, reused)
-        for reused, ps in groups.items()
-    }
+    for c, p in zip(cells, points):
+        more = (transfers or {}).get(c["cell_key"], [])
+        key = (_reused_starts(base, p, fixed, pc), json.dumps(more, sort_keys=True))
+        groups.setdefault(key, []).append(p)
+    scenes, k = {}, 0
+    for (reused, more), ps in groups.items():
+        sname = name + "".join(f"_{ic}" for ic, _ in reused)
+        if more != "[]":
+            k += 1
+            sname += f"_{k}"
+        scenes[sname] = _scene(ps, fixed, reused, json.loads(more))
     lattice = _lattice_of(cells)
     for sc in scenes.values() if lattice else ():
         sc["description"] += ", on another lattice: " + ", ".join(f"{k} = {v}" for k, v in lattice.items())
@@ -231,10 +322,11 @@ def census_config(
     return out
 
 
-def _scene(points: list[dict], fixed: dict, reused: tuple = ()) -> dict:
+def _scene(points: list[dict], fixed: dict, reused: tuple = (), more: list | None = None) -> dict:
     """An attractors scene of census ``points`` with the starts' ``fixed`` fields (stop, and
     settle_tol with settled): the ensemble :data:`ENSEMBLE`, with the paper's starts in
-    ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule."""
+    ``reused`` ((ic, stop) pairs) as variants at the paper check's stop rule, and the starts
+    ``more`` (variants: :func:`transfer_starts`)."""
     ensemble = copy.deepcopy(ENSEMBLE)
     ensemble["ics"] = [ic for ic in ensemble["ics"] if ic not in {r[0] for r in reused}]
     n = len(points)
@@ -250,6 +342,11 @@ def _scene(points: list[dict], fixed: dict, reused: tuple = ()) -> dict:
             + " is the paper check's own run, to the same t_end"
         )
         scene["variants"] = [{"ic": ic, "stop": st} for ic, st in reused]
+    if more:
+        scene["variants"] = scene.get("variants", []) + [dict(v) for v in more]
+        scene["description"] += (
+            f"; {len(more)} start{'s' * (len(more) > 1)} on another lattice's attractors (transfers)"
+        )
     scene["plot"] = {"newton": True, "newton_from": "all"}
     return scene
 
