@@ -353,6 +353,8 @@ CENSUS_CONFIGS = [
     "studies/fig2-two-attractors/census_20x40_cubic_te/config.yaml",
     "studies/fig2-two-attractors/census_28x56/config.yaml",
     "studies/census-by-lattice/census_split_ring.yaml",
+    "studies/census-by-lattice/census_frfr_steady.yaml",
+    "studies/census-by-lattice/swing_28x56.yaml",
 ]
 
 
@@ -385,6 +387,23 @@ def test_fig2s_censuses_are_one_cell_on_three_lattices():
         ("cubic_te", 20, 40),
         ("split_ring", 28, 56),
     }
+
+
+def test_the_28x56_swing_probe_starts_on_split_rings_swinging_runs():
+    # studies/census-by-lattice/swing_28x56.yaml: each cell at 28 x 56 on both schemes starts on
+    # a 20 x 40 split_ring run of the same cell (its lattice key) in the censuses that found it
+    from solver.study.attractors import lattice_key
+
+    sources = Sweep(_merged("config/attractors.yaml", "studies/census-by-lattice/census_split_ring.yaml")).runs
+    probe = Sweep(_merged("studies/census-by-lattice/swing_28x56.yaml"))
+    assert len(probe.runs) == 6
+    for sc in probe.scenes.values():
+        assert {r.case.panel_scheme for r in sc.runs} == {"split_ring", "cubic_te"}
+        for r in sc.runs:
+            src = sources[r.case.start_run]
+            assert (r.case.ic, r.case.n_chord, r.case.n_span) == ("state", 28, 56)
+            assert (src.ic, src.panel_scheme, src.n_chord, src.n_span) == ("symmetric", "split_ring", 20, 40)
+            assert lattice_key(src) == lattice_key(r.case)
 
 
 def _store(path, rid, t, zc):
