@@ -65,10 +65,11 @@ ENSEMBLE = {
 }
 #: shortest run of a census start (time units; the issue's "t >= 300 or the claim's time")
 T_MIN = 300.0
-#: settle_tol of a census start (half-chords; Case's default is 1e-3). Replayed on the 53 stored
-#: census runs of eight cells (studies/census-by-lattice/settle_tol.py), 1e-2 stops no run on a
-#: state it did not end on (none of the swings comes to rest near a stable hump), while the
-#: runs that settle stop after 0.55 of their time at 1e-3; it is half the grouping's z_tol
+#: settle_tol of a census start (half-chords; Case's default is 1e-3). Replayed on the 54 stored
+#: census runs of twelve cells (studies/census-by-lattice/settle_tol.py), 1e-2 stops no run on a
+#: state it did not end on (no swing is that slow near a stable hump at a check), the runs that
+#: settle stop after 0.55 of their time at 1e-3, and no swing's check runs Newton (at 2e-2, 53
+#: would); it is half the grouping's z_tol
 SETTLE_TOL = 1e-2
 #: the late part of a stored run in which :func:`turning_time` looks for a turning point
 TURNING_LATE = 1.0 / 3.0

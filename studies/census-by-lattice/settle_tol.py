@@ -16,7 +16,8 @@ running anything:
   max |z - z_s| to each stable state;
 * a replayed stop at tolerance tau: the first t_k with |dz/dt| < tau and a distance < tau.
 
-It reports, per run and tau, the replayed stop time against the run's own end, and whether the
+It reports, per run and tau, the replayed stop time against the run's own end, the checks that
+would run Newton (|dz/dt| < tau: the check's cost beyond the velocity test), and whether the
 stop is **false**: on a state the run did not end on (a run that swings, or one that settled on
 another state). At tau = settle_tol (1e-3) the replay should reproduce the runs' own settled
 times: that is its check.
@@ -38,6 +39,8 @@ HERE = Path(__file__).resolve().parent
 TAUS = (1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2)
 #: two settled runs' final states closer than this (max |dz|) are one state
 SAME = 1e-2
+#: the settle_tol of the runs replayed (the default: a looser one ends a record early)
+REPLAYED_TOL = 1e-3
 
 
 def stable_states(results: Path, cell_id: str) -> list[tuple[str, np.ndarray]]:
@@ -65,7 +68,7 @@ def replay(ds, states, taus) -> list[dict]:
     rows = []
     checks = np.arange(every, t[-1] + 1e-9, every)
     for tau in taus:
-        stop, state = None, None
+        stop, state, newton = None, None, 0
         for tk in checks:
             k = int(np.argmin(np.abs(t - tk)))
             if k == 0 or abs(t[k] - tk) > 1e-6:
@@ -73,6 +76,7 @@ def replay(ds, states, taus) -> list[dict]:
             vel = float(np.abs(z[k] - z[k - 1]).max() / (t[k] - t[k - 1]))
             if vel >= tau:
                 continue
+            newton += 1  # the check would run Newton here
             d = [float(np.abs(z[k] - zs).max()) for _, zs in states]
             if d and min(d) < tau:
                 stop, state = float(t[k]), int(np.argmin(d))
@@ -86,6 +90,7 @@ def replay(ds, states, taus) -> list[dict]:
                 "t_stop": stop,
                 "stop_state": None if state is None else states[state][0],
                 "false_stop": stop is not None and (end_state is None or state != end_state),
+                "newton_checks": newton,
             }
         )
     return rows
@@ -119,8 +124,8 @@ def main(argv=None):
             continue
         ds = open_run(p)
         c = json.loads(ds.attrs.get("case", "{}"))
-        if c.get("stop") != "settled" or "r" not in ds:
-            continue
+        if c.get("stop") != "settled" or "r" not in ds or c.get("settle_tol", REPLAYED_TOL) != REPLAYED_TOL:
+            continue  # (a run stopped at a looser tolerance does not show where it would have gone)
         extra.setdefault(cell_key(Case.from_dict(c)), []).append(rid)
     out = []
     for rid, (scene, cid) in sorted(runs.items()):
@@ -150,7 +155,8 @@ def main(argv=None):
         print(
             f"tau {tau:g}: {g.t_stop.notna().sum()} of {len(g)} runs stop; false stops {int(g.false_stop.sum())}; "
             f"of {len(settled)} settled runs {len(same)} stop, at t_stop/t_end {same.t_stop.sum() / max(same.t_end.sum(), 1e-9):.2f} "
-            f"({saved:.0f} time units saved)"
+            f"({saved:.0f} time units saved); Newton at {g.newton_checks.sum()} checks "
+            f"({g[g.t_stop.isna()].newton_checks.sum()} in runs that do not stop)"
         )
 
 
