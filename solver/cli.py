@@ -137,6 +137,7 @@ def main(argv=None) -> int:
     run.add_argument("params", nargs="*", help="Case fields as key=value")
     run.add_argument("--out", help="Zarr store to write (atomic; resumes from its checkpoint)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--start", help="ic=state: the store of the run start_run (its field at start_t)")
     show = sub.add_parser("show", help="summarize a stored run")
     show.add_argument("store")
     show.add_argument("--json", action="store_true", help="the store's attributes as JSON")
@@ -226,7 +227,11 @@ def main(argv=None) -> int:
         return 2
     from .simulation import simulate
 
-    ds = simulate(case, store=args.out, progress=not args.quiet)
+    try:
+        ds = simulate(case, store=args.out, progress=not args.quiet, start=args.start)
+    except ValueError as err:  # a start that does not fit the case: a clear error, nothing written
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     a = ds.attrs
     print(
         f"run {a['run_id']}: status={a['status']} t_reached={a['t_reached']:.4g} "

@@ -394,7 +394,9 @@ def test_the_28x56_swing_probe_starts_on_split_rings_swinging_runs():
     # a 20 x 40 split_ring run of the same cell (its lattice key) in the censuses that found it
     from solver.study.attractors import lattice_key
 
-    sources = Sweep(_merged("config/attractors.yaml", "studies/census-by-lattice/census_split_ring.yaml")).runs
+    sources = Sweep(
+        _merged("config/attractors.yaml", "studies/census-by-lattice/census_split_ring.yaml")
+    ).runs
     probe = Sweep(_merged("studies/census-by-lattice/swing_28x56.yaml"))
     assert len(probe.runs) == 6
     for sc in probe.scenes.values():

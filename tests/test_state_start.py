@@ -115,3 +115,16 @@ def test_the_start_store_must_be_the_named_run_and_hold_the_time(source):
         simulate(state_case(c))
     with pytest.raises(ValueError, match="ic='state''s, not ic='symmetric''s"):
         simulate(Case(**SOURCE, ic="symmetric", t_end=0.5), start=path)
+
+
+def test_cli_runs_a_state_start_from_a_store(source, tmp_path, capsys):
+    from solver.cli import main
+
+    c, ds, path = source
+    args = ["run", "bc=FFFF", "R1=1", "T0=0.3", "n_chord=6", "n_span=6", "fluid=none", "t_end=0.5"]
+    args += ["ic=state", f"start_run={c.run_id}", "--quiet"]
+    assert main(args + ["--out", str(tmp_path / "b.zarr")]) == 2  # no --start: nothing run or written
+    assert "needs the store of its start run" in capsys.readouterr().err
+    assert not (tmp_path / "b.zarr").exists()
+    assert main(args + ["--start", str(path), "--out", str(tmp_path / "b.zarr")]) == 0
+    assert "status=ok" in capsys.readouterr().out and (tmp_path / "b.zarr").is_dir()
