@@ -1,0 +1,75 @@
+"""The attractor rows of the finished cells of a census that is still running.
+
+Rule ``attractor_table`` writes results/tables/attractors.csv once every run of every attractors
+scene of the config is done. While a long census runs, this script gives the rows of the cells
+that are done (every start's outcome and the cell's engine job, results/attractors/<cell_id>.json),
+by the same function (solver.study.attractors.cell_rows), from results/outcomes/<run_id>.json.
+
+    python studies/census-by-lattice/finished_cells.py studies/census-by-lattice/census_frfr_steady.yaml \
+        [--results results] [--out attractors.csv]
+
+Prints each finished cell's attractors and says which cells are not done (and how many of their
+runs are).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def main(argv=None):
+    import pandas as pd
+
+    from solver.study.attractors import cell_rows
+    from solver.study.outcomes import DEFAULTS
+    from solver.study.scenes import Sweep, load_config
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("config")
+    ap.add_argument("--results", default="results")
+    ap.add_argument("--out", default=None, help="CSV of the finished cells' rows")
+    a = ap.parse_args(argv)
+    res = Path(a.results)
+    sw = Sweep(load_config(a.config))
+    rows = []
+    for sc in sw.scenes.values():
+        if sc.kind != "attractors":
+            continue
+        spec = sc.spec()
+        for cell in spec["cells"]:
+            recs = {}
+            for rid, _ in cell["runs"]:
+                p = res / "outcomes" / f"{rid}.json"
+                if p.exists():
+                    recs[rid] = json.loads(p.read_text())
+            engine = res / "attractors" / f"{cell['id']}.json"
+            if len(recs) < len(cell["runs"]) or not engine.exists():
+                print(
+                    f"{sc.name} {cell['label']}: not done ({len(recs)} of {len(cell['runs'])} runs, engine {'done' if engine.exists() else 'not run'})"
+                )
+                continue
+            out = cell_rows(spec, cell, recs, json.loads(engine.read_text()), params=DEFAULTS)
+            rows += out
+            print(f"{sc.name} {cell['label']} (cell {cell['id']}):")
+            for r in out:
+                zc = r["z_center_mean"]
+                print(
+                    f"  {r['attractor']}: {r['long_time']} {r['sidedness'] or ''} {r['symmetry'] or ''}"
+                    + (f", z_center {zc:+.3f}" if zc is not None else "")
+                    + f", basin {r['basin_fraction'] if r['basin_fraction'] is not None else float('nan'):.2f}"
+                    + (
+                        f", {r['stability']} {r['leading_growth_rate']:+.4f}"
+                        if r.get("leading_growth_rate") is not None
+                        else ""
+                    )
+                    + f" ({r['found_by']})"
+                )
+    if a.out and rows:
+        pd.DataFrame(rows).to_csv(a.out, index=False)
+        print(f"wrote {a.out}: {len(rows)} rows")
+
+
+if __name__ == "__main__":
+    main()
