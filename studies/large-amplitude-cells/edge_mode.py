@@ -12,6 +12,7 @@ the run's oscillation should die out and is not explained by the hump's spectrum
 A lattice mode shows as a frequency that moves with the panel count; a resolved one converges.
 
     python studies/large-amplitude-cells/edge_mode.py [--store results/runs/40e2ac784528949c.zarr] [--n 20 40] [--n 28 56] [--dt 0.05] [--k 8]
+    python studies/large-amplitude-cells/edge_mode.py --td a.zarr b.zarr   # the edge oscillation of stored runs
 
 Appends one JSON line per lattice to edge_mode.jsonl (the hump's z_center, Newton's residual,
 the modes: growth rate, cycles, parity, z on the nodes of the leading mode's largest entry).
@@ -103,6 +104,29 @@ def case_alpha(case):
     return np.asarray(m.alpha1, float), np.asarray(m.alpha2, float)
 
 
+def time_domain(path, nodes=((15, 39), (15, 1), (10, 20)), window: float = 10.0) -> dict:
+    """The edge oscillation in a stored run: per node (i, j), the peak-to-peak of z over
+    consecutive windows, and the dominant frequency (cycles per time unit) of z over the second
+    half of the record (store every step: output_every 1, or the frequency aliases)."""
+    from solver.study.outcomes import open_run
+
+    ds = open_run(path)
+    t = ds["t"].values.astype(float)
+    z = ds["r"].values[..., 2].astype(float)
+    out = {"store": str(path), "dt_out": float(t[1] - t[0]), "nodes": {}}
+    for i, j in nodes:
+        zz = z[:, i, j]
+        ptp = [
+            [float(a), float(np.ptp(zz[(t >= a) & (t < a + window)]))]
+            for a in np.arange(t[0], t[-1] - 1e-9, window)
+        ]
+        late = t >= 0.5 * t[-1]
+        f = np.fft.rfftfreq(int(late.sum()), t[1] - t[0])
+        P = np.abs(np.fft.rfft(zz[late] - zz[late].mean()))
+        out["nodes"][f"{i},{j}"] = {"ptp": ptp, "peak_cycles": float(f[1 + int(np.argmax(P[1:]))])}
+    return out
+
+
 def main(argv=None):
     from solver.case import Case
 
@@ -116,7 +140,20 @@ def main(argv=None):
     )
     ap.add_argument("--dt", type=float, default=None, help="time step (default: the store's, or 0.05)")
     ap.add_argument("--out", default=str(HERE / "edge_mode.jsonl"))
+    ap.add_argument(
+        "--td", nargs="+", metavar="STORE", help="only print the edge oscillation of these stored runs"
+    )
     a = ap.parse_args(argv)
+    if a.td:
+        for path in a.td:
+            r = time_domain(path)
+            print(f"{path} (stored every {r['dt_out']:g}):")
+            for node, v in r["nodes"].items():
+                ptp = ", ".join(f"{p:.2e}" for _, p in v["ptp"])
+                print(
+                    f"  node {node}: z peak-to-peak by 10 time units {ptp}; peak {v['peak_cycles']:.3f} cycles"
+                )
+        return
     base = Case(**CELL)
     if a.store is not None:
         from solver.study.outcomes import open_run
