@@ -164,7 +164,10 @@ def main(argv=None):
         t_from, u0 = (None, None) if a.store is None else late_state(a.store, case)
         res = analyse(case, u0, a.k)
         res.update(
-            cell={k: getattr(case, k) for k in ("bc", "R1", "T0", "nu", "chi")}, store=a.store, store_t=t_from
+            dt=case.dt,
+            cell={k: getattr(case, k) for k in ("bc", "R1", "T0", "nu", "chi")},
+            store=a.store,
+            store_t=t_from,
         )
         with open(a.out, "a") as f:
             f.write(json.dumps(res) + "\n")
