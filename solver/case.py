@@ -82,7 +82,7 @@ class Case:
             ``start_run`` at its stored time ``start_t`` (None: its last), resampled to this
             lattice by bicubic splines and set to 0 on the fixed DOFs, at rest on the steady
             wake of that shape (the flow past it held since t = -wake_length - 4 dt), U = 1;
-            :func:`solver.initial.stored_state`. A start on another lattice's attractor, or a
+            :func:`solver.steady.stored_state`. A start on another lattice's attractor, or a
             run continued with other parameters: the velocities are not carried over).
         R1: membrane mass density rho_s h / (rho_f L), > 0.
         R3: stretching rigidity E h / (rho_f U^2 L), > 0.

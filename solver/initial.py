@@ -12,8 +12,8 @@ alpha2 = -chi + 2 chi j/n_span; z is the out-of-plane deflection (half-chords).
   saddle z = skew alpha1 alpha2 f(t) everywhere, which matches the edges. Free stream
   U(t) = 1 - exp(-(t/eta)^3).
 * ``symmetric``: z = sigma * alpha1 at every node that is not on a fixed edge, at rest, U = 1.
-* ``state``: a stored run's displacements (:func:`stored_state`), at rest on the steady wake of that shape, U = 1; the shapes
-  below are added to it.
+* ``state``: a stored run's displacements (:func:`solver.steady.stored_state`), at rest on the
+  steady wake of that shape, U = 1; the shapes below are added to it.
 * ``flat``: no perturbation, or an in-vacuo mode shape ``mode_amplitude * phi_mn`` when
   ``case.mode = (m, n)`` (sine modes chordwise; sine (FFFF) or cosine (FRFR) spanwise), at rest.
 * ``asymmetry_seed`` (any ic, either sign): :func:`asymmetry_seed` is added to the prescribed
@@ -159,49 +159,3 @@ def edge_z(case: Case, t: float, alpha1: np.ndarray, alpha2: np.ndarray) -> np.n
         z[:, 0] = f * alpha1 * alpha2[0]
         z[:, -1] = f * alpha1 * alpha2[-1]
     return z
-
-
-def stored_state(case: Case, store) -> np.ndarray:
-    """The start of ``ic="state"``: displacements u (nc+1, ns+1, 3) on ``case``'s lattice from the
-    run store ``store`` (a path, or an opened xarray Dataset of solver.simulate's layout) at its
-    stored time ``case.start_t`` (None: the last): the store's r minus its flat pre-strained
-    reference, resampled by bicubic splines (:func:`solver.steady.resample`) when the lattices
-    differ, with the DOFs that ``case`` fixes set to 0. Raises ValueError when the store is not
-    the run ``case.start_run``, holds no field, lacks the time (nearest stored times named),
-    or spans another aspect ratio chi."""
-    import json
-
-    from .membrane import Membrane
-    from .steady import resample
-    from .store import _open
-
-    ds = _open(store)
-    rid = ds.attrs.get("run_id")
-    if rid != case.start_run:
-        raise ValueError(f"the start store {store} is run {rid!r}, not start_run {case.start_run!r}")
-    if "r" not in ds or ds.sizes.get("t", 0) == 0:
-        raise ValueError(f"the start store {store} holds no stored field r")
-    src = Case.from_dict(json.loads(ds.attrs["case"]))
-    if not np.isclose(src.chi, case.chi, rtol=1e-12, atol=0.0):
-        raise ValueError(
-            f"the start run has chi = {src.chi:g}, this case chi = {case.chi:g}: no shared lattice"
-        )
-    t = np.asarray(ds["t"].values, float)
-    if case.start_t is None:
-        k = len(t) - 1
-    else:
-        k = int(np.argmin(np.abs(t - case.start_t)))
-        if abs(t[k] - case.start_t) > 1e-6 * max(1.0, abs(case.start_t)):
-            i = int(np.searchsorted(t, case.start_t))
-            near = ", ".join(f"{x:g}" for x in t[max(0, i - 1) : i + 1])
-            raise ValueError(
-                f"the start run stores no field at t = {case.start_t:g} (stored around it: {near})"
-            )
-    r = np.asarray(ds["r"].isel(t=k).values, float)
-    u = r - Membrane.from_case(src).reference()
-    if (src.n_chord, src.n_span, src.chord_clustering) != (case.n_chord, case.n_span, case.chord_clustering):
-        u = resample(u, case.chi, case.n_chord, case.n_span, src.chord_clustering, case.chord_clustering)
-    mem = Membrane.from_case(case)
-    if not np.isfinite(u).all():
-        raise ValueError(f"the start run's field at t = {t[k]:g} is not finite")
-    return u * mem.free_mask(case.bc, case.inplane).reshape(u.shape)

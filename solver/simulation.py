@@ -69,7 +69,7 @@ def simulate(
     same unless the state is within that tolerance of neutral. None: each run tests its own.
 
     ``start`` (``ic="state"`` only, and required there): the store of the run ``case.start_run``
-    (a path or an opened Dataset; :func:`solver.initial.stored_state` takes its field at
+    (a path or an opened Dataset; :func:`solver.steady.stored_state` takes its field at
     ``case.start_t`` to this lattice), or the start displacements themselves (nc+1, ns+1, 3).
     """
     from threadpoolctl import threadpool_limits
@@ -92,7 +92,7 @@ def _start_u(case: Case, start):
         )
     if isinstance(start, np.ndarray):
         return start
-    from .initial import stored_state
+    from .steady import stored_state
 
     return stored_state(case, start)
 

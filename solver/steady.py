@@ -370,3 +370,48 @@ def resample(
     b2 = np.linspace(-chi, chi, n_span + 1)
     kx, ky = min(3, u.shape[0] - 1), min(3, u.shape[1] - 1)
     return np.stack([RectBivariateSpline(a1, a2, u[..., k], kx=kx, ky=ky)(b1, b2) for k in range(3)], axis=-1)
+
+
+def stored_state(case: Case, store) -> np.ndarray:
+    """The start of ``ic="state"``: displacements u (nc+1, ns+1, 3) on ``case``'s lattice from the
+    run store ``store`` (a path, or an opened xarray Dataset of solver.simulate's layout) at its
+    stored time ``case.start_t`` (None: the last): the store's r minus its flat pre-strained
+    reference, resampled by bicubic splines (:func:`resample`) when the lattices
+    differ, with the DOFs that ``case`` fixes set to 0. Raises ValueError when the store is not
+    the run ``case.start_run``, holds no field, lacks the time (nearest stored times named),
+    or spans another aspect ratio chi."""
+    import json
+
+    from .membrane import Membrane
+    from .store import _open
+
+    ds = _open(store)
+    rid = ds.attrs.get("run_id")
+    if rid != case.start_run:
+        raise ValueError(f"the start store {store} is run {rid!r}, not start_run {case.start_run!r}")
+    if "r" not in ds or ds.sizes.get("t", 0) == 0:
+        raise ValueError(f"the start store {store} holds no stored field r")
+    src = Case.from_dict(json.loads(ds.attrs["case"]))
+    if not np.isclose(src.chi, case.chi, rtol=1e-12, atol=0.0):
+        raise ValueError(
+            f"the start run has chi = {src.chi:g}, this case chi = {case.chi:g}: no shared lattice"
+        )
+    t = np.asarray(ds["t"].values, float)
+    if case.start_t is None:
+        k = len(t) - 1
+    else:
+        k = int(np.argmin(np.abs(t - case.start_t)))
+        if abs(t[k] - case.start_t) > 1e-6 * max(1.0, abs(case.start_t)):
+            i = int(np.searchsorted(t, case.start_t))
+            near = ", ".join(f"{x:g}" for x in t[max(0, i - 1) : i + 1])
+            raise ValueError(
+                f"the start run stores no field at t = {case.start_t:g} (stored around it: {near})"
+            )
+    r = np.asarray(ds["r"].isel(t=k).values, float)
+    u = r - Membrane.from_case(src).reference()
+    if (src.n_chord, src.n_span, src.chord_clustering) != (case.n_chord, case.n_span, case.chord_clustering):
+        u = resample(u, case.chi, case.n_chord, case.n_span, src.chord_clustering, case.chord_clustering)
+    mem = Membrane.from_case(case)
+    if not np.isfinite(u).all():
+        raise ValueError(f"the start run's field at t = {t[k]:g} is not finite")
+    return u * mem.free_mask(case.bc, case.inplane).reshape(u.shape)

@@ -304,7 +304,7 @@ class Integrator:
     """Advances one case step by step. ``membrane`` is a :class:`solver.membrane.Membrane`;
     ``fluid`` a :class:`solver.fluid.lattice.VortexLattice` or None (in vacuo, no cost);
     ``start_u``: the displacements (nc+1, ns+1, 3) of ``ic="state"``
-    (:func:`solver.initial.stored_state`), under the prescribed start's shapes."""
+    (:func:`solver.steady.stored_state`), under the prescribed start's shapes."""
 
     def __init__(self, case: Case, membrane, fluid=None, start_u=None):
         self.case, self.mem, self.fluid = case, membrane, fluid

@@ -1,12 +1,13 @@
-"""The start from a stored state (Case.ic = "state", solver.initial.stored_state): a census start on
+"""The start from a stored state (Case.ic = "state", solver.steady.stored_state): a census start on
 another run's state, on the same lattice or another one."""
 
 import numpy as np
 import pytest
 
 from solver import Case, simulate
-from solver.initial import mode_shape, stored_state
+from solver.initial import mode_shape
 from solver.membrane import Membrane
+from solver.steady import stored_state
 from solver.study.attractors import cell_key
 
 # an in-vacuo mode (1, 1) oscillation at 6 x 6, stored every 5 steps to t = 1
