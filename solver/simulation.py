@@ -34,11 +34,6 @@ T_GROWTH_REF = 1.0
 COMPRESSION_BLAME = 5.0
 
 
-#: commits past wake_length / dt of the flow about a stored start (ic="state"), as
-#: solver.steady.integrator_at_rest: the lumped far ring then holds the far wake
-STATE_WAKE_EXTRA = 4
-
-
 def simulate(
     case: Case, store=None, progress: bool = False, kinematics=None, steady_cache=None, start=None
 ) -> xr.Dataset:
@@ -147,15 +142,6 @@ class _Run:
             fluid = VortexLattice.from_case(case, U0=0.0 if case.ic == "skewed" else None)
         from .stepper import Integrator
 
-        if start_u is not None and fluid is not None:
-            # ic="state": the stored shape has been held in the flow, so the run starts at rest
-            # on that shape's steady wake (not impulsively, whose start-up would kick it off)
-            n = int(np.ceil(case.wake_length / case.dt)) + STATE_WAKE_EXTRA
-            fluid.hold(
-                self.mem.reference() + np.asarray(start_u).reshape(self.mem.reference().shape),
-                n,
-                t0=-n * case.dt,
-            )
         self.integ = Integrator(case, self.mem, fluid, start_u=start_u)
         # the trapezoidal weights of the membrane's own (possibly clustered) nodes
         self.w1, self.w2 = self.mem.w1, self.mem.w2

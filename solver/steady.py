@@ -330,12 +330,7 @@ def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):
     integ = Integrator(case, mem, fl)
     ref = mem.reference()
     u = np.asarray(u, dtype=float).reshape(-1)
-    r = ref + u.reshape(ref.shape)
-    v = np.zeros_like(r)
-    t = 0.0
-    for _ in range(int(np.ceil(case.wake_length / case.dt)) + extra_commits):
-        t += case.dt
-        fl.commit(fl.evaluate(r, v, t, 1.0), t, 1.0)
+    t = fl.hold(ref + u.reshape(ref.shape), int(np.ceil(case.wake_length / case.dt)) + extra_commits)
     integ.at_rest(u.copy(), t)
     if dz is not None:
         pert = np.zeros(integ.shape)

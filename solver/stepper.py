@@ -300,6 +300,11 @@ class Factor:
         self.b.clear()
 
 
+#: commits past wake_length / dt of the flow about a stored start (ic="state"), as
+#: solver.steady.integrator_at_rest: the lumped far ring then holds the far wake
+STATE_WAKE_EXTRA = 4
+
+
 class Integrator:
     """Advances one case step by step. ``membrane`` is a :class:`solver.membrane.Membrane`;
     ``fluid`` a :class:`solver.fluid.lattice.VortexLattice` or None (in vacuo, no cost);
@@ -308,14 +313,12 @@ class Integrator:
 
     def __init__(self, case: Case, membrane, fluid=None, start_u=None):
         self.case, self.mem, self.fluid = case, membrane, fluid
-        if start_u is not None and case.ic != "state":
-            raise ValueError(f"start displacements (start_u) are ic='state''s, not ic={case.ic!r}'s")
-        self.start_u = (
-            None if start_u is None else np.asarray(start_u, float).reshape(membrane.reference().shape)
-        )
         self.dt = case.dt  # nominal step
         self.dt_min = case.dt / 2**case.max_halvings
         self.ref = membrane.reference()
+        if start_u is not None and case.ic != "state":
+            raise ValueError(f"start displacements (start_u) are ic='state''s, not ic={case.ic!r}'s")
+        self.start_u = None if start_u is None else np.asarray(start_u, float).reshape(self.ref.shape)
         self.shape = self.ref.shape
         self.mask = membrane.free_mask(case.bc, case.inplane).reshape(-1)
         self.free = np.flatnonzero(self.mask)
@@ -386,6 +389,11 @@ class Integrator:
         if c.ic == "state" and self.start_u is None:
             raise ValueError("ic='state' starts from stored displacements: Integrator(start_u=...)")
         base = np.zeros(self.shape) if self.start_u is None else self.start_u
+        if self.start_u is not None and self.fluid is not None:
+            # the stored shape held in the flow until t = 0, so that the run starts at rest on
+            # that shape's steady wake (an impulsive start-up would kick it off the state)
+            n = int(np.ceil(c.wake_length / c.dt)) + STATE_WAKE_EXTRA
+            self.fluid.hold(self.ref + base, n, t0=-n * c.dt)
         u0 = base.copy()
         u0[..., 2] += initial.prescribed_z(c, 0.0, m.alpha1, m.alpha2)
         self.u = [u0.reshape(-1).copy() for _ in range(self.levels)]
