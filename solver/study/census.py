@@ -203,11 +203,13 @@ def transfer_starts(table, cells: list[dict], results="results") -> dict:
     DataFrame) with the cell's ``lattice_key`` on any other lattice; the start is the
     attractor's first run at :func:`turning_time`, read from ``results``/runs/<id>.zarr.
     Rows whose store is missing are skipped; ConfigError when the table lacks the columns."""
-    from .attractors import LATTICE_FIELDS, lattice_key
+    from .attractors import lattice_key
     from .outcomes import open_run
 
+    lattice = ("panel_scheme", "n_chord", "n_span")  # the lattice's columns of attractors.csv
+
     df = pd.read_csv(table) if not isinstance(table, pd.DataFrame) else table
-    need = {"attractor", "lattice_key", "runs", *LATTICE_FIELDS[:3]}  # (transfers: newer tables)
+    need = {"attractor", "lattice_key", "runs", *lattice}  # (transfers: newer tables only)
     if need - set(df.columns):
         raise ConfigError(
             f"{table}: not an attractors table (no column {sorted(need - set(df.columns))[0]!r})"
@@ -215,21 +217,14 @@ def transfer_starts(table, cells: list[dict], results="results") -> dict:
     out = {}
     for c in cells:
         case = c["case"]
-        mine = tuple(getattr(case, f) for f in LATTICE_FIELDS[:3])
+        mine = tuple(getattr(case, f) for f in lattice)
         rows = df[(df["lattice_key"] == lattice_key(case)) & df["attractor"].astype(str).str.startswith("A")]
         starts = []
         for _, r in rows.iterrows():
-            if tuple(r[f] for f in LATTICE_FIELDS[:3]) == mine:
+            if tuple(r[f] for f in lattice) == mine:
                 continue  # the cell's own lattice
             ids = [x for x in f"{r['runs']};{r.get('transfers', '')}".split(";") if x and x != "nan"]
-            path = next(
-                (
-                    Path(results) / "runs" / f"{i}.zarr"
-                    for i in ids
-                    if (Path(results) / "runs" / f"{i}.zarr").is_dir()
-                ),
-                None,
-            )
+            path = next((p for p in (Path(results) / "runs" / f"{i}.zarr" for i in ids) if p.is_dir()), None)
             if path is None:
                 continue
             ds = open_run(path)
