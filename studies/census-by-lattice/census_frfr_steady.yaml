@@ -49,11 +49,6 @@ scenes:
       settle_tol: 0.01
     points:
     - R1: 0.03162277660168379
-      T0: 0.31622776601683794
-      bc: FRFR
-      nu: 0.5
-      t_end: 600.0
-    - R1: 0.03162277660168379
       T0: 0.4216965034285822
       bc: FRFR
       nu: 0.5
@@ -99,6 +94,40 @@ scenes:
     variants:
     - ic: skewed
       stop: t_end
+    plot:
+      newton: true
+      newton_from: all
+  # Fig. 4(a)'s cell (ed81c543192bbaed), cut from the scene above by hand: its starts run to
+  # t = 300, not to the claim's t = 600. At dt = 0.05 its hump has a growing free-edge mode
+  # (studies/large-amplitude-cells, edge_mode.py), so `settled` cannot stop them; on the two runs
+  # that went to t = 600 (the paper check's skewed one and a perturbed-flat start at settle_tol
+  # 1e-3) z_center over [250, 300] is within 5e-4 of its value over [550, 600]. The skewed start
+  # is the paper check's own run, to t = 600.
+  census_frfr_steady_fig4a:
+    kind: attractors
+    description: attractor census of fig. 4(a)'s cell (solver.study.census), its starts to
+      t = 300; the start from skewed is the paper check's own run, to t = 600
+    fixed:
+      stop: settled
+      settle_tol: 0.01
+      t_end: 300.0
+    points:
+    - R1: 0.03162277660168379
+      T0: 0.31622776601683794
+      bc: FRFR
+      nu: 0.5
+    ensemble:
+      ics:
+      - symmetric
+      asymmetry_seeds:
+      - 0.001
+      seed_ics:
+      - symmetric
+      perturbations: 2
+    variants:
+    - ic: skewed
+      stop: t_end
+      t_end: 600.0
     plot:
       newton: true
       newton_from: all
