@@ -354,7 +354,9 @@ CENSUS_CONFIGS = [
     "studies/fig2-two-attractors/census_28x56/config.yaml",
     "studies/census-by-lattice/census_split_ring.yaml",
     "studies/census-by-lattice/census_frfr_steady.yaml",
+    "studies/census-by-lattice/census_frfr_fig4a.yaml",
     "studies/census-by-lattice/swing_28x56.yaml",
+    "studies/census-by-lattice/hump_28x56.yaml",
 ]
 
 
@@ -406,6 +408,27 @@ def test_the_28x56_swing_probe_starts_on_split_rings_swinging_runs():
             assert (r.case.ic, r.case.n_chord, r.case.n_span) == ("state", 28, 56)
             assert (src.ic, src.panel_scheme, src.n_chord, src.n_span) == ("symmetric", "split_ring", 20, 40)
             assert lattice_key(src) == lattice_key(r.case)
+
+
+def test_the_28x56_hump_probe_starts_on_a_hump_of_the_same_cell():
+    # studies/census-by-lattice/hump_28x56.yaml: split_ring 28 x 56 starts on cubic_te 28 x 56's
+    # settled hump (the swing probe's runs), the chi = 4 cell on split_ring 20 x 40's settled one
+    sources = Sweep(
+        _merged(
+            "studies/census-by-lattice/census_split_ring.yaml", "studies/census-by-lattice/swing_28x56.yaml"
+        )
+    ).runs
+    probe = Sweep(_merged("studies/census-by-lattice/hump_28x56.yaml"))
+    assert len(probe.runs) == 5
+    for c in probe.runs.values():
+        src = sources[c.start_run]
+        assert (c.ic, c.n_chord, c.n_span, c.stop) == ("state", 28, 56, "settled")
+        phys = ("bc", "R1", "R3", "T0c", "T0s", "nu", "chi")
+        assert [getattr(src, k) for k in phys] == [getattr(c, k) for k in phys]
+        if c.chi == 1.0:  # fig. 2's and the FRFR cells: split_ring on cubic_te's hump
+            assert (c.panel_scheme, src.panel_scheme, src.n_chord) == ("split_ring", "cubic_te", 28)
+        else:
+            assert (src.panel_scheme, src.n_chord, src.stop) == ("split_ring", 20, "settled")
 
 
 def _store(path, rid, t, zc):

@@ -1,5 +1,7 @@
 # Attractor census of the paper check's disagreeing cells (issue 37), written by
 #   python -m solver census results/tables/paper_check.csv --config config/paper_check.yaml --cell ed81c543192bbaed --cell 4d74e41201e215e1 --cell 82924883078e52ab --cell f30b75ef516e765f --cell f1d19c3f60c434b8 --cell 7ab7d153c6a36c72 --cell df8de3a5dfc8d60c --cell 53528683e97af7cd --name census_frfr_steady
+# Fig. 4(a)'s cell (ed81c543192bbaed) was then moved by hand to census_frfr_fig4a.yaml, with its
+# starts to t = 300 (its hump cannot settle at dt = 0.05; see there): this file holds seven cells.
 # Run it with the paper check, which then judges the claims on it as well:
 #   snakemake --configfile config/paper_check.yaml <this file> --cores 2
 #
@@ -41,7 +43,7 @@ defaults:
 scenes:
   census_frfr_steady_skewed:
     kind: attractors
-    description: attractor census of the 8 cells whose paper-check claims disagree
+    description: attractor census of 7 of the 8 cells whose paper-check claims disagree
       on an attractor feature (solver.study.census); the start from skewed is the
       paper check's own run, to the same t_end
     fixed:
@@ -94,40 +96,6 @@ scenes:
     variants:
     - ic: skewed
       stop: t_end
-    plot:
-      newton: true
-      newton_from: all
-  # Fig. 4(a)'s cell (ed81c543192bbaed), cut from the scene above by hand: its starts run to
-  # t = 300, not to the claim's t = 600. At dt = 0.05 its hump has a growing free-edge mode
-  # (studies/large-amplitude-cells, edge_mode.py), so `settled` cannot stop them; on the two runs
-  # that went to t = 600 (the paper check's skewed one and a perturbed-flat start at settle_tol
-  # 1e-3) z_center over [250, 300] is within 5e-4 of its value over [550, 600]. The skewed start
-  # is the paper check's own run, to t = 600.
-  census_frfr_steady_fig4a:
-    kind: attractors
-    description: attractor census of fig. 4(a)'s cell (solver.study.census), its starts to
-      t = 300; the start from skewed is the paper check's own run, to t = 600
-    fixed:
-      stop: settled
-      settle_tol: 0.01
-      t_end: 300.0
-    points:
-    - R1: 0.03162277660168379
-      T0: 0.31622776601683794
-      bc: FRFR
-      nu: 0.5
-    ensemble:
-      ics:
-      - symmetric
-      asymmetry_seeds:
-      - 0.001
-      seed_ics:
-      - symmetric
-      perturbations: 2
-    variants:
-    - ic: skewed
-      stop: t_end
-      t_end: 600.0
     plot:
       newton: true
       newton_from: all
