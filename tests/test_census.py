@@ -355,6 +355,7 @@ CENSUS_CONFIGS = [
     "studies/census-by-lattice/census_split_ring.yaml",
     "studies/census-by-lattice/census_frfr_steady.yaml",
     "studies/census-by-lattice/census_frfr_fig4a.yaml",
+    "studies/census-by-lattice/census_rest.yaml",
     "studies/census-by-lattice/swing_28x56.yaml",
     "studies/census-by-lattice/hump_28x56.yaml",
 ]
