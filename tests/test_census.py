@@ -420,13 +420,13 @@ def test_the_28x56_hump_probe_starts_on_a_hump_of_the_same_cell():
         )
     ).runs
     probe = Sweep(_merged("studies/census-by-lattice/hump_28x56.yaml"))
-    assert len(probe.runs) == 5
+    assert len(probe.runs) == 4
     for c in probe.runs.values():
         src = sources[c.start_run]
         assert (c.ic, c.n_chord, c.n_span, c.stop) == ("state", 28, 56, "settled")
         phys = ("bc", "R1", "R3", "T0c", "T0s", "nu", "chi")
         assert [getattr(src, k) for k in phys] == [getattr(c, k) for k in phys]
-        if c.chi == 1.0:  # fig. 2's and the FRFR cells: split_ring on cubic_te's hump
+        if c.chi == 1.0:  # the FRFR cells: split_ring on cubic_te's hump
             assert (c.panel_scheme, src.panel_scheme, src.n_chord) == ("split_ring", "cubic_te", 28)
         else:
             assert (src.panel_scheme, src.n_chord, src.stop) == ("split_ring", 20, "settled")
