@@ -9,7 +9,10 @@ by the same function (solver.study.attractors.cell_rows), from results/outcomes/
         [--results results] [--out attractors.csv]
 
 Prints each finished cell's attractors and says which cells are not done (and how many of their
-runs are).
+runs are). With each finished cell its measured cost: the CPU minutes of its runs and of its
+engine job, from rule simulate's and rule steady_cell's benchmark files
+(results/benchmarks/simulate/<run_id>.tsv, results/benchmarks/attractors/<cell_id>.tsv);
+a run whose benchmark file is missing (made by another workflow) is counted as such.
 """
 
 from __future__ import annotations
@@ -17,6 +20,15 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+
+
+def cpu_minutes(path: Path) -> float | None:
+    """The CPU minutes in a Snakemake benchmark file (its last row's cpu_time), or None."""
+    if not path.exists():
+        return None
+    lines = path.read_text().splitlines()
+    head, last = lines[0].split("\t"), lines[-1].split("\t")
+    return float(last[head.index("cpu_time")]) / 60.0
 
 
 def main(argv=None):
@@ -52,7 +64,13 @@ def main(argv=None):
                 continue
             out = cell_rows(spec, cell, recs, json.loads(engine.read_text()), params=DEFAULTS)
             rows += out
-            print(f"{sc.name} {cell['label']} (cell {cell['id']}):")
+            runs = [cpu_minutes(res / "benchmarks" / "simulate" / f"{rid}.tsv") for rid, _ in cell["runs"]]
+            eng = cpu_minutes(res / "benchmarks" / "attractors" / f"{cell['id']}.tsv")
+            cost = f"runs {sum(m for m in runs if m is not None):.1f} CPU min"
+            if None in runs:
+                cost += f" ({runs.count(None)} without a benchmark file)"
+            cost += f", engine {eng:.1f}" if eng is not None else ", engine without a benchmark file"
+            print(f"{sc.name} {cell['label']} (cell {cell['id']}): {cost}")
             for r in out:
                 zc = r["z_center_mean"]
                 print(
