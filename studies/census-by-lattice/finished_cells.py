@@ -9,10 +9,11 @@ by the same function (solver.study.attractors.cell_rows), from results/outcomes/
         [--results results] [--out attractors.csv]
 
 Prints each finished cell's attractors and says which cells are not done (and how many of their
-runs are). With each finished cell its measured cost: the CPU minutes of all its runs (the start that
-the paper check makes too included) and of its engine job, from rule simulate's and rule steady_cell's benchmark files
-(results/benchmarks/simulate/<run_id>.tsv, results/benchmarks/attractors/<cell_id>.tsv);
-a run whose benchmark file is missing (made by another workflow) is counted as such.
+runs are). With each finished cell its measured cost: the CPU minutes of all its runs (the
+start that the paper check makes too included) and of its engine job, from rule simulate's and
+rule steady_cell's benchmark files (results/benchmarks/simulate/<run_id>.tsv,
+results/benchmarks/attractors/<cell_id>.tsv); a run whose benchmark file is missing (made by
+another workflow) is counted as such.
 """
 
 from __future__ import annotations
