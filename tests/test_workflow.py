@@ -405,6 +405,21 @@ def test_a_state_start_runs_after_the_run_it_starts_from(tmp_path):
     assert run.r.shape[1:] == (7, 7, 3)  # the start's own lattice
 
 
+def test_a_state_start_whose_source_is_in_no_config_stops_with_a_message(tmp_path):
+    # the source run's store is the start's input, so snakemake needs the source's config too
+    defaults = {"n_chord": 4, "n_span": 4, "t_end": 2.0, "wake_length": 2.0, "output_every": 2}
+    source = {"kind": "detail", "fixed": {"R1": 0.3, "T0": 0.3}, "points": [{"ic": "symmetric"}]}
+    (src_id,) = Sweep({"defaults": defaults, "scenes": {"source": source}}).runs
+    start = {**source, "points": [{"ic": "state", "start_run": src_id}]}
+    cfg = {"defaults": defaults, "scenes": {"start": start}}
+    (st_id,) = Sweep(cfg).runs
+    res = snakemake(tmp_path, "-n", "--cores", "1", config=cfg, check=False)
+    assert res.returncode != 0
+    assert f"run {src_id} is not a run of the given configs, but {st_id} start from its store" in (
+        res.stdout + res.stderr
+    )
+
+
 def test_settled_runs_of_one_cell_share_the_engines_verdict(tmp_path):
     # two starts of one cell (cubic_te at 4 x 4: both decay to the flat state and settle by
     # t = 20), run one after the other: the first tests the flat state with the engine and

@@ -13,10 +13,14 @@
 #     (swing_28x56.yaml's runs), since no split_ring run ends on a hump there;
 #   - both schemes at the chi = 4 cell: started on split_ring 20 x 40's settled hump (census run
 #     a8b261e52bac068c, t = 290; resampled to 28 x 56).
-# A probe of one attractor, not a census: no ensemble, so no basin fractions. The source runs must
-# be in results/runs (run swing_28x56.yaml and census_split_ring.yaml first, or have their stores).
+# A probe of one attractor, not a census: no ensemble, so no basin fractions. The source runs are
+# swing_28x56.yaml's and census_split_ring.yaml's (and the swing probe's own sources are
+# config/attractors.yaml's), so run it with them, naming the probe's outcomes as targets:
 #
-#   snakemake --configfile studies/census-by-lattice/hump_28x56.yaml --cores 2
+#   snakemake --configfile config/attractors.yaml studies/census-by-lattice/census_split_ring.yaml \
+#       studies/census-by-lattice/swing_28x56.yaml studies/census-by-lattice/hump_28x56.yaml \
+#       --cores 2 results/outcomes/32e3eae60058bcc7.json results/outcomes/55067064e470ebfa.json \
+#       results/outcomes/991ffe4f14d4ca8c.json results/outcomes/3d3a04fd72cb2cc6.json
 #
 # Cost model: four runs at 28 x 56 to t = 150, ~17 CPU min each at most; a start that stays on a
 # stable hump stops at its first settled check (t ~ 40, ~6 CPU min).

@@ -9,10 +9,15 @@
 # (ic: state). Only that start: a probe of one attractor, not a census (no ensemble, so no basin
 # fractions), to t = 150 as swing_transfer.py, with `settled` at the census's settle_tol.
 # Newton's states are left to each run's settled check (the engine job at 28 x 56 costs ~15 CPU
-# min a cell). The source runs must be in results/runs (run config/attractors.yaml and
-# studies/census-by-lattice/census_split_ring.yaml first, or have their stores).
+# min a cell). The source runs are those of config/attractors.yaml and
+# studies/census-by-lattice/census_split_ring.yaml, so run it with them, naming the probe's
+# outcomes as targets if the censuses themselves are not to run (their stores are the inputs):
 #
-#   snakemake --configfile studies/census-by-lattice/swing_28x56.yaml --cores 2
+#   snakemake --configfile config/attractors.yaml studies/census-by-lattice/census_split_ring.yaml \
+#       studies/census-by-lattice/swing_28x56.yaml --cores 2 results/outcomes/461ace860b671ea9.json \
+#       results/outcomes/dc403991bb258219.json results/outcomes/54a0a5952cd95351.json \
+#       results/outcomes/67f9869fea20687c.json results/outcomes/712d1855881bafb0.json \
+#       results/outcomes/e5ac236c71632555.json
 #
 # Cost model: six runs at 28 x 56 to t = 150, ~17 CPU min each (about 1.7 CPU h); a run that falls
 # onto a stable hump stops when `settled` checks it.

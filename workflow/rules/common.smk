@@ -63,14 +63,33 @@ wildcard_constraints:
     scene="|".join(SCENES),
 
 
+def run_case(run_id):
+    """The Case of a run of the given configs. A run that none of them makes is asked for only as
+    the source of an ``ic: state`` start (its store is that start's input): say so, and which
+    config to add, rather than a bare KeyError."""
+    try:
+        return SWEEP.runs[run_id]
+    except KeyError:
+        starts = sorted(r for r, c in SWEEP.runs.items() if c.ic == "state" and c.start_run == run_id)
+        raise ValueError(
+            f"run {run_id} is not a run of the given configs"
+            + (
+                f", but {', '.join(starts)} start from its store (ic: state, start_run): give the "
+                "config that makes it too (one more --configfile)"
+                if starts
+                else ""
+            )
+        ) from None
+
+
 def case_params(wildcards):
     """The case's canonical content (non-default fields; what its id hashes)."""
-    return SWEEP.runs[wildcards.run_id].to_dict(drop_defaults=True)
+    return run_case(wildcards.run_id).to_dict(drop_defaults=True)
 
 
 def start_store(wildcards):
     """The store of the run an ``ic: state`` run starts from (none for the other starts)."""
-    case = SWEEP.runs[wildcards.run_id]
+    case = run_case(wildcards.run_id)
     return [f"results/runs/{case.start_run}.zarr"] if case.ic == "state" else []
 
 
