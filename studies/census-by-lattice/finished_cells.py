@@ -6,7 +6,7 @@ that are done (every start's outcome and the cell's engine job, results/attracto
 by the same function (solver.study.attractors.cell_rows), from results/outcomes/<run_id>.json.
 
     python studies/census-by-lattice/finished_cells.py studies/census-by-lattice/census_frfr_steady.yaml \
-        [--results results] [--out attractors.csv]
+        [more configs] [--results results] [--out attractors.csv]
 
 Prints each finished cell's attractors and says which cells are not done (and how many of their
 runs are). With each finished cell its measured cost: the CPU minutes of all its runs (the
@@ -40,12 +40,17 @@ def main(argv=None):
     from solver.study.scenes import Sweep, load_config
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("config")
+    ap.add_argument("config", nargs="+", help="config files, merged as snakemake merges --configfile")
     ap.add_argument("--results", default="results")
     ap.add_argument("--out", default=None, help="CSV of the finished cells' rows")
     a = ap.parse_args(argv)
     res = Path(a.results)
-    sw = Sweep(load_config(a.config))
+    from snakemake.utils import update_config
+
+    cfg = {}
+    for path in a.config:
+        update_config(cfg, load_config(path))
+    sw = Sweep(cfg)
     rows = []
     for sc in sw.scenes.values():
         if sc.kind != "attractors":
