@@ -311,20 +311,23 @@ def steady_states(
     return sorted(found, key=lambda st: -st.z_center)
 
 
-def integrator_at_rest(case: Case, u, dz=None, extra_commits: int = 4):
+def integrator_at_rest(case: Case, u, dz=None, extra_commits: int | None = None):
     """The time stepper (solver.stepper.Integrator) of ``case`` with the membrane at rest at the
     displacements u ((nc+1, ns+1, 3) or flat; e.g. a SteadyState's u) at every history level,
     plus ``dz`` ((nc+1, ns+1), optional) on the z of the newest level's free DOFs (a
-    perturbation: its first step then starts with velocity dz / dt), and the wake saturated by committing the flow past the fixed surface wake_length / dt +
-    ``extra_commits`` times at U = 1, so that the wake rows, the lumped far ring and its
+    perturbation: its first step then starts with velocity dz / dt), and the wake saturated by
+    committing the flow past the fixed surface wake_length / dt + ``extra_commits`` (None:
+    solver.stepper.STATE_WAKE_EXTRA, as a state start's hold) times at U = 1, so that the wake rows, the lumped far ring and its
     coarsening are the stepper's own; returns (integrator, membrane). The stepper's clock
     then reads the time of those commits, and its next step is a full BDF2 step. A
     steady state of the stepper itself differs from Newton's by the finite wake (a slow drift of
     ~1e-4 in z at 20 x 20)."""
     from .fluid.lattice import VortexLattice
     from .membrane import Membrane
-    from .stepper import Integrator
+    from .stepper import STATE_WAKE_EXTRA, Integrator
 
+    if extra_commits is None:
+        extra_commits = STATE_WAKE_EXTRA
     mem = Membrane.from_case(case)
     fl = VortexLattice.from_case(case)
     integ = Integrator(case, mem, fl)

@@ -300,8 +300,8 @@ class Factor:
         self.b.clear()
 
 
-#: commits past wake_length / dt of the flow about a stored start (ic="state"), as
-#: solver.steady.integrator_at_rest: the lumped far ring then holds the far wake
+#: commits past wake_length / dt of the flow about a stored start (ic="state"), and
+#: solver.steady.integrator_at_rest's default: the lumped far ring then holds the far wake
 STATE_WAKE_EXTRA = 4
 
 
